@@ -1,0 +1,21 @@
+"""latticeimpact: inelastic impact of a random-lattice elastic disk on a random-lattice wall.
+
+Reproduces and extends Kuninaka & Hayakawa, "The Simulation of the Inelastic Impact" (see
+``shared/seed``), under the conventions of ``shared/spec/physics.md``.
+
+>>> from latticeimpact import preset, run_impact, Numerics
+>>> result = run_impact(preset("tiny", angle_deg=30.0), Numerics(dt=2e-3))  # doctest: +SKIP
+>>> result.cor  # doctest: +SKIP
+"""
+
+from .integrators import SCHEMES, Scheme
+from .scene import Contact, Disk, Impact, Material, Scene, Seeds, Wall, preset, PRESET_SIZES
+from .simulate import (DivergenceError, ImpactResult, Numerics, Trajectory, dt_limit, evaluate,
+                       integrate, run_impact)
+from .system import build_system
+
+__all__ = [
+    "Contact", "Disk", "DivergenceError", "Impact", "ImpactResult", "Material", "Numerics",
+    "PRESET_SIZES", "SCHEMES", "Scene", "Scheme", "Seeds", "Wall", "build_system", "dt_limit",
+    "evaluate", "integrate", "preset", "run_impact", "Trajectory",
+]

@@ -1,0 +1,118 @@
+"""Command line: ``python -m latticeimpact impact ...``.
+
+Bad input exits with code 2 and one line naming the parameter and its allowed range; a run
+that diverges exits with code 3 and one line naming the step and the likely cause.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+
+from .integrators import SCHEMES
+from .scene import PRESET_SIZES, preset
+from .simulate import DivergenceError, Numerics, run_impact
+
+EXIT_BAD_INPUT = 2
+EXIT_DIVERGED = 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argparse parser whose errors are one line, with exit code 2."""
+
+    def error(self, message):
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        sys.exit(EXIT_BAD_INPUT)
+
+
+def _summary(r) -> str:
+    def f(x, fmt=".4g"):
+        return "n/a" if x is None else format(x, fmt)
+
+    lines = [
+        f"impact  preset={r.preset} seed={r.seed} angle={r.angle_deg:g} deg speed={r.speed:g} c",
+        f"        {r.integrator}, dt={r.dt:g} R/c (limit {r.dt_limit:.3g}), {r.steps} steps, "
+        f"{r.wall_time_s:.1f} s",
+        f"groups  v0/c_disk={r.v0_over_c_disk:.4g}  v0/c_wall={r.v0_over_c_wall:.4g}  "
+        f"k_wall/k_disk={r.k_wall_over_k_disk:g}  rc/l_disk={r.rc_over_l_disk:.3g}",
+        f"result  separated={r.separated}  e={f(r.cor)}  mu={f(r.mu)}  "
+        f"J_n={f(r.J_n)}  J_t={f(r.J_t)}",
+        f"        spin after={f(r.spin_after)} c/R  u_t before={r.u_t_before:.4g} "
+        f"after={f(r.u_t_after)}  contact duration={f(r.contact_duration)} R/c",
+        f"at max  F_n={f(r.normal_force_max)}  x_a={f(r.x_a)}  x_c={f(r.x_c)}  "
+        f"tan(alpha)={f(r.tan_alpha_lattice)}",
+        f"regime  penetration={f(r.penetration_max)} R  contact x in "
+        f"[{f(r.contact_x_min)}, {f(r.contact_x_max)}]  edge margin={f(r.edge_margin)} R",
+        f"energy  max|E-E0|/KE0={r.energy_error:.3g}",
+    ]
+    if r.edge_margin is not None and r.edge_margin < 1.0:
+        lines.append("warning: the contact came within 1 R of the wall's fixed sides; the wall "
+                     "is too narrow for this impact")
+    if not r.separated:
+        lines.append("warning: the time cap was reached before the disk left the wall; "
+                     "no COR is reported")
+    return "\n".join(lines)
+
+
+def _impact(args) -> int:
+    changes = {k: v for k, v in dict(angle_deg=args.angle, speed=args.speed,
+                                     temperature=args.temperature).items() if v is not None}
+    scene = preset(args.preset, seed=args.seed, **changes)
+    numerics = Numerics(integrator=args.integrator, dt=args.dt, t_max=args.t_max,
+                        allow_unstable=args.force_dt)
+    progress = sys.stderr.isatty()
+    result = run_impact(scene, numerics, progress=progress,
+                        frame_dt=args.frame_dt if args.save else None)
+    if args.save:
+        from .io import save_run
+        save_run(result, scene, args.save)
+    if args.json:
+        sys.stdout.write(json.dumps(result.to_dict()) + "\n")
+    else:
+        print(_summary(result))
+        if args.save:
+            print(f"saved   {args.save}/trajectory.pvd, history.csv, result.json")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="python -m latticeimpact",
+                     description="Random-lattice simulation of an inelastic oblique impact.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = sub.add_parser("impact", help="simulate one impact and measure it")
+    p.add_argument("--preset", default="kuninaka2004", metavar="NAME",
+                   help=f"scene preset: {', '.join(PRESET_SIZES)} (default kuninaka2004)")
+    p.add_argument("--angle", type=float, metavar="DEG", help="incident angle in [0, 90)")
+    p.add_argument("--speed", type=float, metavar="V", help="impact speed |v0| in c (> 0)")
+    p.add_argument("--seed", type=int, default=0, metavar="N", help="lattice seed (>= 0)")
+    p.add_argument("--temperature", type=float, metavar="T",
+                   help="initial internal temperature, m c^2 (>= 0)")
+    p.add_argument("--dt", type=float, default=1e-3, metavar="DT", help="time step, R/c")
+    p.add_argument("--integrator", default="forest-ruth", metavar="NAME",
+                   help=f"{' | '.join(SCHEMES)} (default forest-ruth)")
+    p.add_argument("--t-max", type=float, metavar="T", help="time cap, R/c")
+    p.add_argument("--force-dt", action="store_true",
+                   help="run even if dt exceeds the estimated stability limit")
+    p.add_argument("--json", action="store_true", help="print exactly one JSON object")
+    p.add_argument("--save", metavar="PATH",
+                   help="write a ParaView series, the histories and the JSON into PATH")
+    p.add_argument("--frame-dt", type=float, default=1.0, metavar="T",
+                   help="interval of saved frames, R/c (default 1)")
+    p.set_defaults(func=_impact)
+    return parser
+
+
+def main(argv=None) -> int:
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ValueError as exc:
+        sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
+        return EXIT_BAD_INPUT
+    except DivergenceError as exc:
+        sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
+        return EXIT_DIVERGED

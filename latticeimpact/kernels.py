@@ -1,0 +1,339 @@
+"""Numba kernels: forces, energies, the contact neighbour list and the integrator driver.
+
+Kernels see raw contiguous arrays only.  Layout, stated once:
+
+- ``pos, vel, frc``: (n, 2) float64, disk particles first (``0 .. nd-1``), then the wall;
+- ``inv_mass``: (n,) float64; ``mobile``: (nm,) int64, the particles that are integrated;
+- bonds: ``bi, bj`` (nb,) int64, ``rest, ka, kb`` (nb,) float64, the disk's bonds first
+  (``0 .. nbd-1``); bonds between two fixed particles are not in the list;
+- contact: ``surf_d`` (disk surface, global indices), ``surf_w`` (wall contact surface, global
+  indices); ``pairs`` (cap, 2) int64 holds (disk particle, wall particle) candidates within
+  ``rc + skin``, rebuilt when a surface particle has moved ``skin / 2`` since the last build;
+- ``scal``: (6,) float64, filled by :func:`compute_forces`:
+  ``[pe_disk_springs, pe_wall_springs, pe_contact, fx_on_disk, fy_on_disk, active_pairs]``.
+
+Energies (physics.md §2):
+  springs ``V(s) = ka s^2/2 + kb s^4/4`` with ``s = |x_j - x_i| - rest``;
+  contact ``U_s(r) = A e^{-r/lam} - A e^{-rc/lam} + (r - rc) (A/lam) e^{-rc/lam}``, ``r < rc``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._jit import kernel
+
+# record columns
+COLUMNS = ("t", "vx", "vy", "omega", "fx", "fy", "pairs", "x_a", "x_c", "slope",
+           "e_trans", "e_rot", "e_disk_internal", "e_wall", "e_contact", "e_total", "cx", "cy")
+NCOL = len(COLUMNS)
+C = {name: k for k, name in enumerate(COLUMNS)}
+E_TOTAL = C["e_total"]
+
+# status codes of advance()
+RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED = 0, 1, 2, 3
+
+
+@kernel
+def spring_forces(pos, frc, bi, bj, rest, ka, kb, quartic, nbd):
+    """Add spring forces to ``frc``; return (disk energy, wall energy)."""
+    e_disk = 0.0
+    e_wall = 0.0
+    for k in range(bi.shape[0]):
+        i = bi[k]
+        j = bj[k]
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        r = np.sqrt(dx * dx + dy * dy)
+        s = r - rest[k]
+        if quartic:
+            s2 = s * s
+            dvdr = ka[k] * s + kb[k] * s2 * s
+            e = 0.5 * ka[k] * s2 + 0.25 * kb[k] * s2 * s2
+        else:
+            dvdr = ka[k] * s
+            e = 0.5 * ka[k] * s * s
+        g = dvdr / r
+        frc[i, 0] += g * dx
+        frc[i, 1] += g * dy
+        frc[j, 0] -= g * dx
+        frc[j, 1] -= g * dy
+        if k < nbd:
+            e_disk += e
+        else:
+            e_wall += e
+    return e_disk, e_wall
+
+
+@kernel
+def build_pairs(pos, surf_d, surf_w, reach, pairs, ref):
+    """List (disk, wall) surface pairs closer than ``reach``; store reference positions."""
+    nd = surf_d.shape[0]
+    for a in range(nd):
+        ref[a, 0] = pos[surf_d[a], 0]
+        ref[a, 1] = pos[surf_d[a], 1]
+    for b in range(surf_w.shape[0]):
+        ref[nd + b, 0] = pos[surf_w[b], 0]
+        ref[nd + b, 1] = pos[surf_w[b], 1]
+    # the wall's contact surface can only be reached inside the disk's padded bounding box
+    xmin = np.inf
+    xmax = -np.inf
+    ymin = np.inf
+    for a in range(nd):
+        xmin = min(xmin, pos[surf_d[a], 0])
+        xmax = max(xmax, pos[surf_d[a], 0])
+        ymin = min(ymin, pos[surf_d[a], 1])
+    r2 = reach * reach
+    n = 0
+    for b in range(surf_w.shape[0]):
+        j = surf_w[b]
+        xj = pos[j, 0]
+        yj = pos[j, 1]
+        if xj < xmin - reach or xj > xmax + reach or yj < ymin - reach:
+            continue
+        for a in range(nd):
+            i = surf_d[a]
+            dx = xj - pos[i, 0]
+            dy = yj - pos[i, 1]
+            if dx * dx + dy * dy < r2:
+                pairs[n, 0] = i
+                pairs[n, 1] = j
+                n += 1
+    return n
+
+
+@kernel
+def needs_rebuild(pos, surf_d, surf_w, ref, half_skin):
+    """True when any surface particle moved more than ``half_skin`` since the last build."""
+    h2 = half_skin * half_skin
+    nd = surf_d.shape[0]
+    for a in range(nd):
+        dx = pos[surf_d[a], 0] - ref[a, 0]
+        dy = pos[surf_d[a], 1] - ref[a, 1]
+        if dx * dx + dy * dy > h2:
+            return True
+    for b in range(surf_w.shape[0]):
+        dx = pos[surf_w[b], 0] - ref[nd + b, 0]
+        dy = pos[surf_w[b], 1] - ref[nd + b, 1]
+        if dx * dx + dy * dy > h2:
+            return True
+    return False
+
+
+@kernel
+def contact_forces(pos, frc, pairs, npairs, A, lam, rc):
+    """Add shifted-force contact forces; return (energy, fx on disk, fy on disk, active)."""
+    f_cut = A / lam * np.exp(-rc / lam)
+    u_cut = A * np.exp(-rc / lam)
+    rc2 = rc * rc
+    energy = 0.0
+    fx = 0.0
+    fy = 0.0
+    active = 0
+    for p in range(npairs):
+        i = pairs[p, 0]
+        j = pairs[p, 1]
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        r2 = dx * dx + dy * dy
+        if r2 >= rc2:
+            continue
+        r = np.sqrt(r2)
+        u = A * np.exp(-r / lam)
+        energy += u - u_cut + (r - rc) * f_cut
+        g = (u / lam - f_cut) / r          # force on j along +d
+        frc[j, 0] += g * dx
+        frc[j, 1] += g * dy
+        frc[i, 0] -= g * dx
+        frc[i, 1] -= g * dy
+        fx -= g * dx
+        fy -= g * dy
+        active += 1
+    return energy, fx, fy, active
+
+
+@kernel
+def compute_forces(pos, frc, bonds, contact, nlist, scal):
+    """Zero ``frc`` and fill it with all forces; fill ``scal`` (see module docstring).
+
+    ``bonds = (bi, bj, rest, ka, kb, quartic, nbd)``,
+    ``contact = (surf_d, surf_w, A, lam, rc, skin, active)``,
+    ``nlist = (pairs, npairs_box, ref)``.
+    """
+    bi, bj, rest, ka, kb, quartic, nbd = bonds
+    surf_d, surf_w, A, lam, rc, skin, contact_on = contact
+    pairs, npairs_box, ref = nlist
+    frc[:, :] = 0.0
+    e_disk, e_wall = spring_forces(pos, frc, bi, bj, rest, ka, kb, quartic, nbd)
+    e_c = 0.0
+    fx = 0.0
+    fy = 0.0
+    active = 0
+    if contact_on:
+        if needs_rebuild(pos, surf_d, surf_w, ref, 0.5 * skin):
+            npairs_box[0] = build_pairs(pos, surf_d, surf_w, rc + skin, pairs, ref)
+        e_c, fx, fy, active = contact_forces(pos, frc, pairs, npairs_box[0], A, lam, rc)
+    scal[0] = e_disk
+    scal[1] = e_wall
+    scal[2] = e_c
+    scal[3] = fx
+    scal[4] = fy
+    scal[5] = active
+
+
+@kernel
+def measure(t, pos, vel, mass, nd, surf_w, pairs, npairs, rc, scal, row):
+    """Fill one record ``row`` (see ``COLUMNS``) from the state and a fresh ``scal``."""
+    m_tot = 0.0
+    cx = 0.0
+    cy = 0.0
+    vx = 0.0
+    vy = 0.0
+    ke_disk = 0.0
+    for i in range(nd):
+        m = mass[i]
+        m_tot += m
+        cx += m * pos[i, 0]
+        cy += m * pos[i, 1]
+        vx += m * vel[i, 0]
+        vy += m * vel[i, 1]
+        ke_disk += 0.5 * m * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
+    cx /= m_tot
+    cy /= m_tot
+    vx /= m_tot
+    vy /= m_tot
+    ang = 0.0
+    inertia = 0.0
+    for i in range(nd):
+        m = mass[i]
+        rx = pos[i, 0] - cx
+        ry = pos[i, 1] - cy
+        ang += m * (rx * (vel[i, 1] - vy) - ry * (vel[i, 0] - vx))
+        inertia += m * (rx * rx + ry * ry)
+    ke_wall = 0.0
+    for i in range(nd, pos.shape[0]):
+        ke_wall += 0.5 * mass[i] * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
+    e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
+    e_rot = 0.5 * ang * ang / inertia
+    # wall surface particles in contact: the x-range and a least-squares line y = a + b x
+    rc2 = rc * rc
+    touched = np.zeros(pos.shape[0], dtype=np.bool_)
+    for p in range(npairs):
+        i = pairs[p, 0]
+        j = pairs[p, 1]
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        if dx * dx + dy * dy < rc2:
+            touched[j] = True
+    xa = np.inf
+    xc = -np.inf
+    count = 0
+    sx = 0.0
+    sy = 0.0
+    for b in range(surf_w.shape[0]):
+        j = surf_w[b]
+        if touched[j]:
+            x = pos[j, 0]
+            xa = min(xa, x)
+            xc = max(xc, x)
+            sx += x
+            sy += pos[j, 1]
+            count += 1
+    slope = np.nan
+    if count >= 2:
+        mx = sx / count
+        my = sy / count
+        sxx = 0.0
+        sxy = 0.0
+        for b in range(surf_w.shape[0]):
+            j = surf_w[b]
+            if touched[j]:
+                sxx += (pos[j, 0] - mx) ** 2
+                sxy += (pos[j, 0] - mx) * (pos[j, 1] - my)
+        slope = sxy / sxx
+    if count == 0:
+        xa = np.nan
+        xc = np.nan
+    else:
+        xa -= cx
+        xc -= cx
+    row[0] = t
+    row[1] = vx
+    row[2] = vy
+    row[3] = ang / inertia
+    row[4] = scal[3]
+    row[5] = scal[4]
+    row[6] = scal[5]
+    row[7] = xa
+    row[8] = xc
+    row[9] = slope
+    row[10] = e_trans
+    row[11] = e_rot
+    row[12] = ke_disk - e_trans - e_rot + scal[0]
+    row[13] = ke_wall + scal[1]
+    row[14] = scal[2]
+    row[15] = ke_disk + ke_wall + scal[0] + scal[1] + scal[2]
+    row[16] = cx
+    row[17] = cy
+
+
+@kernel
+def advance(pos, vel, frc, mass, inv_mass, mobile, nd, bonds, contact, nlist, scal,
+            drift, kick, dt, step0, nsteps, record_every, rec, nrec_box,
+            e0, ke0, energy_bound, contact_steps, stop_on_separation):
+    """Advance ``nsteps`` steps of the scheme (``drift``, ``kick``) from global step ``step0``.
+
+    ``frc``/``scal`` must hold the forces of the current positions on entry; they hold those
+    of the final positions on return.  Every ``record_every`` global steps a row is appended
+    to ``rec`` (``nrec_box[0]`` rows so far).  ``contact_steps = [first, last]`` global steps
+    with an active contact pair (-1 before any).
+
+    Returns ``(status, steps_done)``; status is ``RUNNING``, ``NONFINITE`` or ``ENERGY_DRIFT``
+    (the run diverged: the state is garbage), or ``SEPARATED`` (the collision has ended).
+    """
+    pairs, npairs_box, ref = nlist
+    rc = contact[4]
+    nstage = kick.shape[0]
+    valid = True
+    for s in range(nsteps):
+        for k in range(nstage + 1):
+            a = drift[k] * dt
+            if a != 0.0:
+                for idx in range(mobile.shape[0]):
+                    i = mobile[idx]
+                    pos[i, 0] += a * vel[i, 0]
+                    pos[i, 1] += a * vel[i, 1]
+                valid = False
+            if k < nstage and kick[k] != 0.0:
+                if not valid:
+                    compute_forces(pos, frc, bonds, contact, nlist, scal)
+                    valid = True
+                b = kick[k] * dt
+                for idx in range(mobile.shape[0]):
+                    i = mobile[idx]
+                    vel[i, 0] += b * inv_mass[i] * frc[i, 0]
+                    vel[i, 1] += b * inv_mass[i] * frc[i, 1]
+        step = step0 + s + 1
+        if scal[5] > 0:
+            if contact_steps[0] < 0:
+                contact_steps[0] = step
+            contact_steps[1] = step
+        if step % record_every == 0:
+            if not valid:
+                compute_forces(pos, frc, bonds, contact, nlist, scal)
+                valid = True
+            row = rec[nrec_box[0]]
+            measure(step * dt, pos, vel, mass, nd, contact[1], pairs, npairs_box[0], rc,
+                    scal, row)
+            nrec_box[0] += 1
+            e = row[E_TOTAL]
+            if not np.isfinite(e):
+                return NONFINITE, s + 1
+            if abs(e - e0) > energy_bound * ke0:
+                return ENERGY_DRIFT, s + 1
+            if (stop_on_separation and contact_steps[0] >= 0 and scal[5] == 0
+                    and row[2] > 0.0):
+                return SEPARATED, s + 1
+    if not valid:
+        compute_forces(pos, frc, bonds, contact, nlist, scal)
+    return RUNNING, nsteps

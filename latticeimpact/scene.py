@@ -1,0 +1,294 @@
+"""Scenes: immutable descriptions of what exists in one impact (physics.md §1-2).
+
+Units (physics.md §2): lengths in R (the disk radius), masses in m (one particle), velocities in
+c, the one-dimensional sound velocity of the disk lattice, ``c = l_d sqrt(k_a,disk / m)`` with
+``l_d`` the mean natural bond length of the disk.  Times are in R/c, energies in m c^2.
+
+A :class:`Scene` holds the bodies, materials, the contact law, the initial conditions and the
+random seeds.  Every value is checked on construction, and a bad one raises ``ValueError`` with
+a message that names the parameter and its allowed range.  How to integrate (scheme, time step)
+is not part of the scene: see :class:`latticeimpact.simulate.Numerics`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .lattice import disk_lattice
+
+# ---------------------------------------------------------------------------------------------
+# checks
+
+
+def _finite(name, value):
+    try:
+        ok = math.isfinite(value)
+    except TypeError:
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not ok:
+        raise ValueError(f"{name} must be a finite number, got {value}")
+
+
+def check_positive(name, value):
+    """Raise ``ValueError`` unless ``value`` is a finite number > 0."""
+    _finite(name, value)
+    if value <= 0:
+        raise ValueError(f"{name} must be > 0, got {value}")
+
+
+def check_nonnegative(name, value):
+    """Raise ``ValueError`` unless ``value`` is a finite number >= 0."""
+    _finite(name, value)
+    if value < 0:
+        raise ValueError(f"{name} must be >= 0, got {value}")
+
+
+def _count(name, value, minimum):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value}")
+
+
+# ---------------------------------------------------------------------------------------------
+# the parts of a scene
+
+
+@dataclass(frozen=True)
+class Material:
+    """Springs ``V(x) = ka x^2/2 + kb x^4/4`` (x = stretch) and the particle mass.
+
+    Parameters
+    ----------
+    ka : harmonic stiffness, m c^2 / R^2, > 0
+    kb : quartic stiffness, m c^2 / R^4, >= 0 (0 drops the quartic term from the kernel)
+    mass : particle mass, m, > 0
+    """
+
+    ka: float
+    kb: float = 0.0
+    mass: float = 1.0
+
+    def __post_init__(self):
+        check_positive("ka", self.ka)
+        check_nonnegative("kb", self.kb)
+        check_positive("mass", self.mass)
+
+
+@dataclass(frozen=True)
+class Disk:
+    """A disk of ``radius`` filled with ``n`` particles; none is fixed."""
+
+    n: int
+    material: Material
+    radius: float = 1.0
+    min_distance: float = 0.6
+
+    def __post_init__(self):
+        _count("n_disk", self.n, 8)
+        check_positive("radius", self.radius)
+        _check_min_distance(self.min_distance)
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A rectangular wall ``[-W/2, W/2] x [0, H]`` with ``n`` particles.
+
+    ``fixed`` names the boundary pieces whose particles do not move (the seed: sides and
+    bottom).  The top is the contact surface.
+    """
+
+    n: int
+    material: Material
+    width: float = 8.0
+    height: float = 2.0
+    min_distance: float = 0.6
+    fixed: tuple = ("left", "right", "bottom")
+
+    def __post_init__(self):
+        _count("n_wall", self.n, 8)
+        check_positive("wall width", self.width)
+        check_positive("wall height", self.height)
+        _check_min_distance(self.min_distance)
+        bad = set(self.fixed) - {"left", "right", "bottom"}
+        if bad:
+            raise ValueError(f"wall fixed pieces must be among left, right, bottom; got {bad}")
+
+
+def _check_min_distance(value):
+    _finite("min_distance", value)
+    if not 0.5 < value <= 0.75:
+        raise ValueError(f"min_distance must be in (0.5, 0.75] times the spacing, got {value}")
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Exponential repulsion ``U(r) = A exp(-r/lam)`` between surface particles of different
+    bodies, cut at ``rc`` with a shifted force (physics.md §2):
+
+    ``U_s(r) = U(r) - U(rc) - (r - rc) U'(rc)`` for ``r < rc``, else 0,
+
+    so that both the force and the energy are continuous at the cutoff.
+    """
+
+    A: float
+    lam: float
+    rc: float
+
+    def __post_init__(self):
+        check_positive("contact A", self.A)
+        check_positive("contact lambda", self.lam)
+        check_positive("contact rc", self.rc)
+
+
+@dataclass(frozen=True)
+class Impact:
+    """Initial conditions.
+
+    Parameters
+    ----------
+    angle_deg : incident angle gamma from the wall normal, degrees, in [0, 90)
+    speed : |v(0)|, c, > 0; ``v_t = speed sin(gamma)`` along +x, ``v_n = speed cos(gamma)``
+        toward the wall
+    gap : distance from the disk's lowest point to the wall's top at t = 0, R; must exceed the
+        contact cutoff so that the bodies start apart
+    contact_x : abscissa where the disk would first touch the wall in free flight, R
+    temperature : initial internal kinetic temperature (m c^2 per particle, k_B = 1) of the
+        mobile particles, drawn from Maxwell-Boltzmann with the net momentum and the disk's
+        angular momentum removed; 0 by default
+    """
+
+    angle_deg: float = 0.0
+    speed: float = 0.1
+    gap: float = 0.2
+    contact_x: float = 0.0
+    temperature: float = 0.0
+
+    def __post_init__(self):
+        _finite("angle", self.angle_deg)
+        if not 0.0 <= self.angle_deg < 90.0:
+            raise ValueError(f"angle must be in [0, 90) degrees, got {self.angle_deg}")
+        check_positive("speed", self.speed)
+        check_positive("gap", self.gap)
+        _finite("contact_x", self.contact_x)
+        check_nonnegative("temperature", self.temperature)
+
+    @property
+    def velocity(self) -> np.ndarray:
+        g = math.radians(self.angle_deg)
+        return np.array([self.speed * math.sin(g), -self.speed * math.cos(g)])
+
+
+@dataclass(frozen=True)
+class Seeds:
+    """Seeds of the disk lattice, the wall lattice and the thermal velocities."""
+
+    disk: int
+    wall: int
+    thermal: int
+
+    @classmethod
+    def from_int(cls, seed: int) -> "Seeds":
+        """Three independent seeds derived from one with ``numpy.random.SeedSequence``."""
+        _count("seed", seed, 0)
+        a, b, c = np.random.SeedSequence(int(seed)).generate_state(3, dtype=np.uint32)
+        return cls(int(a), int(b), int(c))
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Everything that exists in one impact.  Immutable; derive variants with :meth:`replaced`."""
+
+    name: str
+    disk: Disk
+    wall: Wall
+    contact: Contact
+    impact: Impact
+    seeds: Seeds
+    seed: int | None = field(default=None, compare=False)
+
+    def __post_init__(self):
+        if self.impact.gap <= self.contact.rc:
+            raise ValueError(
+                f"gap must be > the contact cutoff rc = {self.contact.rc:.4g} R so that the bodies "
+                f"start apart, got {self.impact.gap}")
+        if 2.0 * self.disk.radius >= self.wall.width:
+            raise ValueError(f"wall width must exceed the disk diameter {2 * self.disk.radius}, "
+                             f"got {self.wall.width}")
+
+    _IMPACT_KEYS = ("angle_deg", "speed", "gap", "contact_x", "temperature")
+    _CONTACT_KEYS = ("A", "lam", "rc")
+
+    def replaced(self, **changes) -> "Scene":
+        """A copy with changed initial conditions (``angle_deg``, ``speed``, ``gap``,
+        ``contact_x``, ``temperature``), contact (``A``, ``lam``, ``rc``) or ``seed``."""
+        impact = {k: changes.pop(k) for k in self._IMPACT_KEYS if k in changes}
+        contact = {k: changes.pop(k) for k in self._CONTACT_KEYS if k in changes}
+        kw = {}
+        if "seed" in changes:
+            kw["seed"] = changes.pop("seed")
+            kw["seeds"] = Seeds.from_int(kw["seed"])
+        if changes:
+            raise ValueError(f"unknown scene parameter(s): {', '.join(sorted(changes))}")
+        return dataclasses.replace(
+            self, impact=dataclasses.replace(self.impact, **impact),
+            contact=dataclasses.replace(self.contact, **contact), **kw)
+
+
+# ---------------------------------------------------------------------------------------------
+# presets
+
+REFERENCE_SEED = 0
+"""The disk lattice of this seed fixes the unit of velocity of a preset (see :func:`preset`)."""
+
+PRESET_SIZES = {
+    "kuninaka2004": (400, 2000),   # the seed paper
+    "small": (100, 500),           # quick looks: same geometry and density ratio, coarser
+    "tiny": (40, 200),             # tests
+}
+
+WALL_TO_DISK_STIFFNESS = 1e-2      # seed: k_a,wall / k_a,disk
+QUARTIC_RATIO = 1e-3               # seed: k_b = k_a * 1e-3 / R^2
+CONTACT_LAMBDA = 0.1               # lambda / l_ref
+CONTACT_CUTOFF = 1.5               # rc / l_ref
+CONTACT_CORE = 0.5                 # r / l_ref at which the pair force equals k_a,disk * l_ref
+GAP = 1.05                         # gap / rc
+
+
+def preset(name: str, seed: int = 0, **changes) -> Scene:
+    """A named scene.
+
+    ``kuninaka2004`` is the seed paper's scene: a 400-particle disk of radius R = 1 on a
+    2000-particle wall 8R x 2R, sides and bottom fixed, ``k_wall/k_disk = 1e-2``,
+    ``k_b = 1e-3 k_a / R^2``, ``|v(0)| = 0.1 c``.  ``small`` and ``tiny`` keep the geometry and
+    the ratios with fewer particles.
+
+    The unit of velocity is fixed once per preset, not per sample: ``l_ref`` is the mean natural
+    bond length of the preset's disk lattice built with ``REFERENCE_SEED``, and
+    ``k_a,disk = m c^2 / l_ref^2``.  Samples of other seeds then have ``v0/c_disk`` within the
+    seed-to-seed spread of ``l_d`` (about 0.2 %) of the nominal value; every result reports the
+    measured ratio.
+
+    Contact defaults, in units of ``l_ref``: ``lam = 0.1``, ``rc = 1.5`` (the cut force is
+    ``e^-10`` of the core force), and ``A`` such that the pair force at ``r = l_ref / 2`` equals
+    ``k_a,disk l_ref``: a hard core at half a spacing, so that a surface particle cannot slip
+    between two neighbours of the other surface.  ``gap = 1.05 rc``.
+    """
+    if name not in PRESET_SIZES:
+        raise ValueError(f"unknown preset {name!r}; choose one of {', '.join(PRESET_SIZES)}")
+    n_disk, n_wall = PRESET_SIZES[name]
+    l_ref = disk_lattice(n_disk, 1.0, REFERENCE_SEED).mean_bond_length
+    ka = 1.0 / l_ref**2
+    disk_mat = Material(ka=ka, kb=QUARTIC_RATIO * ka)
+    wall_mat = Material(ka=WALL_TO_DISK_STIFFNESS * ka, kb=QUARTIC_RATIO * WALL_TO_DISK_STIFFNESS * ka)
+    lam = CONTACT_LAMBDA * l_ref
+    A = ka * l_ref * lam * math.exp(CONTACT_CORE * l_ref / lam)
+    contact = Contact(A=A, lam=lam, rc=CONTACT_CUTOFF * l_ref)
+    scene = Scene(name=name, disk=Disk(n_disk, disk_mat), wall=Wall(n_wall, wall_mat),
+                  contact=contact, impact=Impact(gap=GAP * contact.rc),
+                  seeds=Seeds.from_int(seed), seed=seed)
+    return scene.replaced(**changes) if changes else scene

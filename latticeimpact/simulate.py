@@ -1,0 +1,388 @@
+"""One impact: integrate a scene until the disk leaves the wall, and measure it (physics.md §3).
+
+Observables, all from the lattice:
+
+- ``cor`` e = -V_n(after) / V_n(before), V the disk's centre-of-mass velocity;
+- ``J_n = M dV_n``, ``J_t = M dV_t``, ``mu = |J_t| / |J_n|``;
+- ``spin_after``: disk angular momentum about its centre of mass / its moment of inertia
+  (counter-clockwise > 0); ``u_t_before/after``: the contact point's tangential velocity
+  ``V_x + omega R``;
+- ``contact_duration``: time from the first to the last step with a pair inside rc;
+- at the moment of maximum normal force: ``x_a``, ``x_c`` (the x-range of wall surface
+  particles in contact, measured from the disk centre's abscissa) and ``tan_alpha_lattice``
+  (the slope of a line fitted to those particles, signed so that > 0 means the surface rises
+  in the direction of the incident tangential velocity, i.e. the normal turns toward the
+  incoming disk);
+- ``energy_error`` = max |E(t) - E(0)| / KE(0) over the records, and the energy budget;
+- diagnostics of the regime: ``penetration_max`` (how far the disk's lowest point went below
+  the undeformed wall top, from the centre of mass: ``H - (y_cm - R)``), the lab-frame range
+  ``contact_x_min/max`` of the contact over the whole collision, and ``edge_margin``, the
+  distance from that range to the wall's fixed sides (< R: the contact reached the sides and
+  the wall is too narrow for this impact).
+
+The collision ends when no pair is inside rc and the disk's centre of mass moves away from the
+wall.  A run that reaches ``t_max`` first reports ``separated: false`` and no COR.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from . import kernels as K
+from .integrators import scheme as get_scheme
+from .scene import Scene, check_positive
+from .system import System, build_system
+
+log = logging.getLogger(__name__)
+
+
+class DivergenceError(RuntimeError):
+    """The integration blew up; the message names the step and the likely cause."""
+
+    def __init__(self, message, step, time_):
+        super().__init__(message)
+        self.step = step
+        self.time = time_
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """How to integrate.
+
+    Parameters
+    ----------
+    integrator : ``verlet``, ``forest-ruth``, ``pefrl`` or ``yoshida6``
+    dt : time step, R/c; refused beyond the scheme's stability limit at the scene's
+        ``omega_max`` unless ``allow_unstable``
+    t_max : time cap, R/c; ``None`` = free flight to the wall + ``contact_time_cap``
+    contact_time_cap : R/c allowed after the free flight (default 400)
+    record_dt : interval of the recorded histories, R/c (rounded to whole steps)
+    energy_bound : a relative energy error |E - E0| / KE0 above this stops the run as diverged
+    skin : neighbour-list skin, R; ``None`` = 0.3 rc
+    """
+
+    integrator: str = "forest-ruth"
+    dt: float = 1e-3
+    t_max: float | None = None
+    contact_time_cap: float = 400.0
+    record_dt: float = 0.01
+    energy_bound: float = 0.05
+    skin: float | None = None
+    allow_unstable: bool = False
+
+    def __post_init__(self):
+        get_scheme(self.integrator)
+        check_positive("dt", self.dt)
+        if self.t_max is not None:
+            check_positive("t_max", self.t_max)
+        check_positive("contact_time_cap", self.contact_time_cap)
+        check_positive("record_dt", self.record_dt)
+        check_positive("energy_bound", self.energy_bound)
+        if self.skin is not None:
+            check_positive("skin", self.skin)
+
+
+def dt_limit(system: System, integrator: str) -> float:
+    """Largest stable time step of ``integrator`` at the system's ``omega_max``."""
+    return get_scheme(integrator).stability_limit / system.omega_max
+
+
+@dataclass(frozen=True)
+class ImpactResult:
+    """The measured outcome of one impact.  ``to_dict()`` is the CLI's JSON object."""
+
+    preset: str
+    seed: int | None
+    angle_deg: float
+    speed: float
+    integrator: str
+    dt: float
+    steps: int
+    separated: bool
+    cor: float | None
+    mu: float | None
+    J_n: float | None
+    J_t: float | None
+    spin_after: float | None
+    u_t_before: float
+    u_t_after: float | None
+    contact_duration: float | None
+    x_a: float | None
+    x_c: float | None
+    tan_alpha_lattice: float | None
+    normal_force_max: float | None
+    tangential_force_at_max: float | None
+    time_of_max_force: float | None
+    penetration_max: float | None
+    contact_x_min: float | None
+    contact_x_max: float | None
+    edge_margin: float | None
+    energy_error: float
+    energy_budget: dict
+    v0_over_c_disk: float
+    v0_over_c_wall: float
+    k_wall_over_k_disk: float
+    rc_over_l_disk: float
+    rc_over_l_wall: float
+    n_disk: int
+    n_wall: int
+    omega_max: float
+    dt_limit: float
+    wall_time_s: float
+    history: dict = field(repr=False, compare=False, default_factory=dict)
+    frames: list = field(repr=False, compare=False, default_factory=list)
+
+    def to_dict(self) -> dict:
+        """JSON-ready fields (no histories, no frames)."""
+        d = asdict(self)
+        d.pop("history")
+        d.pop("frames")
+        return d
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """The outcome of :func:`integrate`: final state, records and how the run ended.
+
+    ``records`` is (nrec, len(COLUMNS)); ``contact_steps`` = [first, last] step with a contact
+    pair (-1 if none); ``frames`` is a list of ``(t, pos, vel)``.
+    """
+
+    pos: np.ndarray
+    vel: np.ndarray
+    records: np.ndarray
+    contact_steps: np.ndarray
+    steps: int
+    separated: bool
+    frames: list
+
+
+def _contact_tuple(system: System, numerics: Numerics):
+    c = system.scene.contact
+    skin = numerics.skin if numerics.skin is not None else 0.3 * c.rc
+    return (system.surf_d, system.surf_w, c.A, c.lam, c.rc, skin, len(system.surf_w) > 0)
+
+
+def _neighbour_list(system: System):
+    cap = max(1, len(system.surf_d) * len(system.surf_w))
+    return (np.zeros((cap, 2), dtype=np.int64), np.zeros(1, dtype=np.int64),
+            np.full((len(system.surf_d) + len(system.surf_w), 2), np.inf))
+
+
+def evaluate(system: System, pos: np.ndarray) -> tuple[np.ndarray, dict]:
+    """Forces ``(n, 2)`` and energies at positions ``pos`` (n, 2).
+
+    The energies are ``springs_disk``, ``springs_wall``, ``contact`` (m c^2), and the dict
+    also holds the contact force on the disk (``fx``, ``fy``) and the active pair count.
+    """
+    pos = np.ascontiguousarray(pos, dtype=np.float64)
+    if pos.shape != system.pos0.shape:
+        raise ValueError(f"pos must have shape {system.pos0.shape}, got {pos.shape}")
+    frc = np.zeros_like(pos)
+    scal = np.zeros(6)
+    K.compute_forces(pos, frc, system.bonds, _contact_tuple(system, Numerics()),
+                     _neighbour_list(system), scal)
+    keys = ("springs_disk", "springs_wall", "contact", "fx", "fy", "pairs")
+    return frc, dict(zip(keys, scal.tolist()))
+
+
+def integrate(system: System, numerics: Numerics, max_steps: int, *,
+              stop_on_separation: bool = True, progress: bool = False,
+              frame_dt: float | None = None, pos=None, vel=None) -> Trajectory:
+    """Advance ``system`` from its initial state (or ``pos``, ``vel``) by up to ``max_steps``.
+
+    Stops early when the collision has ended (if ``stop_on_separation``).  No stability check
+    is made here (see :func:`run_impact`); divergence raises :class:`DivergenceError`.
+    """
+    scene = system.scene
+    sch = get_scheme(numerics.integrator)
+    every = max(1, int(round(numerics.record_dt / numerics.dt)))
+    pos = np.array(system.pos0 if pos is None else pos, dtype=np.float64, order="C")
+    vel = np.array(system.vel0 if vel is None else vel, dtype=np.float64, order="C")
+    frc = np.zeros_like(pos)
+    scal = np.zeros(6)
+    nlist = _neighbour_list(system)
+    pairs, npairs, _ = nlist
+    c = scene.contact
+    contact = _contact_tuple(system, numerics)
+    rec = np.zeros((max_steps // every + 2, K.NCOL))
+    nrec = np.zeros(1, dtype=np.int64)
+    contact_steps = -np.ones(2, dtype=np.int64)
+    drift, kick = sch.arrays
+
+    K.compute_forces(pos, frc, system.bonds, contact, nlist, scal)
+    K.measure(0.0, pos, vel, system.mass, system.nd, system.surf_w, pairs, npairs[0], c.rc,
+              scal, rec[0])
+    nrec[0] = 1
+    e0 = rec[0, K.C["e_total"]]
+    ke0 = float(0.5 * (system.mass[:, None] * vel**2).sum())
+    frames = [(0.0, pos.copy(), vel.copy())] if frame_dt is not None else []
+    chunk = max(every, int(round((frame_dt or 1.0) / numerics.dt)))
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=round(max_steps * numerics.dt, 3), unit="R/c", leave=False,
+                   desc=f"{scene.name} {scene.impact.angle_deg:g} deg")
+    step, status = 0, K.RUNNING
+    try:
+        while step < max_steps and status == K.RUNNING:
+            n = min(chunk, max_steps - step)
+            status, done = K.advance(
+                pos, vel, frc, system.mass, system.inv_mass, system.mobile, system.nd,
+                system.bonds, contact, nlist, scal, drift, kick, numerics.dt, step, n, every,
+                rec, nrec, e0, ke0, numerics.energy_bound, contact_steps, stop_on_separation)
+            step += done
+            if bar is not None:
+                bar.update(round(done * numerics.dt, 3))
+            if frame_dt is not None and status in (K.RUNNING, K.SEPARATED):
+                frames.append((step * numerics.dt, pos.copy(), vel.copy()))
+    finally:
+        if bar is not None:
+            bar.close()
+    if status in (K.NONFINITE, K.ENERGY_DRIFT):
+        _raise_divergence(status, step, numerics, system, rec[nrec[0] - 1], e0, ke0)
+    return Trajectory(pos, vel, rec[: nrec[0]], contact_steps, step, status == K.SEPARATED,
+                      frames)
+
+
+def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool = False,
+               frame_dt: float | None = None) -> ImpactResult:
+    """Simulate one impact of ``scene`` and measure it.
+
+    Parameters
+    ----------
+    scene : the scene (see :func:`latticeimpact.preset`)
+    numerics : how to integrate; defaults to ``Numerics()`` (Forest-Ruth, dt = 1e-3 R/c)
+    progress : show a progress bar (tqdm, on stderr)
+    frame_dt : also keep snapshots ``(t, pos, vel)`` of every particle each ``frame_dt`` R/c,
+        for :func:`latticeimpact.io.save_run`
+
+    Raises
+    ------
+    ValueError : bad input, or a ``dt`` beyond the stability limit
+    DivergenceError : the run diverged anyway (non-finite values or energy error past the bound)
+    """
+    numerics = numerics or Numerics()
+    t_start = time.perf_counter()
+    system = build_system(scene)
+    sch = get_scheme(numerics.integrator)
+    limit = dt_limit(system, numerics.integrator)
+    if numerics.dt > limit and not numerics.allow_unstable:
+        raise ValueError(
+            f"dt = {numerics.dt:g} R/c exceeds the stability limit {limit:.4g} R/c of "
+            f"{sch.name} (omega_max dt <= {sch.stability_limit:.3f}, omega_max = "
+            f"{system.omega_max:.4g} c/R); lower dt or override the check explicitly")
+    if frame_dt is not None:
+        check_positive("frame_dt", frame_dt)
+    v_n = -scene.impact.velocity[1]
+    t_max = numerics.t_max or scene.impact.gap / v_n + numerics.contact_time_cap
+    traj = integrate(system, numerics, int(math.ceil(t_max / numerics.dt)),
+                     progress=progress, frame_dt=frame_dt)
+    return _observe(system, numerics, traj, limit, time.perf_counter() - t_start)
+
+
+def _raise_divergence(status, step, numerics, system, row, e0, ke0):
+    t = step * numerics.dt
+    limit = dt_limit(system, numerics.integrator)
+    if status == K.NONFINITE:
+        what = "positions or velocities became non-finite"
+    else:
+        err = abs(row[K.C["e_total"]] - e0) / ke0
+        what = (f"relative energy error {err:.3g} passed the bound {numerics.energy_bound:g}")
+    ratio = numerics.dt / limit
+    if ratio > 0.5:
+        cause = (f"dt = {numerics.dt:g} is {ratio:.2f} of the estimated stability limit "
+                 f"{limit:.3g}: lower dt")
+    else:
+        cause = ("the contact or the springs got stiffer than estimated (deep interpenetration, "
+                 "a near-sonic impact or a too-soft contact core): lower dt or stiffen the "
+                 "contact")
+    raise DivergenceError(f"run diverged at step {step} (t = {t:.4g} R/c): {what}; "
+                          f"likely cause: {cause}", step, t)
+
+
+def _observe(system, numerics, traj, limit, wall_time):
+    scene = system.scene
+    records, contact_steps, separated = traj.records, traj.contact_steps, traj.separated
+    col = K.C
+    hist = {name: records[:, k].copy() for k, name in enumerate(K.COLUMNS)}
+    first, last = records[0], records[-1]
+    mass = system.disk_mass
+    radius = scene.disk.radius
+    v_before = first[[col["vx"], col["vy"]]]
+    v_after = last[[col["vx"], col["vy"]]]
+    u_t_before = float(v_before[0] + first[col["omega"]] * radius)
+    touched = contact_steps[0] >= 0
+    after = {}
+    if separated:
+        j_n = mass * (v_after[1] - v_before[1])
+        j_t = mass * (v_after[0] - v_before[0])
+        after = dict(
+            cor=float(-v_after[1] / v_before[1]), J_n=float(j_n), J_t=float(j_t),
+            mu=float(abs(j_t) / abs(j_n)), spin_after=float(last[col["omega"]]),
+            u_t_after=float(v_after[0] + last[col["omega"]] * radius))
+    at_max = {}
+    if touched:
+        k = int(np.argmax(records[:, col["fy"]]))
+        row = records[k]
+        sign = 1.0 if v_before[0] >= 0 else -1.0
+        slope = row[col["slope"]]
+        at_max = dict(
+            x_a=_finite_or_none(row[col["x_a"]]), x_c=_finite_or_none(row[col["x_c"]]),
+            tan_alpha_lattice=_finite_or_none(sign * slope),
+            normal_force_max=float(row[col["fy"]]),
+            tangential_force_at_max=float(row[col["fx"]]),
+            time_of_max_force=float(row[col["t"]]))
+    if touched:
+        on = records[:, col["pairs"]] > 0
+        lab_a = (records[on, col["x_a"]] + records[on, col["cx"]])
+        lab_c = (records[on, col["x_c"]] + records[on, col["cx"]])
+        depth = scene.wall.height - (records[:, col["cy"]] - radius)
+        at_max.update(
+            penetration_max=float(depth.max()), contact_x_min=float(np.nanmin(lab_a)),
+            contact_x_max=float(np.nanmax(lab_c)),
+            edge_margin=float(scene.wall.width / 2 - max(abs(np.nanmin(lab_a)),
+                                                         abs(np.nanmax(lab_c)))))
+    ke0 = system.kinetic_energy0
+    e_total = records[:, col["e_total"]]
+    budget = {name: float(last[col[name]] / ke0) for name in
+              ("e_trans", "e_rot", "e_disk_internal", "e_wall", "e_contact", "e_total")}
+    l_d = system.disk.mean_bond_length
+    l_w = system.wall.mean_bond_length
+    ka_d = scene.disk.material.ka
+    ka_w = scene.wall.material.ka
+    c_disk = l_d * math.sqrt(ka_d / scene.disk.material.mass)
+    c_wall = l_w * math.sqrt(ka_w / scene.wall.material.mass)
+    return ImpactResult(
+        preset=scene.name, seed=scene.seed, angle_deg=scene.impact.angle_deg,
+        speed=scene.impact.speed, integrator=numerics.integrator, dt=numerics.dt, steps=traj.steps,
+        separated=bool(separated), cor=after.get("cor"), mu=after.get("mu"),
+        J_n=after.get("J_n"), J_t=after.get("J_t"), spin_after=after.get("spin_after"),
+        u_t_before=u_t_before, u_t_after=after.get("u_t_after"),
+        contact_duration=(float((contact_steps[1] - contact_steps[0]) * numerics.dt)
+                          if touched and separated else None),
+        x_a=at_max.get("x_a"), x_c=at_max.get("x_c"),
+        tan_alpha_lattice=at_max.get("tan_alpha_lattice"),
+        normal_force_max=at_max.get("normal_force_max"),
+        tangential_force_at_max=at_max.get("tangential_force_at_max"),
+        time_of_max_force=at_max.get("time_of_max_force"),
+        penetration_max=at_max.get("penetration_max"),
+        contact_x_min=at_max.get("contact_x_min"), contact_x_max=at_max.get("contact_x_max"),
+        edge_margin=at_max.get("edge_margin"),
+        energy_error=float(np.max(np.abs(e_total - e_total[0])) / ke0),
+        energy_budget=budget,
+        v0_over_c_disk=scene.impact.speed / c_disk, v0_over_c_wall=scene.impact.speed / c_wall,
+        k_wall_over_k_disk=ka_w / ka_d, rc_over_l_disk=scene.contact.rc / l_d,
+        rc_over_l_wall=scene.contact.rc / l_w, n_disk=system.nd, n_wall=system.wall.n,
+        omega_max=system.omega_max, dt_limit=limit, wall_time_s=wall_time,
+        history=hist, frames=traj.frames)
+
+
+def _finite_or_none(x):
+    return float(x) if np.isfinite(x) else None

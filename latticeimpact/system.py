@@ -1,0 +1,217 @@
+"""Assembly of a :class:`~latticeimpact.scene.Scene` into the kernels' array layout.
+
+The assembly computes only what the scene declares: fixed particles are left out of the
+integrated set, bonds between two fixed particles are dropped (they never change), the quartic
+term is switched off when every ``kb`` is 0, and the contact list only holds the disk's surface
+and the wall's top (the only faces that can touch).  Layout: see :mod:`latticeimpact.kernels`.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import eigsh
+
+from .lattice import Lattice, disk_lattice, rect_lattice
+from .scene import Scene
+
+
+@dataclass(frozen=True, eq=False)
+class System:
+    """A scene as arrays (read-only).  ``nd`` disk particles come first, then the wall."""
+
+    scene: Scene
+    disk: Lattice
+    wall: Lattice | None
+    pos0: np.ndarray
+    vel0: np.ndarray
+    mass: np.ndarray
+    inv_mass: np.ndarray
+    mobile: np.ndarray
+    nd: int
+    bi: np.ndarray
+    bj: np.ndarray
+    rest: np.ndarray
+    ka: np.ndarray
+    kb: np.ndarray
+    nbd: int
+    quartic: bool
+    surf_d: np.ndarray
+    surf_w: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return len(self.pos0)
+
+    @property
+    def bonds(self) -> tuple:
+        """The kernels' bond tuple."""
+        return (self.bi, self.bj, self.rest, self.ka, self.kb, self.quartic, self.nbd)
+
+    @property
+    def disk_mass(self) -> float:
+        return float(self.mass[: self.nd].sum())
+
+    def disk_com(self, pos: np.ndarray) -> np.ndarray:
+        m = self.mass[: self.nd, None]
+        return (m * pos[: self.nd]).sum(axis=0) / m.sum()
+
+    @property
+    def kinetic_energy0(self) -> float:
+        return float(0.5 * (self.mass[:, None] * self.vel0**2).sum())
+
+    @functools.cached_property
+    def omega_springs(self) -> float:
+        """Largest angular frequency of the harmonic spring network about the rest state.
+
+        Lanczos (``eigsh``) on ``M^-1/2 K M^-1/2`` over the mobile degrees of freedom, with
+        ``K = sum_bonds ka e e^T`` (the quartic and geometric terms vanish at rest).
+        """
+        return _spring_omega(self)
+
+    def omega_contact(self, contact) -> float:
+        """Bound on the contact's angular frequency.
+
+        No pair can hold more than the total energy E, so ``r >= r_min`` with
+        ``U_s(r_min) = E``; the pair stiffness there is ``k = U''(r_min) = A e^{-r_min/lam}/lam^2``
+        and ``omega_c^2 = 2 k / m_min``.
+        """
+        energy = self.kinetic_energy0
+        if energy <= 0.0:
+            return 0.0
+        A, lam, rc = contact.A, contact.lam, contact.rc
+        u_cut, f_cut = A * math.exp(-rc / lam), A / lam * math.exp(-rc / lam)
+
+        def u_s(r):
+            return A * math.exp(-r / lam) - u_cut + (r - rc) * f_cut
+
+        if u_s(0.0) <= energy:
+            r_min = 0.0
+        else:
+            lo, hi = 0.0, rc
+            for _ in range(100):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if u_s(mid) > energy else (lo, mid)
+            r_min = hi
+        k = A * math.exp(-r_min / lam) / lam**2
+        return math.sqrt(2.0 * k / float(self.mass.min()))
+
+    @functools.cached_property
+    def omega_max(self) -> float:
+        """Estimate of the largest angular frequency: ``sqrt(omega_springs^2 + omega_c^2)``."""
+        oc = self.omega_contact(self.scene.contact) if self.wall is not None else 0.0
+        return math.hypot(self.omega_springs, oc)
+
+
+def _spring_omega(system: System) -> float:
+    n = system.n
+    free = np.zeros(n, dtype=bool)
+    free[system.mobile] = True
+    d = system.pos0[system.bj] - system.pos0[system.bi]
+    e = d / np.hypot(d[:, 0], d[:, 1])[:, None]
+    rows, cols, vals = [], [], []
+    for a in range(2):
+        for b in range(2):
+            kab = system.ka * e[:, a] * e[:, b]
+            for (p, q, sign) in ((system.bi, system.bi, 1), (system.bj, system.bj, 1),
+                                 (system.bi, system.bj, -1), (system.bj, system.bi, -1)):
+                rows.append(2 * p + a)
+                cols.append(2 * q + b)
+                vals.append(sign * kab)
+    k = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(2 * n, 2 * n))
+    dof = np.flatnonzero(np.repeat(free, 2))
+    scale = sp.diags(np.sqrt(np.repeat(system.inv_mass, 2)[dof]))
+    dyn = scale @ k[dof][:, dof] @ scale
+    if dyn.shape[0] <= 2:
+        return float(np.sqrt(np.abs(np.linalg.eigvalsh(dyn.toarray())).max()))
+    lam = eigsh(dyn, k=1, which="LA", v0=np.ones(dyn.shape[0]), return_eigenvectors=False,
+                tol=1e-6)
+    return float(np.sqrt(max(lam[0], 0.0)))
+
+
+def _readonly(*arrays):
+    for a in arrays:
+        a.flags.writeable = False
+
+
+def disk_centre(scene: Scene) -> np.ndarray:
+    """Initial disk centre: ``gap`` above the wall's top, aimed to touch at ``contact_x``."""
+    imp, r = scene.impact, scene.disk.radius
+    y0 = scene.wall.height + imp.gap + r
+    x0 = imp.contact_x - imp.gap * math.tan(math.radians(imp.angle_deg))
+    return np.array([x0, y0])
+
+
+@functools.lru_cache(maxsize=8)
+def build_system(scene: Scene, with_wall: bool = True) -> System:
+    """Assemble ``scene``.  ``with_wall=False`` gives a free disk (for conservation tests)."""
+    dl = disk_lattice(scene.disk.n, scene.disk.radius, scene.seeds.disk, scene.disk.min_distance)
+    wl = None
+    if with_wall:
+        w = scene.wall
+        wl = rect_lattice(w.n, w.width, w.height, scene.seeds.wall, w.min_distance)
+    nd = dl.n
+    pos = [dl.points + disk_centre(scene)]
+    mass = [np.full(nd, scene.disk.material.mass)]
+    fixed = [np.zeros(nd, dtype=bool)]
+    bonds = [dl.bonds]
+    mats = [(scene.disk.material, len(dl.bonds))]
+    rest = [dl.rest]
+    if wl is not None:
+        pos.append(wl.points)
+        mass.append(np.full(wl.n, scene.wall.material.mass))
+        fixed_w = np.zeros(wl.n, dtype=bool)
+        if scene.wall.fixed:
+            fixed_w[wl.on(*scene.wall.fixed)] = True
+        fixed.append(fixed_w)
+        keep = ~(fixed_w[wl.bonds[:, 0]] & fixed_w[wl.bonds[:, 1]])
+        bonds.append(wl.bonds[keep] + nd)
+        rest.append(wl.rest[keep])
+        mats.append((scene.wall.material, int(keep.sum())))
+    pos = np.ascontiguousarray(np.concatenate(pos))
+    mass = np.concatenate(mass)
+    fixed = np.concatenate(fixed)
+    bonds = np.concatenate(bonds)
+    ka = np.concatenate([np.full(k, m.ka) for m, k in mats])
+    kb = np.concatenate([np.full(k, m.kb) for m, k in mats])
+    mobile = np.flatnonzero(~fixed).astype(np.int64)
+    vel = np.zeros_like(pos)
+    vel[:nd] = scene.impact.velocity
+    if scene.impact.temperature > 0.0:
+        vel += _thermal_velocities(scene, pos, mass, mobile, nd)
+    surf_d = dl.surface.astype(np.int64)
+    surf_w = (wl.on("top") + nd).astype(np.int64) if wl is not None else np.zeros(0, np.int64)
+    system = System(
+        scene=scene, disk=dl, wall=wl, pos0=pos, vel0=vel, mass=mass, inv_mass=1.0 / mass,
+        mobile=mobile, nd=nd, bi=np.ascontiguousarray(bonds[:, 0]),
+        bj=np.ascontiguousarray(bonds[:, 1]), rest=np.concatenate(rest), ka=ka, kb=kb,
+        nbd=len(dl.bonds), quartic=bool(np.any(kb != 0.0)), surf_d=surf_d, surf_w=surf_w)
+    _readonly(system.pos0, system.vel0, system.mass, system.inv_mass, system.mobile, system.bi,
+              system.bj, system.rest, system.ka, system.kb, system.surf_d, system.surf_w)
+    return system
+
+
+def _thermal_velocities(scene, pos, mass, mobile, nd):
+    """Maxwell-Boltzmann velocities at ``temperature`` for the mobile particles, with the
+    disk's net momentum and angular momentum removed and the wall's net momentum removed."""
+    rng = np.random.Generator(np.random.PCG64(scene.seeds.thermal))
+    v = np.zeros_like(pos)
+    v[mobile] = rng.normal(size=(len(mobile), 2)) * np.sqrt(scene.impact.temperature
+                                                            / mass[mobile])[:, None]
+    d = slice(0, nd)
+    m = mass[d, None]
+    v[d] -= (m * v[d]).sum(axis=0) / m.sum()
+    r = pos[d] - (m * pos[d]).sum(axis=0) / m.sum()
+    ang = (m[:, 0] * (r[:, 0] * v[d, 1] - r[:, 1] * v[d, 0])).sum()
+    omega = ang / (m[:, 0] * (r**2).sum(axis=1)).sum()
+    v[d] -= omega * np.column_stack([-r[:, 1], r[:, 0]])
+    wall_mobile = mobile[mobile >= nd]
+    if len(wall_mobile):
+        mw = mass[wall_mobile, None]
+        v[wall_mobile] -= (mw * v[wall_mobile]).sum(axis=0) / mw.sum()
+    return v

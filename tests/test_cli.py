@@ -1,0 +1,67 @@
+"""The command line: JSON output, saving, exit codes and one-line errors."""
+
+import json
+import subprocess
+import sys
+
+import meshio
+import numpy as np
+import pytest
+
+REQUIRED = {"cor", "mu", "J_n", "J_t", "spin_after", "contact_duration", "x_a", "x_c",
+            "tan_alpha_lattice", "energy_error", "separated", "steps", "dt", "integrator",
+            "preset", "seed", "wall_time_s", "v0_over_c_disk", "v0_over_c_wall",
+            "k_wall_over_k_disk"}
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, "-m", "latticeimpact", *args], capture_output=True,
+                          text=True, timeout=600)
+
+
+def test_json_is_exactly_one_object_with_the_required_keys():
+    p = _run("impact", "--preset", "tiny", "--angle", "30", "--dt", "2e-3", "--json",
+             "--integrator", "pefrl")
+    assert p.returncode == 0, p.stderr
+    obj = json.loads(p.stdout)                     # fails if stdout holds anything else
+    assert REQUIRED <= set(obj)
+    assert obj["integrator"] == "pefrl" and obj["preset"] == "tiny" and obj["separated"]
+
+
+def test_save_writes_a_paraview_series_and_histories(tmp_path):
+    out = tmp_path / "run"
+    p = _run("impact", "--preset", "tiny", "--dt", "2e-3", "--save", str(out),
+             "--frame-dt", "20")
+    assert p.returncode == 0, p.stderr
+    assert "e=" in p.stdout                          # the readable summary
+    frames = sorted((out / "frames").glob("*.vtu"))
+    assert len(frames) >= 3
+    assert (out / "trajectory.pvd").read_text().count("<DataSet") == len(frames)
+    mesh = meshio.read(frames[-1])
+    assert mesh.points.shape == (240, 3)
+    assert mesh.point_data["velocity"].shape == (240, 3)
+    assert len(mesh.cells_dict["line"]) > 400
+    hist = np.genfromtxt(out / "history.csv", delimiter=",", names=True)
+    assert {"t", "vy", "fy", "e_total"} <= set(hist.dtype.names)
+    assert json.loads((out / "result.json").read_text())["separated"] is True
+
+
+@pytest.mark.parametrize("args,name", [
+    (["--angle", "90"], "angle"), (["--angle", "nan"], "angle"), (["--speed", "-1"], "speed"),
+    (["--speed", "0"], "speed"), (["--preset", "nope"], "preset"),
+    (["--integrator", "euler"], "integrator"), (["--dt", "0"], "dt"),
+    (["--dt", "1.0"], "dt"), (["--seed", "-3"], "seed"), (["--angle", "abc"], "angle"),
+])
+def test_bad_input_exits_2_with_one_line(args, name):
+    p = _run("impact", "--preset", "tiny", *args)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0] and "Traceback" not in p.stderr
+    assert p.stdout == ""
+
+
+def test_divergence_exits_3_with_one_line():
+    p = _run("impact", "--preset", "tiny", "--dt", "0.5", "--force-dt", "--json")
+    assert p.returncode == 3
+    assert len(p.stderr.strip().splitlines()) == 1 and "diverged at step" in p.stderr
+    assert p.stdout == ""

@@ -1,0 +1,156 @@
+"""One impact: observables, ending, bad input, and what a scene computes."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from latticeimpact import (DivergenceError, Numerics, build_system, preset, run_impact)
+from latticeimpact.scene import Contact, Disk, Impact, Material, Seeds, Wall
+from latticeimpact.system import disk_centre
+
+from .tolerances import TINY_ENERGY_ERROR
+
+FAST = Numerics(dt=2e-3)
+
+
+@pytest.fixture(scope="module")
+def normal(tiny):
+    return run_impact(tiny, FAST)
+
+
+@pytest.fixture(scope="module")
+def oblique(tiny):
+    return run_impact(tiny.replaced(angle_deg=60.0), FAST)
+
+
+def test_normal_impact_separates_with_a_physical_cor(normal):
+    assert normal.separated
+    assert 0.0 < normal.cor < 1.0
+    assert normal.energy_error < TINY_ENERGY_ERROR
+    assert normal.J_n > 0                         # the wall pushes the disk up
+    assert normal.mu < 0.1                        # no tangential drive: little tangential impulse
+    assert normal.contact_duration > 0
+    assert normal.x_a < 0 < normal.x_c            # contact straddles the disk's centre
+
+
+def test_observables_are_consistent_with_the_histories(normal, tiny):
+    h = normal.history
+    m = build_system(tiny).disk_mass
+    assert normal.J_n == pytest.approx(m * (h["vy"][-1] - h["vy"][0]), rel=1e-12)
+    assert normal.cor == pytest.approx(-h["vy"][-1] / h["vy"][0], rel=1e-12)
+    k = np.argmax(h["fy"])
+    assert normal.normal_force_max == h["fy"][k]
+    # the impulse is the time integral of the contact force on the disk
+    assert np.trapezoid(h["fy"], h["t"]) == pytest.approx(normal.J_n, rel=2e-2)
+    # energy budget: the parts add up to the total, which stays E0
+    b = normal.energy_budget
+    parts = b["e_trans"] + b["e_rot"] + b["e_disk_internal"] + b["e_wall"] + b["e_contact"]
+    assert parts == pytest.approx(b["e_total"], rel=1e-12)
+    assert b["e_total"] == pytest.approx(1.0, abs=TINY_ENERGY_ERROR)
+    assert b["e_contact"] == 0.0                  # separated: no pair inside rc
+
+
+def test_oblique_impact_has_friction_and_spin(oblique):
+    assert oblique.separated
+    assert oblique.J_t < 0                        # friction opposes the +x sliding
+    assert oblique.mu > 0.05                      # (it can exceed tan(gamma): the soft wall throws
+    #                                             the disk back out of its crater)
+    assert oblique.u_t_before == pytest.approx(0.1 * math.sin(math.radians(60)), rel=1e-9)
+    assert oblique.spin_after != 0.0
+
+
+def test_dimensionless_groups_follow_the_preset(normal):
+    assert normal.k_wall_over_k_disk == pytest.approx(1e-2)
+    assert normal.v0_over_c_disk == pytest.approx(0.1, rel=0.03)   # l_d of seed 0 vs l_ref
+    assert normal.v0_over_c_wall == pytest.approx(normal.v0_over_c_disk * 10, rel=0.1)
+    assert (normal.n_disk, normal.n_wall) == (40, 200)
+
+
+def test_time_cap_reports_no_cor(tiny):
+    r = run_impact(tiny, Numerics(dt=2e-3, t_max=20.0))
+    assert not r.separated and r.cor is None and r.mu is None and r.J_n is None
+    assert r.steps == 10_000
+
+
+def test_dt_beyond_the_limit_is_refused_and_divergence_is_caught(tiny):
+    with pytest.raises(ValueError, match=r"dt = .* exceeds the stability limit"):
+        run_impact(tiny, Numerics(dt=0.5))
+    with pytest.raises(DivergenceError, match=r"step \d+ .*likely cause"):
+        run_impact(tiny, Numerics(dt=0.5, allow_unstable=True))
+
+
+def test_model_only_what_the_scene_needs(tiny):
+    s = build_system(tiny)
+    wall = s.wall
+    fixed = wall.on("left", "right", "bottom") + s.nd
+    assert not np.isin(fixed, s.mobile).any()
+    assert len(s.mobile) == s.n - len(fixed)
+    assert not (np.isin(s.bi, fixed) & np.isin(s.bj, fixed)).any()    # fixed-fixed dropped
+    np.testing.assert_array_equal(s.surf_w, wall.on("top") + s.nd)     # contact: top only
+    np.testing.assert_array_equal(s.surf_d, s.disk.surface)
+
+
+def test_temperature_leaves_the_centre_of_mass_motion_alone(tiny):
+    hot = build_system(tiny.replaced(temperature=1e-4))
+    m = hot.mass[: hot.nd, None]
+    v = hot.vel0[: hot.nd]
+    np.testing.assert_allclose((m * v).sum(0) / m.sum(), tiny.impact.velocity, atol=1e-15)
+    r = hot.pos0[: hot.nd] - (m * hot.pos0[: hot.nd]).sum(0) / m.sum()
+    assert abs((m[:, 0] * (r[:, 0] * v[:, 1] - r[:, 1] * v[:, 0])).sum()) < 1e-14
+    assert np.abs(v - tiny.impact.velocity).max() > 0
+
+
+def test_initial_position_aims_at_contact_x(tiny):
+    s = tiny.replaced(angle_deg=45.0, contact_x=0.5)
+    system = build_system(s)
+    pos, nd = system.pos0, system.nd
+    centre = disk_centre(s)
+    np.testing.assert_allclose(np.hypot(*(pos[system.surf_d] - centre).T), 1.0, rtol=1e-12)
+    # following v for the free-flight time brings the disk's bottom to (contact_x, H)
+    t = s.impact.gap / (s.impact.speed * math.cos(math.radians(45)))
+    assert centre[0] + s.impact.velocity[0] * t == pytest.approx(0.5, abs=1e-12)
+    assert centre[1] - 1.0 - s.wall.height == pytest.approx(s.impact.gap, rel=1e-12)
+    assert pos[:nd, 1].min() - s.wall.height >= s.impact.gap
+
+
+BAD = [
+    (dict(angle_deg=90.0), "angle"), (dict(angle_deg=-1.0), "angle"),
+    (dict(angle_deg=float("nan")), "angle"), (dict(speed=0.0), "speed"),
+    (dict(speed=-0.1), "speed"), (dict(speed=float("inf")), "speed"),
+    (dict(gap=0.0), "gap"), (dict(gap=0.01), "gap"), (dict(temperature=-1.0), "temperature"),
+    (dict(seed=-1), "seed"), (dict(A=0.0), "A"), (dict(lam=-1.0), "lambda"),
+    (dict(bogus=1.0), "bogus"),
+]
+
+
+@pytest.mark.parametrize("change,name", BAD)
+def test_bad_scene_input_names_the_parameter(tiny, change, name):
+    with pytest.raises(ValueError, match=name):
+        tiny.replaced(**change)
+
+
+@pytest.mark.parametrize("make,name", [
+    (lambda: Material(ka=0.0), "ka"), (lambda: Material(ka=1.0, mass=-1.0), "mass"),
+    (lambda: Material(ka=1.0, kb=-1.0), "kb"),
+    (lambda: Disk(n=0, material=Material(1.0)), "n_disk"),
+    (lambda: Disk(n=40, material=Material(1.0), radius=0.0), "radius"),
+    (lambda: Wall(n=-5, material=Material(1.0)), "n_wall"),
+    (lambda: Wall(n=200, material=Material(1.0), fixed=("top",)), "fixed"),
+    (lambda: Contact(A=1.0, lam=1.0, rc=float("nan")), "rc"),
+    (lambda: Impact(speed=float("nan")), "speed"),
+    (lambda: Numerics(dt=0.0), "dt"), (lambda: Numerics(integrator="euler"), "integrator"),
+    (lambda: preset("nope"), "preset"),
+])
+def test_bad_parts_name_the_parameter(make, name):
+    with pytest.raises(ValueError, match=name):
+        make()
+
+
+def test_scene_is_immutable_and_hashable(tiny):
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        tiny.impact.speed = 1.0
+    assert hash(tiny) == hash(preset("tiny"))
+    assert tiny.replaced(seed=3).seeds == Seeds.from_int(3)
+    assert tiny.replaced(seed=3) != tiny

@@ -1,0 +1,93 @@
+"""Integrators: stability limits, orders, conservation and divergence detection."""
+
+import math
+
+import numpy as np
+import pytest
+
+from latticeimpact import DivergenceError, Numerics, build_system, integrate, preset
+from latticeimpact.integrators import SCHEMES, scheme
+from latticeimpact.kernels import C
+
+from .tolerances import (MOMENTUM_ATOL, ORDER_SLOPE_TOL, STABILITY_LIMITS, STABILITY_RTOL)
+
+EXPECTED_ORDER = {"verlet": 2, "forest-ruth": 4, "pefrl": 4, "yoshida6": 6}
+FORCE_EVALUATIONS = {"verlet": 1, "forest-ruth": 3, "pefrl": 4, "yoshida6": 7}
+
+
+@pytest.fixture(scope="module")
+def free_disk():
+    """The tiny preset's disk alone, with a small internal temperature and no wall."""
+    return build_system(preset("tiny", temperature=1e-4), with_wall=False)
+
+
+def _energy_error(system, name, dt, duration):
+    n = int(round(duration / dt))
+    traj = integrate(system, Numerics(integrator=name, dt=dt, record_dt=dt), n,
+                     stop_on_separation=False)
+    e = traj.records[:, C["e_total"]]
+    return np.abs(e - e[0]).max() / system.kinetic_energy0, traj
+
+
+@pytest.mark.parametrize("name", list(STABILITY_LIMITS))
+def test_stability_limit_matches_the_literature(name):
+    assert SCHEMES[name].stability_limit == pytest.approx(STABILITY_LIMITS[name],
+                                                          rel=STABILITY_RTOL)
+
+
+@pytest.mark.parametrize("name", list(SCHEMES))
+def test_force_evaluations_per_step(name):
+    assert SCHEMES[name].force_evaluations == FORCE_EVALUATIONS[name]
+
+
+def test_unknown_scheme_names_the_choices():
+    with pytest.raises(ValueError, match="integrator.*verlet"):
+        scheme("rk4")
+
+
+@pytest.mark.parametrize("name", ["verlet", "forest-ruth", "pefrl"])
+def test_energy_error_has_the_scheme_order(free_disk, name):
+    omega = free_disk.omega_springs
+    zs = np.array([0.4, 0.2, 0.1]) if name != "verlet" else np.array([0.2, 0.1, 0.05])
+    errors = [_energy_error(free_disk, name, z / omega, 3.0)[0] for z in zs]
+    slope = np.polyfit(np.log(zs), np.log(errors), 1)[0]
+    assert abs(slope - EXPECTED_ORDER[name]) < ORDER_SLOPE_TOL, (slope, errors)
+
+
+@pytest.mark.parametrize("name", ["verlet", "forest-ruth", "pefrl", "yoshida6"])
+def test_trajectory_error_has_the_scheme_order(free_disk, name):
+    omega = free_disk.omega_springs
+    duration = 2.0
+    zs = np.array([0.4, 0.2]) if name != "verlet" else np.array([0.1, 0.05])
+
+    def final_pos(z):
+        dt = duration / math.ceil(duration * omega / z)       # land exactly on `duration`
+        return _energy_error(free_disk, name, dt, duration)[1].pos
+
+    ref = final_pos(zs[-1] / 8)
+    errs = [np.abs(final_pos(z) - ref).max() for z in zs]
+    slope = math.log(errs[0] / errs[1]) / math.log(2.0)
+    assert abs(slope - EXPECTED_ORDER[name]) < ORDER_SLOPE_TOL + 0.3, (slope, errs)
+
+
+@pytest.mark.parametrize("name", list(SCHEMES))
+def test_free_disk_conserves_momentum_and_angular_momentum(free_disk, name):
+    _, traj = _energy_error(free_disk, name, 0.2 / free_disk.omega_springs, 20.0)
+    m = free_disk.mass[:, None]
+    p0, p1 = (m * free_disk.vel0).sum(axis=0), (m * traj.vel).sum(axis=0)
+    np.testing.assert_allclose(p1, p0, atol=MOMENTUM_ATOL)
+
+    def ang(pos, vel):
+        return (m[:, 0] * (pos[:, 0] * vel[:, 1] - pos[:, 1] * vel[:, 0])).sum()
+
+    assert ang(traj.pos, traj.vel) == pytest.approx(ang(free_disk.pos0, free_disk.vel0),
+                                                    abs=MOMENTUM_ATOL * 10)
+
+
+@pytest.mark.parametrize("name", ["verlet", "forest-ruth", "pefrl"])
+def test_stable_below_the_limit_and_divergence_detected_above(free_disk, name):
+    limit = SCHEMES[name].stability_limit / free_disk.omega_springs
+    err, _ = _energy_error(free_disk, name, 0.97 * limit, 40.0)
+    assert np.isfinite(err) and err < 0.05
+    with pytest.raises(DivergenceError, match=r"diverged at step \d+"):
+        _energy_error(free_disk, name, 1.05 * limit, 40.0)
