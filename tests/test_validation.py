@@ -1,0 +1,49 @@
+"""The report's analysis: aggregation leaves out edge-limited impacts; claims follow the data."""
+
+import math
+
+from validation.cases import normal_regime, seed_fig2
+from validation.cases.common import aggregate
+from validation.report import _claims
+from validation.cases import seed_fig4
+
+
+def _row(angle, cor, mu=0.1, edge=3.0, separated=True, speed=0.1):
+    return {"status": "ok", "separated": separated, "edge_margin": edge, "task_angle_deg": angle,
+            "task_speed": speed, "cor": cor, "mu": mu, "x_a": -0.5, "x_c": 0.5,
+            "tan_alpha_lattice": 0.01, "contact_duration": 50.0, "penetration_max": 0.1,
+            "wall_time_s": 1.0, "v0_over_c_wall": 1.0, "k_wall_over_k_disk": 0.01}
+
+
+def test_aggregate_leaves_out_edge_limited_and_unseparated_rows():
+    rows = [_row(0.0, 0.9), _row(0.0, 0.8), _row(0.0, 5.0, edge=0.2),
+            _row(0.0, None, separated=False)]
+    (entry,) = aggregate(rows, ("cor",))
+    assert entry["count"] == 2 and entry["edge_limited"] == 1 and entry["not_separated"] == 1
+    assert math.isclose(entry["cor"], 0.85) and math.isclose(entry["cor_sd"], math.sqrt(0.005))
+
+
+def _fig2(cors):
+    psis = [0.0, 1.0, 2.0, 3.0, 5.0, 8.0]
+    rows = [_row(math.degrees(math.atan(p)), c + d, mu=0.05 * p / (1 + p))
+            for p, c in zip(psis, cors) for d in (-0.01, 0.01)]
+    return seed_fig2.analyse({0.1: rows}, 0.075, "test")
+
+
+def test_claims_reproduced_when_the_data_rise_past_one_and_peak_at_five():
+    fig2 = _fig2([0.95, 0.97, 1.0, 1.03, 1.08, 1.02])
+    regime = normal_regime.analyse([dict(_row(0.0, 0.95), task_speed=0.1)])
+    claims = {c["claim"]: c["verdict"] for c in _claims(fig2, seed_fig4.analyse(fig2), regime)}
+    assert claims["the COR grows with Psi1 = tan(gamma)"] == "reproduced"
+    assert claims["the COR exceeds 1 at oblique incidence"] == "reproduced"
+    assert claims["the COR peaks near Psi1 = 5"] == "reproduced"
+    assert claims["normal-impact COR e(0) = 0.95 at v0 = 0.1 c"] == "reproduced"
+
+
+def test_claims_not_reproduced_when_the_data_fall():
+    fig2 = _fig2([0.6, 0.5, 0.45, 0.4, 0.3, 0.2])
+    regime = normal_regime.analyse([dict(_row(0.0, 0.6), task_speed=0.1)])
+    claims = {c["claim"]: c["verdict"] for c in _claims(fig2, seed_fig4.analyse(fig2), regime)}
+    assert claims["the COR grows with Psi1 = tan(gamma)"] == "not reproduced"
+    assert claims["the COR exceeds 1 at oblique incidence"] == "not reproduced"
+    assert claims["normal-impact COR e(0) = 0.95 at v0 = 0.1 c"] == "not reproduced"

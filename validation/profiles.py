@@ -1,0 +1,57 @@
+"""Report profiles: how many samples, which angles, speeds and time steps.
+
+``quick`` finishes in minutes on 2 cores; ``paper`` uses the seed's 100 samples per angle.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+def angles_for_psi(psis):
+    """Incident angles (degrees) for the given ``Psi1 = tan(gamma)`` values."""
+    return tuple(round(math.degrees(math.atan(p)), 6) for p in psis)
+
+
+@dataclass(frozen=True)
+class Profile:
+    name: str
+    preset: str
+    samples: int
+    psis: tuple
+    speeds: tuple            # the seed's speed first, then the comparison regimes
+    regime_speeds: tuple
+    regime_samples: int
+    wp_preset: str
+    wp_angle: float
+    wp_dts: tuple
+    wp_reference_dt: float
+    sweep_seed: int = 2004
+
+    @property
+    def angles(self):
+        return angles_for_psi(self.psis)
+
+
+PROFILES = {
+    "quick": Profile(
+        name="quick", preset="kuninaka2004", samples=2,
+        psis=(0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0), speeds=(0.1, 0.01),
+        regime_speeds=(0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=2,
+        wp_preset="tiny", wp_angle=30.0, wp_dts=(3.2e-2, 1.6e-2, 8e-3, 4e-3, 2e-3, 1e-3),
+        wp_reference_dt=1.25e-4),
+    "paper": Profile(
+        name="paper", preset="kuninaka2004", samples=100,
+        psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),
+        speeds=(0.1, 0.01), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
+        regime_samples=10, wp_preset="small", wp_angle=30.0,
+        wp_dts=(1.6e-2, 8e-3, 4e-3, 2e-3, 1e-3, 5e-4), wp_reference_dt=6.25e-5),
+}
+
+
+def profile(name: str) -> Profile:
+    try:
+        return PROFILES[name]
+    except KeyError:
+        raise ValueError(f"unknown profile {name!r}; choose one of {', '.join(PROFILES)}") from None

@@ -1,0 +1,366 @@
+"""``python -m validation.report [--profile quick|paper] [--out DIR]``: the validation report.
+
+Runs (or reuses, from ``DIR/store``) every impact the report needs, compares the lattice with
+the theory and the paper, and writes ``DIR/index.html`` with its PNG figures and
+``DIR/report.json`` with every headline number.
+"""
+
+from __future__ import annotations
+
+import argparse
+import html
+import json
+import logging
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from latticeimpact.sweep import Store, run_tasks
+
+from .cases import hard_cases, normal_regime, seed_fig2, seed_fig4, tilt, work_precision
+from .cases.common import EDGE_MARGIN_MIN, PAPER, angle_tasks
+from .profiles import profile as get_profile
+
+log = logging.getLogger("validation.report")
+
+
+def _commit():
+    root = Path(__file__).resolve().parent.parent
+    try:
+        sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
+                             text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=root, capture_output=True, text=True).stdout.strip() != ""
+        return sha + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def _versions():
+    import matplotlib
+    import numba
+    import scipy
+    import skfem
+    return {"python": platform.python_version(), "numpy": np.__version__,
+            "numba": numba.__version__, "scipy": scipy.__version__,
+            "scikit-fem": getattr(skfem, "__version__", "unknown"),
+            "matplotlib": matplotlib.__version__}
+
+
+def _machine():
+    return {"platform": platform.platform(), "processor": platform.processor() or
+            platform.machine(), "cpus": os.cpu_count()}
+
+
+# ---------------------------------------------------------------------------------------------
+# claims
+
+
+def _claims(fig2, mu_fit, regime):
+    """One entry per claim of the paper and per speed regime of the report."""
+    claims = []
+    for key in fig2:
+        claims += _angle_claims(fig2[key], mu_fit[key])
+    claims.append(_normal_claim(fig2[str(PAPER["speed"])], regime))
+    return claims
+
+
+def _angle_claims(paper, fit):
+    regime = f"v0 = {paper['speed']:g} c (v0/c_wall = {paper['v0_over_c_wall']:.2g})"
+    curve = [a for a in paper["curve"] if a["cor"] is not None]
+    claims = []
+
+    # 1. e grows with Psi1
+    psi = np.array([a["psi1"] for a in curve])
+    e = np.array([a["cor"] for a in curve])
+    rising = None
+    if len(e) >= 3:
+        upto = psi <= PAPER["psi_peak"]
+        steps = np.diff(e[upto])
+        rising = float(np.mean(steps > 0)) if len(steps) else None
+    if rising is None:
+        verdict = "not reproduced"
+    elif rising == 1.0:
+        verdict = "reproduced"
+    elif e[-1] > e[0] or rising >= 0.5:
+        verdict = "partly"
+    else:
+        verdict = "not reproduced"
+    claims.append({"claim": "the COR grows with Psi1 = tan(gamma)",
+                   "paper": "e rises from 0.95 at Psi1 = 0 to a peak above 1",
+                   "measured": {"psi1": psi.tolist(), "cor": e.tolist(),
+                                "fraction_of_rising_steps_up_to_psi1_5": rising},
+                   "verdict": verdict})
+
+    # 2. e exceeds 1
+    best = max(curve, key=lambda a: a["cor"]) if curve else None
+    exceeds = best is not None and best["cor"] > 1.0
+    claims.append({"claim": "the COR exceeds 1 at oblique incidence",
+                   "paper": "e > 1 near Psi1 = 5",
+                   "measured": {"max_mean_cor": best and best["cor"],
+                                "at_psi1": best and best["psi1"],
+                                "sd": best and best["cor_sd"]},
+                   "verdict": "reproduced" if exceeds else "not reproduced"})
+
+    # 3. peak near Psi1 = 5
+    pk = paper["peak_psi1"]
+    interior = pk is not None and 0 < pk < psi.max()
+    near = pk is not None and abs(pk - PAPER["psi_peak"]) <= 1.5
+    claims.append({"claim": "the COR peaks near Psi1 = 5",
+                   "paper": PAPER["psi_peak"],
+                   "measured": {"peak_psi1": pk, "peak_cor": paper["peak_cor"]},
+                   "verdict": "reproduced" if near and interior and exceeds else
+                   ("partly" if interior else "not reproduced")})
+
+    # 5. mu fit
+    f = fit
+    if "zeta" in f:
+        dz = abs(f["zeta"] - PAPER["zeta"]) / max(f["zeta_err"], 1e-12)
+        de = abs(f["eta_rho"] - PAPER["eta_rho"]) / max(f["eta_rho_err"], 1e-12)
+        within2 = dz <= 2 and de <= 2
+        factor2 = all(0.5 <= v / p <= 2 for v, p in ((f["zeta"], PAPER["zeta"]),
+                                                      (f["eta_rho"], PAPER["eta_rho"])))
+        verdict = "reproduced" if within2 else ("partly" if factor2 else "not reproduced")
+        meas = {k: f[k] for k in ("zeta", "zeta_err", "eta_rho", "eta_rho_err", "rms_residual")}
+    else:
+        verdict, meas = "not reproduced", {"fit_error": f.get("fit_error", "too few points")}
+    claims.append({"claim": "Eq. (2) fits mu(Psi1) with zeta = 0.317, eta*rho = 0.0416 c/R",
+                   "paper": {"zeta": PAPER["zeta"], "eta_rho": PAPER["eta_rho"]},
+                   "measured": meas, "verdict": verdict})
+
+    # 6. Eq. (1) reproduces e(Psi1)
+    dev = [(a["cor"] - a["eq1_seed"]) for a in curve if a["eq1_seed"] is not None]
+    sds = [a["cor_sd"] for a in curve if a["cor_sd"]]
+    rms = float(np.sqrt(np.mean(np.square(dev)))) if dev else None
+    sd = float(np.mean(sds)) if sds else None
+    claims.append({"claim": "Eq. (1) with the seed's tilt reproduces the simulated e(Psi1)",
+                   "paper": "the solid curve of Fig. 2 follows the data",
+                   "measured": {"rms_deviation": rms, "mean_sample_sd": sd,
+                                "nu_used": paper["nu"], "nu_source": paper["nu_source"]},
+                   "verdict": ("not reproduced" if rms is None else
+                               "reproduced" if sd and rms <= 2 * sd else
+                               "partly" if rms <= 0.1 else "not reproduced")})
+    for c in claims:
+        c["regime"] = regime
+    return claims
+
+
+def _normal_claim(paper, regime):
+    curve = [a for a in paper["curve"] if a["cor"] is not None]
+    # 4. normal-impact COR 0.95
+    e0 = paper["e_normal"]
+    e0_sd = next((a["cor_sd"] for a in curve if a["psi1"] == 0.0), None)
+    gap = None if e0 is None else e0 - PAPER["e_normal"]
+    return {"claim": "normal-impact COR e(0) = 0.95 at v0 = 0.1 c",
+                   "paper": PAPER["e_normal"],
+                   "measured": {"cor": e0, "sd": e0_sd, "difference": gap,
+                                "v0_over_c_wall": paper["v0_over_c_wall"],
+                                "v0_over_c_wall_giving_0.95": regime["v0_over_c_wall_at_paper_e"]},
+                   "verdict": ("not reproduced" if gap is None or abs(gap) > 0.1 else
+                               "reproduced" if abs(gap) <= 0.02 else "partly"),
+            "regime": f"v0 = {paper['speed']:g} c (v0/c_wall = {paper['v0_over_c_wall']:.2g})"}
+
+
+
+# ---------------------------------------------------------------------------------------------
+# HTML
+
+
+def _fmt(x, spec=".4g"):
+    if x is None:
+        return "–"
+    if isinstance(x, float):
+        return format(x, spec)
+    return html.escape(str(x))
+
+
+def _table(rows, columns):
+    head = "".join(f"<th>{html.escape(c)}</th>" for c, _ in columns)
+    body = "".join("<tr>" + "".join(f"<td>{_fmt(r.get(k))}</td>" for _, k in columns) + "</tr>"
+                   for r in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _html(rep):
+    s = rep["setup"]
+    groups = s["dimensionless_groups"]
+    out = [f"""<!doctype html><html><head><meta charset="utf-8">
+<title>latticeimpact validation report ({rep['profile']})</title>
+<style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;line-height:1.45}}
+table{{border-collapse:collapse;margin:.6em 0;font-size:90%}}td,th{{border:1px solid #bbb;
+padding:2px 6px;text-align:right}}th{{background:#eee}}img{{max-width:100%}}
+.v-reproduced{{color:#060}}.v-partly{{color:#a60}}.v-not{{color:#b00}}
+.note{{background:#f6f6f0;border-left:4px solid #cc9;padding:.4em .8em}}</style></head><body>
+<h1>latticeimpact validation report</h1>
+<p>Profile <b>{rep['profile']}</b>, commit <code>{rep['commit']}</code>, {rep['wall_time_s']:.0f} s
+on {html.escape(str(s['machine']['cpus']))} cores ({html.escape(s['machine']['platform'])}).
+Versions: {html.escape(', '.join(f'{k} {v}' for k, v in s['versions'].items()))}.</p>
+<h2>1. Set-up</h2>
+<p>Preset <b>{s['preset']}</b> (seed paper: 400-particle disk, 2000-particle wall 8R x 2R, sides and
+bottom fixed). Samples per angle: {s['samples']}. Speeds: {', '.join(map(str, s['speeds']))} c.</p>
+""", _table([{"group": k, "value": v} for k, v in groups.items()],
+            [("dimensionless group", "group"), ("value", "value")]),
+           _table([{"section": k, "t": v} for k, v in s["section_time_s"].items()],
+                  [("section", "section"), ("compute time (s, summed over impacts)", "t")])]
+    out.append("""<h2>2. Elastic constants</h2><p class="note">The lattice band test and the FEM
+band test are not in this version of the report; Eq. (1) below uses the paper's
+&nu; = 0.075 until the lattice's own &nu;<sub>2D</sub> is measured.</p>""")
+    out.append("<h2>3. COR against &Psi;<sub>1</sub></h2>")
+    for key, res in rep["cor_vs_psi"].items():
+        out.append(f"<h3>v0 = {res['speed']} c (v0/c_wall = {_fmt(res['v0_over_c_wall'])})</h3>")
+        out.append(_table(res["curve"], [
+            ("Psi1", "psi1"), ("e mean", "cor"), ("e sd", "cor_sd"), ("n", "count"),
+            ("edge-limited", "edge_limited"), ("mu", "mu"), ("x_a", "x_a"), ("x_c", "x_c"),
+            ("Eq.1 seed tilt", "eq1_seed"), ("Eq.1 Johnson tilt", "eq1_johnson"),
+            ("penetration (R)", "penetration_max"), ("contact (R/c)", "contact_duration")]))
+    out.append('<img src="cor_vs_psi.png" alt="COR against Psi1">')
+    out.append(f"""<p class="note">Rows whose contact came within {EDGE_MARGIN_MIN} R of the wall's
+fixed sides ("edge-limited") measure the wall's edge, not the impact, and are left out of the
+means.</p>""")
+    out.append("<h2>4. &mu; against &Psi;<sub>1</sub>, Eq. (2) fit</h2>")
+    out.append(_table([dict(v, speed=v["speed"]) for v in rep["mu_fit"].values()], [
+        ("v0", "speed"), ("zeta", "zeta"), ("+-", "zeta_err"), ("eta*rho", "eta_rho"),
+        ("+-", "eta_rho_err"), ("rms residual", "rms_residual"), ("paper zeta", "paper_zeta"),
+        ("paper eta*rho", "paper_eta_rho")]))
+    out.append('<img src="mu_vs_psi.png" alt="mu against Psi1">')
+    out.append("<h2>5. Tilt</h2>")
+    for key, t in rep["tilt"].items():
+        out.append(f"<h3>v0 = {t['speed']} c (nu = {t['nu']}, {html.escape(t['nu_source'])})</h3>")
+        out.append(_table(t["points"], [
+            ("Psi1", "psi1"), ("lattice", "lattice"), ("sd", "lattice_sd"), ("seed formula", "seed"),
+            ("Johnson", "johnson"), ("lattice/seed", "lattice_over_seed"),
+            ("lattice/Johnson", "lattice_over_johnson")]))
+    out.append('<img src="tilt.png" alt="tilt against Psi1">')
+    nr = rep["normal_regime"]
+    out.append("<h2>6. Normal-impact regime</h2>")
+    out.append(_table(nr["points"], [("v0 (c)", "task_speed"), ("v0/c_wall", "v0_over_c_wall"),
+                                     ("e(0)", "cor"), ("sd", "cor_sd"), ("n", "count"),
+                                     ("penetration (R)", "penetration_max"),
+                                     ("contact (R/c)", "contact_duration")]))
+    out.append(f"<p>e(0) = 0.95 is reached at v0/c_wall = "
+               f"{_fmt(nr['v0_over_c_wall_at_paper_e'])} (interpolated; '–' = not within the "
+               "measured range).</p>")
+    out.append('<img src="normal_regime.png" alt="e(0) against v0/c_wall">')
+    wp = rep["work_precision"]
+    out.append("<h2>7. Speed against error</h2>")
+    rows = []
+    for name, d in wp["integrators"].items():
+        for p in d["points"]:
+            rows.append(dict(p, integrator=name))
+    out.append(_table([{"integrator": k, "order": v["energy_order"],
+                        "dt": v["largest_dt_within_tolerance"]}
+                       for k, v in wp["integrators"].items()],
+                      [("integrator", "integrator"), ("measured energy order", "order"),
+                       (f"largest dt with |e - e_ref| < {wp['cor_tolerance']:g}", "dt")]))
+    out.append(_table(rows, [("integrator", "integrator"), ("dt", "dt"), ("status", "status"),
+                             ("wall time (s)", "wall_time_s"), ("energy error", "energy_error"),
+                             ("COR error", "cor_error")]))
+    out.append('<img src="work_precision.png" alt="work-precision"><img src="energy_history.png" '
+               'alt="energy error over time">')
+    out.append("<h2>8. Hard cases</h2>")
+    out.append(_table(rep["hard_cases"], [("case", "case"), ("outcome", "outcome"), ("dt", "dt"),
+                                          ("energy error", "energy_error"), ("e", "cor"),
+                                          ("edge margin (R)", "edge_margin"),
+                                          ("time (s)", "wall_time_s"), ("message", "message")]))
+    out.append("<h2>9. Conclusions</h2><table><tr><th>claim</th><th>regime</th><th>paper</th>"
+               "<th>measured</th><th>verdict</th></tr>")
+    for c in rep["claims"]:
+        cls = "v-" + c["verdict"].split()[0]
+        out.append(f"<tr><td style='text-align:left'>{html.escape(c['claim'])}</td>"
+                   f"<td>{html.escape(c['regime'])}</td>"
+                   f"<td style='text-align:left'>{html.escape(json.dumps(c['paper']))}</td>"
+                   f"<td style='text-align:left'><code>{html.escape(json.dumps(c['measured'], default=float))}"
+                   f"</code></td><td class='{cls}'>{c['verdict']}</td></tr>")
+    out.append("</table></body></html>")
+    return "\n".join(out)
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def build(profile_name="quick", out_dir="report", workers=None, progress=True):
+    t0 = time.perf_counter()
+    prof = get_profile(profile_name)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    store = Store(out / "store")
+
+    sections = {
+        "cor_vs_psi": [t for v in prof.speeds for t in angle_tasks(prof, v)],
+        "normal_regime": normal_regime.tasks(prof),
+        "work_precision": work_precision.tasks(prof),
+    }
+    hard = hard_cases.scenarios()
+    sections["hard_cases"] = [t for _, t in hard]
+    everything = [t for ts in sections.values() for t in ts]
+    rows = run_tasks(everything, store, workers=workers, progress=progress,
+                     desc=f"report ({prof.name})")
+    by_key = {r["key"]: r for r in rows}
+    section_time = {name: float(sum(by_key[t.key].get("wall_time_s") or 0.0
+                                    for t in {t.key: t for t in ts}.values()))
+                    for name, ts in sections.items()}
+
+    rows_by_speed = {v: [by_key[t.key] for t in angle_tasks(prof, v)] for v in prof.speeds}
+    fig2 = seed_fig2.analyse(rows_by_speed, PAPER["nu"], "the paper's value; the lattice band "
+                                                         "test is pending")
+    mu_fit = seed_fig4.analyse(fig2)
+    tilts = tilt.analyse(fig2)
+    regime = normal_regime.analyse([by_key[t.key] for t in sections["normal_regime"]])
+    wp = work_precision.analyse(prof, [by_key[t.key] for t in sections["work_precision"]])
+    hard_res = hard_cases.analyse([(n, by_key[t.key]) for n, t in hard])
+
+    seed_fig2.figure(fig2, out / "cor_vs_psi.png")
+    seed_fig4.figure(fig2, mu_fit, out / "mu_vs_psi.png")
+    tilt.figure(tilts, fig2, out / "tilt.png")
+    normal_regime.figure(regime, out / "normal_regime.png")
+    work_precision.figure(wp, out / "work_precision.png")
+    work_precision.history_figure(work_precision.energy_histories(prof),
+                                  out / "energy_history.png")
+
+    first = next(r for r in rows_by_speed[PAPER["speed"]] if r.get("status") == "ok")
+    rep = {
+        "profile": prof.name, "commit": _commit(),
+        "setup": {
+            "preset": prof.preset, "samples": prof.samples, "speeds": list(prof.speeds),
+            "psi1": list(prof.psis), "versions": _versions(), "machine": _machine(),
+            "dimensionless_groups": {k: first[k] for k in (
+                "v0_over_c_disk", "v0_over_c_wall", "k_wall_over_k_disk", "rc_over_l_disk",
+                "rc_over_l_wall", "n_disk", "n_wall")},
+            "section_time_s": section_time,
+        },
+        "cor_vs_psi": fig2, "mu_fit": mu_fit, "tilt": tilts, "normal_regime": regime,
+        "work_precision": wp, "hard_cases": hard_res,
+        "claims": _claims(fig2, mu_fit, regime),
+    }
+    rep["wall_time_s"] = time.perf_counter() - t0
+    (out / "report.json").write_text(json.dumps(rep, indent=1, default=float) + "\n")
+    (out / "index.html").write_text(_html(rep))
+    return rep
+
+
+def main(argv=None):
+    logging.basicConfig(level=logging.WARNING)
+    p = argparse.ArgumentParser(prog="python -m validation.report",
+                                description="Write the validation report (HTML + JSON).")
+    p.add_argument("--profile", default="quick", help="quick (default) or paper")
+    p.add_argument("--out", default="report", help="output directory (default ./report)")
+    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    args = p.parse_args(argv)
+    try:
+        rep = build(args.profile, args.out, args.workers, progress=True)
+    except ValueError as exc:
+        sys.stderr.write(f"python -m validation.report: error: {exc}\n")
+        return 2
+    print(f"wrote {Path(args.out) / 'index.html'} and report.json in {rep['wall_time_s']:.0f} s")
+    for c in rep["claims"]:
+        print(f"  {c['verdict']:>15}: {c['claim']} [{c['regime']}]")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
