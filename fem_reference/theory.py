@@ -38,33 +38,40 @@ def beta_plane_stress(nu2d: float) -> float:
 
 
 def johnson_exponent(mu, beta):
-    """Johnson's exponent ``g = arctan(beta mu) / pi >= 0`` (``tan(pi g) = beta mu``).
-
-    The pressure under a cylinder sliding in +x with friction ``q = mu p`` on the half-plane is
-    ``p(x) = P0 (x - x_a)^{1/2 + g} (x_c - x)^{1/2 - g}``: it vanishes faster at the trailing
-    edge ``x_a``, and its maximum moves toward the leading edge ``x_c``.
-    """
+    """Johnson's exponent ``g = arctan(beta mu) / pi >= 0`` (``tan(pi g) = beta mu``)."""
     return np.arctan(beta * np.asarray(mu, dtype=float)) / np.pi
+
+
+SLIDING_SURFACE_SIGN = -1.0
+"""Sign of the surface displacement ahead of a tangential traction, fixed by the FEM.
+
+A tangential surface force Q in +x on an elastic half-plane lowers the surface ahead of it
+and raises it behind, by ``(1 - nu) Q / (2E)`` each in plane stress (Flamant-Cerruti; checked
+against ``fem_reference`` in tests/test_fem.py).  Inside the contact of a cylinder sliding in
++x, with ``q = mu p`` dragging the surface along, the normal-displacement equation is then
+
+``(1/pi) PV int p(s)/(x - s) ds - beta mu p(x) = (E*/2R) x``     (x from the lowest point).
+"""
 
 
 def johnson_contact(a_half, mu, beta, R=1.0):
     """Contact ends ``(x_a, x_c)`` of a rigid cylinder sliding in +x, relative to its lowest
     point, for half-width ``a_half``.
 
-    Derivation: inside the contact the surface conforms to the cylinder,
-    ``du_z/dx = -x / R``; with Johnson Eq. (2.25b) and ``q = mu p`` this gives
-    ``(1/pi) PV int p(s)/(x - s) ds + beta mu p(x) = (E*/2R) x``.  The bounded solution is
-    ``p = A w``, ``w = (a + xi)^{1/2+g} (a - xi)^{1/2-g}`` about the contact centre ``e``, using
-    ``(1/pi) PV int w(s)/(x-s) ds = -tan(pi g) w(x) + (x + 2 g a)/cos(pi g)``; matching the
-    linear terms gives ``e = 2 g a``: the contact moves forward by ``2 g a``.
+    The bounded solution of the equation in :data:`SLIDING_SURFACE_SIGN` is ``p = A w`` about
+    the contact centre ``e`` with ``w = (a + xi)^{1/2 - g} (a - xi)^{1/2 + g}``, because
+    ``(1/pi) PV int w(s)/(x - s) ds = tan(pi g) w(x) + (x - 2 g a)/cos(pi g)``; matching the
+    linear terms gives ``e = -2 g a``: the contact moves *backward* (against the sliding) by
+    ``2 g a``, and the pressure maximum moves toward the trailing edge.
     """
     g = johnson_exponent(mu, beta)
-    e = 2.0 * g * a_half
+    e = -2.0 * g * a_half
     return e - a_half, e + a_half
 
 
 def johnson_pressure(x, x_a, x_c, load, mu, beta):
-    """Johnson's sliding pressure on ``[x_a, x_c]``, normalised to the normal ``load``."""
+    """Johnson's sliding pressure on ``[x_a, x_c]``, normalised to the normal ``load``:
+    ``p ∝ (x - x_a)^{1/2 - g} (x_c - x)^{1/2 + g}`` for sliding in +x."""
     from scipy.special import beta as beta_fn
 
     g = johnson_exponent(mu, beta)
@@ -72,24 +79,26 @@ def johnson_pressure(x, x_a, x_c, load, mu, beta):
     x = np.asarray(x, dtype=float)
     inside = (x > x_a) & (x < x_c)
     u = np.where(inside, (x - x_a) / (2 * a), 0.5)
-    shape = np.where(inside, u ** (0.5 + g) * (1 - u) ** (0.5 - g), 0.0)
-    norm = 2 * a * beta_fn(1.5 + g, 1.5 - g)      # integral of the shape over the contact
+    shape = np.where(inside, u ** (0.5 - g) * (1 - u) ** (0.5 + g), 0.0)
+    norm = 2 * a * beta_fn(1.5 - g, 1.5 + g)      # integral of the shape over the contact
     return load * shape / norm
 
 
 def tan_alpha_johnson(x_a, x_c, mu, beta, R=1.0):
-    """Tilt of the contact from Johnson's solution.
+    """Tilt of the contact from Johnson's solution, in the convention of this module
+    (> 0: the normal turns toward the incoming disk).
 
     The tilt is the slope of the chord between the contact ends of the deformed surface.  That
     surface conforms to the circle ``y = x^2 / 2R`` (lowest point at x = 0), so the chord slope
-    is ``(x_a + x_c) / 2R = e / R`` and, with ``e = 2 g a``,
+    is ``(x_a + x_c) / 2R = e / R``, and with ``e = -2 g a``
 
-    ``tan alpha = g |x_c - x_a| / R``, ``g = arctan(beta mu) / pi``.
+    ``tan alpha = -g |x_c - x_a| / R``, ``g = arctan(beta mu) / pi``:
 
-    For a surface that conforms to the circle this also equals the mean surface rotation over
-    the contact.
+    the surface under a disk sliding in +x slopes *down* ahead, and the normal turns away from
+    the incoming disk, the opposite of the seed's assumption.  For a surface that conforms to
+    the circle the chord slope equals the mean surface rotation over the contact.
     """
-    return johnson_exponent(mu, beta) * np.abs(np.asarray(x_c) - np.asarray(x_a)) / R
+    return -johnson_exponent(mu, beta) * np.abs(np.asarray(x_c) - np.asarray(x_a)) / R
 
 
 def seed_theta(nu, mu):
@@ -105,7 +114,8 @@ def tan_alpha_seed(x_a, x_c, mu, nu, R=1.0):
 
     Note: ``1 - 2 theta = (2/pi) arctan(mu / beta)`` with the plane-strain ``beta``, while
     Johnson's tilt grows with ``arctan(beta mu)``; for small mu the seed's tilt is about
-    ``2 / beta^2`` times Johnson's (≈ 9.5 at nu = 0.075).
+    ``2 / beta^2`` times the magnitude of Johnson's (≈ 9.5 at nu = 0.075), and of the opposite
+    sign.
     """
     theta = seed_theta(nu, mu)
     return np.abs(np.asarray(x_c) - np.asarray(x_a)) * (1.0 - 2.0 * theta) / (R * (2.0 - 2.0 * theta))

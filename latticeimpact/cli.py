@@ -77,6 +77,23 @@ def _impact(args) -> int:
     return 0
 
 
+def _band(args) -> int:
+    from .statics import body_band
+
+    scene = preset(args.preset)
+    r = body_band(scene, args.body, seeds=args.seeds, grips=args.grips, aspect=args.aspect)
+    if args.json:
+        sys.stdout.write(json.dumps(r) + "\n")
+    else:
+        print(f"band    {args.preset} {r['body']} lattice, {r['seeds']} seeds, {r['n']} particles, "
+              f"{r['grips']} grips, aspect {r['aspect']:g}")
+        print(f"        nu2D = {r['nu_mean']:.4f} +- {r['nu_sd']:.4f} (gauge), "
+              f"{r['nu_average_mean']:.4f} +- {r['nu_average_sd']:.4f} (full length)")
+        print(f"        E2D  = {r['E_mean']:.5g} +- {r['E_sd']:.3g} m c^2/R^2 "
+              f"= {r['E_mean'] / r['ka']:.4f} k_a")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m latticeimpact",
                      description="Random-lattice simulation of an inelastic oblique impact.")
@@ -101,6 +118,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--frame-dt", type=float, default=1.0, metavar="T",
                    help="interval of saved frames, R/c (default 1)")
     p.set_defaults(func=_impact)
+    b = sub.add_parser("band", help="band test of a preset's disk or wall lattice")
+    b.add_argument("--body", required=True, help="disk | wall")
+    b.add_argument("--preset", default="kuninaka2004", metavar="NAME")
+    b.add_argument("--seeds", type=int, default=10, metavar="N", help="lattice seeds (>= 2)")
+    b.add_argument("--grips", default="clamped", help="clamped | sliding")
+    b.add_argument("--aspect", type=float, default=4.0, help="length / width (default 4)")
+    b.add_argument("--json", action="store_true")
+    b.set_defaults(func=_band)
     return parser
 
 

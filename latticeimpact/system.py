@@ -108,22 +108,12 @@ class System:
 
 
 def _spring_omega(system: System) -> float:
-    n = system.n
-    free = np.zeros(n, dtype=bool)
+    from .statics import stiffness_matrix
+
+    free = np.zeros(system.n, dtype=bool)
     free[system.mobile] = True
-    d = system.pos0[system.bj] - system.pos0[system.bi]
-    e = d / np.hypot(d[:, 0], d[:, 1])[:, None]
-    rows, cols, vals = [], [], []
-    for a in range(2):
-        for b in range(2):
-            kab = system.ka * e[:, a] * e[:, b]
-            for (p, q, sign) in ((system.bi, system.bi, 1), (system.bj, system.bj, 1),
-                                 (system.bi, system.bj, -1), (system.bj, system.bi, -1)):
-                rows.append(2 * p + a)
-                cols.append(2 * q + b)
-                vals.append(sign * kab)
-    k = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(2 * n, 2 * n))
+    bonds = np.column_stack([system.bi, system.bj])
+    k = stiffness_matrix(system.pos0, bonds, system.ka)
     dof = np.flatnonzero(np.repeat(free, 2))
     scale = sp.diags(np.sqrt(np.repeat(system.inv_mass, 2)[dof]))
     dyn = scale @ k[dof][:, dof] @ scale

@@ -65,3 +65,43 @@ def test_divergence_exits_3_with_one_line():
     assert p.returncode == 3
     assert len(p.stderr.strip().splitlines()) == 1 and "diverged at step" in p.stderr
     assert p.stdout == ""
+
+
+def _module(mod, *args):
+    return subprocess.run([sys.executable, "-m", mod, *args], capture_output=True, text=True,
+                          timeout=600)
+
+
+def test_fem_tilt_json_and_vtu(tmp_path):
+    out = tmp_path / "tilt.vtu"
+    p = _module("fem_reference", "tilt", "--nu", "0.28", "--mu", "0.3", "--load", "0.05",
+                "--resolution", "20", "--json", "--save", str(out))
+    assert p.returncode == 0, p.stderr
+    obj = json.loads(p.stdout)
+    assert {"x_a", "x_c", "contact_length", "load", "tan_alpha_linear", "tan_alpha_geometric",
+            "tan_alpha_johnson", "tan_alpha_seed", "dofs", "solve_time_s"} <= set(obj)
+    mesh = meshio.read(out)
+    assert mesh.point_data["displacement"].shape[1] == 3 and "stress_xx" in mesh.cell_data
+
+
+def test_fem_band_and_lattice_band_json():
+    p = _module("fem_reference", "band", "--nu", "0.3", "--grips", "sliding", "--json")
+    assert p.returncode == 0, p.stderr
+    assert {"nu_gauge", "nu_average", "E"} <= set(json.loads(p.stdout))
+    p = _run("band", "--body", "wall", "--preset", "small", "--seeds", "3", "--json")
+    assert p.returncode == 0, p.stderr
+    assert {"nu_mean", "nu_sd", "E_mean", "E_sd"} <= set(json.loads(p.stdout))
+
+
+@pytest.mark.parametrize("args,name", [
+    (["tilt", "--nu", "1.5", "--mu", "0.1", "--load", "0.05"], "nu"),
+    (["tilt", "--nu", "0.2", "--mu", "-0.1", "--load", "0.05"], "mu"),
+    (["tilt", "--nu", "0.2", "--mu", "0.1", "--load", "-1"], "load"),
+    (["tilt", "--nu", "0.2", "--mu", "0.1", "--indent", "0.05", "--resolution", "1"], "coarse"),
+    (["band", "--nu", "0.2", "--grips", "glued"], "grips"),
+])
+def test_fem_bad_input_exits_2_with_one_line(args, name):
+    p = _module("fem_reference", *args)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0] and "Traceback" not in p.stderr

@@ -56,17 +56,19 @@ def test_johnson_exponent_and_tilt_vanish_without_friction():
         assert th.johnson_exponent(0.0, beta) == 0.0
         assert th.johnson_exponent(1e-9, beta) < 1e-9
         assert th.tan_alpha_johnson(-0.5, 0.5, 0.0, beta) == 0.0
+        assert th.tan_alpha_johnson(-0.5, 0.5, 1e-9, beta) > -1e-9
     assert th.tan_alpha_seed(-0.5, 0.5, 1e-12, 0.075) < 1e-10
     assert th.tan_alpha_seed(-0.5, 0.5, 0.0, 0.075) == 0.0
 
 
 @given(st.floats(0.01, 2.0), st.floats(0.2, 0.5))
 def test_johnson_pressure_solves_the_sliding_integral_equation(mu, beta):
-    """(1/pi) PV int p/(x-s) ds + beta mu p(x) must be linear in x with slope E*/2R."""
+    """(1/pi) PV int p/(x-s) ds - beta mu p(x) must be linear in x with slope E*/2R
+    (the sign of the friction term is the FEM's, see theory.SLIDING_SURFACE_SIGN)."""
     x_a, x_c = th.johnson_contact(0.5, mu, beta)
     p = lambda s: th.johnson_pressure(s, x_a, x_c, 1.0, mu, beta)   # noqa: E731
     xs = np.linspace(x_a + 0.1, x_c - 0.1, 5)
-    lhs = [-quad(p, x_a, x_c, weight="cauchy", wvar=x, limit=200)[0] / np.pi + beta * mu * p(x)
+    lhs = [-quad(p, x_a, x_c, weight="cauchy", wvar=x, limit=200)[0] / np.pi - beta * mu * p(x)
            for x in xs]
     slope, intercept = np.polyfit(xs, lhs, 1)
     # linear through the cylinder's lowest point x = 0: intercept 0, and slope > 0
@@ -84,7 +86,7 @@ def test_seed_tilt_is_about_2_over_beta_squared_johnson_for_small_mu():
     nu, mu = 0.075, 1e-4
     beta = th.beta_plane_strain(nu)
     ratio = th.tan_alpha_seed(-0.5, 0.5, mu, nu) / th.tan_alpha_johnson(-0.5, 0.5, mu, beta)
-    assert ratio == pytest.approx(2 / beta**2, rel=1e-3)
+    assert ratio == pytest.approx(-2 / beta**2, rel=1e-3)
 
 
 def test_plane_stress_beta_is_plane_strain_beta_of_the_equivalent_nu():

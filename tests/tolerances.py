@@ -26,3 +26,20 @@ TINY_ENERGY_ERROR = 1e-6
 # values in the literature (Verlet 2 exactly; Forest-Ruth 1.5734; PEFRL 2.9894, Omelyan 2002).
 STABILITY_LIMITS = {"verlet": 2.0, "forest-ruth": 1.5734, "pefrl": 2.9894}
 STABILITY_RTOL = 1e-4
+
+# FEM (P1, h = a/40 at the contact).  Frictionless 2D Hertz half-width: P1 under-resolves the
+# square-root pressure ends by about h/4 per end, 1.7 % of a at h = a/40 (measured).
+HERTZ_RTOL = 0.03
+# Johnson on the 400R x 200R block at mu = 0.3, nu = 0.2: the tilt agrees to 0.6 % and the
+# offset to 2.6 % (measured); the end location carries an O(h) error that oscillates between
+# refinements, so allow 5 %.
+JOHNSON_RTOL = 0.05
+# Cerruti jump (1 - nu) Q / (2E) of the surface across a tangential point force: the P1 solution
+# at x = +-0.5 R on a 200R block is within 2 % of it (finite block, mesh).
+CERRUTI_RTOL = 0.03
+# Tilt convergence: halving h from a/40 to a/80 changes the linear tilt by < 1 % (measured 0.0 %
+# on the seed block and 1 % on the half-plane block).
+TILT_CONVERGENCE = 0.01
+# The lattice band test has the FEM protocol's grip bias: full-length / gauge nu with clamped
+# grips at aspect 4 is 0.915 in FEM; the lattice's, over 4 seeds, is within the seed spread.
+BAND_BIAS_ATOL = 0.04

@@ -27,6 +27,7 @@ class Profile:
     wp_angle: float
     wp_dts: tuple
     wp_reference_dt: float
+    band_seeds: int = 10
     sweep_seed: int = 2004
 
     @property
@@ -46,7 +47,8 @@ PROFILES = {
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),
         speeds=(0.1, 0.01), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
         regime_samples=10, wp_preset="small", wp_angle=30.0,
-        wp_dts=(1.6e-2, 8e-3, 4e-3, 2e-3, 1e-3, 5e-4), wp_reference_dt=6.25e-5),
+        wp_dts=(1.6e-2, 8e-3, 4e-3, 2e-3, 1e-3, 5e-4), wp_reference_dt=6.25e-5,
+        band_seeds=50),
 }
 
 

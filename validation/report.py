@@ -11,6 +11,7 @@ import argparse
 import html
 import json
 import logging
+import math
 import os
 import platform
 import subprocess
@@ -22,7 +23,8 @@ import numpy as np
 
 from latticeimpact.sweep import Store, run_tasks
 
-from .cases import hard_cases, normal_regime, seed_fig2, seed_fig4, tilt, work_precision
+from .cases import (elastic, hard_cases, normal_regime, seed_fig2, seed_fig4, tilt,
+                    work_precision)
 from .cases.common import EDGE_MARGIN_MIN, PAPER, angle_tasks
 from .profiles import profile as get_profile
 
@@ -68,6 +70,17 @@ def _claims(fig2, mu_fit, regime):
         claims += _angle_claims(fig2[key], mu_fit[key])
     claims.append(_normal_claim(fig2[str(PAPER["speed"])], regime))
     return claims
+
+
+def _nu_claim(el):
+    nu, sd = el["nu_disk"], el["nu_disk_sd"]
+    z = abs(nu - PAPER["nu"]) / math.hypot(sd, PAPER["nu_sd"])
+    return {"claim": "the lattice's Poisson ratio is nu = 0.0750 +- 0.0011",
+            "paper": {"nu": PAPER["nu"], "sd": PAPER["nu_sd"]},
+            "measured": {"nu2D_disk": nu, "sd": sd, "nu2D_wall": el["nu_wall"],
+                         "ratio_to_paper": el["nu_ratio_to_paper"], "z_score": z},
+            "verdict": "reproduced" if z <= 2 else "not reproduced",
+            "regime": "band test, clamped grips, aspect 4, gauge section"}
 
 
 def _angle_claims(paper, fit):
@@ -207,9 +220,31 @@ bottom fixed). Samples per angle: {s['samples']}. Speeds: {', '.join(map(str, s[
             [("dimensionless group", "group"), ("value", "value")]),
            _table([{"section": k, "t": v} for k, v in s["section_time_s"].items()],
                   [("section", "section"), ("compute time (s, summed over impacts)", "t")])]
-    out.append("""<h2>2. Elastic constants</h2><p class="note">The lattice band test and the FEM
-band test are not in this version of the report; Eq. (1) below uses the paper's
-&nu; = 0.075 until the lattice's own &nu;<sub>2D</sub> is measured.</p>""")
+    el = rep["elastic"]
+    out.append("<h2>2. Elastic constants</h2>")
+    out.append(_table([dict(v, case=k) for k, v in el["lattice"].items()], [
+        ("lattice, grips", "case"), ("seeds", "seeds"), ("particles", "n"),
+        ("nu2D gauge", "nu_gauge_mean"), ("sd", "nu_gauge_sd"),
+        ("nu2D full length", "nu_average_mean"), ("sd", "nu_average_sd"),
+        ("E2D gauge (m c^2/R^2)", "E_gauge_mean"), ("sd", "E_gauge_sd"), ("k_a", "ka")]))
+    out.append(f"""<p class="note">The paper reports &nu; = {el['paper_nu']} &plusmn;
+{el['paper_nu_sd']}. The lattice's own &nu;<sub>2D</sub> is {el['nu_disk']:.4f} &plusmn;
+{el['nu_disk_sd']:.4f} (disk lattice) and {el['nu_wall']:.4f} &plusmn; {el['nu_wall_sd']:.4f}
+(wall lattice): {el['nu_ratio_to_paper']:.2f} times the paper's value. E<sub>2D</sub> =
+{el['E_over_ka']:.3f} k<sub>a</sub> (a triangular lattice has 2/&radic;3 = 1.155 k and &nu; = 1/3).
+The RSA minimum distance barely moves &nu; (right panel), and removing bonds raises it. With
+central springs only, a Delaunay lattice gives a bulk/shear ratio B/G =
+{el['bulk_over_shear_measured']:.2f}; the paper's &nu; needs B/G =
+{el['bulk_over_shear_needed_for_paper_nu']:.2f}, that is, shear stiffness that central springs
+do not provide (for example bond-bending springs), or a different definition of &nu;. The FEM
+band test (left panel) shows the protocol's bias: clamped grips lower the full-length &nu; at
+small aspect ratios, and the lattice follows that bias. Eq. (1) below uses the lattice's own
+&nu;<sub>2D</sub>.</p>""")
+    out.append(_table(el["fem_bias"], [("grips", "grips"), ("aspect", "aspect"),
+                                       ("nu (true)", "nu"), ("nu gauge", "nu_gauge"),
+                                       ("nu full length", "nu_average"), ("E gauge", "E_gauge"),
+                                       ("E full length", "E_average")]))
+    out.append('<img src="elastic.png" alt="band-test bias and nu against the RSA distance">')
     out.append("<h2>3. COR against &Psi;<sub>1</sub></h2>")
     for key, res in rep["cor_vs_psi"].items():
         out.append(f"<h3>v0 = {res['speed']} c (v0/c_wall = {_fmt(res['v0_over_c_wall'])})</h3>")
@@ -233,8 +268,16 @@ means.</p>""")
         out.append(f"<h3>v0 = {t['speed']} c (nu = {t['nu']}, {html.escape(t['nu_source'])})</h3>")
         out.append(_table(t["points"], [
             ("Psi1", "psi1"), ("lattice", "lattice"), ("sd", "lattice_sd"), ("seed formula", "seed"),
-            ("Johnson", "johnson"), ("lattice/seed", "lattice_over_seed"),
-            ("lattice/Johnson", "lattice_over_johnson")]))
+            ("Johnson", "johnson"), ("FEM linear", "fem_linear"),
+            ("FEM geometric", "fem_geometric"), ("lattice/seed", "lattice_over_seed"),
+            ("lattice/Johnson", "lattice_over_johnson"), ("lattice/FEM", "lattice_over_fem"),
+            ("contact length lattice", "lattice_contact_length"),
+            ("contact length FEM", "fem_contact_length"), ("FEM note", "fem_error")]))
+    out.append("""<p class="note">Sign convention: tan &alpha; &gt; 0 turns the normal toward the
+incoming disk, as the seed assumes. For a surface dragged forward by friction, continuum
+elasticity (FEM, and Johnson's solution with the FEM's sign) gives tan &alpha; &lt; 0: the contact
+moves backward, and the surface under the disk slopes down in the sliding direction. The seed's
+formula has the opposite sign and, for small &mu;, about 2/&beta;&sup2; times the magnitude.</p>""")
     out.append('<img src="tilt.png" alt="tilt against Psi1">')
     nr = rep["normal_regime"]
     out.append("<h2>6. Normal-impact regime</h2>")
@@ -305,15 +348,21 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
                                     for t in {t.key: t for t in ts}.values()))
                     for name, ts in sections.items()}
 
+    t_el = time.perf_counter()
+    el = elastic.analyse(prof.preset, prof.band_seeds)
+    section_time["elastic"] = time.perf_counter() - t_el
     rows_by_speed = {v: [by_key[t.key] for t in angle_tasks(prof, v)] for v in prof.speeds}
-    fig2 = seed_fig2.analyse(rows_by_speed, PAPER["nu"], "the paper's value; the lattice band "
-                                                         "test is pending")
+    fig2 = seed_fig2.analyse(rows_by_speed, el["nu_disk"],
+                             "the lattice's own nu2D (band test, disk lattice, clamped, gauge)")
     mu_fit = seed_fig4.analyse(fig2)
-    tilts = tilt.analyse(fig2)
+    t_tilt = time.perf_counter()
+    tilts = tilt.analyse(fig2, el["E_wall"])
+    section_time["tilt (FEM solves)"] = time.perf_counter() - t_tilt
     regime = normal_regime.analyse([by_key[t.key] for t in sections["normal_regime"]])
     wp = work_precision.analyse(prof, [by_key[t.key] for t in sections["work_precision"]])
     hard_res = hard_cases.analyse([(n, by_key[t.key]) for n, t in hard])
 
+    elastic.figure(el, out / "elastic.png")
     seed_fig2.figure(fig2, out / "cor_vs_psi.png")
     seed_fig4.figure(fig2, mu_fit, out / "mu_vs_psi.png")
     tilt.figure(tilts, fig2, out / "tilt.png")
@@ -333,9 +382,9 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
                 "rc_over_l_wall", "n_disk", "n_wall")},
             "section_time_s": section_time,
         },
-        "cor_vs_psi": fig2, "mu_fit": mu_fit, "tilt": tilts, "normal_regime": regime,
+        "elastic": el, "cor_vs_psi": fig2, "mu_fit": mu_fit, "tilt": tilts, "normal_regime": regime,
         "work_precision": wp, "hard_cases": hard_res,
-        "claims": _claims(fig2, mu_fit, regime),
+        "claims": [_nu_claim(el)] + _claims(fig2, mu_fit, regime),
     }
     rep["wall_time_s"] = time.perf_counter() - t0
     (out / "report.json").write_text(json.dumps(rep, indent=1, default=float) + "\n")

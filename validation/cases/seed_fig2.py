@@ -14,7 +14,7 @@ from fem_reference import theory as th
 from .common import PAPER, aggregate, psi_of, style
 
 FIELDS = ("cor", "mu", "x_a", "x_c", "tan_alpha_lattice", "contact_duration", "penetration_max",
-          "wall_time_s")
+          "normal_force_max", "wall_time_s")
 
 
 def analyse(rows_by_speed, nu, nu_source):

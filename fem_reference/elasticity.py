@@ -1,0 +1,112 @@
+"""Plane-stress linear elasticity with scikit-fem, on graded structured triangle meshes.
+
+Material: the 2D Young's modulus ``E`` (force per length per unit strain) and the 2D Poisson
+ratio ``nu`` in (-1, 1).  The plane-stress (2D) Lamé constants are
+``mu = E / (2 (1 + nu))`` and ``lambda = E nu / (1 - nu^2)``, so that ``sigma = lambda tr(eps)
+I + 2 mu eps`` (a 2D lattice is a plane-stress medium, physics.md §4).
+
+Elements: vector P1 triangles.  Meshes are tensor products of graded node rows: a uniform
+spacing ``h`` inside a fine zone, and spacings growing geometrically (ratio ``growth``) to
+the domain's edge.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from skfem import Basis, ElementTriP1, ElementVector, MeshTri, asm
+from skfem.models.elasticity import linear_elasticity
+
+
+def check_nu(nu):
+    """The admissible 2D Poisson ratio range is (-1, 1)."""
+    if not (isinstance(nu, (int, float)) and math.isfinite(nu) and -1.0 < nu < 1.0):
+        raise ValueError(f"nu must be a 2D Poisson ratio in (-1, 1), got {nu}")
+
+
+def lame_plane_stress(E, nu):
+    """``(lambda, mu)`` of plane stress for the 2D modulus ``E`` and ratio ``nu``."""
+    check_nu(nu)
+    if not E > 0:
+        raise ValueError(f"E must be > 0, got {E}")
+    return E * nu / (1.0 - nu**2), E / (2.0 * (1.0 + nu))
+
+
+def graded_nodes(lo, hi, fine_lo, fine_hi, h, growth=1.15):
+    """Sorted node coordinates on [lo, hi]: spacing ``h`` on [fine_lo, fine_hi], growing by
+    ``growth`` per element outside it."""
+    fine_lo, fine_hi = max(lo, fine_lo), min(hi, fine_hi)
+    n = max(1, int(math.ceil((fine_hi - fine_lo) / h)))
+    core = np.linspace(fine_lo, fine_hi, n + 1)
+
+    def ramp(start, end, sign):
+        pts, x, step = [], start, h
+        while sign * (end - x) > 1.5 * step:
+            step *= growth
+            x += sign * step
+            pts.append(x)
+        pts.append(end)
+        return pts
+
+    left = ramp(fine_lo, lo, -1.0)[::-1] if fine_lo > lo else []
+    right = ramp(fine_hi, hi, 1.0) if fine_hi < hi else []
+    return np.unique(np.concatenate([left, core, right]))
+
+
+@dataclass(frozen=True, eq=False)
+class Model:
+    """An assembled elastic body: mesh, basis and stiffness matrix."""
+
+    mesh: MeshTri
+    basis: Basis
+    K: object
+    E: float
+    nu: float
+
+    @property
+    def ndofs(self):
+        return self.basis.N
+
+    def node_dofs(self, nodes):
+        """(len(nodes), 2) array of the x and y DOF of each mesh node."""
+        return self.basis.nodal_dofs[:, nodes].T
+
+    def stress(self, u):
+        """Element-wise constant stress ``(3, nelements)``: sxx, syy, sxy (P1: constant)."""
+        lam, mu = lame_plane_stress(self.E, self.nu)
+        p, t = self.mesh.p, self.mesh.t
+        ux, uy = u[self.basis.nodal_dofs[0]], u[self.basis.nodal_dofs[1]]
+        x, y = p[0, t], p[1, t]
+        det = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0])
+        bx = np.array([y[1] - y[2], y[2] - y[0], y[0] - y[1]]) / det
+        by = np.array([x[2] - x[1], x[0] - x[2], x[1] - x[0]]) / det
+        exx = (bx * ux[t]).sum(0)
+        eyy = (by * uy[t]).sum(0)
+        exy = 0.5 * ((by * ux[t]).sum(0) + (bx * uy[t]).sum(0))
+        tr = exx + eyy
+        return np.array([lam * tr + 2 * mu * exx, lam * tr + 2 * mu * eyy, 2 * mu * exy])
+
+
+def assemble(xs, ys, E, nu) -> Model:
+    """The tensor-product mesh of node rows ``xs``, ``ys`` and its plane-stress stiffness."""
+    lam, mu = lame_plane_stress(E, nu)
+    mesh = MeshTri.init_tensor(np.asarray(xs, float), np.asarray(ys, float))
+    basis = Basis(mesh, ElementVector(ElementTriP1()))
+    K = asm(linear_elasticity(lam, mu), basis).tocsr()
+    return Model(mesh, basis, K, E, nu)
+
+
+def save_vtu(model: Model, u, path, point_data=None):
+    """Write the mesh with the displacement (and more point data) and the stress as VTU."""
+    import meshio
+
+    disp = np.column_stack([u[model.basis.nodal_dofs[0]], u[model.basis.nodal_dofs[1]],
+                            np.zeros(model.mesh.nvertices)])
+    s = model.stress(u)
+    data = {"displacement": disp, **(point_data or {})}
+    meshio.Mesh(np.column_stack([model.mesh.p.T, np.zeros(model.mesh.nvertices)]),
+                [("triangle", model.mesh.t.T)], point_data=data,
+                cell_data={"stress_xx": [s[0]], "stress_yy": [s[1]], "stress_xy": [s[2]]}
+                ).write(path)
