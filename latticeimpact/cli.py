@@ -94,6 +94,14 @@ def _band(args) -> int:
     return 0
 
 
+def _bench(args) -> int:
+    from .bench import main as bench_main
+
+    if args.repeats < 1:
+        raise ValueError(f"repeats must be >= 1, got {args.repeats}")
+    return bench_main(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m latticeimpact",
                      description="Random-lattice simulation of an inelastic oblique impact.")
@@ -126,6 +134,13 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--aspect", type=float, default=4.0, help="length / width (default 4)")
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=_band)
+    c = sub.add_parser("bench", help="time the kernels, the integrators and one impact")
+    c.add_argument("--preset", default="kuninaka2004", metavar="NAME")
+    c.add_argument("--repeats", type=int, default=7, metavar="N")
+    c.add_argument("--no-impact", action="store_true", help="skip the whole-impact timing")
+    c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=_bench)
     return parser
 
 

@@ -37,7 +37,7 @@ def save_run(result: ImpactResult, scene, directory) -> Path:
     system = build_system(scene)
     lines = [system.disk.bonds]
     if system.wall is not None:
-        lines.append(system.wall.bonds + system.nd)
+        lines.append(system.wall_index[system.wall.bonds])
     cells = [("line", np.concatenate(lines).astype(np.int64))]
     body = np.zeros(system.n, dtype=np.int32)
     body[system.nd:] = 1

@@ -3,9 +3,11 @@
 Kernels see raw contiguous arrays only.  Layout, stated once:
 
 - ``pos, vel, frc``: (n, 2) float64, disk particles first (``0 .. nd-1``), then the wall;
-- ``inv_mass``: (n,) float64; ``mobile``: (nm,) int64, the particles that are integrated;
-- bonds: ``bi, bj`` (nb,) int64, ``rest, ka, kb`` (nb,) float64, the disk's bonds first
-  (``0 .. nbd-1``); bonds between two fixed particles are not in the list;
+- ``inv_mass``: (n,) float64; the integrated (mobile) particles are ``0 .. n_mobile-1``, the
+  fixed ones follow and are never touched by a drift or a kick;
+- bonds: ``bi, bj`` (nb,) int64, ``rest`` (nb,) float64, the disk's bonds first
+  (``0 .. nbd-1``), one material per body ``mats = (ka_d, kb_d, ka_w, kb_w)``; bonds between
+  two fixed particles are not in the list;
 - contact: ``surf_d`` (disk surface, global indices), ``surf_w`` (wall contact surface, global
   indices); ``pairs`` (cap, 2) int64 holds (disk particle, wall particle) candidates within
   ``rc + skin``, rebuilt when a surface particle has moved ``skin / 2`` since the last build;
@@ -35,11 +37,10 @@ RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED = 0, 1, 2, 3
 
 
 @kernel
-def spring_forces(pos, frc, bi, bj, rest, ka, kb, quartic, nbd):
-    """Add spring forces to ``frc``; return (disk energy, wall energy)."""
-    e_disk = 0.0
-    e_wall = 0.0
-    for k in range(bi.shape[0]):
+def _spring_range(pos, frc, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
+    """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy."""
+    e = 0.0
+    for k in range(lo, hi):
         i = bi[k]
         j = bj[k]
         dx = pos[j, 0] - pos[i, 0]
@@ -47,21 +48,32 @@ def spring_forces(pos, frc, bi, bj, rest, ka, kb, quartic, nbd):
         r = np.sqrt(dx * dx + dy * dy)
         s = r - rest[k]
         if quartic:
+            g = (ka + kb * s * s) * s / r
+        else:
+            g = ka * s / r
+        if want_energy:
             s2 = s * s
-            dvdr = ka[k] * s + kb[k] * s2 * s
-            e = 0.5 * ka[k] * s2 + 0.25 * kb[k] * s2 * s2
-        else:
-            dvdr = ka[k] * s
-            e = 0.5 * ka[k] * s * s
-        g = dvdr / r
-        frc[i, 0] += g * dx
-        frc[i, 1] += g * dy
-        frc[j, 0] -= g * dx
-        frc[j, 1] -= g * dy
-        if k < nbd:
-            e_disk += e
-        else:
-            e_wall += e
+            e += 0.5 * ka * s2 + 0.25 * kb * s2 * s2
+        fx = g * dx
+        fy = g * dy
+        frc[i, 0] += fx
+        frc[i, 1] += fy
+        frc[j, 0] -= fx
+        frc[j, 1] -= fy
+    return e
+
+
+@kernel
+def spring_forces(pos, frc, bi, bj, rest, mats, quartic, nbd, want_energy):
+    """Add spring forces to ``frc``; return (disk energy, wall energy) (0 unless wanted).
+
+    ``mats = (ka_disk, kb_disk, ka_wall, kb_wall)``: one material per body, bonds
+    ``0 .. nbd-1`` are the disk's.
+    """
+    e_disk = _spring_range(pos, frc, bi, bj, rest, 0, nbd, mats[0], mats[1], quartic,
+                           want_energy)
+    e_wall = _spring_range(pos, frc, bi, bj, rest, nbd, bi.shape[0], mats[2], mats[3], quartic,
+                           want_energy)
     return e_disk, e_wall
 
 
@@ -153,18 +165,19 @@ def contact_forces(pos, frc, pairs, npairs, A, lam, rc):
 
 
 @kernel
-def compute_forces(pos, frc, bonds, contact, nlist, scal):
-    """Zero ``frc`` and fill it with all forces; fill ``scal`` (see module docstring).
+def compute_forces(pos, frc, bonds, contact, nlist, scal, want_energy=True):
+    """Zero ``frc`` and fill it with all forces; fill ``scal`` (see module docstring; the
+    spring energies are left 0 unless ``want_energy``).
 
-    ``bonds = (bi, bj, rest, ka, kb, quartic, nbd)``,
+    ``bonds = (bi, bj, rest, mats, quartic, nbd)``, ``mats = (ka_d, kb_d, ka_w, kb_w)``,
     ``contact = (surf_d, surf_w, A, lam, rc, skin, active)``,
     ``nlist = (pairs, npairs_box, ref)``.
     """
-    bi, bj, rest, ka, kb, quartic, nbd = bonds
+    bi, bj, rest, mats, quartic, nbd = bonds
     surf_d, surf_w, A, lam, rc, skin, contact_on = contact
     pairs, npairs_box, ref = nlist
     frc[:, :] = 0.0
-    e_disk, e_wall = spring_forces(pos, frc, bi, bj, rest, ka, kb, quartic, nbd)
+    e_disk, e_wall = spring_forces(pos, frc, bi, bj, rest, mats, quartic, nbd, want_energy)
     e_c = 0.0
     fx = 0.0
     fy = 0.0
@@ -278,7 +291,7 @@ def measure(t, pos, vel, mass, nd, surf_w, pairs, npairs, rc, scal, row):
 
 
 @kernel
-def advance(pos, vel, frc, mass, inv_mass, mobile, nd, bonds, contact, nlist, scal,
+def advance(pos, vel, frc, mass, inv_mass, n_mobile, nd, bonds, contact, nlist, scal,
             drift, kick, dt, step0, nsteps, record_every, rec, nrec_box,
             e0, ke0, energy_bound, contact_steps, stop_on_separation):
     """Advance ``nsteps`` steps of the scheme (``drift``, ``kick``) from global step ``step0``.
@@ -294,34 +307,44 @@ def advance(pos, vel, frc, mass, inv_mass, mobile, nd, bonds, contact, nlist, sc
     pairs, npairs_box, ref = nlist
     rc = contact[4]
     nstage = kick.shape[0]
+    # a scheme ending in a kick evaluates its last force at the step's final positions: on a
+    # record step that evaluation also computes the energies, instead of an extra one
+    kick_last = drift[nstage] == 0.0 and kick[nstage - 1] != 0.0
+    flat_pos = pos.reshape(-1)[: 2 * n_mobile]
+    flat_vel = vel.reshape(-1)[: 2 * n_mobile]
+    flat_frc = frc.reshape(-1)[: 2 * n_mobile]
+    w_dof = np.empty(2 * n_mobile)
+    for i in range(n_mobile):
+        w_dof[2 * i] = inv_mass[i]
+        w_dof[2 * i + 1] = inv_mass[i]
     valid = True
+    fresh = False
     for s in range(nsteps):
+        recording = (step0 + s + 1) % record_every == 0
         for k in range(nstage + 1):
             a = drift[k] * dt
             if a != 0.0:
-                for idx in range(mobile.shape[0]):
-                    i = mobile[idx]
-                    pos[i, 0] += a * vel[i, 0]
-                    pos[i, 1] += a * vel[i, 1]
+                for q in range(flat_pos.shape[0]):
+                    flat_pos[q] += a * flat_vel[q]
                 valid = False
             if k < nstage and kick[k] != 0.0:
                 if not valid:
-                    compute_forces(pos, frc, bonds, contact, nlist, scal)
+                    fresh = recording and kick_last and k == nstage - 1
+                    compute_forces(pos, frc, bonds, contact, nlist, scal, fresh)
                     valid = True
                 b = kick[k] * dt
-                for idx in range(mobile.shape[0]):
-                    i = mobile[idx]
-                    vel[i, 0] += b * inv_mass[i] * frc[i, 0]
-                    vel[i, 1] += b * inv_mass[i] * frc[i, 1]
+                for q in range(flat_vel.shape[0]):
+                    flat_vel[q] += b * w_dof[q] * flat_frc[q]
         step = step0 + s + 1
         if scal[5] > 0:
             if contact_steps[0] < 0:
                 contact_steps[0] = step
             contact_steps[1] = step
-        if step % record_every == 0:
-            if not valid:
-                compute_forces(pos, frc, bonds, contact, nlist, scal)
+        if recording:
+            if not (valid and fresh):
+                compute_forces(pos, frc, bonds, contact, nlist, scal, True)
                 valid = True
+            fresh = False
             row = rec[nrec_box[0]]
             measure(step * dt, pos, vel, mass, nd, contact[1], pairs, npairs_box[0], rc,
                     scal, row)
@@ -335,5 +358,5 @@ def advance(pos, vel, frc, mass, inv_mass, mobile, nd, bonds, contact, nlist, sc
                     and row[2] > 0.0):
                 return SEPARATED, s + 1
     if not valid:
-        compute_forces(pos, frc, bonds, contact, nlist, scal)
+        compute_forces(pos, frc, bonds, contact, nlist, scal, True)
     return RUNNING, nsteps

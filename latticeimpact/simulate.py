@@ -234,7 +234,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
         while step < max_steps and status == K.RUNNING:
             n = min(chunk, max_steps - step)
             status, done = K.advance(
-                pos, vel, frc, system.mass, system.inv_mass, system.mobile, system.nd,
+                pos, vel, frc, system.mass, system.inv_mass, system.n_mobile, system.nd,
                 system.bonds, contact, nlist, scal, drift, kick, numerics.dt, step, n, every,
                 rec, nrec, e0, ke0, numerics.energy_bound, contact_steps, stop_on_separation)
             step += done

@@ -22,7 +22,12 @@ from .scene import Scene
 
 @dataclass(frozen=True, eq=False)
 class System:
-    """A scene as arrays (read-only).  ``nd`` disk particles come first, then the wall."""
+    """A scene as arrays (read-only).
+
+    Layout: the ``nd`` disk particles first, then the wall's mobile particles, then its fixed
+    ones, so that the integrated particles are the contiguous range ``0 .. n_mobile - 1``.
+    ``wall_index[k]`` is the system index of the wall lattice's particle ``k``.
+    """
 
     scene: Scene
     disk: Lattice
@@ -42,6 +47,11 @@ class System:
     quartic: bool
     surf_d: np.ndarray
     surf_w: np.ndarray
+    wall_index: np.ndarray
+
+    @property
+    def n_mobile(self) -> int:
+        return len(self.mobile)
 
     @property
     def n(self) -> int:
@@ -49,8 +59,11 @@ class System:
 
     @property
     def bonds(self) -> tuple:
-        """The kernels' bond tuple."""
-        return (self.bi, self.bj, self.rest, self.ka, self.kb, self.quartic, self.nbd)
+        """The kernels' bond tuple: one material per body."""
+        kd = (self.ka[0], self.kb[0]) if self.nbd else (0.0, 0.0)
+        kw = (self.ka[-1], self.kb[-1]) if len(self.ka) > self.nbd else (0.0, 0.0)
+        mats = (float(kd[0]), float(kd[1]), float(kw[0]), float(kw[1]))
+        return (self.bi, self.bj, self.rest, mats, self.quartic, self.nbd)
 
     @property
     def disk_mass(self) -> float:
@@ -148,41 +161,47 @@ def build_system(scene: Scene, with_wall: bool = True) -> System:
     nd = dl.n
     pos = [dl.points + disk_centre(scene)]
     mass = [np.full(nd, scene.disk.material.mass)]
-    fixed = [np.zeros(nd, dtype=bool)]
     bonds = [dl.bonds]
     mats = [(scene.disk.material, len(dl.bonds))]
     rest = [dl.rest]
+    n_fixed = 0
+    wall_index = np.zeros(0, dtype=np.int64)
     if wl is not None:
-        pos.append(wl.points)
-        mass.append(np.full(wl.n, scene.wall.material.mass))
         fixed_w = np.zeros(wl.n, dtype=bool)
         if scene.wall.fixed:
             fixed_w[wl.on(*scene.wall.fixed)] = True
-        fixed.append(fixed_w)
+        n_fixed = int(fixed_w.sum())
+        # mobile wall particles first, fixed ones last, each in lattice order
+        order = np.concatenate([np.flatnonzero(~fixed_w), np.flatnonzero(fixed_w)])
+        wall_index = np.empty(wl.n, dtype=np.int64)
+        wall_index[order] = nd + np.arange(wl.n)
+        pos.append(wl.points[order])
+        mass.append(np.full(wl.n, scene.wall.material.mass))
         keep = ~(fixed_w[wl.bonds[:, 0]] & fixed_w[wl.bonds[:, 1]])
-        bonds.append(wl.bonds[keep] + nd)
+        bonds.append(wall_index[wl.bonds[keep]])
         rest.append(wl.rest[keep])
         mats.append((scene.wall.material, int(keep.sum())))
     pos = np.ascontiguousarray(np.concatenate(pos))
     mass = np.concatenate(mass)
-    fixed = np.concatenate(fixed)
     bonds = np.concatenate(bonds)
     ka = np.concatenate([np.full(k, m.ka) for m, k in mats])
     kb = np.concatenate([np.full(k, m.kb) for m, k in mats])
-    mobile = np.flatnonzero(~fixed).astype(np.int64)
+    mobile = np.arange(len(pos) - n_fixed, dtype=np.int64)
     vel = np.zeros_like(pos)
     vel[:nd] = scene.impact.velocity
     if scene.impact.temperature > 0.0:
         vel += _thermal_velocities(scene, pos, mass, mobile, nd)
     surf_d = dl.surface.astype(np.int64)
-    surf_w = (wl.on("top") + nd).astype(np.int64) if wl is not None else np.zeros(0, np.int64)
+    surf_w = wall_index[wl.on("top")] if wl is not None else np.zeros(0, np.int64)
     system = System(
         scene=scene, disk=dl, wall=wl, pos0=pos, vel0=vel, mass=mass, inv_mass=1.0 / mass,
         mobile=mobile, nd=nd, bi=np.ascontiguousarray(bonds[:, 0]),
         bj=np.ascontiguousarray(bonds[:, 1]), rest=np.concatenate(rest), ka=ka, kb=kb,
-        nbd=len(dl.bonds), quartic=bool(np.any(kb != 0.0)), surf_d=surf_d, surf_w=surf_w)
+        nbd=len(dl.bonds), quartic=bool(np.any(kb != 0.0)), surf_d=surf_d, surf_w=surf_w,
+        wall_index=wall_index)
     _readonly(system.pos0, system.vel0, system.mass, system.inv_mass, system.mobile, system.bi,
-              system.bj, system.rest, system.ka, system.kb, system.surf_d, system.surf_w)
+              system.bj, system.rest, system.ka, system.kb, system.surf_d, system.surf_w,
+              system.wall_index)
     return system
 
 

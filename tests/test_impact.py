@@ -84,11 +84,14 @@ def test_dt_beyond_the_limit_is_refused_and_divergence_is_caught(tiny):
 def test_model_only_what_the_scene_needs(tiny):
     s = build_system(tiny)
     wall = s.wall
-    fixed = wall.on("left", "right", "bottom") + s.nd
+    fixed = s.wall_index[wall.on("left", "right", "bottom")]
     assert not np.isin(fixed, s.mobile).any()
     assert len(s.mobile) == s.n - len(fixed)
+    np.testing.assert_array_equal(s.mobile, np.arange(s.n_mobile))     # contiguous, fixed last
+    assert fixed.min() == s.n_mobile
     assert not (np.isin(s.bi, fixed) & np.isin(s.bj, fixed)).any()    # fixed-fixed dropped
-    np.testing.assert_array_equal(s.surf_w, wall.on("top") + s.nd)     # contact: top only
+    np.testing.assert_array_equal(s.surf_w, s.wall_index[wall.on("top")])  # contact: top only
+    np.testing.assert_allclose(s.pos0[s.wall_index], wall.points)
     np.testing.assert_array_equal(s.surf_d, s.disk.surface)
 
 

@@ -1,0 +1,55 @@
+"""The optimized kernels give the physics of the straightforward ones."""
+
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from latticeimpact import Numerics, build_system, evaluate, preset, run_impact
+from latticeimpact.bench import pressed_configuration
+from latticeimpact.reference import numpy_forces, reference_forces
+
+# Summation order differs (per-body loops, neighbour list): agreement to a few ulps of the
+# largest force.
+PIN_RTOL = 1e-12
+
+
+def _reference(system, pos):
+    c = system.scene.contact
+    frc, out = np.zeros_like(pos), np.zeros(5)
+    reference_forces(pos, frc, system.bi, system.bj, system.rest, system.ka, system.kb,
+                     system.surf_d, system.surf_w, c.A, c.lam, c.rc, out)
+    return frc, out
+
+
+@given(seed=st.integers(0, 10_000), depth=st.floats(0.0, 0.8), name=st.sampled_from(["tiny",
+                                                                                    "small"]))
+def test_production_forces_equal_the_reference(seed, depth, name):
+    system = build_system(preset(name))
+    pos = pressed_configuration(system, depth=depth, jitter=0.05, seed=seed)
+    frc, e = evaluate(system, pos)
+    ref, out = _reference(system, pos)
+    scale = np.abs(ref).max()
+    np.testing.assert_allclose(frc, ref, atol=PIN_RTOL * scale)
+    assert e["springs_disk"] + e["springs_wall"] == pytest.approx(out[0], rel=1e-11)
+    assert e["contact"] == pytest.approx(out[1], rel=1e-11, abs=1e-300)
+    assert e["pairs"] == out[4]
+    npf, e_np, ec_np = numpy_forces(pos, system.bi, system.bj, system.rest, system.ka,
+                                    system.kb, system.surf_d, system.surf_w,
+                                    system.scene.contact.A, system.scene.contact.lam,
+                                    system.scene.contact.rc)
+    np.testing.assert_allclose(npf, ref, atol=PIN_RTOL * scale)
+
+
+def test_pinned_impact_observables():
+    """A regression pin: the tiny preset's normal impact at dt = 4e-3 (measured at the commit
+    that optimised the kernels).  A physics change moves these numbers far more than the
+    tolerance, which only absorbs round-off from the summation order."""
+    r = run_impact(preset("tiny"), Numerics(dt=4e-3))
+    assert r.cor == pytest.approx(PINNED["cor"], rel=1e-6)
+    assert r.contact_duration == pytest.approx(PINNED["contact_duration"], rel=1e-6)
+    assert r.steps == PINNED["steps"]
+
+
+# The straightforward kernel (before the optimisation) gave cor = 0.3673777162672288 for this
+# run: 3e-9 from the value below, the round-off of a different summation order over 45878 steps.
+PINNED = {"cor": 0.3673777150429414, "contact_duration": 183.148, "steps": 45878}
