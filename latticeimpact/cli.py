@@ -102,6 +102,12 @@ def _bench(args) -> int:
     return bench_main(args)
 
 
+def _sweep(args) -> int:
+    from .sweep import main as sweep_main
+
+    return sweep_main(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m latticeimpact",
                      description="Random-lattice simulation of an inelastic oblique impact.")
@@ -141,6 +147,20 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=_bench)
+    w = sub.add_parser("sweep", help="many impacts over angles and samples, resumable")
+    w.add_argument("--preset", default="kuninaka2004", metavar="P")
+    w.add_argument("--angles", required=True, metavar="LIST|START:STOP:N",
+                   help="degrees: 0,30,45 or 0:80:9")
+    w.add_argument("--samples", type=int, default=10, metavar="N", help="lattice samples per angle")
+    w.add_argument("--out", required=True, metavar="DIR", help="result directory (resumable)")
+    w.add_argument("--workers", type=int, metavar="N", help="local processes (default: all cores)")
+    w.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a Dask distributed scheduler, tcp://host:port (needs the dist extra)")
+    w.add_argument("--seed", type=int, default=0, metavar="S", help="sweep seed (>= 0)")
+    w.add_argument("--speed", type=float, metavar="V", help="impact speed (default: preset's)")
+    w.add_argument("--dt", type=float, default=1e-3, metavar="DT")
+    w.add_argument("--integrator", default="forest-ruth", metavar="NAME")
+    w.set_defaults(func=_sweep)
     return parser
 
 

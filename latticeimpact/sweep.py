@@ -86,12 +86,48 @@ def run_task(task: Task) -> dict:
 
 
 class Store:
-    """Finished impacts in ``directory/results.jsonl``, one JSON object per line."""
+    """Finished impacts in ``directory/results.jsonl``, one JSON object per line.
 
-    def __init__(self, directory):
+    With ``csv_columns``, every row is also appended to ``directory/results.csv`` as it is
+    stored; on opening, a CSV that does not match the JSON lines (a crash between the two
+    writes) is rewritten from them.
+    """
+
+    def __init__(self, directory, csv_columns=None):
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
         self.path = self.directory / "results.jsonl"
+        self.csv_columns = list(csv_columns) if csv_columns else None
+        self.csv_path = self.directory / "results.csv"
+        if self.csv_columns:
+            self._sync_csv()
+
+    def _csv_line(self, row):
+        import csv
+        import io
+        buf = io.StringIO()
+        csv.writer(buf, lineterminator="\n").writerow(
+            ["" if row.get(c) is None else row.get(c) for c in self.csv_columns])
+        return buf.getvalue()
+
+    def _sync_csv(self):
+        rows = list(self.load().values())
+        lines = 0
+        if self.csv_path.exists():
+            with open(self.csv_path, encoding="utf-8") as fh:
+                text = fh.read()
+            lines = text.count("\n") - 1 if text.endswith("\n") else -1
+        if lines != len(rows):
+            self.write_csv(self.csv_path, rows)
+
+    def write_csv(self, path, rows):
+        """Write ``rows`` as CSV atomically (temporary file, then rename)."""
+        tmp = Path(str(path) + ".tmp")
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(",".join(self.csv_columns) + "\n")
+            for row in rows:
+                fh.write(self._csv_line(row))
+        os.replace(tmp, path)
 
     def load(self) -> dict:
         """``{key: row}`` of every complete line; a torn last line is skipped."""
@@ -117,18 +153,45 @@ class Store:
             fh.write(line)
             fh.flush()
             os.fsync(fh.fileno())
+        if self.csv_columns:
+            with open(self.csv_path, "a", encoding="utf-8") as fh:
+                fh.write(self._csv_line(row))
+                fh.flush()
 
 
 def _initialise_worker():
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 
-def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
-              progress: bool = False, desc: str = "impacts") -> list[dict]:
-    """Run the tasks not yet in ``store`` on ``workers`` processes (default: all cores).
+def _finished(todo, workers, scheduler):
+    """Yield the row of every task in ``todo`` as it finishes."""
+    if scheduler is not None:
+        from distributed import Client, as_completed as dask_completed
+        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+        try:
+            futures = client.map(run_task, todo, pure=False)
+            for fut in dask_completed(futures):
+                yield fut.result()
+        finally:
+            if client is not scheduler:
+                client.close()
+    elif workers == 1 or len(todo) <= 1:
+        for t in todo:
+            yield run_task(t)
+    else:
+        with ProcessPoolExecutor(max_workers=min(workers, len(todo)),
+                                 initializer=_initialise_worker) as pool:
+            for fut in as_completed([pool.submit(run_task, t) for t in todo]):
+                yield fut.result()
 
-    Returns the rows of all ``tasks`` in their order.  Each row is stored as soon as its impact
-    finishes.
+
+def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
+              progress: bool = False, desc: str = "impacts", scheduler=None) -> list[dict]:
+    """Run the tasks not yet in ``store`` and return the rows of all ``tasks``, in order.
+
+    They run on ``workers`` local processes (default: all cores), or on a Dask distributed
+    cluster when ``scheduler`` is an address (``tcp://...``) or a ``distributed.Client``.
+    Each row is stored as soon as its impact finishes.
     """
     tasks = list(tasks)
     done = store.load() if store is not None else {}
@@ -139,26 +202,147 @@ def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
         from tqdm import tqdm
         bar = tqdm(total=len(todo), desc=desc, unit="impact")
     try:
-        if workers == 1 or len(todo) <= 1:
-            for t in todo:
-                row = run_task(t)
-                done[t.key] = row
-                if store is not None:
-                    store.append(row)
-                if bar is not None:
-                    bar.update()
-        elif todo:
-            with ProcessPoolExecutor(max_workers=min(workers, len(todo)),
-                                     initializer=_initialise_worker) as pool:
-                futures = {pool.submit(run_task, t): t for t in todo}
-                for fut in as_completed(futures):
-                    row = fut.result()
-                    done[row["key"]] = row
-                    if store is not None:
-                        store.append(row)
-                    if bar is not None:
-                        bar.update()
+        for row in _finished(todo, workers, scheduler):
+            done[row["key"]] = row
+            if store is not None:
+                store.append(row)
+            if bar is not None:
+                bar.update()
     finally:
         if bar is not None:
             bar.close()
     return [done[t.key] for t in tasks]
+
+
+# ---------------------------------------------------------------------------------------------
+# the sweep command
+
+def _result_columns():
+    from dataclasses import fields as dc_fields
+
+    from .kernels import COLUMNS  # noqa: F401  (keeps the import graph explicit)
+    from .simulate import ImpactResult
+
+    names = [f.name for f in dc_fields(ImpactResult) if f.name not in ("history", "frames",
+                                                                        "energy_budget")]
+    budget = [f"budget_{k}" for k in ("e_trans", "e_rot", "e_disk_internal", "e_wall",
+                                      "e_contact", "e_total")]
+    task = [f"task_{f.name}" for f in dc_fields(Task)]
+    return ["key", "status"] + task + names + budget + ["error"]
+
+
+ROW_COLUMNS = _result_columns()
+SUMMARY_FIELDS = ("cor", "mu", "J_n", "J_t", "spin_after", "contact_duration", "x_a", "x_c",
+                  "tan_alpha_lattice", "energy_error", "edge_margin", "wall_time_s")
+
+
+def parse_angles(text: str) -> list[float]:
+    """``"0,30,45"`` or ``"START:STOP:N"`` (N evenly spaced angles, both ends included)."""
+    try:
+        if ":" in text:
+            start, stop, n = text.split(":")
+            n = int(n)
+            if n < 1:
+                raise ValueError
+            angles = list(np.linspace(float(start), float(stop), n)) if n > 1 else [float(start)]
+        else:
+            angles = [float(a) for a in text.split(",") if a.strip()]
+    except ValueError:
+        raise ValueError(f"angles must be a list like 0,30,45 or START:STOP:N, got {text!r}")
+    if not angles:
+        raise ValueError("angles must name at least one angle")
+    for a in angles:
+        if not (np.isfinite(a) and 0.0 <= a < 90.0):
+            raise ValueError(f"angles must be in [0, 90) degrees, got {a}")
+    return [round(float(a), 9) for a in angles]
+
+
+def sweep_tasks(preset_name, angles, samples, seed, **numerics) -> list[Task]:
+    return [Task(preset=preset_name, seed=sample_seed(seed, a, s), angle_deg=a, sample=s,
+                 **numerics)
+            for a in angles for s in range(samples)]
+
+
+def summarise(rows) -> list[dict]:
+    """Mean, sd and count per angle over the finished, separated impacts."""
+    out = []
+    for angle in sorted({r["task_angle_deg"] for r in rows}):
+        g = [r for r in rows if r["task_angle_deg"] == angle]
+        ok = [r for r in g if r.get("status") == "ok" and r.get("separated")]
+        entry = {"angle_deg": angle, "psi1": float(np.tan(np.radians(angle))), "count": len(ok),
+                 "not_separated": sum(1 for r in g if r.get("status") == "ok"
+                                      and not r.get("separated")),
+                 "failed": sum(1 for r in g if r.get("status") != "ok")}
+        for f in SUMMARY_FIELDS:
+            v = np.array([r[f] for r in ok if r.get(f) is not None], dtype=float)
+            entry[f"{f}_mean"] = float(v.mean()) if len(v) else None
+            entry[f"{f}_sd"] = float(v.std(ddof=1)) if len(v) > 1 else None
+        out.append(entry)
+    return out
+
+
+def write_outputs(store: Store, rows, directory) -> dict:
+    """Sorted results (CSV, and Parquet when pyarrow is installed) and the per-angle summary."""
+    directory = Path(directory)
+    rows = sorted(rows, key=lambda r: (r["task_angle_deg"], r["task_sample"]))
+    store.write_csv(directory / "results.csv", rows)
+    written = {"csv": str(directory / "results.csv")}
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+        table = pa.table({c: [r.get(c) for r in rows] for c in ROW_COLUMNS})
+        tmp = directory / "results.parquet.tmp"
+        pq.write_table(table, tmp)
+        os.replace(tmp, directory / "results.parquet")
+        written["parquet"] = str(directory / "results.parquet")
+    except ImportError:
+        pass
+    summary = summarise(rows)
+    cols = list(summary[0]) if summary else ["angle_deg"]
+    tmp = directory / "summary.csv.tmp"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(",".join(cols) + "\n")
+        for e in summary:
+            fh.write(",".join("" if e[c] is None else repr(e[c]) for c in cols) + "\n")
+    os.replace(tmp, directory / "summary.csv")
+    written["summary"] = str(directory / "summary.csv")
+    return {"files": written, "summary": summary}
+
+
+def main(args) -> int:
+    from .integrators import scheme
+    from .scene import preset as get_preset
+
+    get_preset(args.preset)                       # validates the name
+    scheme(args.integrator)
+    angles = parse_angles(args.angles)
+    for name in ("samples", "workers"):
+        v = getattr(args, name)
+        if v is not None and v < 1:
+            raise ValueError(f"{name} must be >= 1, got {v}")
+    if args.seed < 0:
+        raise ValueError(f"seed must be >= 0, got {args.seed}")
+    if not (np.isfinite(args.dt) and args.dt > 0):
+        raise ValueError(f"dt must be > 0, got {args.dt}")
+    numerics = dict(dt=args.dt, integrator=args.integrator)
+    if args.speed is not None:
+        if not (np.isfinite(args.speed) and args.speed > 0):
+            raise ValueError(f"speed must be > 0, got {args.speed}")
+        numerics["speed"] = args.speed
+    tasks = sweep_tasks(args.preset, angles, args.samples, args.seed, **numerics)
+    store = Store(args.out, csv_columns=ROW_COLUMNS)
+    have = len(set(store.load()) & {t.key for t in tasks})
+    log.info("%d of %d impacts already in %s", have, len(tasks), args.out)
+    rows = run_tasks(tasks, store, workers=args.workers, progress=True,
+                     desc=f"sweep {args.preset}", scheduler=args.scheduler)
+    out = write_outputs(store, rows, args.out)
+    print(f"sweep   {len(tasks)} impacts ({len(tasks) - have} run now, {have} reused) in "
+          f"{args.out}")
+    for e in out["summary"]:
+        m, sd = e["cor_mean"], e["cor_sd"]
+        print(f"  angle {e['angle_deg']:7.3f}  Psi1 {e['psi1']:7.3f}  n={e['count']:4d}  "
+              f"e = {'n/a' if m is None else f'{m:.4f}'} +- "
+              f"{'n/a' if sd is None else f'{sd:.4f}'}"
+              + (f"  ({e['not_separated']} capped, {e['failed']} failed)"
+                 if e["not_separated"] or e["failed"] else ""))
+    return 0

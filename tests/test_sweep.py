@@ -52,3 +52,68 @@ def test_refused_and_diverged_runs_are_rows_too(tmp_path):
                      Store(tmp_path), workers=1)
     assert [r["status"] for r in rows] == ["refused", "diverged"]
     assert "stability limit" in rows[0]["error"] and "diverged at step" in rows[1]["error"]
+
+
+def _sweep_cmd(out, workers=1):
+    import sys
+    return [sys.executable, "-m", "latticeimpact", "sweep", "--preset", "tiny", "--angles",
+            "0,25,50", "--samples", "2", "--out", str(out), "--dt", "4e-3", "--workers",
+            str(workers)]
+
+
+def _rows(directory):
+    from latticeimpact.sweep import Store
+    rows = Store(directory).load()
+    return {k: {f: v for f, v in r.items() if f != "wall_time_s"} for k, r in rows.items()}
+
+
+def test_sweep_killed_midway_resumes_to_the_uninterrupted_result(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import time
+
+    whole = tmp_path / "whole"
+    subprocess.run(_sweep_cmd(whole), check=True, capture_output=True, timeout=600)
+    cut = tmp_path / "cut"
+    proc = subprocess.Popen(_sweep_cmd(cut), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    jsonl = cut / "results.jsonl"
+    deadline = time.time() + 300
+    while time.time() < deadline:
+        if jsonl.exists() and jsonl.read_text().count("\n") >= 2:
+            break
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)          # no chance to clean up
+    proc.wait()
+    done_before = jsonl.read_text().count("\n")
+    assert 2 <= done_before < 6
+    subprocess.run(_sweep_cmd(cut), check=True, capture_output=True, timeout=600)
+    lines = jsonl.read_text().splitlines()
+    keys = [json.loads(line)["key"] for line in lines]
+    assert len(keys) == len(set(keys)) == 6                 # nothing duplicated or lost
+    assert _rows(cut) == _rows(whole)                        # same numbers, bit for bit
+    csv_lines = (cut / "results.csv").read_text().splitlines()
+    assert len(csv_lines) == 7 and (cut / "summary.csv").exists()
+
+
+def test_dask_cluster_gives_the_local_pool_results(tmp_path):
+    distributed = __import__("pytest").importorskip("distributed")
+    tasks = [Task(preset="tiny", seed=s, angle_deg=a, dt=4e-3) for s, a in ((3, 10.0), (4, 70.0))]
+    local = run_tasks(tasks, Store(tmp_path / "local"), workers=2)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        remote = run_tasks(tasks, Store(tmp_path / "dask"), scheduler=client)
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_time_s"} for r in rows]  # noqa: E731
+    assert strip(local) == strip(remote)
+
+
+def test_parse_angles_and_bad_sweep_input():
+    import pytest
+    from latticeimpact.sweep import parse_angles
+    assert parse_angles("0:60:4") == [0.0, 20.0, 40.0, 60.0]
+    assert parse_angles("0,45.5") == [0.0, 45.5]
+    for bad in ("", "a,b", "0:90:3", "0:10:0", "nan"):
+        with pytest.raises(ValueError, match="angles"):
+            parse_angles(bad)
