@@ -189,32 +189,14 @@ def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.
     top = top[np.argsort(p[0, top])]
     fixed = model.node_dofs(fixed_nodes).ravel()
     free = np.setdiff1d(np.arange(model.ndofs), fixed)
-    lu = splu(model.K[free][:, free].tocsc())
-    pos = -np.ones(model.ndofs, dtype=np.int64)
-    pos[free] = np.arange(len(free))
-    tdofs = model.node_dofs(top)
-    fx, fy = pos[tdofs[:, 0]], pos[tdofs[:, 1]]
-    # influence: displacement (x, y) of every candidate node under a unit nodal force
-    # mu e_x - e_y at each candidate node (the sliding contact's nodal force direction)
-    n = len(top)
-    Gx, Gy = np.empty((n, n)), np.empty((n, n))
-    for start in range(0, n, 64):
-        cols = np.arange(start, min(start + 64, n))
-        rhs = np.zeros((len(free), len(cols)))
-        rhs[fx[cols], np.arange(len(cols))] = mu
-        rhs[fy[cols], np.arange(len(cols))] = -1.0
-        sol = lu.solve(rhs)
-        Gx[:, cols] = sol[fx]
-        Gy[:, cols] = sol[fy]
     xt = p[0, top]
-    dx = np.gradient(xt)          # tributary length of each surface node
+    influence = _influence(model.K, free, model.node_dofs(top), mu)
     setup = time.perf_counter() - t0
-
     t1 = time.perf_counter()
-    sols = {gap: _active_set(Gx, Gy, xt, dx, load, indent, R, E, h, gap, mu)
+    sols = {gap: _active_set(*influence[:2], xt, np.gradient(xt), load, indent, R, E, h, gap, mu)
             for gap in ("linear", "geometric")}
     solve = time.perf_counter() - t1
-
+    lu, fx, fy = influence[2], influence[3], influence[4]
     lin = sols["linear"]
     beta = th.beta_plane_stress(nu)
     t_j = float(th.tan_alpha_johnson(lin.x_a, lin.x_c, mu, beta, R))
@@ -233,13 +215,57 @@ def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.
         johnson_pressure_rel_l2=rel, dofs=int(model.ndofs), solve_time_s=solve,
         setup_time_s=setup, linear=lin, geometric=sols["geometric"])
     if keep_field:
-        f = np.zeros(len(free))
+        f = np.zeros(len(np.setdiff1d(np.arange(model.ndofs), fixed)))
         f[fx] += mu * lin.nodal_force
         f[fy] -= lin.nodal_force
         u = np.zeros(model.ndofs)
         u[free] = lu.solve(f)
         object.__setattr__(result, "field", (model, u))
     return result
+
+
+def _influence(K, free, tdofs, mu):
+    """Factorise ``K_ff`` and return the displacements (x, y) of the candidate nodes under a
+    unit nodal force ``mu e_x - e_y`` at each of them: ``(Gx, Gy, lu, fx, fy)``."""
+    lu = splu(K[free][:, free].tocsc())
+    pos = -np.ones(K.shape[0], dtype=np.int64)
+    pos[free] = np.arange(len(free))
+    fx, fy = pos[tdofs[:, 0]], pos[tdofs[:, 1]]
+    n = len(tdofs)
+    Gx, Gy = np.empty((n, n)), np.empty((n, n))
+    for start in range(0, n, 64):
+        cols = np.arange(start, min(start + 64, n))
+        rhs = np.zeros((len(free), len(cols)))
+        rhs[fx[cols], np.arange(len(cols))] = mu
+        rhs[fy[cols], np.arange(len(cols))] = -1.0
+        sol = lu.solve(rhs)
+        Gx[:, cols] = sol[fx]
+        Gy[:, cols] = sol[fy]
+    return Gx, Gy, lu, fx, fy
+
+
+def lattice_tilt(wall_lattice, ka, mu, load, R=1.0, fixed=("left", "right", "bottom")):
+    """The same quasi-static sliding contact on a random lattice instead of a continuum.
+
+    The wall lattice (top at its maximum y) with its harmonic stiffness at rest
+    (``latticeimpact.statics.stiffness_matrix``) replaces the FEM model; the rigid circle acts
+    on the top-surface particles.  Returns the linear-gap :class:`ContactSolution`.
+    """
+    from latticeimpact.statics import stiffness_matrix
+
+    pts = wall_lattice.points - [0.0, wall_lattice.points[:, 1].max()]
+    K = stiffness_matrix(pts, wall_lattice.bonds, ka)
+    fixed_nodes = wall_lattice.on(*fixed)
+    free = np.setdiff1d(np.arange(2 * wall_lattice.n),
+                        np.concatenate([2 * fixed_nodes, 2 * fixed_nodes + 1]))
+    top = np.setdiff1d(wall_lattice.on("top"), fixed_nodes)
+    top = top[np.argsort(pts[top, 0])]
+    tdofs = np.column_stack([2 * top, 2 * top + 1])
+    Gx, Gy, *_ = _influence(K, free, tdofs, mu)
+    xt = pts[top, 0]
+    h = float(np.diff(xt).mean())
+    E = ka                       # only scales the complementarity test, not the solution
+    return _active_set(Gx, Gy, xt, np.gradient(xt), load, None, R, E, h, "linear", mu)
 
 
 def _active_set(Gx, Gy, xt, dx, load, indent, R, E, h, gap, mu, max_iter=200):

@@ -188,7 +188,9 @@ def fit_mu_toy(psi1, mu, cor, speed, mu_sd=None, R=1.0, c=1.0):
     """Fit Eq. (2) for ``(zeta, eta_rho)``; returns values, 1-sigma errors and the covariance.
 
     The model is linear in ``(zeta, eta_rho)`` inside the absolute value; the fit is weighted by
-    ``mu_sd`` when given.  Starting values are the seed's (0.317, 0.0416).
+    ``mu_sd`` when given.  Starting values are the seed's (0.317, 0.0416).  Because of the
+    absolute value, ``(zeta, eta_rho)`` and ``(-zeta, -eta_rho)`` fit equally well; the branch
+    with ``zeta >= 0`` is returned.
     """
     from scipy.optimize import curve_fit
 
@@ -201,4 +203,6 @@ def fit_mu_toy(psi1, mu, cor, speed, mu_sd=None, R=1.0, c=1.0):
     sigma = None if mu_sd is None else np.maximum(np.asarray(mu_sd, dtype=float), 1e-12)
     popt, pcov = curve_fit(model, psi1, np.asarray(mu, dtype=float), p0=(0.317, 0.0416),
                            sigma=sigma, absolute_sigma=sigma is not None)
+    if popt[0] < 0:
+        popt = -popt                  # same model; the covariance is unchanged
     return popt, np.sqrt(np.diag(pcov)), pcov

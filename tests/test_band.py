@@ -46,3 +46,28 @@ def test_bad_band_input_names_the_parameter():
         body_band(preset("tiny"), "disk", seeds=1)
     with pytest.raises(ValueError, match="grips"):
         band_test(100.0, 1.0, 0, grips="glued")
+
+
+def test_quasi_static_lattice_tilt_agrees_with_the_fem_tilt():
+    """The wall lattice pressed by a sliding rigid circle (same active-set solver on the
+    lattice's stiffness) tilts like the continuum with the lattice's own nu2D and E2D."""
+    from fem_reference.contact import lattice_tilt, solve_tilt
+    from latticeimpact.lattice import rect_lattice
+
+    from .tolerances import LATTICE_TILT_SE
+
+    scene = preset("kuninaka2004")
+    ka = scene.wall.material.ka
+    band = body_band(scene, "wall", seeds=6)
+    load, mu = 0.3, 0.6
+    paired, lengths = [], []
+    for seed in range(12):
+        wall = rect_lattice(2000, 8.0, 2.0, seed)
+        slide = lattice_tilt(wall, ka, mu, load * band["E_mean"])
+        paired.append(slide.tan_alpha - lattice_tilt(wall, ka, 0.0, load * band["E_mean"]).tan_alpha)
+        lengths.append(slide.contact_length)
+    fem = solve_tilt(band["nu_mean"], mu, load=load, block="seed")
+    se = np.std(paired, ddof=1) / np.sqrt(len(paired))
+    assert abs(np.mean(paired) - fem.tan_alpha_linear) < LATTICE_TILT_SE * se
+    assert np.mean(paired) < 0                          # the continuum's sign, not the seed's
+    assert np.mean(lengths) == pytest.approx(fem.contact_length, rel=0.05)

@@ -111,3 +111,7 @@ def test_mu_toy_fit_recovers_its_parameters():
     popt, perr, _ = th.fit_mu_toy(psi1, mu, cor, 0.1)
     np.testing.assert_allclose(popt, [0.317, 0.0416], rtol=1e-6)
     assert np.all(perr < 1e-6)
+    # the mirror branch (-zeta, -eta_rho) is the same model; the zeta >= 0 branch is returned
+    mu_neg = th.mu_toy(psi1, -0.2, -0.05, cor, 0.1)
+    popt, _, _ = th.fit_mu_toy(psi1, mu_neg, cor, 0.1)
+    np.testing.assert_allclose(popt, [0.2, 0.05], rtol=1e-6)

@@ -43,3 +43,8 @@ TILT_CONVERGENCE = 0.01
 # The lattice band test has the FEM protocol's grip bias: full-length / gauge nu with clamped
 # grips at aspect 4 is 0.915 in FEM; the lattice's, over 4 seeds, is within the seed spread.
 BAND_BIAS_ATOL = 0.04
+# Quasi-static lattice tilt against FEM: a lattice contact spans ~12 particles, so one sample's
+# contact ends carry +-h/2 of discreteness, a tilt noise of ~0.03 (measured sd).  Pairing each
+# lattice's mu > 0 tilt with its own mu = 0 tilt removes the disorder offset; over 12 seeds the
+# mean then has a standard error ~0.009, and must lie within 3 of them of the FEM tilt.
+LATTICE_TILT_SE = 3.0

@@ -83,6 +83,19 @@ def _nu_claim(el):
             "regime": "band test, clamped grips, aspect 4, gauge section"}
 
 
+def _tilt_claim(quasi):
+    worst = max(quasi, key=lambda q: q["mu"])
+    toward = worst["lattice"] > 0 and worst["fem_linear"] > 0
+    return {"claim": "friction tilts the wall's surface so that its normal turns toward the "
+                     "incoming disk (tan alpha > 0), as the seed's formula gives",
+            "paper": {"tan_alpha_seed_formula": worst["seed_formula"], "mu": worst["mu"]},
+            "measured": {"lattice_quasi_static": worst["lattice"],
+                         "lattice_se": worst["lattice_se"], "fem": worst["fem_linear"],
+                         "johnson": worst["johnson"]},
+            "verdict": "reproduced" if toward else "not reproduced",
+            "regime": f"quasi-static, load {worst['load_over_E_R']} E R, mu = {worst['mu']}"}
+
+
 def _angle_claims(paper, fit):
     regime = f"v0 = {paper['speed']:g} c (v0/c_wall = {paper['v0_over_c_wall']:.2g})"
     curve = [a for a in paper["curve"] if a["cor"] is not None]
@@ -158,8 +171,14 @@ def _angle_claims(paper, fit):
                    "verdict": ("not reproduced" if rms is None else
                                "reproduced" if sd and rms <= 2 * sd else
                                "partly" if rms <= 0.1 else "not reproduced")})
+    valid_angles = len(curve)
     for c in claims:
         c["regime"] = regime
+        if valid_angles < 3:
+            c["measured"]["note"] = (
+                f"only {valid_angles} of {len(paper['curve'])} angles had impacts whose contact "
+                f"stayed {EDGE_MARGIN_MIN} R away from the wall's fixed sides; at this speed the "
+                "disk slides off the 8R wall, so the claim cannot be tested here")
     return claims
 
 
@@ -265,7 +284,8 @@ means.</p>""")
     out.append('<img src="mu_vs_psi.png" alt="mu against Psi1">')
     out.append("<h2>5. Tilt</h2>")
     for key, t in rep["tilt"].items():
-        out.append(f"<h3>v0 = {t['speed']} c (nu = {t['nu']}, {html.escape(t['nu_source'])})</h3>")
+        out.append(f"<h3>v0 = {t['speed']} c (nu = {t['nu']:.4f}, {html.escape(t['nu_source'])})"
+                   "</h3>")
         out.append(_table(t["points"], [
             ("Psi1", "psi1"), ("lattice", "lattice"), ("sd", "lattice_sd"), ("seed formula", "seed"),
             ("Johnson", "johnson"), ("FEM linear", "fem_linear"),
@@ -279,6 +299,18 @@ elasticity (FEM, and Johnson's solution with the FEM's sign) gives tan &alpha; &
 moves backward, and the surface under the disk slopes down in the sliding direction. The seed's
 formula has the opposite sign and, for small &mu;, about 2/&beta;&sup2; times the magnitude.</p>""")
     out.append('<img src="tilt.png" alt="tilt against Psi1">')
+    out.append("""<h3>Quasi-static: the wall lattice against the FEM</h3><p>The wall lattice is
+pressed by a rigid circle that slides with full slip, and solved statically with the same
+active-set method as the FEM, on the lattice's own stiffness. Each lattice's tilt at &mu; &gt; 0
+is paired with its own tilt at &mu; = 0, which removes that lattice's disorder offset. The FEM
+uses the lattice's &nu;<sub>2D</sub> and E<sub>2D</sub> at the same load.</p>""")
+    out.append(_table(rep["tilt_quasi_static"], [
+        ("mu", "mu"), ("load (E R)", "load_over_E_R"), ("seeds", "seeds"),
+        ("lattice", "lattice"), ("sd", "lattice_sd"), ("se", "lattice_se"),
+        ("FEM linear", "fem_linear"), ("FEM geometric", "fem_geometric"),
+        ("Johnson", "johnson"), ("seed formula", "seed_formula"),
+        ("lattice/FEM", "lattice_over_fem"), ("contact length lattice", "lattice_contact_length"),
+        ("contact length FEM", "fem_contact_length")]))
     nr = rep["normal_regime"]
     out.append("<h2>6. Normal-impact regime</h2>")
     out.append(_table(nr["points"], [("v0 (c)", "task_speed"), ("v0/c_wall", "v0_over_c_wall"),
@@ -357,6 +389,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     mu_fit = seed_fig4.analyse(fig2)
     t_tilt = time.perf_counter()
     tilts = tilt.analyse(fig2, el["E_wall"])
+    quasi = tilt.quasi_static(prof.preset, el["E_wall"], el["nu_wall"], prof.band_seeds)
     section_time["tilt (FEM solves)"] = time.perf_counter() - t_tilt
     regime = normal_regime.analyse([by_key[t.key] for t in sections["normal_regime"]])
     wp = work_precision.analyse(prof, [by_key[t.key] for t in sections["work_precision"]])
@@ -382,9 +415,10 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
                 "rc_over_l_wall", "n_disk", "n_wall")},
             "section_time_s": section_time,
         },
-        "elastic": el, "cor_vs_psi": fig2, "mu_fit": mu_fit, "tilt": tilts, "normal_regime": regime,
+        "elastic": el, "cor_vs_psi": fig2, "mu_fit": mu_fit, "tilt": tilts,
+        "tilt_quasi_static": quasi, "normal_regime": regime,
         "work_precision": wp, "hard_cases": hard_res,
-        "claims": [_nu_claim(el)] + _claims(fig2, mu_fit, regime),
+        "claims": [_nu_claim(el), _tilt_claim(quasi)] + _claims(fig2, mu_fit, regime),
     }
     rep["wall_time_s"] = time.perf_counter() - t0
     (out / "report.json").write_text(json.dumps(rep, indent=1, default=float) + "\n")

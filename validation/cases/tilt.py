@@ -47,6 +47,7 @@ def analyse(fig2, E_wall):
 def figure(tilt, fig2, path):
     plt = style()
     fig, ax = plt.subplots()
+    first = True
     for key, t in tilt.items():
         p = t["points"]
         if not p:
@@ -56,15 +57,55 @@ def figure(tilt, fig2, path):
                            fmt="o", ms=4,
                            label=f"lattice, $v_0/c_{{wall}}$ = {fig2[key]['v0_over_c_wall']:.2g}")
         col = line[0].get_color()
-        ax.plot(psi, [q["seed"] for q in p], "-", color=col, lw=1, label="seed formula")
-        ax.plot(psi, [q["johnson"] for q in p], "--", color=col, lw=1, label="Johnson")
+        ax.plot(psi, [q["seed"] for q in p], "-", color=col, lw=1,
+                label="seed formula" if first else None)
+        ax.plot(psi, [q["johnson"] for q in p], "--", color=col, lw=1,
+                label="Johnson" if first else None)
         fem = [(q["psi1"], q["fem_linear"]) for q in p if q.get("fem_linear") is not None]
         if fem:
             x, y = np.array(fem).T
-            ax.plot(x, y, "^", color=col, mfc="none", ms=6, label="FEM (seed wall), same load")
+            ax.plot(x, y, "^", color=col, mfc="none", ms=6,
+                    label="FEM (seed wall), same load" if first else None)
+        first = False
     ax.axhline(0, color="k", lw=0.6)
     ax.set_xlabel(r"$\Psi_1 = \tan\gamma$")
     ax.set_ylabel(r"$\tan\alpha$ at maximum normal force")
     ax.legend()
     fig.savefig(path)
     plt.close(fig)
+
+
+def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6)):
+    """The wall lattice pressed by a sliding rigid circle, solved statically with the FEM's
+    active-set method on the lattice's own stiffness, against the FEM (same nu2D, E2D, load)
+    and the theory.  Each seed's tilt at mu > 0 is paired with its own tilt at mu = 0, which
+    removes the disorder offset of that lattice."""
+    from fem_reference import theory as th
+    from fem_reference.contact import lattice_tilt
+    from latticeimpact import preset
+    from latticeimpact.lattice import rect_lattice
+
+    scene = preset(preset_name)
+    w = scene.wall
+    out = []
+    for mu in mus:
+        paired, lengths = [], []
+        for seed in range(seeds):
+            lat = rect_lattice(w.n, w.width, w.height, seed, w.min_distance)
+            slide = lattice_tilt(lat, w.material.ka, mu, load * E_wall)
+            still = lattice_tilt(lat, w.material.ka, 0.0, load * E_wall)
+            paired.append(slide.tan_alpha - still.tan_alpha)
+            lengths.append(slide.contact_length)
+        fem = solve_tilt(nu, mu, load=load, block="seed")
+        mean, sd = float(np.mean(paired)), float(np.std(paired, ddof=1))
+        out.append({
+            "mu": mu, "load_over_E_R": load, "seeds": seeds,
+            "lattice": mean, "lattice_sd": sd, "lattice_se": sd / np.sqrt(seeds),
+            "fem_linear": fem.tan_alpha_linear, "fem_geometric": fem.tan_alpha_geometric,
+            "johnson": fem.tan_alpha_johnson,
+            "seed_formula": float(th.tan_alpha_seed(fem.x_a, fem.x_c, mu, nu)),
+            "lattice_over_fem": mean / fem.tan_alpha_linear,
+            "lattice_contact_length": float(np.mean(lengths)),
+            "fem_contact_length": fem.contact_length,
+        })
+    return out
