@@ -259,7 +259,8 @@ CONTACT_CORE = 0.5                 # r / l_ref at which the pair force equals k_
 GAP = 1.05                         # gap / rc
 
 
-def preset(name: str, seed: int = 0, **changes) -> Scene:
+def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
+           **changes) -> Scene:
     """A named scene.
 
     ``kuninaka2004`` is the seed paper's scene: a 400-particle disk of radius R = 1 on a
@@ -277,14 +278,18 @@ def preset(name: str, seed: int = 0, **changes) -> Scene:
     ``e^-10`` of the core force), and ``A`` such that the pair force at ``r = l_ref / 2`` equals
     ``k_a,disk l_ref``: a hard core at half a spacing, so that a surface particle cannot slip
     between two neighbours of the other surface.  ``gap = 1.05 rc``.
+
+    ``wall_ratio`` sets ``k_a,wall / k_a,disk`` (the seed: 1e-2); ``changes`` go to
+    :meth:`Scene.replaced`.
     """
     if name not in PRESET_SIZES:
         raise ValueError(f"unknown preset {name!r}; choose one of {', '.join(PRESET_SIZES)}")
     n_disk, n_wall = PRESET_SIZES[name]
     l_ref = disk_lattice(n_disk, 1.0, REFERENCE_SEED).mean_bond_length
     ka = 1.0 / l_ref**2
+    check_positive("wall_ratio", wall_ratio)
     disk_mat = Material(ka=ka, kb=QUARTIC_RATIO * ka)
-    wall_mat = Material(ka=WALL_TO_DISK_STIFFNESS * ka, kb=QUARTIC_RATIO * WALL_TO_DISK_STIFFNESS * ka)
+    wall_mat = Material(ka=wall_ratio * ka, kb=QUARTIC_RATIO * wall_ratio * ka)
     lam = CONTACT_LAMBDA * l_ref
     A = ka * l_ref * lam * math.exp(CONTACT_CORE * l_ref / lam)
     contact = Contact(A=A, lam=lam, rc=CONTACT_CUTOFF * l_ref)

@@ -232,6 +232,9 @@ def _result_columns():
 
 
 ROW_COLUMNS = _result_columns()
+EDGE_MARGIN_WARNING = 1.0
+"""Impacts whose contact came closer than this (R) to the wall's fixed sides are counted as
+``edge_limited`` in the summary: they measure the wall's edge as much as the impact."""
 SUMMARY_FIELDS = ("cor", "mu", "J_n", "J_t", "spin_after", "contact_duration", "x_a", "x_c",
                   "tan_alpha_lattice", "energy_error", "edge_margin", "wall_time_s")
 
@@ -272,7 +275,9 @@ def summarise(rows) -> list[dict]:
         entry = {"angle_deg": angle, "psi1": float(np.tan(np.radians(angle))), "count": len(ok),
                  "not_separated": sum(1 for r in g if r.get("status") == "ok"
                                       and not r.get("separated")),
-                 "failed": sum(1 for r in g if r.get("status") != "ok")}
+                 "failed": sum(1 for r in g if r.get("status") != "ok"),
+                 "edge_limited": sum(1 for r in ok if r.get("edge_margin") is not None
+                                     and r["edge_margin"] < EDGE_MARGIN_WARNING)}
         for f in SUMMARY_FIELDS:
             v = np.array([r[f] for r in ok if r.get(f) is not None], dtype=float)
             entry[f"{f}_mean"] = float(v.mean()) if len(v) else None
@@ -344,5 +349,9 @@ def main(args) -> int:
               f"e = {'n/a' if m is None else f'{m:.4f}'} +- "
               f"{'n/a' if sd is None else f'{sd:.4f}'}"
               + (f"  ({e['not_separated']} capped, {e['failed']} failed)"
-                 if e["not_separated"] or e["failed"] else ""))
+                 if e["not_separated"] or e["failed"] else "")
+              + (f"  [{e['edge_limited']} edge-limited]" if e["edge_limited"] else ""))
+    if any(e["edge_limited"] for e in out["summary"]):
+        print(f"warning: edge-limited impacts came within {EDGE_MARGIN_WARNING:g} R of the "
+              "wall's fixed sides; the wall is too narrow for them (see edge_margin)")
     return 0

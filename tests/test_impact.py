@@ -157,3 +157,12 @@ def test_scene_is_immutable_and_hashable(tiny):
     assert hash(tiny) == hash(preset("tiny"))
     assert tiny.replaced(seed=3).seeds == Seeds.from_int(3)
     assert tiny.replaced(seed=3) != tiny
+
+
+def test_wall_ratio_sets_the_stiffness_ratio_and_is_checked():
+    s = preset("tiny", wall_ratio=0.1)
+    assert s.wall.material.ka / s.disk.material.ka == pytest.approx(0.1)
+    assert s.wall.material.kb / s.wall.material.ka == pytest.approx(1e-3)
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="wall_ratio"):
+            preset("tiny", wall_ratio=bad)

@@ -28,6 +28,7 @@ class Profile:
     wp_dts: tuple
     wp_reference_dt: float
     band_seeds: int = 10
+    wall_ratios: tuple = (1e-2, 3e-2, 1e-1, 3e-1)
     sweep_seed: int = 2004
 
     @property

@@ -317,6 +317,10 @@ uses the lattice's &nu;<sub>2D</sub> and E<sub>2D</sub> at the same load.</p>"""
                                      ("e(0)", "cor"), ("sd", "cor_sd"), ("n", "count"),
                                      ("penetration (R)", "penetration_max"),
                                      ("contact (R/c)", "contact_duration")]))
+    out.append(_table(nr["stiffness"]["points"], [
+        ("k_wall/k_disk", "k_wall_over_k_disk"), ("v0/c_wall", "v0_over_c_wall"),
+        ("e(0)", "cor"), ("sd", "cor_sd"), ("n", "count"), ("penetration (R)", "penetration_max"),
+        ("contact (R/c)", "contact_duration")]))
     out.append(f"<p>e(0) = 0.95 is reached at v0/c_wall = "
                f"{_fmt(nr['v0_over_c_wall_at_paper_e'])} (interpolated; '–' = not within the "
                "measured range).</p>")
@@ -367,7 +371,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
 
     sections = {
         "cor_vs_psi": [t for v in prof.speeds for t in angle_tasks(prof, v)],
-        "normal_regime": normal_regime.tasks(prof),
+        "normal_regime": normal_regime.tasks(prof) + normal_regime.stiffness_tasks(prof),
         "work_precision": work_precision.tasks(prof),
     }
     hard = hard_cases.scenarios()
@@ -391,7 +395,9 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     tilts = tilt.analyse(fig2, el["E_wall"])
     quasi = tilt.quasi_static(prof.preset, el["E_wall"], el["nu_wall"], prof.band_seeds)
     section_time["tilt (FEM solves)"] = time.perf_counter() - t_tilt
-    regime = normal_regime.analyse([by_key[t.key] for t in sections["normal_regime"]])
+    regime = normal_regime.analyse([by_key[t.key] for t in normal_regime.tasks(prof)])
+    regime["stiffness"] = normal_regime.analyse_stiffness(
+        [by_key[t.key] for t in normal_regime.stiffness_tasks(prof)])
     wp = work_precision.analyse(prof, [by_key[t.key] for t in sections["work_precision"]])
     hard_res = hard_cases.analyse([(n, by_key[t.key]) for n, t in hard])
 
@@ -399,7 +405,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     seed_fig2.figure(fig2, out / "cor_vs_psi.png")
     seed_fig4.figure(fig2, mu_fit, out / "mu_vs_psi.png")
     tilt.figure(tilts, fig2, out / "tilt.png")
-    normal_regime.figure(regime, out / "normal_regime.png")
+    normal_regime.figure(regime, out / "normal_regime.png", regime["stiffness"])
     work_precision.figure(wp, out / "work_precision.png")
     work_precision.history_figure(work_precision.energy_histories(prof),
                                   out / "energy_history.png")

@@ -15,6 +15,20 @@ def tasks(profile):
             for v in profile.regime_speeds for s in range(profile.regime_samples)]
 
 
+def stiffness_tasks(profile):
+    """e(0) against k_wall/k_disk at the paper's speed (the seed's ratio is 1e-2)."""
+    return [Task(preset=profile.preset, seed=sample_seed(profile.sweep_seed, 0.0, s),
+                 angle_deg=0.0, speed=PAPER["speed"], sample=s,
+                 changes=(() if r == 1e-2 else (("wall_ratio", r),)))
+            for r in profile.wall_ratios for s in range(profile.regime_samples)]
+
+
+def analyse_stiffness(rows):
+    agg = aggregate(rows, ("cor", "v0_over_c_wall", "k_wall_over_k_disk", "penetration_max",
+                           "contact_duration"), by="k_wall_over_k_disk")
+    return {"points": agg}
+
+
 def analyse(rows):
     agg = aggregate(rows, ("cor", "v0_over_c_wall", "k_wall_over_k_disk", "contact_duration",
                            "penetration_max", "wall_time_s"), by="task_speed")
@@ -30,12 +44,29 @@ def analyse(rows):
                                      None)}
 
 
-def figure(res, path):
+def figure(res, path, stiffness=None):
     plt = style()
-    fig, ax = plt.subplots()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    ax = axes[0]
     p = [a for a in res["points"] if a["cor"] is not None]
     ax.errorbar([a["v0_over_c_wall"] for a in p], [a["cor"] for a in p],
-                yerr=[a["cor_sd"] or 0 for a in p], fmt="o-", ms=4, label="lattice, $\\gamma$ = 0")
+                yerr=[a["cor_sd"] or 0 for a in p], fmt="o-", ms=4,
+                label="lattice, $\\gamma$ = 0, speed varied")
+    if stiffness:
+        q = [a for a in stiffness["points"] if a["cor"] is not None]
+        ax.errorbar([a["v0_over_c_wall"] for a in q], [a["cor"] for a in q],
+                    yerr=[a["cor_sd"] or 0 for a in q], fmt="s--", ms=4,
+                    label="lattice, $v_0$ = 0.1 c, $k_{wall}$ varied")
+        axes[1].errorbar([a["k_wall_over_k_disk"] for a in q], [a["cor"] for a in q],
+                         yerr=[a["cor_sd"] or 0 for a in q], fmt="s-", ms=4,
+                         label="lattice, $\\gamma$ = 0, $v_0$ = 0.1 c")
+    axes[1].axhline(PAPER["e_normal"], color="gray", ls=":", label="paper's $e^\\alpha$ = 0.95")
+    axes[1].axvline(1e-2, color="gray", lw=0.6, ls="--", label="seed's ratio")
+    axes[1].set_xscale("log")
+    axes[1].set_xlabel(r"$k_{wall} / k_{disk}$")
+    axes[1].set_ylabel(r"$e(\gamma = 0)$")
+    axes[1].set_ylim(0, 1.05)
+    axes[1].legend()
     ax.axhline(PAPER["e_normal"], color="gray", ls=":", label="paper's $e^\\alpha$ = 0.95")
     if res["v0_over_c_wall_at_paper_e"]:
         ax.axvline(res["v0_over_c_wall_at_paper_e"], color="gray", lw=0.6)
