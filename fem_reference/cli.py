@@ -5,11 +5,9 @@ Bad input exits with code 2 and one line naming the parameter.
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 
-from latticeimpact.cli import EXIT_BAD_INPUT, _Parser
+from latticeimpact.cli import OneLineParser, dispatch
 
 from .band import band_fem
 from .contact import BLOCKS, solve_tilt
@@ -49,9 +47,9 @@ def _band(args):
 
 
 def build_parser():
-    parser = _Parser(prog="python -m fem_reference",
+    parser = OneLineParser(prog="python -m fem_reference",
                      description="Continuum (plane-stress FEM) reference for latticeimpact.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     t = sub.add_parser("tilt", help="sliding contact of a rigid circle: contact ends and tilt")
     t.add_argument("--nu", type=float, required=True, help="2D Poisson ratio in (-1, 1)")
     t.add_argument("--mu", type=float, required=True, help="friction coefficient >= 0")
@@ -74,10 +72,4 @@ def build_parser():
 
 
 def main(argv=None):
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except ValueError as exc:
-        sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
-        return EXIT_BAD_INPUT
+    return dispatch(build_parser(), argv)

@@ -19,7 +19,7 @@ EXIT_BAD_INPUT = 2
 EXIT_DIVERGED = 3
 
 
-class _Parser(argparse.ArgumentParser):
+class OneLineParser(argparse.ArgumentParser):
     """An argparse parser whose errors are one line, with exit code 2."""
 
     def error(self, message):
@@ -109,9 +109,9 @@ def _sweep(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="python -m latticeimpact",
+    parser = OneLineParser(prog="python -m latticeimpact",
                      description="Random-lattice simulation of an inelastic oblique impact.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     p = sub.add_parser("impact", help="simulate one impact and measure it")
     p.add_argument("--preset", default="kuninaka2004", metavar="NAME",
                    help=f"scene preset: {', '.join(PRESET_SIZES)} (default kuninaka2004)")
@@ -164,9 +164,10 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
+def dispatch(parser, argv=None) -> int:
+    """Parse ``argv`` and run the chosen subcommand; bad input (ValueError) and divergence
+    become one line on stderr and exit codes 2 and 3.  Shared by both packages' CLIs."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return args.func(args)
@@ -176,3 +177,7 @@ def main(argv=None) -> int:
     except DivergenceError as exc:
         sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
         return EXIT_DIVERGED
+
+
+def main(argv=None) -> int:
+    return dispatch(build_parser(), argv)

@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from latticeimpact import build_system, evaluate, preset
+from latticeimpact.bench import pressed_configuration
 from latticeimpact.scene import Material
 
 from .tolerances import FD_RTOL, FD_STEP, NEWTON_ATOL
@@ -19,12 +20,7 @@ def _energy(system, pos):
 
 def _pressed(system, depth, jitter, seed):
     """The disk lowered until its bottom is ``depth`` below the contact cutoff, plus noise."""
-    scene = system.scene
-    pos = system.pos0.copy()
-    pos[: system.nd, 1] -= scene.impact.gap - scene.contact.rc * (1.0 - depth)
-    rng = np.random.default_rng(seed)
-    pos[system.mobile] += jitter * system.disk.spacing * rng.normal(size=(len(system.mobile), 2))
-    return pos
+    return pressed_configuration(system, depth=depth, jitter=jitter, seed=seed)
 
 
 @given(seed=st.integers(0, 10_000), depth=st.floats(0.0, 0.6), jitter=st.floats(0.0, 0.05))
