@@ -69,10 +69,6 @@ class System:
     def disk_mass(self) -> float:
         return float(self.mass[: self.nd].sum())
 
-    def disk_com(self, pos: np.ndarray) -> np.ndarray:
-        m = self.mass[: self.nd, None]
-        return (m * pos[: self.nd]).sum(axis=0) / m.sum()
-
     @property
     def kinetic_energy0(self) -> float:
         return float(0.5 * (self.mass[:, None] * self.vel0**2).sum())
