@@ -47,3 +47,18 @@ def test_claims_not_reproduced_when_the_data_fall():
     assert claims["the COR grows with Psi1 = tan(gamma)"] == "not reproduced"
     assert claims["the COR exceeds 1 at oblique incidence"] == "not reproduced"
     assert claims["normal-impact COR e(0) = 0.95 at v0 = 0.1 c"] == "not reproduced"
+
+
+def test_contact_scan_keeps_the_core_force_when_lambda_changes():
+    from latticeimpact import preset
+    from validation.cases.contact_law import _variants
+
+    base = preset("tiny")
+    ell = base.contact.lam / 0.1
+    core = base.disk.material.ka * ell           # the preset's pair force at r = l/2
+    for name, ch in _variants("tiny"):
+        if "lam" in ch:
+            force = ch["A"] / ch["lam"] * math.exp(-0.5 * ell / ch["lam"])
+            assert math.isclose(force, core, rel_tol=1e-12), name
+        if "rc" in ch:
+            assert ch["gap"] > ch["rc"]

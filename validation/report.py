@@ -23,7 +23,7 @@ import numpy as np
 
 from latticeimpact.sweep import Store, run_tasks
 
-from .cases import (elastic, hard_cases, normal_regime, seed_fig2, seed_fig4, tilt,
+from .cases import (contact_law, elastic, hard_cases, normal_regime, seed_fig2, seed_fig4, tilt,
                     work_precision)
 from .cases.common import EDGE_MARGIN_MIN, PAPER, angle_tasks
 from .profiles import profile as get_profile
@@ -346,6 +346,15 @@ uses the lattice's &nu;<sub>2D</sub> and E<sub>2D</sub> at the same load.</p>"""
                                           ("energy error", "energy_error"), ("e", "cor"),
                                           ("edge margin (R)", "edge_margin"),
                                           ("time (s)", "wall_time_s"), ("message", "message")]))
+    out.append(f"""<h3>The contact law</h3><p>e(0) on the preset at v0 = {contact_law.SPEED} c
+(v0/c_wall = 0.1, a deterministic regime), &Delta;t = {contact_law.DT}, with one contact parameter
+changed at a time.</p>""")
+    out.append(_table(rep["contact_law"], [("variant", "variant"), ("e(0)", "cor"),
+                                           ("e - e(defaults)", "delta_cor"),
+                                           ("contact (R/c)", "contact_duration"),
+                                           ("x_c - x_a (R)", "x_c_minus_x_a"),
+                                           ("energy error", "energy_error"), ("status", "status"),
+                                           ("message", "message")]))
     out.append("<h2>9. Conclusions</h2><table><tr><th>claim</th><th>regime</th><th>paper</th>"
                "<th>measured</th><th>verdict</th></tr>")
     for c in rep["claims"]:
@@ -376,6 +385,8 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     }
     hard = hard_cases.scenarios()
     sections["hard_cases"] = [t for _, t in hard]
+    contact_scan = contact_law.tasks(prof)
+    sections["contact_law"] = [t for _, t in contact_scan]
     everything = [t for ts in sections.values() for t in ts]
     rows = run_tasks(everything, store, workers=workers, progress=progress,
                      desc=f"report ({prof.name})")
@@ -400,6 +411,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
         [by_key[t.key] for t in normal_regime.stiffness_tasks(prof)])
     wp = work_precision.analyse(prof, [by_key[t.key] for t in sections["work_precision"]])
     hard_res = hard_cases.analyse([(n, by_key[t.key]) for n, t in hard])
+    contact_res = contact_law.analyse([(n, by_key[t.key]) for n, t in contact_scan])
 
     elastic.figure(el, out / "elastic.png")
     seed_fig2.figure(fig2, out / "cor_vs_psi.png")
@@ -423,7 +435,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
         },
         "elastic": el, "cor_vs_psi": fig2, "mu_fit": mu_fit, "tilt": tilts,
         "tilt_quasi_static": quasi, "normal_regime": regime,
-        "work_precision": wp, "hard_cases": hard_res,
+        "work_precision": wp, "hard_cases": hard_res, "contact_law": contact_res,
         "claims": [_nu_claim(el), _tilt_claim(quasi)] + _claims(fig2, mu_fit, regime),
     }
     rep["wall_time_s"] = time.perf_counter() - t0

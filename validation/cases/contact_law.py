@@ -1,0 +1,54 @@
+"""How the COR depends on the contact law's A, lambda and rc (physics.md §2).
+
+The scan runs where a single impact is deterministic (v0/c_wall = 0.1, normal incidence),
+so that differences are the contact's and not chaos; one parameter moves at a time, about the
+preset's defaults (lambda = 0.1 l, rc = 1.5 l, A with a pair force of k_a l at r = l/2).
+"""
+
+from __future__ import annotations
+
+import math
+
+from latticeimpact import preset
+from latticeimpact.scene import CONTACT_CORE, GAP
+from latticeimpact.sweep import Task
+
+SPEED = 0.01
+DT = 4e-3
+
+
+def _variants(preset_name):
+    base = preset(preset_name)
+    c = base.contact
+    ell = c.lam / 0.1
+    ka = base.disk.material.ka
+    out = [("defaults", {})]
+    for lam_l in (0.05, 0.2):                        # same core force at l/2, other decay
+        lam = lam_l * ell
+        out.append((f"lambda = {lam_l:g} l", {
+            "lam": lam, "A": ka * ell * lam * math.exp(CONTACT_CORE * ell / lam)}))
+    for rc_l in (1.2, 2.0):
+        out.append((f"rc = {rc_l:g} l", {"rc": rc_l * ell, "gap": GAP * rc_l * ell}))
+    for factor in (0.1, 10.0):
+        out.append((f"A x {factor:g}", {"A": c.A * factor}))
+    return out
+
+
+def tasks(profile):
+    return [(name, Task(preset=profile.preset, seed=0, angle_deg=0.0, speed=SPEED, dt=DT,
+                        changes=tuple(sorted(ch.items()))))
+            for name, ch in _variants(profile.preset)]
+
+
+def analyse(named_rows):
+    base = next(r for n, r in named_rows if n == "defaults")
+    out = []
+    for name, r in named_rows:
+        ok = r.get("status") == "ok" and r.get("separated")
+        out.append({"variant": name, "status": r.get("status"), "cor": r.get("cor"),
+                    "delta_cor": (r["cor"] - base["cor"]) if ok and base.get("cor") else None,
+                    "contact_duration": r.get("contact_duration"),
+                    "x_c_minus_x_a": (r["x_c"] - r["x_a"]) if ok and r.get("x_a") is not None
+                    else None,
+                    "energy_error": r.get("energy_error"), "message": r.get("error")})
+    return out
