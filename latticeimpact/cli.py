@@ -1,7 +1,8 @@
 """Command line: ``python -m latticeimpact impact ...``.
 
 Bad input exits with code 2 and one line naming the parameter and its allowed range; a run
-that diverges exits with code 3 and one line naming the step and the likely cause.
+that diverges exits with code 3 and one line naming the step and the likely cause; a Dask
+cluster that cannot be reached or fails exits with code 4 and one line.
 """
 
 from __future__ import annotations
@@ -14,9 +15,11 @@ import sys
 from .integrators import SCHEMES
 from .scene import PRESET_SIZES, preset
 from .simulate import DivergenceError, Numerics, run_impact
+from .sweep import ClusterError
 
 EXIT_BAD_INPUT = 2
 EXIT_DIVERGED = 3
+EXIT_CLUSTER = 4
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -177,6 +180,9 @@ def dispatch(parser, argv=None) -> int:
     except DivergenceError as exc:
         sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
         return EXIT_DIVERGED
+    except ClusterError as exc:
+        sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
+        return EXIT_CLUSTER
 
 
 def main(argv=None) -> int:

@@ -163,15 +163,37 @@ def _initialise_worker():
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 
+class ClusterError(RuntimeError):
+    """The Dask cluster could not be reached or could not run the tasks."""
+
+
+CONNECT_TIMEOUT_S = 10
+
+
 def _finished(todo, workers, scheduler):
     """Yield the row of every task in ``todo`` as it finishes."""
     if scheduler is not None:
-        from distributed import Client, as_completed as dask_completed
-        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+        try:
+            from distributed import Client, as_completed as dask_completed
+        except ImportError as exc:
+            raise ClusterError("--scheduler needs dask.distributed: install the 'dist' extra "
+                               "(pip install 'latticeimpact[dist]')") from exc
+        hint = ("latticeimpact (with its 'dist' extra) must be installed on the scheduler and "
+                "on every worker")
+        try:
+            client = (scheduler if isinstance(scheduler, Client)
+                      else Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s"))
+        except (OSError, TimeoutError) as exc:
+            text = " ".join(str(exc).split())
+            raise ClusterError(f"cannot reach the Dask scheduler at {scheduler}: {text}") from exc
         try:
             futures = client.map(run_task, todo, pure=False)
             for fut in dask_completed(futures):
                 yield fut.result()
+        except Exception as exc:              # noqa: BLE001 (a remote failure of any kind)
+            text = " ".join(str(exc).split())      # one line, whatever Dask says
+            raise ClusterError(f"the Dask cluster failed to run an impact: "
+                               f"{type(exc).__name__}: {text}; {hint}") from exc
         finally:
             if client is not scheduler:
                 client.close()

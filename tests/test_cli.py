@@ -105,3 +105,12 @@ def test_fem_bad_input_exits_2_with_one_line(args, name):
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and name in lines[0] and "Traceback" not in p.stderr
+
+
+def test_unreachable_dask_scheduler_exits_4_with_one_line(tmp_path):
+    pytest.importorskip("distributed")
+    p = _run("sweep", "--preset", "tiny", "--angles", "0", "--samples", "1", "--out",
+             str(tmp_path / "s"), "--scheduler", "tcp://127.0.0.1:9")
+    assert p.returncode == 4
+    lines = p.stderr.strip().splitlines()
+    assert "cannot reach the Dask scheduler" in lines[-1] and "Traceback" not in p.stderr
