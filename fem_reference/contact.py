@@ -215,7 +215,7 @@ def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.
         johnson_pressure_rel_l2=rel, dofs=int(model.ndofs), solve_time_s=solve,
         setup_time_s=setup, linear=lin, geometric=sols["geometric"])
     if keep_field:
-        f = np.zeros(len(np.setdiff1d(np.arange(model.ndofs), fixed)))
+        f = np.zeros(len(free))
         f[fx] += mu * lin.nodal_force
         f[fy] -= lin.nodal_force
         u = np.zeros(model.ndofs)

@@ -242,7 +242,6 @@ def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
 def _result_columns():
     from dataclasses import fields as dc_fields
 
-    from .kernels import COLUMNS  # noqa: F401  (keeps the import graph explicit)
     from .simulate import ImpactResult
 
     names = [f.name for f in dc_fields(ImpactResult) if f.name not in ("history", "frames",

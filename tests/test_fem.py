@@ -1,7 +1,5 @@
 """The continuum reference: analytic checks, Johnson, convergence, band tests, bad input."""
 
-import math
-
 import numpy as np
 import pytest
 from scipy.sparse.linalg import spsolve

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from latticeimpact import build_system, evaluate, preset
+from latticeimpact import build_system, evaluate
 from latticeimpact.bench import pressed_configuration
 from latticeimpact.scene import Material
 

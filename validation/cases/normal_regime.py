@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from latticeimpact.sweep import Task, sample_seed
 
 from .common import PAPER, aggregate, style
