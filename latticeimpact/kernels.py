@@ -5,7 +5,7 @@ Kernels see raw contiguous arrays only.  Layout, stated once:
 - ``pos, vel, frc``: (n, 2) float64, disk particles first (``0 .. nd-1``), then the wall;
 - ``inv_mass``: (n,) float64; the integrated (mobile) particles are ``0 .. n_mobile-1``, the
   fixed ones follow and are never touched by a drift or a kick;
-- bonds: ``bi, bj`` (nb,) int64, ``rest`` (nb,) float64, the disk's bonds first
+- bonds: ``bi, bj`` (nb,) uint32, ``rest`` (nb,) float64, the disk's bonds first
   (``0 .. nbd-1``), one material per body ``mats = (ka_d, kb_d, ka_w, kb_w)``; bonds between
   two fixed particles are not in the list;
 - contact: ``surf_d`` (disk surface, global indices), ``surf_w`` (wall contact surface, global
@@ -37,29 +37,47 @@ RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED = 0, 1, 2, 3
 
 
 @kernel
+def _bond_force(pos, i, j, rest, ka, kb, quartic):
+    """Force on ``i`` from the spring to ``j``, and its stretch ``s``."""
+    dx = pos[j, 0] - pos[i, 0]
+    dy = pos[j, 1] - pos[i, 1]
+    r = np.sqrt(dx * dx + dy * dy)
+    s = r - rest
+    if quartic:
+        g = (ka + kb * s * s) * s / r
+    else:
+        g = ka * s / r
+    return g * dx, g * dy, s
+
+
+@kernel
 def _spring_range(pos, frc, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
-    """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy."""
+    """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy.
+
+    The energy sum has a loop of its own: in the force-only loop, which runs at every force
+    evaluation but a record step's, it would cost a fifth of the time.
+    """
     e = 0.0
-    for k in range(lo, hi):
-        i = bi[k]
-        j = bj[k]
-        dx = pos[j, 0] - pos[i, 0]
-        dy = pos[j, 1] - pos[i, 1]
-        r = np.sqrt(dx * dx + dy * dy)
-        s = r - rest[k]
-        if quartic:
-            g = (ka + kb * s * s) * s / r
-        else:
-            g = ka * s / r
-        if want_energy:
+    if want_energy:
+        for k in range(lo, hi):
+            i = bi[k]
+            j = bj[k]
+            fx, fy, s = _bond_force(pos, i, j, rest[k], ka, kb, quartic)
             s2 = s * s
             e += 0.5 * ka * s2 + 0.25 * kb * s2 * s2
-        fx = g * dx
-        fy = g * dy
-        frc[i, 0] += fx
-        frc[i, 1] += fy
-        frc[j, 0] -= fx
-        frc[j, 1] -= fy
+            frc[i, 0] += fx
+            frc[i, 1] += fy
+            frc[j, 0] -= fx
+            frc[j, 1] -= fy
+    else:
+        for k in range(lo, hi):
+            i = bi[k]
+            j = bj[k]
+            fx, fy, s = _bond_force(pos, i, j, rest[k], ka, kb, quartic)
+            frc[i, 0] += fx
+            frc[i, 1] += fy
+            frc[j, 0] -= fx
+            frc[j, 1] -= fy
     return e
 
 
