@@ -75,7 +75,7 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
               progress=False) -> dict:
     """Medians over ``repeats`` of every timing; see the module docstring."""
     system = build_system(preset(preset_name))
-    num = Numerics()
+    num = Numerics().resolved(system)
     pos = pressed_configuration(system)
     frc, scal = np.zeros_like(pos), np.zeros(6)
     nlist, contact = _neighbour_list(system), _contact_tuple(system, num)

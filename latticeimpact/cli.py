@@ -123,7 +123,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, metavar="N", help="lattice seed (>= 0)")
     p.add_argument("--temperature", type=float, metavar="T",
                    help="initial internal temperature, m c^2 (>= 0)")
-    p.add_argument("--dt", type=float, default=1e-3, metavar="DT", help="time step, R/c")
+    p.add_argument("--dt", type=float, metavar="DT",
+                   help="time step, R/c (default: 0.9 of the integrator's stability limit)")
     p.add_argument("--integrator", default="forest-ruth", metavar="NAME",
                    help=f"{' | '.join(SCHEMES)} (default forest-ruth)")
     p.add_argument("--t-max", type=float, metavar="T", help="time cap, R/c")
@@ -161,7 +162,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a Dask distributed scheduler, tcp://host:port (needs the dist extra)")
     w.add_argument("--seed", type=int, default=0, metavar="S", help="sweep seed (>= 0)")
     w.add_argument("--speed", type=float, metavar="V", help="impact speed (default: preset's)")
-    w.add_argument("--dt", type=float, default=1e-3, metavar="DT")
+    w.add_argument("--dt", type=float, metavar="DT",
+                   help="time step, R/c (default: 0.9 of the integrator's stability limit)")
     w.add_argument("--integrator", default="forest-ruth", metavar="NAME")
     w.set_defaults(func=_sweep)
     return parser

@@ -17,6 +17,12 @@ References
 The stability limit of each scheme, in ``omega dt``, is computed here from its own coefficients:
 for ``x'' = -omega^2 x`` one step is a 2x2 map ``M(z)``, ``z = omega dt``, and the scheme is
 stable while ``|tr M| < 2``.  This gives 2 for Verlet, 1.573 for Forest-Ruth, 2.99 for PEFRL.
+
+Default time step: ``dt_fraction`` of that limit at the scene's estimated ``omega_max``
+(:func:`latticeimpact.simulate.dt_limit`).  It is the largest fraction tested by the
+work-precision measurement (``validation/cases/work_precision.py``; numbers in the README)
+that keeps the COR error below 1e-4 against a reference run at 1/30 of PEFRL's limit, and
+runs the preset's sonic impact without divergence.
 """
 
 from __future__ import annotations
@@ -35,6 +41,7 @@ class Scheme:
     order: int
     drift: tuple
     kick: tuple
+    dt_fraction: float = 0.5        # the default dt, as a fraction of the stability limit
 
     def __post_init__(self):
         if len(self.drift) != len(self.kick) + 1:
@@ -96,15 +103,20 @@ _XI, _LAMBDA, _CHI = 0.1786178958448091, -0.2123418310626054, -0.066264582669818
 _Y6 = (0.784513610477560, 0.235573213359357, -1.17767998417887)
 _Y6_W0 = 1.0 - 2.0 * sum(_Y6)
 
+# dt_fraction: measured (see the module docstring).  On kuninaka2004 at v0/c_wall = 0.1 every
+# scheme keeps |e - e_ref| < 1e-6 up to 0.9 of its limit, the largest fraction tested; at the
+# seed's sonic speed all four ran 8 of 8 seeds at 0.9 with energy errors <= 6e-5.
 SCHEMES = {
-    "verlet": Scheme("verlet", 2, *_composition([1.0])),
-    "forest-ruth": Scheme("forest-ruth", 4, *_composition([_THETA, 1.0 - 2.0 * _THETA, _THETA])),
+    "verlet": Scheme("verlet", 2, *_composition([1.0]), dt_fraction=0.9),
+    "forest-ruth": Scheme("forest-ruth", 4, *_composition([_THETA, 1.0 - 2.0 * _THETA, _THETA]),
+                          dt_fraction=0.9),
     "pefrl": Scheme(
         "pefrl", 4,
         drift=(_XI, _CHI, 1.0 - 2.0 * (_CHI + _XI), _CHI, _XI),
-        kick=((1.0 - 2.0 * _LAMBDA) / 2.0, _LAMBDA, _LAMBDA, (1.0 - 2.0 * _LAMBDA) / 2.0)),
+        kick=((1.0 - 2.0 * _LAMBDA) / 2.0, _LAMBDA, _LAMBDA, (1.0 - 2.0 * _LAMBDA) / 2.0),
+        dt_fraction=0.9),
     "yoshida6": Scheme("yoshida6", 6, *_composition(
-        [_Y6[0], _Y6[1], _Y6[2], _Y6_W0, _Y6[2], _Y6[1], _Y6[0]])),
+        [_Y6[0], _Y6[1], _Y6[2], _Y6_W0, _Y6[2], _Y6[1], _Y6[0]]), dt_fraction=0.9),
 }
 
 

@@ -29,7 +29,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -57,8 +57,9 @@ class Numerics:
     Parameters
     ----------
     integrator : ``verlet``, ``forest-ruth``, ``pefrl`` or ``yoshida6``
-    dt : time step, R/c; refused beyond the scheme's stability limit at the scene's
-        ``omega_max`` unless ``allow_unstable``
+    dt : time step, R/c; ``None`` (default) = the scheme's ``dt_fraction`` of its stability
+        limit at the scene's estimated ``omega_max`` (see :mod:`latticeimpact.integrators`).
+        A given dt is refused beyond that limit unless ``allow_unstable``
     t_max : time cap, R/c; ``None`` = free flight to the wall + ``contact_time_cap``
     contact_time_cap : R/c allowed after the free flight (default 400)
     record_dt : interval of the recorded histories, R/c (rounded to whole steps)
@@ -67,17 +68,18 @@ class Numerics:
     """
 
     integrator: str = "forest-ruth"
-    dt: float = 1e-3
+    dt: float | None = None
     t_max: float | None = None
     contact_time_cap: float = 400.0
-    record_dt: float = 0.01
+    record_dt: float = 0.05
     energy_bound: float = 0.05
     skin: float | None = None
     allow_unstable: bool = False
 
     def __post_init__(self):
         get_scheme(self.integrator)
-        check_positive("dt", self.dt)
+        if self.dt is not None:
+            check_positive("dt", self.dt)
         if self.t_max is not None:
             check_positive("t_max", self.t_max)
         check_positive("contact_time_cap", self.contact_time_cap)
@@ -87,9 +89,21 @@ class Numerics:
             check_positive("skin", self.skin)
 
 
+    def resolved(self, system: System) -> "Numerics":
+        """These numerics with ``dt`` fixed: the default one for ``system`` if ``dt`` is None."""
+        if self.dt is not None:
+            return self
+        return replace(self, dt=default_dt(system, self.integrator))
+
+
 def dt_limit(system: System, integrator: str) -> float:
     """Largest stable time step of ``integrator`` at the system's ``omega_max``."""
     return get_scheme(integrator).stability_limit / system.omega_max
+
+
+def default_dt(system: System, integrator: str) -> float:
+    """The time step used when none is given: the scheme's ``dt_fraction`` of its limit."""
+    return get_scheme(integrator).dt_fraction * dt_limit(system, integrator)
 
 
 @dataclass(frozen=True)
@@ -200,6 +214,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     is made here (see :func:`run_impact`); divergence raises :class:`DivergenceError`.
     """
     scene = system.scene
+    numerics = numerics.resolved(system)
     sch = get_scheme(numerics.integrator)
     every = max(1, int(round(numerics.record_dt / numerics.dt)))
     pos = np.array(system.pos0 if pos is None else pos, dtype=np.float64, order="C")
@@ -258,7 +273,7 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     Parameters
     ----------
     scene : the scene (see :func:`latticeimpact.preset`)
-    numerics : how to integrate; defaults to ``Numerics()`` (Forest-Ruth, dt = 1e-3 R/c)
+    numerics : how to integrate; defaults to ``Numerics()`` (Forest-Ruth at its default dt)
     progress : show a progress bar (tqdm, on stderr)
     frame_dt : also keep snapshots ``(t, pos, vel)`` of every particle each ``frame_dt`` R/c,
         for :func:`latticeimpact.io.save_run`
@@ -271,6 +286,7 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     numerics = numerics or Numerics()
     t_start = time.perf_counter()
     system = build_system(scene)
+    numerics = numerics.resolved(system)
     sch = get_scheme(numerics.integrator)
     limit = dt_limit(system, numerics.integrator)
     if numerics.dt > limit and not numerics.allow_unstable:

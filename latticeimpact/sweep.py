@@ -40,7 +40,7 @@ class Task:
     angle_deg: float = 0.0
     speed: float | None = None
     integrator: str = "forest-ruth"
-    dt: float = 1e-3
+    dt: float | None = None                 # None: the integrator's default for the scene
     sample: int = 0
     changes: tuple = field(default=())      # further scene changes, as sorted (name, value)
     allow_unstable: bool = False
@@ -348,7 +348,7 @@ def main(args) -> int:
             raise ValueError(f"{name} must be >= 1, got {v}")
     if args.seed < 0:
         raise ValueError(f"seed must be >= 0, got {args.seed}")
-    if not (np.isfinite(args.dt) and args.dt > 0):
+    if args.dt is not None and not (np.isfinite(args.dt) and args.dt > 0):
         raise ValueError(f"dt must be > 0, got {args.dt}")
     numerics = dict(dt=args.dt, integrator=args.integrator)
     if args.speed is not None:

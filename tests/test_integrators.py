@@ -5,11 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from latticeimpact import DivergenceError, Numerics, build_system, integrate, preset
+from latticeimpact import (DivergenceError, Numerics, build_system, default_dt, dt_limit,
+                           integrate, preset, run_impact)
 from latticeimpact.integrators import SCHEMES, scheme
 from latticeimpact.kernels import C
 
-from .tolerances import (MOMENTUM_ATOL, ORDER_SLOPE_TOL, STABILITY_LIMITS, STABILITY_RTOL)
+from .tolerances import (DEFAULT_DT_COR_ATOL, DETERMINISTIC_SPEED, MOMENTUM_ATOL, ORDER_SLOPE_TOL,
+                         STABILITY_LIMITS, STABILITY_RTOL)
 
 EXPECTED_ORDER = {"verlet": 2, "forest-ruth": 4, "pefrl": 4, "yoshida6": 6}
 FORCE_EVALUATIONS = {"verlet": 1, "forest-ruth": 3, "pefrl": 4, "yoshida6": 7}
@@ -91,3 +93,30 @@ def test_stable_below_the_limit_and_divergence_detected_above(free_disk, name):
     assert np.isfinite(err) and err < 0.05
     with pytest.raises(DivergenceError, match=r"diverged at step \d+"):
         _energy_error(free_disk, name, 1.05 * limit, 40.0)
+
+
+@pytest.mark.parametrize("name", list(SCHEMES))
+def test_default_dt_is_the_schemes_fraction_of_its_limit(name):
+    system = build_system(preset("tiny"))
+    expected = SCHEMES[name].dt_fraction * SCHEMES[name].stability_limit / system.omega_max
+    assert default_dt(system, name) == pytest.approx(expected, rel=1e-12)
+    assert Numerics(integrator=name).resolved(system).dt == pytest.approx(expected, rel=1e-12)
+    assert Numerics(integrator=name, dt=1e-3).resolved(system).dt == 1e-3
+    assert 0.0 < SCHEMES[name].dt_fraction < 1.0
+
+
+@pytest.fixture(scope="module")
+def deterministic_reference():
+    scene = preset("tiny", speed=DETERMINISTIC_SPEED)
+    dt = 0.03 * dt_limit(build_system(scene), "pefrl")
+    return scene, run_impact(scene, Numerics(integrator="pefrl", dt=dt))
+
+
+@pytest.mark.parametrize("name", list(SCHEMES))
+def test_default_dt_keeps_the_cor_error_below_the_criterion(deterministic_reference, name):
+    """The criterion the default fractions were chosen by, checked on the tiny preset."""
+    scene, ref = deterministic_reference
+    r = run_impact(scene, Numerics(integrator=name))
+    assert r.dt == pytest.approx(default_dt(build_system(scene), name))
+    assert r.separated and ref.separated
+    assert abs(r.cor - ref.cor) < DEFAULT_DT_COR_ATOL

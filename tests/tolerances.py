@@ -48,3 +48,9 @@ BAND_BIAS_ATOL = 0.04
 # lattice's mu > 0 tilt with its own mu = 0 tilt removes the disorder offset; over 12 seeds the
 # mean then has a standard error ~0.009, and must lie within 3 of them of the FEM tilt.
 LATTICE_TILT_SE = 3.0
+
+# The default dt (each scheme's dt_fraction of its limit) must keep the COR within this of a
+# reference run at 1/30 of PEFRL's limit, where one impact is deterministic (v0/c_wall = 0.1).
+# It is the criterion the fractions were chosen by; measured errors there are below 1e-6.
+DEFAULT_DT_COR_ATOL = 1e-4
+DETERMINISTIC_SPEED = 0.01          # v0/c_wall = 0.1 at the presets' stiffness ratio

@@ -24,9 +24,11 @@ class Profile:
     regime_speeds: tuple
     regime_samples: int
     wp_preset: str
-    wp_angle: float
-    wp_dts: tuple
-    wp_reference_dt: float
+    wp_chaos_samples: int
+    wp_speed: float = 0.01                           # v0/c_wall = 0.1: deterministic
+    wp_angles: tuple = (0.0, 78.690068)              # Psi1 = 0 and 5
+    wp_fractions: tuple = (0.9, 0.75, 0.6, 0.45, 0.3, 0.15)   # of each scheme's dt limit
+    wp_reference_fraction: float = 0.03              # PEFRL
     band_seeds: int = 10
     wall_ratios: tuple = (1e-2, 3e-2, 1e-1, 3e-1)
     sweep_seed: int = 2004
@@ -41,15 +43,12 @@ PROFILES = {
         name="quick", preset="kuninaka2004", samples=2,
         psis=(0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0), speeds=(0.1, 0.01),
         regime_speeds=(0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=2,
-        wp_preset="tiny", wp_angle=30.0, wp_dts=(3.2e-2, 1.6e-2, 8e-3, 4e-3, 2e-3, 1e-3),
-        wp_reference_dt=1.25e-4),
+        wp_preset="kuninaka2004", wp_chaos_samples=4),
     "paper": Profile(
         name="paper", preset="kuninaka2004", samples=100,
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),
         speeds=(0.1, 0.01), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
-        regime_samples=10, wp_preset="small", wp_angle=30.0,
-        wp_dts=(1.6e-2, 8e-3, 4e-3, 2e-3, 1e-3, 5e-4), wp_reference_dt=6.25e-5,
-        band_seeds=50),
+        regime_samples=10, wp_preset="kuninaka2004", wp_chaos_samples=16, band_seeds=50),
 }
 
 

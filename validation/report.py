@@ -326,17 +326,42 @@ uses the lattice's &nu;<sub>2D</sub> and E<sub>2D</sub> at the same load.</p>"""
                "measured range).</p>")
     out.append('<img src="normal_regime.png" alt="e(0) against v0/c_wall">')
     wp = rep["work_precision"]
-    out.append("<h2>7. Speed against error</h2>")
-    rows = []
-    for name, d in wp["integrators"].items():
-        for p in d["points"]:
-            rows.append(dict(p, integrator=name))
+    ch = wp["paper_speed"]
+    out.append(f"""<h2>7. Speed against error, and the default time steps</h2><p>Each scheme
+runs at fractions of its own stability limit (&omega;<sub>max</sub>&Delta;t, with
+&omega;<sub>max</sub> estimated per scene), in the deterministic regime v0 = {wp['speed']:g} c
+(v0/c_wall = {_fmt(wp['v0_over_c_wall'])}) at &gamma; = {', '.join(f'{a:g}' for a in wp['angles'])}
+degrees, against {wp['reference'][str(wp['angles'][0])]['integrator']} at
+{wp['reference_fraction']:g} of its limit. A scheme's default &Delta;t (used when none is given) is its
+<code>dt_fraction</code> of its limit; it must be no larger than the largest fraction whose COR
+error stays below {wp['cor_tolerance']:g} at every angle. At the seed's v0 = {ch['speed']:g} c one
+impact is chaotic, so there the check is statistical: the mean e(0) over {ch['samples']} lattices at
+each default &Delta;t against Forest&ndash;Ruth at the seed's &Delta;t = {ch['reference']['dt']:g}.
+</p>""")
     out.append(_table([{"integrator": k, "order": v["energy_order"],
-                        "dt": v["largest_dt_within_tolerance"]}
+                        "largest": v["largest_fraction_within_tolerance"],
+                        "default": v["default_fraction"],
+                        "ok": "yes" if v["default_within_tolerance"] else "NO",
+                        "err": v["max_cor_error_at_default"]}
                        for k, v in wp["integrators"].items()],
-                      [("integrator", "integrator"), ("measured energy order", "order"),
-                       (f"largest dt with |e - e_ref| < {wp['cor_tolerance']:g}", "dt")]))
-    out.append(_table(rows, [("integrator", "integrator"), ("dt", "dt"), ("status", "status"),
+                      [("integrator", "integrator"),
+                       ("slope of log energy error in log dt (γ = 0; not asymptotic)", "order"),
+                       (f"largest fraction with |e - e_ref| < {wp['cor_tolerance']:g}", "largest"),
+                       ("default fraction", "default"), ("default within tolerance", "ok"),
+                       ("max |e - e_ref| at the default", "err")]))
+    ref = ch["reference"]
+    out.append(_table([{**ref, "integrator": f"forest-ruth, dt = {ref['dt']:g} (reference)"}]
+                      + [{**v, "integrator": k + " (default dt)"}
+                         for k, v in ch["integrators"].items()],
+                      [("v0 = 0.1 c", "integrator"), ("mean dt", "dt_mean"),
+                       ("mean e(0)", "cor_mean"), ("se", "cor_se"), ("n", "count"),
+                       ("failed", "failed"), ("difference", "difference"),
+                       ("se of difference", "difference_se"),
+                       ("max energy error", "energy_error_max"),
+                       ("mean time per impact (s)", "wall_time_mean_s")]))
+    rows = [dict(p, integrator=name) for name, d in wp["integrators"].items() for p in d["points"]]
+    out.append(_table(rows, [("integrator", "integrator"), ("angle", "angle_deg"),
+                             ("fraction", "fraction"), ("dt", "dt"), ("status", "status"),
                              ("wall time (s)", "wall_time_s"), ("energy error", "energy_error"),
                              ("COR error", "cor_error")]))
     out.append('<img src="work_precision.png" alt="work-precision"><img src="energy_history.png" '

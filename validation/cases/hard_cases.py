@@ -19,10 +19,12 @@ def scenarios():
     out += [
         ("near-sonic v0 = 0.3 c (v0/c_wall ~ 3)", Task(preset=BASE, seed=0, speed=0.3)),
         ("near-sonic v0 = 0.6 c (v0/c_wall ~ 6)", Task(preset=BASE, seed=0, speed=0.6)),
-        ("stiff contact (A x 1e3, lambda / 2), default dt", Task(preset=BASE, seed=0,
-                                                                 changes=stiff)),
-        ("stiff contact, dt = 0.9 of its limit", Task(preset=BASE, seed=0, changes=stiff,
-                                                      dt=0.9 * stiff_limit)),
+        ("stiff contact (A x 1e3, lambda / 2), the seed's dt = 1e-3",
+         Task(preset=BASE, seed=0, changes=stiff, dt=1e-3)),
+        ("stiff contact, default dt (0.9 of its limit)", Task(preset=BASE, seed=0,
+                                                              changes=stiff)),
+        ("stiff contact, dt = 1.1 of its limit, forced",
+         Task(preset=BASE, seed=0, changes=stiff, dt=1.1 * stiff_limit, allow_unstable=True)),
         ("dt = 0.95 of the limit", Task(preset=BASE, seed=0, dt=0.95 * limit)),
         ("dt = 1.5 of the limit", Task(preset=BASE, seed=0, dt=1.5 * limit)),
         ("dt = 1.5 of the limit, forced", Task(preset=BASE, seed=0, dt=1.5 * limit,
@@ -42,7 +44,7 @@ def analyse(named_rows):
         else:
             outcome = {"refused": "refused", "diverged": "divergence detected"}[row["status"]]
         out.append({
-            "case": name, "outcome": outcome, "dt": row["task_dt"],
+            "case": name, "outcome": outcome, "dt": row.get("dt") or row["task_dt"],
             "energy_error": row.get("energy_error"), "cor": row.get("cor"),
             "edge_margin": row.get("edge_margin"), "wall_time_s": row.get("wall_time_s"),
             "message": row.get("error"),

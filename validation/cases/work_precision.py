@@ -1,93 +1,208 @@
-"""Speed against error: COR and energy errors against wall time for each integrator.
+"""Speed against error, and the choice of each integrator's default dt.
 
-Each run is compared with a reference run (PEFRL at a small dt) of the same scene.  The
-default dt of an integrator is the largest tested dt whose COR error is below 1e-4.
+Two measurements on the profile's preset:
+
+- **Deterministic regime** (``wp_speed``, v0/c_wall = 0.1): one impact is a smooth function of
+  its initial state there, so the COR error of a run is ``|e - e_ref|`` against a reference
+  run (PEFRL at ``wp_reference_fraction`` of its limit).  Each integrator runs at the
+  fractions ``wp_fractions`` of its own stability limit, at each angle of ``wp_angles``.  The
+  default dt of a scheme (its ``dt_fraction``) must be at most the largest fraction whose COR
+  error stays below 1e-4 at every angle.
+- **The seed's sonic speed** (v0 = 0.1 c): one impact is chaotic there (round-off alone moves
+  e(0) by ~0.04), so no run has a COR error to speak of.  Instead ``wp_chaos_samples`` lattices
+  run at each scheme's default dt and at the seed's dt = 1e-3 (Forest-Ruth), and the means are
+  compared against their standard errors.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from latticeimpact import Numerics, preset, run_impact
+from latticeimpact import Numerics, build_system, dt_limit, preset, run_impact
+from latticeimpact.integrators import SCHEMES
 from latticeimpact.sweep import Task
 
-from .common import style
+from .common import PAPER, style
 
 INTEGRATORS = ("verlet", "forest-ruth", "pefrl", "yoshida6")
 COR_TOLERANCE = 1e-4
-FIT_POINTS = 3             # the order is fitted on the largest stable dts: smaller ones reach
-#                            the round-off floor (~1e-11 of KE0 over 1e5 steps)
+SEED_DT = 1e-3             # the seed's time step, R/c
+REFERENCE = "pefrl"
 
 
-def _task(profile, integrator, dt):
-    return Task(preset=profile.wp_preset, seed=0, angle_deg=profile.wp_angle,
-                integrator=integrator, dt=dt)
+def _dt(profile, integrator, angle, fraction):
+    scene = preset(profile.wp_preset, seed=0, angle_deg=angle, speed=profile.wp_speed)
+    return float(fraction * dt_limit(build_system(scene), integrator))
+
+
+def _task(profile, integrator, angle, fraction):
+    return Task(preset=profile.wp_preset, seed=0, angle_deg=angle, speed=profile.wp_speed,
+                integrator=integrator, dt=_dt(profile, integrator, angle, fraction))
+
+
+def _chaos_task(profile, sample, integrator, dt=None):
+    return Task(preset=profile.wp_preset, seed=sample, speed=PAPER["speed"],
+                integrator=integrator, dt=dt, sample=sample)
+
+
+def deterministic_tasks(profile):
+    out = [_task(profile, REFERENCE, a, profile.wp_reference_fraction) for a in profile.wp_angles]
+    out += [_task(profile, i, a, f) for a in profile.wp_angles for i in INTEGRATORS
+            for f in profile.wp_fractions]
+    return out
+
+
+def chaos_tasks(profile):
+    out = [_chaos_task(profile, s, "forest-ruth", SEED_DT) for s in range(profile.wp_chaos_samples)]
+    out += [_chaos_task(profile, s, i) for i in INTEGRATORS
+            for s in range(profile.wp_chaos_samples)]
+    return out
 
 
 def tasks(profile):
-    out = [_task(profile, "pefrl", profile.wp_reference_dt)]
-    out += [_task(profile, i, dt) for i in INTEGRATORS for dt in profile.wp_dts]
+    return deterministic_tasks(profile) + chaos_tasks(profile)
+
+
+def _mean_se(values):
+    v = np.asarray([x for x in values if x is not None], dtype=float)
+    if len(v) == 0:
+        return None, None, 0
+    se = float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else None
+    return float(v.mean()), se, len(v)
+
+
+def _chaos(profile, by_key):
+    def rows(integrator, dt=None):
+        return [by_key[_chaos_task(profile, s, integrator, dt).key]
+                for s in range(profile.wp_chaos_samples)]
+
+    def stats(rs):
+        ok = [r for r in rs if r["status"] == "ok" and r["separated"]]
+        m, se, n = _mean_se(r["cor"] for r in ok)
+        return {"cor_mean": m, "cor_se": se, "count": n, "failed": len(rs) - len(ok),
+                "energy_error_max": max((r["energy_error"] for r in ok), default=None),
+                "wall_time_mean_s": _mean_se(r["wall_time_s"] for r in ok)[0],
+                "dt_mean": _mean_se(r["dt"] for r in ok)[0]}
+
+    ref = stats(rows("forest-ruth", SEED_DT))
+    out = {"speed": PAPER["speed"], "samples": profile.wp_chaos_samples,
+           "reference": dict(ref, integrator="forest-ruth", dt=SEED_DT), "integrators": {}}
+    for name in INTEGRATORS:
+        s = stats(rows(name))
+        if s["cor_mean"] is not None and ref["cor_mean"] is not None:
+            s["difference"] = s["cor_mean"] - ref["cor_mean"]
+            s["difference_se"] = (float(np.hypot(s["cor_se"], ref["cor_se"]))
+                                  if s["cor_se"] is not None and ref["cor_se"] is not None
+                                  else None)
+        out["integrators"][name] = s
     return out
 
 
 def analyse(profile, rows):
     by_key = {r["key"]: r for r in rows}
-    ref = by_key[_task(profile, "pefrl", profile.wp_reference_dt).key]
-    out = {"preset": profile.wp_preset, "angle_deg": profile.wp_angle,
-           "reference": {"integrator": "pefrl", "dt": profile.wp_reference_dt,
-                         "cor": ref.get("cor"), "energy_error": ref.get("energy_error")},
+    refs = {a: by_key[_task(profile, REFERENCE, a, profile.wp_reference_fraction).key]
+            for a in profile.wp_angles}
+    out = {"preset": profile.wp_preset, "speed": profile.wp_speed,
+           "v0_over_c_wall": next(iter(refs.values())).get("v0_over_c_wall"),
+           "angles": list(profile.wp_angles), "fractions": list(profile.wp_fractions),
+           "reference_fraction": profile.wp_reference_fraction,
+           "reference": {str(a): {"integrator": REFERENCE, "dt": r.get("dt"), "cor": r.get("cor"),
+                                  "energy_error": r.get("energy_error")}
+                         for a, r in refs.items()},
            "cor_tolerance": COR_TOLERANCE, "integrators": {}}
     for name in INTEGRATORS:
         pts = []
-        for dt in profile.wp_dts:
-            r = by_key[_task(profile, name, dt).key]
-            if r["status"] != "ok" or not r["separated"]:
-                pts.append({"dt": dt, "status": r["status"] if r["status"] != "ok" else "capped"})
-                continue
-            pts.append({"dt": dt, "status": "ok", "wall_time_s": r["wall_time_s"],
-                        "energy_error": r["energy_error"],
-                        "cor_error": abs(r["cor"] - ref["cor"]) if ref.get("cor") else None})
-        good = sorted((p for p in pts if p["status"] == "ok"), key=lambda p: -p["dt"])[:FIT_POINTS]
-        order = (float(np.polyfit(np.log([p["dt"] for p in good]),
-                                  np.log([p["energy_error"] for p in good]), 1)[0])
-                 if len(good) >= 3 else None)
-        within = [p["dt"] for p in pts if p["status"] == "ok" and p["cor_error"] is not None
-                  and p["cor_error"] < COR_TOLERANCE]
-        out["integrators"][name] = {"points": pts, "energy_order": order,
-                                    "largest_dt_within_tolerance": max(within) if within else None}
+        for a in profile.wp_angles:
+            for f in profile.wp_fractions:
+                r = by_key[_task(profile, name, a, f).key]
+                p = {"angle_deg": a, "fraction": f, "dt": r["task_dt"]}
+                if r["status"] != "ok" or not r["separated"]:
+                    pts.append(dict(p, status=r["status"] if r["status"] != "ok" else "capped"))
+                    continue
+                ref_cor = refs[a].get("cor")
+                pts.append(dict(p, status="ok", wall_time_s=r["wall_time_s"],
+                                energy_error=r["energy_error"],
+                                cor_error=abs(r["cor"] - ref_cor) if ref_cor else None))
+
+        def passes(f):
+            here = [p for p in pts if p["fraction"] == f]
+            return all(p["status"] == "ok" and p["cor_error"] is not None
+                       and p["cor_error"] < COR_TOLERANCE for p in here)
+
+        within = [f for f in profile.wp_fractions if passes(f)]
+        at0 = sorted((p for p in pts if p["status"] == "ok" and p["angle_deg"] == 0.0),
+                     key=lambda p: p["dt"])
+        order = (float(np.polyfit(np.log([p["dt"] for p in at0]),
+                                  np.log([p["energy_error"] for p in at0]), 1)[0])
+                 if len(at0) >= 3 else None)
+        largest = max(within) if within else None
+        default = SCHEMES[name].dt_fraction
+        out["integrators"][name] = {
+            "points": pts, "energy_order": order, "largest_fraction_within_tolerance": largest,
+            "default_fraction": default,
+            "default_within_tolerance": largest is not None and default <= largest,
+            "max_cor_error_at_default": max((p["cor_error"] for p in pts
+                                             if p["fraction"] == default and p.get("cor_error")
+                                             is not None), default=None)}
+    out["paper_speed"] = _chaos(profile, by_key)
     return out
 
 
-def energy_histories(profile, dt=2e-3):
-    """Energy error over time of one run per integrator (not stored: seconds on tiny)."""
-    scene = preset(profile.wp_preset, seed=0, angle_deg=profile.wp_angle)
+def energy_histories(profile):
+    """Energy error over time of one deterministic-regime run per integrator at its default
+    dt (not stored: about a second each)."""
+    scene = preset(profile.wp_preset, seed=0, speed=profile.wp_speed)
     out = {}
     for name in INTEGRATORS:
-        r = run_impact(scene, Numerics(integrator=name, dt=dt))
+        r = run_impact(scene, Numerics(integrator=name, record_dt=0.01))
         e = r.history["e_total"]
         ke0 = 0.5 * scene.disk.n * scene.impact.speed**2
-        out[name] = (r.history["t"], np.abs(e - e[0]) / ke0)
+        out[name] = (r.history["t"], np.abs(e - e[0]) / ke0, r.dt)
     return out
 
 
 def figure(res, path):
     plt = style()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    colours = dict(zip(INTEGRATORS, ("C0", "C1", "C2", "C3")))
     for name, d in res["integrators"].items():
-        ok = [p for p in d["points"] if p["status"] == "ok"]
-        t = [p["wall_time_s"] for p in ok]
-        order = f" (order {d['energy_order']:.2f})" if d["energy_order"] else ""
-        axes[0].loglog(t, [max(p["cor_error"], 1e-16) for p in ok], "o-", ms=4, label=name)
-        axes[1].loglog(t, [max(p["energy_error"], 1e-16) for p in ok], "o-", ms=4,
-                       label=name + order)
+        for k, a in enumerate(res["angles"]):
+            ok = sorted((p for p in d["points"] if p["status"] == "ok" and p["angle_deg"] == a),
+                        key=lambda p: p["wall_time_s"])
+            t = [p["wall_time_s"] for p in ok]
+            ls = "o-" if k == 0 else "s--"
+            lab = f"{name}, {a:.3g}°" + (f" (slope {d['energy_order']:.2f})"
+                                         if k == 0 and d["energy_order"] else "")
+            axes[0].loglog(t, [max(p["cor_error"], 1e-16) for p in ok], ls, ms=4,
+                           color=colours[name], label=f"{name}, {a:.3g}°")
+            axes[1].loglog(t, [max(p["energy_error"], 1e-16) for p in ok], ls, ms=4,
+                           color=colours[name], label=lab)
     axes[0].axhline(res["cor_tolerance"], color="gray", ls=":", label="COR tolerance")
     axes[0].set_ylabel("|e - e_ref|")
     axes[1].set_ylabel(r"max$|E - E_0|$ / KE$_0$")
-    for ax in axes:
+    for ax in axes[:2]:
         ax.set_xlabel("wall time per impact (s)")
-        ax.legend()
-    fig.suptitle(f"work-precision, preset {res['preset']}, $\\gamma$ = {res['angle_deg']:g}°",
-                 fontsize=10)
+        ax.legend(fontsize=7)
+    axes[0].set_title(f"v0 = {res['speed']:g} c (v0/c_wall = {res['v0_over_c_wall']:.2g}): "
+                      f"{', '.join(f'{f:g}' for f in res['fractions'])} of each limit",
+                      fontsize=9)
+    ch = res["paper_speed"]
+    ref = ch["reference"]
+    names = list(ch["integrators"])
+    means = [ch["integrators"][n]["cor_mean"] for n in names]
+    ses = [ch["integrators"][n]["cor_se"] or 0.0 for n in names]
+    x = np.arange(len(names))
+    axes[2].errorbar(x, [m if m is not None else np.nan for m in means], yerr=ses, fmt="o",
+                     capsize=3, label="default dt")
+    if ref["cor_mean"] is not None:
+        se = ref["cor_se"] or 0.0
+        axes[2].axhspan(ref["cor_mean"] - se, ref["cor_mean"] + se, color="gray", alpha=0.3,
+                        label=f"forest-ruth, dt = {ref['dt']:g} (±1 se)")
+    axes[2].set_xticks(x, names)
+    axes[2].set_ylabel("mean e(0)")
+    axes[2].set_title(f"v0 = {ch['speed']:g} c (chaotic): {ch['samples']} lattices", fontsize=9)
+    axes[2].legend(fontsize=7)
+    fig.suptitle(f"work-precision, preset {res['preset']}", fontsize=10)
     fig.savefig(path)
     plt.close(fig)
 
@@ -95,11 +210,11 @@ def figure(res, path):
 def history_figure(hist, path):
     plt = style()
     fig, ax = plt.subplots()
-    for name, (t, err) in hist.items():
-        ax.semilogy(t, np.maximum(err, 1e-17), lw=0.8, label=name)
+    for name, (t, err, dt) in hist.items():
+        ax.semilogy(t, np.maximum(err, 1e-17), lw=0.8, label=f"{name}, dt = {dt:.3g}")
     ax.set_xlabel("t (R/c)")
     ax.set_ylabel(r"$|E(t) - E_0|$ / KE$_0$")
-    ax.set_title(r"energy error over one impact, $\Delta t$ = 2e-3 R/c", fontsize=10)
+    ax.set_title("energy error over one impact at each default dt", fontsize=10)
     ax.legend()
     fig.savefig(path)
     plt.close(fig)
