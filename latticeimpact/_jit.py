@@ -4,17 +4,44 @@ Kernels are compiled with ``cache=True`` so that a second process (a test worker
 worker) loads machine code from ``__pycache__`` instead of compiling again.  ``fastmath`` stays
 off: the kernels must give the same bits as the straightforward reference and across runs.
 
+numba invalidates a cached kernel only when its own file changes, not when a kernel it calls
+(in another file) does; a stale caller then runs old code on new data layouts.  So on import
+the package's numba cache is dropped whenever any of its source files differs from the ones it
+was compiled from (a hash kept in ``__pycache__/numba-sources``).
+
 Thread count: this project parallelises across impacts (processes), never inside one, so the
 kernels are serial and ``NUMBA_NUM_THREADS`` defaults to 1 when the user has not set it.
 """
 
+import hashlib
 import os
+from pathlib import Path
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 from numba import njit  # noqa: E402  (the environment must be set first)
 
 JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")
+
+
+def _drop_stale_cache(package=Path(__file__).parent):
+    digest = hashlib.sha1()
+    for src in sorted(package.glob("*.py")):
+        digest.update(src.name.encode() + src.read_bytes())
+    cache = package / "__pycache__"
+    stamp = cache / "numba-sources"
+    try:
+        if stamp.exists() and stamp.read_text() == digest.hexdigest():
+            return
+        for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
+            f.unlink(missing_ok=True)
+        cache.mkdir(exist_ok=True)
+        stamp.write_text(digest.hexdigest())
+    except OSError:         # a read-only install: numba then caches elsewhere, per file
+        pass
+
+
+_drop_stale_cache()
 
 
 def kernel(fn):

@@ -5,7 +5,8 @@ Kernels see raw contiguous arrays only.  Layout, stated once:
 - ``pos, vel, frc``: (n, 2) float64, disk particles first (``0 .. nd-1``), then the wall;
 - ``inv_mass``: (n,) float64; the integrated (mobile) particles are ``0 .. n_mobile-1``, the
   fixed ones follow and are never touched by a drift or a kick;
-- bonds: ``bi, bj`` (nb,) uint32, ``rest`` (nb,) float64, the disk's bonds first
+- bonds: ``bi, bj`` (nb,) uint32 flat offsets ``2 * particle`` into ``pos.reshape(-1)``,
+  ``rest`` (nb,) float64, the disk's bonds first
   (``0 .. nbd-1``), one material per body ``mats = (ka_d, kb_d, ka_w, kb_w)``; bonds between
   two fixed particles are not in the list;
 - contact: ``surf_d`` (disk surface, global indices), ``surf_w`` (wall contact surface, global
@@ -37,10 +38,10 @@ RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED = 0, 1, 2, 3
 
 
 @kernel
-def _bond_force(pos, i, j, rest, ka, kb, quartic):
-    """Force on ``i`` from the spring to ``j``, and its stretch ``s``."""
-    dx = pos[j, 0] - pos[i, 0]
-    dy = pos[j, 1] - pos[i, 1]
+def _bond_force(x, i, j, rest, ka, kb, quartic):
+    """Force on the particle at flat offset ``i`` from the spring to ``j``, and the stretch."""
+    dx = x[j] - x[i]
+    dy = x[j + 1] - x[i + 1]
     r = np.sqrt(dx * dx + dy * dy)
     s = r - rest
     if quartic:
@@ -51,9 +52,10 @@ def _bond_force(pos, i, j, rest, ka, kb, quartic):
 
 
 @kernel
-def _spring_range(pos, frc, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
+def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
     """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy.
 
+    ``x``, ``f``: flat positions and forces; ``bi``, ``bj``: flat offsets ``2 * particle``.
     The energy sum has a loop of its own: in the force-only loop, which runs at every force
     evaluation but a record step's, it would cost a fifth of the time.
     """
@@ -62,22 +64,22 @@ def _spring_range(pos, frc, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
         for k in range(lo, hi):
             i = bi[k]
             j = bj[k]
-            fx, fy, s = _bond_force(pos, i, j, rest[k], ka, kb, quartic)
+            fx, fy, s = _bond_force(x, i, j, rest[k], ka, kb, quartic)
             s2 = s * s
             e += 0.5 * ka * s2 + 0.25 * kb * s2 * s2
-            frc[i, 0] += fx
-            frc[i, 1] += fy
-            frc[j, 0] -= fx
-            frc[j, 1] -= fy
+            f[i] += fx
+            f[i + 1] += fy
+            f[j] -= fx
+            f[j + 1] -= fy
     else:
         for k in range(lo, hi):
             i = bi[k]
             j = bj[k]
-            fx, fy, s = _bond_force(pos, i, j, rest[k], ka, kb, quartic)
-            frc[i, 0] += fx
-            frc[i, 1] += fy
-            frc[j, 0] -= fx
-            frc[j, 1] -= fy
+            fx, fy, s = _bond_force(x, i, j, rest[k], ka, kb, quartic)
+            f[i] += fx
+            f[i + 1] += fy
+            f[j] -= fx
+            f[j + 1] -= fy
     return e
 
 
@@ -85,12 +87,14 @@ def _spring_range(pos, frc, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
 def spring_forces(pos, frc, bi, bj, rest, mats, quartic, nbd, want_energy):
     """Add spring forces to ``frc``; return (disk energy, wall energy) (0 unless wanted).
 
-    ``mats = (ka_disk, kb_disk, ka_wall, kb_wall)``: one material per body, bonds
-    ``0 .. nbd-1`` are the disk's.
+    ``bi``, ``bj`` are flat offsets (``2 * particle``) into ``pos.reshape(-1)``: no index
+    arithmetic is left in the bond loop.  ``mats = (ka_disk, kb_disk, ka_wall, kb_wall)``: one
+    material per body, bonds ``0 .. nbd-1`` are the disk's.
     """
-    e_disk = _spring_range(pos, frc, bi, bj, rest, 0, nbd, mats[0], mats[1], quartic,
-                           want_energy)
-    e_wall = _spring_range(pos, frc, bi, bj, rest, nbd, bi.shape[0], mats[2], mats[3], quartic,
+    x = pos.reshape(-1)
+    f = frc.reshape(-1)
+    e_disk = _spring_range(x, f, bi, bj, rest, 0, nbd, mats[0], mats[1], quartic, want_energy)
+    e_wall = _spring_range(x, f, bi, bj, rest, nbd, bi.shape[0], mats[2], mats[3], quartic,
                            want_energy)
     return e_disk, e_wall
 

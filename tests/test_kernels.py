@@ -53,3 +53,17 @@ def test_pinned_impact_observables():
 # The straightforward kernel (before the optimisation) gave cor = 0.3673777162672288 for this
 # run: 3e-9 from the value below, the round-off of a different summation order over 45878 steps.
 PINNED = {"cor": 0.3673777150429414, "contact_duration": 183.148, "steps": 45878}
+
+
+def test_numba_cache_is_dropped_when_any_source_changes(tmp_path):
+    """numba re-checks only a kernel's own file; the package drops its cache on any change."""
+    from latticeimpact._jit import _drop_stale_cache
+    (tmp_path / "a.py").write_text("x = 1\n")
+    cache = tmp_path / "__pycache__"
+    _drop_stale_cache(tmp_path)
+    (cache / "a.f-1.py311.nbi").write_text("index")
+    _drop_stale_cache(tmp_path)                       # unchanged sources: the cache stays
+    assert (cache / "a.f-1.py311.nbi").exists()
+    (tmp_path / "b.py").write_text("y = 2\n")         # another file changed
+    _drop_stale_cache(tmp_path)
+    assert not (cache / "a.f-1.py311.nbi").exists()
