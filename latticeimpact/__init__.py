@@ -8,14 +8,14 @@ Reproduces and extends Kuninaka & Hayakawa, "The Simulation of the Inelastic Imp
 >>> result.cor  # doctest: +SKIP
 """
 
-from .integrators import SCHEMES, Scheme
+from .integrators import DEFAULT_INTEGRATOR, SCHEMES, Scheme
 from .scene import Contact, Disk, Impact, Material, Scene, Seeds, Wall, preset, PRESET_SIZES
 from .simulate import (DivergenceError, ImpactResult, Numerics, Trajectory, default_dt, dt_limit,
                        evaluate, integrate, run_impact)
 from .system import build_system
 
 __all__ = [
-    "Contact", "Disk", "DivergenceError", "Impact", "ImpactResult", "Material", "Numerics",
+    "DEFAULT_INTEGRATOR", "Contact", "Disk", "DivergenceError", "Impact", "ImpactResult", "Material", "Numerics",
     "PRESET_SIZES", "SCHEMES", "Scene", "Scheme", "Seeds", "Wall", "build_system", "default_dt",
     "dt_limit", "evaluate", "integrate", "preset", "run_impact", "Trajectory",
 ]

@@ -12,7 +12,7 @@ import json
 import logging
 import sys
 
-from .integrators import SCHEMES
+from .integrators import DEFAULT_INTEGRATOR, SCHEMES
 from .scene import PRESET_SIZES, preset
 from .simulate import DivergenceError, Numerics, run_impact
 from .sweep import ClusterError
@@ -125,8 +125,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="initial internal temperature, m c^2 (>= 0)")
     p.add_argument("--dt", type=float, metavar="DT",
                    help="time step, R/c (default: 0.9 of the integrator's stability limit)")
-    p.add_argument("--integrator", default="forest-ruth", metavar="NAME",
-                   help=f"{' | '.join(SCHEMES)} (default forest-ruth)")
+    p.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
+                   help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
     p.add_argument("--t-max", type=float, metavar="T", help="time cap, R/c")
     p.add_argument("--force-dt", action="store_true",
                    help="run even if dt exceeds the estimated stability limit")
@@ -164,7 +164,8 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--speed", type=float, metavar="V", help="impact speed (default: preset's)")
     w.add_argument("--dt", type=float, metavar="DT",
                    help="time step, R/c (default: 0.9 of the integrator's stability limit)")
-    w.add_argument("--integrator", default="forest-ruth", metavar="NAME")
+    w.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
+                   help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
     w.set_defaults(func=_sweep)
     return parser
 

@@ -34,7 +34,7 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from . import kernels as K
-from .integrators import scheme as get_scheme
+from .integrators import DEFAULT_INTEGRATOR, scheme as get_scheme
 from .scene import Scene, check_positive
 from .system import System, build_system
 
@@ -56,7 +56,7 @@ class Numerics:
 
     Parameters
     ----------
-    integrator : ``verlet``, ``forest-ruth``, ``pefrl`` or ``yoshida6``
+    integrator : ``verlet``, ``forest-ruth``, ``pefrl`` (default) or ``yoshida6``
     dt : time step, R/c; ``None`` (default) = the scheme's ``dt_fraction`` of its stability
         limit at the scene's estimated ``omega_max`` (see :mod:`latticeimpact.integrators`).
         A given dt is refused beyond that limit unless ``allow_unstable``
@@ -67,7 +67,7 @@ class Numerics:
     skin : neighbour-list skin, R; ``None`` = 0.3 rc
     """
 
-    integrator: str = "forest-ruth"
+    integrator: str = DEFAULT_INTEGRATOR
     dt: float | None = None
     t_max: float | None = None
     contact_time_cap: float = 400.0
@@ -273,7 +273,7 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     Parameters
     ----------
     scene : the scene (see :func:`latticeimpact.preset`)
-    numerics : how to integrate; defaults to ``Numerics()`` (Forest-Ruth at its default dt)
+    numerics : how to integrate; defaults to ``Numerics()`` (PEFRL at its default dt)
     progress : show a progress bar (tqdm, on stderr)
     frame_dt : also keep snapshots ``(t, pos, vel)`` of every particle each ``frame_dt`` R/c,
         for :func:`latticeimpact.io.save_run`

@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .integrators import DEFAULT_INTEGRATOR
+
 log = logging.getLogger(__name__)
 
 
@@ -39,7 +41,7 @@ class Task:
     seed: int
     angle_deg: float = 0.0
     speed: float | None = None
-    integrator: str = "forest-ruth"
+    integrator: str = DEFAULT_INTEGRATOR
     dt: float | None = None                 # None: the integrator's default for the scene
     sample: int = 0
     changes: tuple = field(default=())      # further scene changes, as sorted (name, value)

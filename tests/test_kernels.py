@@ -44,7 +44,7 @@ def test_pinned_impact_observables():
     """A regression pin: the tiny preset's normal impact at dt = 4e-3, recorded every 0.01 R/c
     (measured at the commit that optimised the kernels).  A physics change moves these numbers
     far more than the tolerance, which only absorbs round-off from the summation order."""
-    r = run_impact(preset("tiny"), Numerics(dt=4e-3, record_dt=0.01))
+    r = run_impact(preset("tiny"), Numerics(integrator="forest-ruth", dt=4e-3, record_dt=0.01))
     assert r.cor == pytest.approx(PINNED["cor"], rel=1e-6)
     assert r.contact_duration == pytest.approx(PINNED["contact_duration"], rel=1e-6)
     assert r.steps == PINNED["steps"]

@@ -4,6 +4,7 @@ dt near and beyond the stability limit, and a small lattice."""
 from __future__ import annotations
 
 from latticeimpact import build_system, dt_limit, preset
+from latticeimpact.integrators import DEFAULT_INTEGRATOR
 from latticeimpact.sweep import Task
 
 BASE = "small"
@@ -12,9 +13,9 @@ BASE = "small"
 def scenarios():
     """``(name, task)`` pairs; dt multiples refer to the scene's estimated limit."""
     base = preset(BASE)
-    limit = dt_limit(build_system(base), "forest-ruth")
+    limit = dt_limit(build_system(base), DEFAULT_INTEGRATOR)
     stiff = (("A", base.contact.A * 1e3), ("lam", base.contact.lam * 0.5))
-    stiff_limit = dt_limit(build_system(preset(BASE, **dict(stiff))), "forest-ruth")
+    stiff_limit = dt_limit(build_system(preset(BASE, **dict(stiff))), DEFAULT_INTEGRATOR)
     out = [(f"grazing {a} deg", Task(preset=BASE, seed=0, angle_deg=a)) for a in (85.0, 87.0, 89.0)]
     out += [
         ("near-sonic v0 = 0.3 c (v0/c_wall ~ 3)", Task(preset=BASE, seed=0, speed=0.3)),
