@@ -53,7 +53,10 @@ def _summary(r) -> str:
     if r.edge_margin is not None and r.edge_margin < 1.0:
         lines.append("warning: the contact came within 1 R of the wall's fixed sides; the wall "
                      "is too narrow for this impact")
-    if not r.separated:
+    if r.slid_off:
+        lines.append("warning: the disk slid off the end of the wall before it bounced; "
+                     "no COR is reported")
+    elif not r.separated:
         lines.append("warning: the time cap was reached before the disk left the wall; "
                      "no COR is reported")
     return "\n".join(lines)

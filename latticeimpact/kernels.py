@@ -34,7 +34,7 @@ C = {name: k for k, name in enumerate(COLUMNS)}
 E_TOTAL = C["e_total"]
 
 # status codes of advance()
-RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED = 0, 1, 2, 3
+RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED, SLID_OFF = 0, 1, 2, 3, 4
 
 
 @kernel
@@ -313,6 +313,26 @@ def measure(t, pos, vel, mass, nd, surf_w, pairs, npairs, rc, scal, row):
 
 
 @kernel
+def beyond_the_wall(pos, surf_d, surf_w, rc):
+    """True when the whole disk surface is more than ``rc`` beyond either end of the wall's
+    contact surface: only that surface is in contact with the disk, so it cannot touch
+    again."""
+    if surf_w.shape[0] == 0:
+        return False
+    wlo = np.inf
+    whi = -np.inf
+    for b in range(surf_w.shape[0]):
+        wlo = min(wlo, pos[surf_w[b], 0])
+        whi = max(whi, pos[surf_w[b], 0])
+    dlo = np.inf
+    dhi = -np.inf
+    for a in range(surf_d.shape[0]):
+        dlo = min(dlo, pos[surf_d[a], 0])
+        dhi = max(dhi, pos[surf_d[a], 0])
+    return dlo > whi + rc or dhi < wlo - rc
+
+
+@kernel
 def advance(pos, vel, frc, mass, inv_mass, n_mobile, nd, bonds, contact, nlist, scal,
             drift, kick, dt, step0, nsteps, record_every, rec, nrec_box,
             e0, ke0, energy_bound, contact_steps, stop_on_separation):
@@ -324,7 +344,8 @@ def advance(pos, vel, frc, mass, inv_mass, n_mobile, nd, bonds, contact, nlist, 
     with an active contact pair (-1 before any).
 
     Returns ``(status, steps_done)``; status is ``RUNNING``, ``NONFINITE`` or ``ENERGY_DRIFT``
-    (the run diverged: the state is garbage), or ``SEPARATED`` (the collision has ended).
+    (the run diverged: the state is garbage), ``SEPARATED`` (the collision has ended) or
+    ``SLID_OFF`` (the disk left the wall sideways, see :func:`beyond_the_wall`).
     """
     pairs, npairs_box, ref = nlist
     rc = contact[4]
@@ -376,9 +397,11 @@ def advance(pos, vel, frc, mass, inv_mass, n_mobile, nd, bonds, contact, nlist, 
                 return NONFINITE, s + 1
             if abs(e - e0) > energy_bound * ke0:
                 return ENERGY_DRIFT, s + 1
-            if (stop_on_separation and contact_steps[0] >= 0 and scal[5] == 0
-                    and row[2] > 0.0):
-                return SEPARATED, s + 1
+            if stop_on_separation and contact_steps[0] >= 0 and scal[5] == 0:
+                if row[2] > 0.0:
+                    return SEPARATED, s + 1
+                if beyond_the_wall(pos, contact[0], contact[1], rc):
+                    return SLID_OFF, s + 1
     if not valid:
         compute_forces(pos, frc, bonds, contact, nlist, scal, True)
     return RUNNING, nsteps

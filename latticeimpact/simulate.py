@@ -21,7 +21,9 @@ Observables, all from the lattice:
   the wall is too narrow for this impact).
 
 The collision ends when no pair is inside rc and the disk's centre of mass moves away from the
-wall.  A run that reaches ``t_max`` first reports ``separated: false`` and no COR.
+wall.  A disk that slides off the end of the wall (the whole disk beyond the wall's contact
+surface, the only face it can touch) stops there with ``slid_off: true``; neither it nor a run
+that reaches ``t_max`` first is ``separated``, and neither has a COR.
 """
 
 from __future__ import annotations
@@ -118,6 +120,7 @@ class ImpactResult:
     dt: float
     steps: int
     separated: bool
+    slid_off: bool
     cor: float | None
     mu: float | None
     J_n: float | None
@@ -174,6 +177,7 @@ class Trajectory:
     steps: int
     separated: bool
     frames: list
+    slid_off: bool = False
 
 
 def _contact_tuple(system: System, numerics: Numerics):
@@ -255,7 +259,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
             step += done
             if bar is not None:
                 bar.update(round(done * numerics.dt, 3))
-            if frame_dt is not None and status in (K.RUNNING, K.SEPARATED):
+            if frame_dt is not None and status in (K.RUNNING, K.SEPARATED, K.SLID_OFF):
                 frames.append((step * numerics.dt, pos.copy(), vel.copy()))
     finally:
         if bar is not None:
@@ -263,7 +267,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     if status in (K.NONFINITE, K.ENERGY_DRIFT):
         _raise_divergence(status, step, numerics, system, rec[nrec[0] - 1], e0, ke0)
     return Trajectory(pos, vel, rec[: nrec[0]], contact_steps, step, status == K.SEPARATED,
-                      frames)
+                      frames, status == K.SLID_OFF)
 
 
 def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool = False,
@@ -378,7 +382,7 @@ def _observe(system, numerics, traj, limit, wall_time):
     return ImpactResult(
         preset=scene.name, seed=scene.seed, angle_deg=scene.impact.angle_deg,
         speed=scene.impact.speed, integrator=numerics.integrator, dt=numerics.dt, steps=traj.steps,
-        separated=bool(separated), cor=after.get("cor"), mu=after.get("mu"),
+        separated=bool(separated), slid_off=bool(traj.slid_off), cor=after.get("cor"), mu=after.get("mu"),
         J_n=after.get("J_n"), J_t=after.get("J_t"), spin_after=after.get("spin_after"),
         u_t_before=u_t_before, u_t_after=after.get("u_t_after"),
         contact_duration=(float((contact_steps[1] - contact_steps[0]) * numerics.dt)

@@ -298,6 +298,7 @@ def summarise(rows) -> list[dict]:
         entry = {"angle_deg": angle, "psi1": float(np.tan(np.radians(angle))), "count": len(ok),
                  "not_separated": sum(1 for r in g if r.get("status") == "ok"
                                       and not r.get("separated")),
+                 "slid_off": sum(1 for r in g if r.get("status") == "ok" and r.get("slid_off")),
                  "failed": sum(1 for r in g if r.get("status") != "ok"),
                  "edge_limited": sum(1 for r in ok if r.get("edge_margin") is not None
                                      and r["edge_margin"] < EDGE_MARGIN_WARNING)}
@@ -371,7 +372,8 @@ def main(args) -> int:
         print(f"  angle {e['angle_deg']:7.3f}  Psi1 {e['psi1']:7.3f}  n={e['count']:4d}  "
               f"e = {'n/a' if m is None else f'{m:.4f}'} +- "
               f"{'n/a' if sd is None else f'{sd:.4f}'}"
-              + (f"  ({e['not_separated']} capped, {e['failed']} failed)"
+              + (f"  ({e['not_separated'] - e['slid_off']} capped, {e['slid_off']} slid off "
+                 f"the wall, {e['failed']} failed)"
                  if e["not_separated"] or e["failed"] else "")
               + (f"  [{e['edge_limited']} edge-limited]" if e["edge_limited"] else ""))
     if any(e["edge_limited"] for e in out["summary"]):

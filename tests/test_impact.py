@@ -166,3 +166,26 @@ def test_wall_ratio_sets_the_stiffness_ratio_and_is_checked():
     for bad in (0.0, -1.0, float("nan")):
         with pytest.raises(ValueError, match="wall_ratio"):
             preset("tiny", wall_ratio=bad)
+
+
+def test_beyond_the_wall_needs_the_whole_disk_past_an_end_by_rc():
+    from latticeimpact.kernels import beyond_the_wall
+    pos = np.array([[4.2, 1.0], [5.0, 1.0],             # disk surface
+                    [-4.0, 0.0], [0.0, 0.0], [4.0, 0.0]])   # wall contact surface
+    disk, wall = np.array([0, 1]), np.array([2, 3, 4])
+    assert beyond_the_wall(pos, disk, wall, 0.15)
+    assert not beyond_the_wall(pos, disk, wall, 0.25)          # within rc of the end
+    pos[0, 0] = 3.9                                             # one particle still over it
+    assert not beyond_the_wall(pos, disk, wall, 0.15)
+    pos[:2, 0] = [-4.5, -4.3]                                   # the other end
+    assert beyond_the_wall(pos, disk, wall, 0.15)
+
+
+def test_a_disk_that_slides_off_the_wall_stops_there_without_a_cor():
+    """kuninaka2004, seed 0, Psi1 = 7 at the seed's speed: the disk slides off the 8R wall."""
+    r = run_impact(preset("kuninaka2004", seed=0, angle_deg=math.degrees(math.atan(7.0))))
+    assert r.slid_off and not r.separated
+    assert r.cor is None and r.mu is None
+    assert r.contact_x_max > 4.0 - 0.5
+    t_cap = preset("kuninaka2004").impact.gap / 0.1 + Numerics().contact_time_cap
+    assert r.steps * r.dt < 0.5 * t_cap                        # stopped, not capped

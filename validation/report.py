@@ -269,13 +269,15 @@ small aspect ratios, and the lattice follows that bias. Eq. (1) below uses the l
         out.append(f"<h3>v0 = {res['speed']} c (v0/c_wall = {_fmt(res['v0_over_c_wall'])})</h3>")
         out.append(_table(res["curve"], [
             ("Psi1", "psi1"), ("e mean", "cor"), ("e sd", "cor_sd"), ("n", "count"),
-            ("edge-limited", "edge_limited"), ("mu", "mu"), ("x_a", "x_a"), ("x_c", "x_c"),
+            ("of", "total"), ("edge-limited", "edge_limited"), ("slid off", "slid_off"),
+            ("no COR", "not_separated"), ("mu", "mu"), ("x_a", "x_a"), ("x_c", "x_c"),
             ("Eq.1 seed tilt", "eq1_seed"), ("Eq.1 Johnson tilt", "eq1_johnson"),
             ("penetration (R)", "penetration_max"), ("contact (R/c)", "contact_duration")]))
     out.append('<img src="cor_vs_psi.png" alt="COR against Psi1">')
     out.append(f"""<p class="note">Rows whose contact came within {EDGE_MARGIN_MIN} R of the wall's
 fixed sides ("edge-limited") measure the wall's edge, not the impact, and are left out of the
-means.</p>""")
+means. "Slid off": the disk left the 8R wall sideways before it bounced (it is stopped there, as
+only the wall's top can touch it); these and runs that hit the time cap have no COR.</p>""")
     out.append("<h2>4. &mu; against &Psi;<sub>1</sub>, Eq. (2) fit</h2>")
     out.append(_table([dict(v, speed=v["speed"]) for v in rep["mu_fit"].values()], [
         ("v0", "speed"), ("zeta", "zeta"), ("+-", "zeta_err"), ("eta*rho", "eta_rho"),

@@ -49,6 +49,7 @@ def aggregate(rows, fields, by="task_angle_deg"):
                                      and r.get("separated") and not valid(r)),
                  "not_separated": sum(1 for r in g if r.get("status") == "ok"
                                       and not r.get("separated")),
+                 "slid_off": sum(1 for r in g if r.get("status") == "ok" and r.get("slid_off")),
                  "failed": sum(1 for r in g if r.get("status") != "ok")}
         for f in fields:
             vals = np.array([r[f] for r in ok if r.get(f) is not None], dtype=float)
