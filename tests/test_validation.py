@@ -62,3 +62,35 @@ def test_contact_scan_keeps_the_core_force_when_lambda_changes():
             assert math.isclose(force, core, rel_tol=1e-12), name
         if "rc" in ch:
             assert ch["gap"] > ch["rc"]
+
+
+def _verdicts(cors, edge=None):
+    fig2 = _fig2(cors) if edge is None else _fig2_edge(cors, edge)
+    regime = normal_regime.analyse([dict(_row(0.0, cors[0]), task_speed=0.1)])
+    return {c["claim"]: c["verdict"] for c in _claims(fig2, seed_fig4.analyse(fig2), regime)}
+
+
+def _fig2_edge(cors, edge_from_psi):
+    psis = [0.0, 1.0, 2.0, 3.0, 5.0, 8.0]
+    rows = [_row(math.degrees(math.atan(p)), c + d, edge=0.2 if p >= edge_from_psi else 3.0)
+            for p, c in zip(psis, cors) for d in (-0.01, 0.01)]
+    return seed_fig2.analyse({0.1: rows}, 0.075, "test")
+
+
+def test_a_dip_within_the_noise_is_not_a_fall():
+    # standard error of each mean: 0.01; the 0.005 dip is well inside 2 se of the difference
+    assert _verdicts([0.90, 0.895, 0.93, 0.95, 0.97, 0.96])[
+        "the COR grows with Psi1 = tan(gamma)"] == "reproduced"
+    assert _verdicts([0.90, 0.80, 0.93, 0.95, 0.97, 0.96])[
+        "the COR grows with Psi1 = tan(gamma)"] == "partly"
+    assert _verdicts([0.90, 0.91, 0.90, 0.905, 0.91, 0.90])[
+        "the COR grows with Psi1 = tan(gamma)"] == "not reproduced"
+
+
+def test_claims_are_untestable_when_only_small_angles_stay_off_the_walls_edges():
+    verdicts = _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], edge=2.0)   # valid only at Psi1 < 2
+    for claim in ("the COR grows with Psi1 = tan(gamma)", "the COR exceeds 1 at oblique incidence",
+                  "the COR peaks near Psi1 = 5"):
+        assert verdicts[claim] == "untestable"
+    assert _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], edge=5.0)[
+        "the COR grows with Psi1 = tan(gamma)"] == "reproduced"

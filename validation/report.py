@@ -96,31 +96,36 @@ def _tilt_claim(quasi):
             "regime": f"quasi-static, load {worst['load_over_E_R']} E R, mu = {worst['mu']}"}
 
 
+COVERAGE_PSI1 = 2.5
+"""The e(Psi1) claims need valid impacts up to at least half the paper's peak Psi1 = 5."""
+
+
 def _angle_claims(paper, fit):
     regime = f"v0 = {paper['speed']:g} c (v0/c_wall = {paper['v0_over_c_wall']:.2g})"
     curve = [a for a in paper["curve"] if a["cor"] is not None]
     claims = []
 
-    # 1. e grows with Psi1
+    # 1. e grows with Psi1, up to the paper's peak: judged against the standard errors of the
+    # means, so that a step within the noise is neither a rise nor a fall
     psi = np.array([a["psi1"] for a in curve])
     e = np.array([a["cor"] for a in curve])
-    rising = None
-    if len(e) >= 3:
-        upto = psi <= PAPER["psi_peak"]
-        steps = np.diff(e[upto])
-        rising = float(np.mean(steps > 0)) if len(steps) else None
-    if rising is None:
+    se = np.array([(a["cor_sd"] or 0.0) / math.sqrt(max(a["count"], 1)) for a in curve])
+    upto = psi <= PAPER["psi_peak"] + 1e-9
+    falls, rise = None, None
+    if upto.sum() >= 3:
+        steps, step_se = np.diff(e[upto]), np.hypot(se[upto][1:], se[upto][:-1])
+        falls = int(np.sum(steps < -2.0 * step_se))
+        rise = float(e[upto][-1] - e[upto][0])
+        rise_se = float(math.hypot(se[upto][0], se[upto][-1]))
+    if falls is None or rise <= 2.0 * rise_se:
         verdict = "not reproduced"
-    elif rising == 1.0:
-        verdict = "reproduced"
-    elif e[-1] > e[0] or rising >= 0.5:
-        verdict = "partly"
     else:
-        verdict = "not reproduced"
+        verdict = "reproduced" if falls == 0 else "partly"
     claims.append({"claim": "the COR grows with Psi1 = tan(gamma)",
                    "paper": "e rises from 0.95 at Psi1 = 0 to a peak above 1",
-                   "measured": {"psi1": psi.tolist(), "cor": e.tolist(),
-                                "fraction_of_rising_steps_up_to_psi1_5": rising},
+                   "measured": {"psi1": psi.tolist(), "cor": e.tolist(), "se": se.tolist(),
+                                "rise_up_to_psi1_5": rise,
+                                "significant_falls_up_to_psi1_5": falls},
                    "verdict": verdict})
 
     # 2. e exceeds 1
@@ -171,14 +176,19 @@ def _angle_claims(paper, fit):
                    "verdict": ("not reproduced" if rms is None else
                                "reproduced" if sd and rms <= 2 * sd else
                                "partly" if rms <= 0.1 else "not reproduced")})
-    valid_angles = len(curve)
+    # the claims are about e(Psi1) up to and past Psi1 = 5: with valid impacts only at small
+    # angles (the rest reached the wall's fixed sides) they cannot be judged
+    reach = float(psi.max()) if len(psi) else None
+    testable = len(curve) >= 3 and reach >= COVERAGE_PSI1
     for c in claims:
         c["regime"] = regime
-        if valid_angles < 3:
+        if not testable:
+            c["verdict"] = "untestable"
             c["measured"]["note"] = (
-                f"only {valid_angles} of {len(paper['curve'])} angles had impacts whose contact "
-                f"stayed {EDGE_MARGIN_MIN} R away from the wall's fixed sides; at this speed the "
-                "disk slides off the 8R wall, so the claim cannot be tested here")
+                f"only {len(curve)} of {len(paper['curve'])} angles, up to Psi1 = "
+                f"{_fmt(reach)}, had impacts whose contact stayed {EDGE_MARGIN_MIN} R away from "
+                f"the wall's fixed sides (needed: up to Psi1 >= {COVERAGE_PSI1:g}); at this speed "
+                "the disk slides to the ends of the 8R wall, so the claim cannot be tested here")
     return claims
 
 
@@ -226,7 +236,7 @@ def _html(rep):
 <style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;line-height:1.45}}
 table{{border-collapse:collapse;margin:.6em 0;font-size:90%}}td,th{{border:1px solid #bbb;
 padding:2px 6px;text-align:right}}th{{background:#eee}}img{{max-width:100%}}
-.v-reproduced{{color:#060}}.v-partly{{color:#a60}}.v-not{{color:#b00}}
+.v-reproduced{{color:#060}}.v-partly{{color:#a60}}.v-not{{color:#b00}}.v-untestable{{color:#666}}
 .note{{background:#f6f6f0;border-left:4px solid #cc9;padding:.4em .8em}}</style></head><body>
 <h1>latticeimpact validation report</h1>
 <p>Profile <b>{rep['profile']}</b>, commit <code>{rep['commit']}</code>, {rep['wall_time_s']:.0f} s
