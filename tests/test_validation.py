@@ -94,3 +94,27 @@ def test_claims_are_untestable_when_only_small_angles_stay_off_the_walls_edges()
         assert verdicts[claim] == "untestable"
     assert _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], edge=5.0)[
         "the COR grows with Psi1 = tan(gamma)"] == "reproduced"
+
+
+def test_work_precision_case_runs_and_checks_the_default_fractions(tmp_path):
+    """The report's work-precision case end to end on the tiny preset (seconds)."""
+    import dataclasses
+
+    from latticeimpact.integrators import SCHEMES
+    from latticeimpact.sweep import run_tasks
+    from validation.cases import work_precision
+    from validation.profiles import profile
+
+    prof = dataclasses.replace(profile("quick"), wp_preset="tiny", wp_chaos_samples=2,
+                               wp_angles=(0.0,), wp_fractions=(0.9, 0.3))
+    res = work_precision.analyse(prof, run_tasks(work_precision.tasks(prof), workers=1))
+    for name, d in res["integrators"].items():
+        assert d["default_fraction"] == SCHEMES[name].dt_fraction
+        assert d["default_within_tolerance"], d
+        assert len(d["points"]) == 2 and all(p["status"] == "ok" for p in d["points"])
+    chaos = res["paper_speed"]
+    assert chaos["reference"]["count"] == 2
+    assert all(v["count"] == 2 and v["dt_mean"] > chaos["reference"]["dt"]
+               for v in chaos["integrators"].values())
+    work_precision.figure(res, tmp_path / "wp.png")
+    assert (tmp_path / "wp.png").stat().st_size > 10_000
