@@ -15,7 +15,8 @@ from .simulate import (DivergenceError, ImpactResult, Numerics, Trajectory, defa
 from .system import build_system
 
 __all__ = [
-    "DEFAULT_INTEGRATOR", "Contact", "Disk", "DivergenceError", "Impact", "ImpactResult", "Material", "Numerics",
+    "DEFAULT_INTEGRATOR", "Contact", "Disk", "DivergenceError", "Impact", "ImpactResult",
+    "Material", "Numerics",
     "PRESET_SIZES", "SCHEMES", "Scene", "Scheme", "Seeds", "Wall", "build_system", "default_dt",
     "dt_limit", "evaluate", "integrate", "preset", "run_impact", "Trajectory",
 ]

@@ -40,7 +40,8 @@ def _summary(r) -> str:
         f"{r.wall_time_s:.1f} s",
         f"groups  v0/c_disk={r.v0_over_c_disk:.4g}  v0/c_wall={r.v0_over_c_wall:.4g}  "
         f"k_wall/k_disk={r.k_wall_over_k_disk:g}  rc/l_disk={r.rc_over_l_disk:.3g}",
-        f"result  separated={r.separated}{'  slid_off=True' if r.slid_off else ''}  e={f(r.cor)}  mu={f(r.mu)}  "
+        f"result  separated={r.separated}{'  slid_off=True' if r.slid_off else ''}  "
+        f"e={f(r.cor)}  mu={f(r.mu)}  "
         f"J_n={f(r.J_n)}  J_t={f(r.J_t)}",
         f"        spin after={f(r.spin_after)} c/R  u_t before={r.u_t_before:.4g} "
         f"after={f(r.u_t_after)}  contact duration={f(r.contact_duration)} R/c",

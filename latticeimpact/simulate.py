@@ -90,7 +90,6 @@ class Numerics:
         if self.skin is not None:
             check_positive("skin", self.skin)
 
-
     def resolved(self, system: System) -> "Numerics":
         """These numerics with ``dt`` fixed: the default one for ``system`` if ``dt`` is None."""
         if self.dt is not None:
@@ -382,8 +381,9 @@ def _observe(system, numerics, traj, limit, wall_time):
     return ImpactResult(
         preset=scene.name, seed=scene.seed, angle_deg=scene.impact.angle_deg,
         speed=scene.impact.speed, integrator=numerics.integrator, dt=numerics.dt, steps=traj.steps,
-        separated=bool(separated), slid_off=bool(traj.slid_off), cor=after.get("cor"), mu=after.get("mu"),
-        J_n=after.get("J_n"), J_t=after.get("J_t"), spin_after=after.get("spin_after"),
+        separated=bool(separated), slid_off=bool(traj.slid_off), cor=after.get("cor"),
+        mu=after.get("mu"), J_n=after.get("J_n"), J_t=after.get("J_t"),
+        spin_after=after.get("spin_after"),
         u_t_before=u_t_before, u_t_after=after.get("u_t_after"),
         contact_duration=(float((contact_steps[1] - contact_steps[0]) * numerics.dt)
                           if touched and separated else None),

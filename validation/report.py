@@ -344,8 +344,8 @@ runs at fractions of its own stability limit (&omega;<sub>max</sub>&Delta;t, wit
 &omega;<sub>max</sub> estimated per scene), in the deterministic regime v0 = {wp['speed']:g} c
 (v0/c_wall = {_fmt(wp['v0_over_c_wall'])}) at &gamma; = {', '.join(f'{a:g}' for a in wp['angles'])}
 degrees, against {wp['reference'][str(wp['angles'][0])]['integrator']} at
-{wp['reference_fraction']:g} of its limit. A scheme's default &Delta;t (used when none is given) is its
-<code>dt_fraction</code> of its limit; it must be no larger than the largest fraction whose COR
+{wp['reference_fraction']:g} of its limit. A scheme's default &Delta;t (used when none is given)
+is its <code>dt_fraction</code> of its limit; it must be no larger than the largest fraction whose COR
 error stays below {wp['cor_tolerance']:g} at every angle. At the seed's v0 = {ch['speed']:g} c one
 impact is chaotic, so there the check is statistical: the mean e(0) over {ch['samples']} lattices at
 each default &Delta;t against Forest&ndash;Ruth at the seed's &Delta;t = {ch['reference']['dt']:g}.
