@@ -7,7 +7,8 @@ off: the kernels must give the same bits as the straightforward reference and ac
 numba invalidates a cached kernel only when its own file changes, not when a kernel it calls
 (in another file) does; a stale caller then runs old code on new data layouts.  So on import
 the package's numba cache is dropped whenever any of its source files differs from the ones it
-was compiled from (a hash kept in ``__pycache__/numba-sources``).
+was compiled from (a hash kept in ``__pycache__/numba-sources``).  This covers the in-tree
+cache; a cache under a user's ``NUMBA_CACHE_DIR`` is left alone.
 
 Thread count: this project parallelises across impacts (processes), never inside one, so the
 kernels are serial and ``NUMBA_NUM_THREADS`` defaults to 1 when the user has not set it.
