@@ -53,33 +53,23 @@ def _bond_force(x, i, j, rest, ka, kb, quartic):
 
 @kernel
 def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
-    """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy.
+    """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy
+    (0 unless ``want_energy``).
 
     ``x``, ``f``: flat positions and forces; ``bi``, ``bj``: flat offsets ``2 * particle``.
-    The energy sum has a loop of its own: in the force-only loop, which runs at every force
-    evaluation but a record step's, it would cost a fifth of the time.
     """
     e = 0.0
-    if want_energy:
-        for k in range(lo, hi):
-            i = bi[k]
-            j = bj[k]
-            fx, fy, s = _bond_force(x, i, j, rest[k], ka, kb, quartic)
+    for k in range(lo, hi):
+        i = bi[k]
+        j = bj[k]
+        fx, fy, s = _bond_force(x, i, j, rest[k], ka, kb, quartic)
+        if want_energy:
             s2 = s * s
             e += 0.5 * ka * s2 + 0.25 * kb * s2 * s2
-            f[i] += fx
-            f[i + 1] += fy
-            f[j] -= fx
-            f[j + 1] -= fy
-    else:
-        for k in range(lo, hi):
-            i = bi[k]
-            j = bj[k]
-            fx, fy, s = _bond_force(x, i, j, rest[k], ka, kb, quartic)
-            f[i] += fx
-            f[i + 1] += fy
-            f[j] -= fx
-            f[j + 1] -= fy
+        f[i] += fx
+        f[i + 1] += fy
+        f[j] -= fx
+        f[j + 1] -= fy
     return e
 
 
