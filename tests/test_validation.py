@@ -23,17 +23,23 @@ def test_aggregate_leaves_out_edge_limited_and_unseparated_rows():
     assert math.isclose(entry["cor"], 0.85) and math.isclose(entry["cor_sd"], math.sqrt(0.005))
 
 
-def _fig2(cors):
+def _fig2(cors, edge_from_psi=math.inf):
+    """Two rows (cor +- 0.01) per Psi1; from ``edge_from_psi`` on they are edge-limited."""
     psis = [0.0, 1.0, 2.0, 3.0, 5.0, 8.0]
-    rows = [_row(math.degrees(math.atan(p)), c + d, mu=0.05 * p / (1 + p))
+    rows = [_row(math.degrees(math.atan(p)), c + d, mu=0.05 * p / (1 + p),
+                 edge=0.2 if p >= edge_from_psi else 3.0)
             for p, c in zip(psis, cors) for d in (-0.01, 0.01)]
     return seed_fig2.analyse({0.1: rows}, 0.075, "test")
 
 
+def _verdicts(cors, edge_from_psi=math.inf):
+    fig2 = _fig2(cors, edge_from_psi)
+    regime = normal_regime.analyse([dict(_row(0.0, cors[0]), task_speed=0.1)])
+    return {c["claim"]: c["verdict"] for c in _claims(fig2, seed_fig4.analyse(fig2), regime)}
+
+
 def test_claims_reproduced_when_the_data_rise_past_one_and_peak_at_five():
-    fig2 = _fig2([0.95, 0.97, 1.0, 1.03, 1.08, 1.02])
-    regime = normal_regime.analyse([dict(_row(0.0, 0.95), task_speed=0.1)])
-    claims = {c["claim"]: c["verdict"] for c in _claims(fig2, seed_fig4.analyse(fig2), regime)}
+    claims = _verdicts([0.95, 0.97, 1.0, 1.03, 1.08, 1.02])
     assert claims["the COR grows with Psi1 = tan(gamma)"] == "reproduced"
     assert claims["the COR exceeds 1 at oblique incidence"] == "reproduced"
     assert claims["the COR peaks near Psi1 = 5"] == "reproduced"
@@ -41,9 +47,7 @@ def test_claims_reproduced_when_the_data_rise_past_one_and_peak_at_five():
 
 
 def test_claims_not_reproduced_when_the_data_fall():
-    fig2 = _fig2([0.6, 0.5, 0.45, 0.4, 0.3, 0.2])
-    regime = normal_regime.analyse([dict(_row(0.0, 0.6), task_speed=0.1)])
-    claims = {c["claim"]: c["verdict"] for c in _claims(fig2, seed_fig4.analyse(fig2), regime)}
+    claims = _verdicts([0.6, 0.5, 0.45, 0.4, 0.3, 0.2])
     assert claims["the COR grows with Psi1 = tan(gamma)"] == "not reproduced"
     assert claims["the COR exceeds 1 at oblique incidence"] == "not reproduced"
     assert claims["normal-impact COR e(0) = 0.95 at v0 = 0.1 c"] == "not reproduced"
@@ -64,19 +68,6 @@ def test_contact_scan_keeps_the_core_force_when_lambda_changes():
             assert ch["gap"] > ch["rc"]
 
 
-def _verdicts(cors, edge=None):
-    fig2 = _fig2(cors) if edge is None else _fig2_edge(cors, edge)
-    regime = normal_regime.analyse([dict(_row(0.0, cors[0]), task_speed=0.1)])
-    return {c["claim"]: c["verdict"] for c in _claims(fig2, seed_fig4.analyse(fig2), regime)}
-
-
-def _fig2_edge(cors, edge_from_psi):
-    psis = [0.0, 1.0, 2.0, 3.0, 5.0, 8.0]
-    rows = [_row(math.degrees(math.atan(p)), c + d, edge=0.2 if p >= edge_from_psi else 3.0)
-            for p, c in zip(psis, cors) for d in (-0.01, 0.01)]
-    return seed_fig2.analyse({0.1: rows}, 0.075, "test")
-
-
 def test_a_dip_within_the_noise_is_not_a_fall():
     # standard error of each mean: 0.01; the 0.005 dip is well inside 2 se of the difference
     assert _verdicts([0.90, 0.895, 0.93, 0.95, 0.97, 0.96])[
@@ -88,11 +79,11 @@ def test_a_dip_within_the_noise_is_not_a_fall():
 
 
 def test_claims_are_untestable_when_only_small_angles_stay_off_the_walls_edges():
-    verdicts = _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], edge=2.0)   # valid only at Psi1 < 2
+    verdicts = _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], 2.0)   # valid only at Psi1 < 2
     for claim in ("the COR grows with Psi1 = tan(gamma)", "the COR exceeds 1 at oblique incidence",
                   "the COR peaks near Psi1 = 5"):
         assert verdicts[claim] == "untestable"
-    assert _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], edge=5.0)[
+    assert _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], 5.0)[
         "the COR grows with Psi1 = tan(gamma)"] == "reproduced"
 
 
