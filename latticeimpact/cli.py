@@ -20,6 +20,9 @@ from .sweep import ClusterError
 EXIT_BAD_INPUT = 2
 EXIT_DIVERGED = 3
 EXIT_CLUSTER = 4
+DT_HELP = ("time step, R/c (default: "
+           + ", ".join(f"{n} {s.dt_fraction:g}" for n, s in SCHEMES.items())
+           + " of the integrator's stability limit)")
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -127,8 +130,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, metavar="N", help="lattice seed (>= 0)")
     p.add_argument("--temperature", type=float, metavar="T",
                    help="initial internal temperature, m c^2 (>= 0)")
-    p.add_argument("--dt", type=float, metavar="DT",
-                   help="time step, R/c (default: 0.9 of the integrator's stability limit)")
+    p.add_argument("--dt", type=float, metavar="DT", help=DT_HELP)
     p.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
                    help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
     p.add_argument("--t-max", type=float, metavar="T", help="time cap, R/c")
@@ -166,8 +168,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a Dask distributed scheduler, tcp://host:port (needs the dist extra)")
     w.add_argument("--seed", type=int, default=0, metavar="S", help="sweep seed (>= 0)")
     w.add_argument("--speed", type=float, metavar="V", help="impact speed (default: preset's)")
-    w.add_argument("--dt", type=float, metavar="DT",
-                   help="time step, R/c (default: 0.9 of the integrator's stability limit)")
+    w.add_argument("--dt", type=float, metavar="DT", help=DT_HELP)
     w.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
                    help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
     w.set_defaults(func=_sweep)

@@ -21,7 +21,7 @@ stable while ``|tr M| < 2``.  This gives 2 for Verlet, 1.573 for Forest-Ruth, 2.
 Default time step: ``dt_fraction`` of that limit at the scene's estimated ``omega_max``
 (:func:`latticeimpact.simulate.dt_limit`).  It is the largest fraction tested by the
 work-precision measurement (``validation/cases/work_precision.py``; numbers in the README)
-that keeps the COR error below 1e-4 against a reference run at 1/30 of PEFRL's limit, and
+that keeps the COR error below 1e-4 against a reference run at 0.03 of PEFRL's limit, and
 runs the preset's sonic impact without divergence.
 """
 
