@@ -289,6 +289,15 @@ def sweep_tasks(preset_name, angles, samples, seed, **numerics) -> list[Task]:
             for a in angles for s in range(samples)]
 
 
+def outcome_counts(rows) -> dict:
+    """How many of ``rows`` ran without a COR: ``not_separated`` (of which ``slid_off``) and
+    ``failed`` (refused or diverged)."""
+    ran = [r for r in rows if r.get("status") == "ok"]
+    return {"not_separated": sum(1 for r in ran if not r.get("separated")),
+            "slid_off": sum(1 for r in ran if r.get("slid_off")),
+            "failed": len(rows) - len(ran)}
+
+
 def summarise(rows) -> list[dict]:
     """Mean, sd and count per angle over the finished, separated impacts."""
     out = []
@@ -296,10 +305,7 @@ def summarise(rows) -> list[dict]:
         g = [r for r in rows if r["task_angle_deg"] == angle]
         ok = [r for r in g if r.get("status") == "ok" and r.get("separated")]
         entry = {"angle_deg": angle, "psi1": float(np.tan(np.radians(angle))), "count": len(ok),
-                 "not_separated": sum(1 for r in g if r.get("status") == "ok"
-                                      and not r.get("separated")),
-                 "slid_off": sum(1 for r in g if r.get("status") == "ok" and r.get("slid_off")),
-                 "failed": sum(1 for r in g if r.get("status") != "ok"),
+                 **outcome_counts(g),
                  "edge_limited": sum(1 for r in ok if r.get("edge_margin") is not None
                                      and r["edge_margin"] < EDGE_MARGIN_WARNING)}
         for f in SUMMARY_FIELDS:

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from latticeimpact.sweep import Task, sample_seed
+from latticeimpact.sweep import Task, outcome_counts, sample_seed
 
 PAPER = {
     "nu": 0.075, "nu_sd": 0.0011, "e_normal": 0.95, "zeta": 0.317, "eta_rho": 0.0416,
@@ -47,10 +47,7 @@ def aggregate(rows, fields, by="task_angle_deg"):
         entry = {by: key, "count": len(ok), "total": len(g),
                  "edge_limited": sum(1 for r in g if r.get("status") == "ok"
                                      and r.get("separated") and not valid(r)),
-                 "not_separated": sum(1 for r in g if r.get("status") == "ok"
-                                      and not r.get("separated")),
-                 "slid_off": sum(1 for r in g if r.get("status") == "ok" and r.get("slid_off")),
-                 "failed": sum(1 for r in g if r.get("status") != "ok")}
+                 **outcome_counts(g)}
         for f in fields:
             vals = np.array([r[f] for r in ok if r.get(f) is not None], dtype=float)
             entry[f] = float(vals.mean()) if len(vals) else None
