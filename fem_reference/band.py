@@ -1,9 +1,10 @@
-"""The band test in plane-stress FEM, with the lattice band test's protocol (physics.md §5).
+"""The band test in plane-stress FEM, with the lattice band test's protocol (docs/conventions.md).
 
 A strip ``[0, L] x [-w/2, w/2]`` (w = 1, L = aspect w) of a continuum with known ``(E, nu)`` is
 pulled to the strain 1e-3 with clamped or sliding grips; the apparent ``nu`` and ``E`` are
-measured exactly as in :func:`latticeimpact.statics.band_test` (least-squares strains over the
-middle third, or over the whole strip).  With sliding grips the stress is uniform and the test
+measured by the protocol of :mod:`fem_reference.protocol`, as in the lattice band test
+(least-squares strains over the middle third, or over the whole strip).  With sliding grips
+the stress is uniform and the test
 returns the material's ``nu`` and ``E``; clamped grips restrain the lateral contraction near the
 grips and bias both, the more the shorter the strip: that is the protocol's bias.
 """
@@ -15,9 +16,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.sparse.linalg import spsolve
 
-from latticeimpact.statics import GRIPS, STRAIN, gauge_mask, strain_fit
-
 from .elasticity import assemble, check_nu
+from .protocol import GRIPS, STRAIN, gauge_mask, strain_fit
 
 
 @dataclass(frozen=True)

@@ -5,12 +5,22 @@ Bad input exits with code 2 and one line naming the parameter.
 
 from __future__ import annotations
 
+import argparse
 import json
-
-from latticeimpact.cli import OneLineParser, dispatch
+import sys
 
 from .band import band_fem
 from .contact import BLOCKS, solve_tilt
+
+EXIT_BAD_INPUT = 2
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argparse parser whose errors are one line, with exit code 2."""
+
+    def error(self, message):
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        sys.exit(EXIT_BAD_INPUT)
 
 
 def _tilt(args):
@@ -72,4 +82,10 @@ def build_parser():
 
 
 def main(argv=None):
-    return dispatch(build_parser(), argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ValueError as exc:
+        sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
+        return EXIT_BAD_INPUT

@@ -3,7 +3,7 @@
 Material: the 2D Young's modulus ``E`` (force per length per unit strain) and the 2D Poisson
 ratio ``nu`` in (-1, 1).  The plane-stress (2D) Lamé constants are
 ``mu = E / (2 (1 + nu))`` and ``lambda = E nu / (1 - nu^2)``, so that ``sigma = lambda tr(eps)
-I + 2 mu eps`` (a 2D lattice is a plane-stress medium, physics.md §4).
+I + 2 mu eps`` (a 2D lattice is a plane-stress medium, docs/conventions.md).
 
 Elements: vector P1 triangles.  Meshes are tensor products of graded node rows: a uniform
 spacing ``h`` inside a fine zone, and spacings growing geometrically (ratio ``growth``) to

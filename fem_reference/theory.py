@@ -7,7 +7,7 @@ disk, ``n^alpha = (-sin alpha, cos alpha)``: the surface rises in the direction 
 
 References
 ----------
-- Seed: Kuninaka & Hayakawa, "The Simulation of the Inelastic Impact" (``shared/seed``),
+- Seed: Kuninaka & Hayakawa, "The Simulation of the Inelastic Impact", arXiv:cond-mat/0310094,
   Eq. (1) (COR in the tilted frame), the tilt formula below it, and Eq. (2) (the mu toy model).
 - Walton & Braun, J. Rheol. 30, 949 (1986); Walton, in *Particulate Two-Phase Flow* (1993):
   the sliding and sticking branches of oblique impact.
@@ -33,7 +33,7 @@ def beta_plane_strain(nu: float) -> float:
 
 def beta_plane_stress(nu2d: float) -> float:
     """The same in plane stress with the 2D Poisson ratio: ``nu -> nu/(1+nu)`` gives
-    ``beta = (1 - nu2d) / 2`` (physics.md §4)."""
+    ``beta = (1 - nu2d) / 2`` (docs/conventions.md)."""
     return (1.0 - nu2d) / 2.0
 
 

@@ -1,7 +1,8 @@
 """latticeimpact: inelastic impact of a random-lattice elastic disk on a random-lattice wall.
 
-Reproduces and extends Kuninaka & Hayakawa, "The Simulation of the Inelastic Impact" (see
-``shared/seed``), under the conventions of ``shared/spec/physics.md``.
+Reproduces and extends H. Kuninaka and H. Hayakawa, "The Simulation of the Inelastic Impact",
+arXiv:cond-mat/0310094 (Phys. Rev. Lett. 93, 154301 (2004)), under the conventions of
+``docs/conventions.md``.
 
 >>> from latticeimpact import preset, run_impact, Numerics
 >>> result = run_impact(preset("tiny", angle_deg=30.0), Numerics(dt=2e-3))  # doctest: +SKIP

@@ -19,25 +19,27 @@ import time
 
 import numpy as np
 
-from . import kernels as K
+from . import driver as D
 from ._jit import kernel
 from .integrators import SCHEMES
+from .kernels import compute_forces, new_tally
+from .observables import RECORD
 from .reference import numpy_forces, reference_forces
 from .scene import preset
-from .simulate import Numerics, _contact_tuple, _neighbour_list, run_impact
+from .simulate import Numerics, run_impact
 from .system import build_system
 
 
 @kernel
-def _loop_production(pos, frc, bonds, contact, nlist, scal, n):
+def _loop_production(pos, frc, bonds, contact, nlist, tally, n):
     for _ in range(n):
-        K.compute_forces(pos, frc, bonds, contact, nlist, scal, False)
+        compute_forces(pos, frc, bonds, contact, nlist, tally, False)
 
 
 @kernel
-def _loop_reference(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, A, lam, rc, out, n):
+def _loop_reference(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, law, out, n):
     for _ in range(n):
-        reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, A, lam, rc, out)
+        reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, law, out)
 
 
 def pressed_configuration(system, depth=0.3, jitter=1e-3, seed=0):
@@ -77,34 +79,33 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
     system = build_system(preset(preset_name))
     num = Numerics().resolved(system)
     pos = pressed_configuration(system)
-    frc, scal = np.zeros_like(pos), np.zeros(6)
-    nlist, contact = _neighbour_list(system), _contact_tuple(system, num)
-    c = system.scene.contact
+    frc, tally = np.zeros_like(pos), new_tally()
+    nlist, contact = system.neighbour_list(), system.contact_set(num.skin)
     out = np.zeros(5)
     args_ref = (system.bi, system.bj, system.rest, system.ka, system.kb, system.surf_d,
-                system.surf_w, c.A, c.lam, c.rc, out)
-    _loop_production(pos, frc, system.bonds, contact, nlist, scal, 2)
+                system.surf_w, contact.law, out)
+    _loop_production(pos, frc, system.bonds, contact, nlist, tally, 2)
     _loop_reference(pos, frc, *args_ref, 2)
     n_prod, n_ref, n_np = 4000, 2000, 50
     prod, ref, npy = [], [], []
     steps = {name: [] for name in SCHEMES}
     drift_kick = {name: s.arrays for name, s in SCHEMES.items()}
     n_steps = 1000
-    rec = np.zeros((n_steps + 2, K.NCOL))
+    log = D.Log(np.zeros(n_steps + 2, dtype=RECORD), np.zeros(1, dtype=np.int64),
+                -np.ones(2, dtype=np.int64))
+    free_run = D.StopRule(0.0, 1.0, 1e300, False)
     for _ in range(repeats):
         prod.append(_time(lambda n: _loop_production(pos, frc, system.bonds, contact, nlist,
-                                                     scal, n), n_prod))
+                                                     tally, n), n_prod))
         ref.append(_time(lambda n: _loop_reference(pos, frc, *args_ref, n), n_ref))
         npy.append(_time(lambda n: [numpy_forces(pos, *args_ref[:-1]) for _ in range(n)], n_np))
         for name, (drift, kick) in drift_kick.items():
-            p, v = pos.copy(), system.vel0.copy()
-            f, sc = np.zeros_like(p), np.zeros(6)
-            K.compute_forces(p, f, system.bonds, contact, nlist, sc, True)
-            cs, nrec = -np.ones(2, dtype=np.int64), np.zeros(1, dtype=np.int64)
+            state = D.State(pos.copy(), system.vel0.copy(), np.zeros_like(pos))
+            compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally, True)
+            log.count[0] = 0
             t = time.perf_counter()
-            K.advance(p, v, f, system.mass, system.inv_mass, system.n_mobile, system.nd,
-                      system.bonds, contact, nlist, sc, drift, kick, num.dt, 0, n_steps, 10,
-                      rec, nrec, 0.0, 1.0, 1e300, cs, False)
+            D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
+                      D.Scheme(drift, kick), D.Clock(num.dt, 0, n_steps, 10), log, free_run)
             steps[name].append((time.perf_counter() - t) / n_steps * 1e6)
     med = statistics.median
     result = {

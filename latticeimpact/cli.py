@@ -10,10 +10,11 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import math
 import sys
 
 from .integrators import DEFAULT_INTEGRATOR, SCHEMES
-from .scene import PRESET_SIZES, preset
+from .scene import PRESET_SIZES, WALL_TO_DISK_STIFFNESS, preset, speed_for
 from .simulate import DivergenceError, Numerics, run_impact
 from .sweep import ClusterError
 
@@ -66,10 +67,30 @@ def _summary(r) -> str:
     return "\n".join(lines)
 
 
+def scene_changes(args) -> dict:
+    """The scene options shared by ``impact`` and ``sweep`` as :func:`preset` keywords:
+    ``--speed``, ``--v0-over-c-wall`` or ``--regime``, and ``--wall-ratio``."""
+    changes = {"wall_ratio": args.wall_ratio}
+    if args.v0_over_c_wall is not None or args.regime is not None:
+        changes["speed"] = speed_for(args.preset, args.v0_over_c_wall, args.regime,
+                                     args.wall_ratio)
+    elif args.speed is not None:
+        changes["speed"] = args.speed
+    return changes
+
+
+def _angle(args):
+    if args.psi1 is None:
+        return args.angle
+    if not (math.isfinite(args.psi1) and args.psi1 >= 0):
+        raise ValueError(f"psi1 = tan(gamma) must be a finite number >= 0, got {args.psi1}")
+    return math.degrees(math.atan(args.psi1))
+
+
 def _impact(args) -> int:
-    changes = {k: v for k, v in dict(angle_deg=args.angle, speed=args.speed,
+    changes = {k: v for k, v in dict(angle_deg=_angle(args),
                                      temperature=args.temperature).items() if v is not None}
-    scene = preset(args.preset, seed=args.seed, **changes)
+    scene = preset(args.preset, seed=args.seed, **scene_changes(args), **changes)
     numerics = Numerics(integrator=args.integrator, dt=args.dt, t_max=args.t_max,
                         allow_unstable=args.force_dt)
     progress = sys.stderr.isatty()
@@ -118,15 +139,42 @@ def _sweep(args) -> int:
     return sweep_main(args)
 
 
+def _calibrate(args) -> int:
+    from .calibrate import main as calibrate_main
+
+    return calibrate_main(args)
+
+
+def _scene_options(p, angles=True):
+    """``--preset``, the angle (``--angle`` or ``--psi1``), the speed (``--speed``,
+    ``--v0-over-c-wall`` or ``--regime``) and ``--wall-ratio``."""
+    p.add_argument("--preset", default="kuninaka2004", metavar="NAME",
+                   help=f"scene preset: {', '.join(PRESET_SIZES)} (default kuninaka2004)")
+    if angles:
+        a = p.add_mutually_exclusive_group()
+        a.add_argument("--angle", type=float, metavar="DEG",
+                       help="incident angle from the wall normal, degrees in [0, 90) (default 0)")
+        a.add_argument("--psi1", type=float, metavar="TAN",
+                       help="the same as Psi1 = tan(angle) >= 0")
+    v = p.add_mutually_exclusive_group()
+    v.add_argument("--speed", type=float, metavar="V",
+                   help="impact speed |v0| in c, the disk lattice's sound speed (default 0.1, "
+                        "the seed's)")
+    v.add_argument("--v0-over-c-wall", type=float, metavar="X",
+                   help="impact speed over the wall's nominal sound speed")
+    v.add_argument("--regime", metavar="NAME",
+                   help="a named speed of the preset: 'calibrated' (kuninaka2004: the speed "
+                        "calibrated on the paper's e(0) = 0.95)")
+    p.add_argument("--wall-ratio", type=float, default=WALL_TO_DISK_STIFFNESS, metavar="R",
+                   help=f"k_wall / k_disk (default {WALL_TO_DISK_STIFFNESS:g}, the seed's)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="python -m latticeimpact",
                      description="Random-lattice simulation of an inelastic oblique impact.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     p = sub.add_parser("impact", help="simulate one impact and measure it")
-    p.add_argument("--preset", default="kuninaka2004", metavar="NAME",
-                   help=f"scene preset: {', '.join(PRESET_SIZES)} (default kuninaka2004)")
-    p.add_argument("--angle", type=float, metavar="DEG", help="incident angle in [0, 90)")
-    p.add_argument("--speed", type=float, metavar="V", help="impact speed |v0| in c (> 0)")
+    _scene_options(p)
     p.add_argument("--seed", type=int, default=0, metavar="N", help="lattice seed (>= 0)")
     p.add_argument("--temperature", type=float, metavar="T",
                    help="initial internal temperature, m c^2 (>= 0)")
@@ -158,20 +206,37 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=_bench)
     w = sub.add_parser("sweep", help="many impacts over angles and samples, resumable")
-    w.add_argument("--preset", default="kuninaka2004", metavar="P")
-    w.add_argument("--angles", required=True, metavar="LIST|START:STOP:N",
-                   help="degrees: 0,30,45 or 0:80:9")
+    _scene_options(w, angles=False)
+    a = w.add_mutually_exclusive_group(required=True)
+    a.add_argument("--angles", metavar="LIST|START:STOP:N", help="degrees: 0,30,45 or 0:80:9")
+    a.add_argument("--psi1", metavar="LIST|START:STOP:N",
+                   help="Psi1 = tan(angle) values: 0,1,2,5 or 0:10:11")
     w.add_argument("--samples", type=int, default=10, metavar="N", help="lattice samples per angle")
     w.add_argument("--out", required=True, metavar="DIR", help="result directory (resumable)")
     w.add_argument("--workers", type=int, metavar="N", help="local processes (default: all cores)")
     w.add_argument("--scheduler", metavar="ADDRESS",
                    help="a Dask distributed scheduler, tcp://host:port (needs the dist extra)")
     w.add_argument("--seed", type=int, default=0, metavar="S", help="sweep seed (>= 0)")
-    w.add_argument("--speed", type=float, metavar="V", help="impact speed (default: preset's)")
     w.add_argument("--dt", type=float, metavar="DT", help=DT_HELP)
     w.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
                    help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
     w.set_defaults(func=_sweep)
+    k = sub.add_parser("calibrate", help="find the speed at which the mean normal-impact COR "
+                                         "equals a target (the paper's 0.95)")
+    k.add_argument("--preset", default="kuninaka2004", metavar="NAME")
+    k.add_argument("--target-cor", type=float, default=0.95, metavar="E",
+                   help="mean e(0) to reach, in (0, 1) (default 0.95, the paper's)")
+    k.add_argument("--samples", type=int, default=30, metavar="N",
+                   help="lattices per speed (default 30)")
+    k.add_argument("--seed", type=int, default=2004, metavar="S",
+                   help="sweep seed of the lattices (default 2004, the report's)")
+    k.add_argument("--start", type=float, default=0.1, metavar="X",
+                   help="first v0/c_wall tried (default 0.1)")
+    k.add_argument("--out", default="calibration", metavar="DIR",
+                   help="result store, resumable (default ./calibration)")
+    k.add_argument("--workers", type=int, metavar="N", help="local processes (default: all cores)")
+    k.add_argument("--json", action="store_true", help="print exactly one JSON object")
+    k.set_defaults(func=_calibrate)
     return parser
 
 

@@ -1,4 +1,4 @@
-"""Symplectic splitting schemes as data (physics.md §6).
+"""Symplectic splitting schemes as data (docs/conventions.md).
 
 A scheme is the alternating sequence ``drift(a_0) kick(b_0) drift(a_1) ... kick(b_{s-1})
 drift(a_s)``, where ``drift(a)``: ``x += a dt v`` and ``kick(b)``: ``v += b dt F(x) / m``.  One

@@ -5,7 +5,7 @@
 - ``trajectory.pvd``: a ParaView collection of ``frames/frame_NNNNN.vtu`` (one per kept frame),
   each with the particles as points (z = 0), every bond as a line cell, and point data
   ``velocity`` (3-vectors), ``body`` (0 disk, 1 wall) and ``fixed`` (1 if not integrated);
-- ``history.csv``: the recorded time histories (columns of ``latticeimpact.kernels.COLUMNS``);
+- ``history.csv``: the recorded time histories (columns of ``latticeimpact.observables.COLUMNS``);
 - ``result.json``: the same object as ``python -m latticeimpact impact --json``.
 """
 
@@ -19,7 +19,7 @@ from xml.sax.saxutils import quoteattr
 import meshio
 import numpy as np
 
-from .kernels import COLUMNS
+from .observables import COLUMNS
 from .simulate import ImpactResult
 from .system import build_system
 

@@ -1,4 +1,4 @@
-"""Random mass-spring lattices (physics.md §2).
+"""Random mass-spring lattices (docs/conventions.md).
 
 Construction, for a disk of radius R or a rectangle W x H holding ``n`` particles:
 

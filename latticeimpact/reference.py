@@ -12,11 +12,15 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import kernel
+from .physics import contact_pair, spring_energy, spring_tension
 
 
 @kernel
-def reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, A, lam, rc, out):
-    """All forces into ``frc``; ``out = [e_springs, e_contact, fx_disk, fy_disk, active]``."""
+def reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, law, out):
+    """All forces into ``frc``; ``out = [e_springs, e_contact, fx_disk, fy_disk, active]``.
+
+    ``bi``, ``bj``: particle indices (nb,); ``ka``, ``kb``: per bond; ``law``: the contact
+    law (:func:`latticeimpact.physics.exp_contact`)."""
     frc[:, :] = 0.0
     e = 0.0
     for k in range(bi.shape[0]):
@@ -26,14 +30,12 @@ def reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, A, lam, rc,
         dy = pos[j, 1] - pos[i, 1]
         r = np.sqrt(dx * dx + dy * dy)
         s = r - rest[k]
-        e += 0.5 * ka[k] * s * s + 0.25 * kb[k] * s**4
-        g = (ka[k] * s + kb[k] * s**3) / r
+        e += spring_energy(s, ka[k], kb[k])
+        g = spring_tension(s, ka[k], kb[k]) / r
         frc[i, 0] += g * dx
         frc[i, 1] += g * dy
         frc[j, 0] -= g * dx
         frc[j, 1] -= g * dy
-    f_cut = A / lam * np.exp(-rc / lam)
-    u_cut = A * np.exp(-rc / lam)
     ec = 0.0
     fx = 0.0
     fy = 0.0
@@ -45,11 +47,11 @@ def reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, A, lam, rc,
             dx = pos[j, 0] - pos[i, 0]
             dy = pos[j, 1] - pos[i, 1]
             r = np.sqrt(dx * dx + dy * dy)
-            if r >= rc:
+            if r >= law.rc:
                 continue
-            u = A * np.exp(-r / lam)
-            ec += u - u_cut + (r - rc) * f_cut
-            g = (u / lam - f_cut) / r
+            u, push = contact_pair(r, law)
+            ec += u
+            g = push / r
             frc[j, 0] += g * dx
             frc[j, 1] += g * dy
             frc[i, 0] -= g * dx
@@ -64,27 +66,27 @@ def reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, A, lam, rc,
     out[4] = active
 
 
-def numpy_forces(pos, bi, bj, rest, ka, kb, surf_d, surf_w, A, lam, rc):
-    """The same forces with NumPy; returns ``(frc, e_springs, e_contact)``."""
+def numpy_forces(pos, bi, bj, rest, ka, kb, surf_d, surf_w, law):
+    """The same forces with NumPy (the physics layer's formulas on arrays); returns
+    ``(frc, e_springs, e_contact)``."""
     d = pos[bj] - pos[bi]
     r = np.hypot(d[:, 0], d[:, 1])
     s = r - rest
-    g = (ka * s + kb * s**3) / r
+    g = spring_tension.py_func(s, ka, kb) / r
     f = g[:, None] * d
     frc = np.zeros_like(pos)
     np.add.at(frc, bi, f)
     np.add.at(frc, bj, -f)
-    e = float((0.5 * ka * s**2 + 0.25 * kb * s**4).sum())
+    e = float(spring_energy.py_func(s, ka, kb).sum())
     dc = pos[surf_w][None, :, :] - pos[surf_d][:, None, :]
     rr = np.hypot(dc[..., 0], dc[..., 1])
-    a, b = np.nonzero(rr < rc)
+    a, b = np.nonzero(rr < law.rc)
     ec = 0.0
     if len(a):
         rr = rr[a, b]
-        u = A * np.exp(-rr / lam)
-        f_cut, u_cut = A / lam * np.exp(-rc / lam), A * np.exp(-rc / lam)
-        ec = float((u - u_cut + (rr - rc) * f_cut).sum())
-        fc = ((u / lam - f_cut) / rr)[:, None] * dc[a, b]
+        u, push = contact_pair.py_func(rr, law)
+        ec = float(u.sum())
+        fc = (push / rr)[:, None] * dc[a, b]
         np.add.at(frc, surf_w[b], fc)
         np.add.at(frc, surf_d[a], -fc)
     return frc, e, ec

@@ -1,8 +1,8 @@
-"""Scenes: immutable descriptions of what exists in one impact (physics.md §1-2).
+"""Scenes: immutable descriptions of what exists in one impact (docs/conventions.md).
 
-Units (physics.md §2): lengths in R (the disk radius), masses in m (one particle), velocities in
-c, the one-dimensional sound velocity of the disk lattice, ``c = l_d sqrt(k_a,disk / m)`` with
-``l_d`` the mean natural bond length of the disk.  Times are in R/c, energies in m c^2.
+Units: lengths in R (the disk radius), masses in m (one particle), velocities in c, the
+one-dimensional sound velocity of the disk lattice, ``c = l_d sqrt(k_a,disk / m)`` with ``l_d``
+the mean natural bond length of the disk.  Times are in R/c, energies in m c^2.
 
 A :class:`Scene` holds the bodies, materials, the contact law, the initial conditions and the
 random seeds.  Every value is checked on construction, and a bad one raises ``ValueError`` with
@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .lattice import disk_lattice
+from .lattice import disk_lattice, rect_lattice
+from .physics import ContactRule, Units
 
 # ---------------------------------------------------------------------------------------------
 # checks
@@ -128,7 +129,7 @@ def _check_min_distance(value):
 @dataclass(frozen=True)
 class Contact:
     """Exponential repulsion ``U(r) = A exp(-r/lam)`` between surface particles of different
-    bodies, cut at ``rc`` with a shifted force (physics.md §2):
+    bodies, cut at ``rc`` with a shifted force (docs/conventions.md):
 
     ``U_s(r) = U(r) - U(rc) - (r - rc) U'(rc)`` for ``r < rc``, else 0,
 
@@ -223,6 +224,18 @@ class Scene:
     _IMPACT_KEYS = ("angle_deg", "speed", "gap", "contact_x", "temperature")
     _CONTACT_KEYS = ("A", "lam", "rc")
 
+    @property
+    def units(self) -> Units:
+        """The reference spacings of this scene's bodies (their lattices at
+        ``REFERENCE_SEED``), which fix the unit of velocity of its preset."""
+        return reference_units(self.disk, self.wall)
+
+    @property
+    def v0_over_c_wall(self) -> float:
+        """The impact speed over the wall's nominal sound speed."""
+        return self.impact.speed / self.units.c_wall(self.wall.material.ka,
+                                                     self.wall.material.mass)
+
     def replaced(self, **changes) -> "Scene":
         """A copy with changed initial conditions (``angle_deg``, ``speed``, ``gap``,
         ``contact_x``, ``temperature``), contact (``A``, ``lam``, ``rc``) or ``seed``."""
@@ -253,10 +266,46 @@ PRESET_SIZES = {
 
 WALL_TO_DISK_STIFFNESS = 1e-2      # seed: k_a,wall / k_a,disk
 QUARTIC_RATIO = 1e-3               # seed: k_b = k_a * 1e-3 / R^2
-CONTACT_LAMBDA = 0.1               # lambda / l_ref
-CONTACT_CUTOFF = 1.5               # rc / l_ref
-CONTACT_CORE = 0.5                 # r / l_ref at which the pair force equals k_a,disk * l_ref
+CONTACT_RULE = ContactRule()       # lambda = 0.1 l, rc = 1.5 l, core force k_a,disk l at l/2
 GAP = 1.05                         # gap / rc
+
+
+@dataclass(frozen=True)
+class Regime:
+    """A named impact speed of a preset, in units of the wall's nominal sound speed, with
+    the interval and the command that produced it."""
+
+    v0_over_c_wall: float
+    ci: tuple
+    provenance: str
+
+
+REGIMES: dict = {}
+"""``{preset: {name: Regime}}``; see :func:`speed_for`."""
+
+
+def speed_for(name: str, v0_over_c_wall: float | None = None, regime: str | None = None,
+              wall_ratio: float = WALL_TO_DISK_STIFFNESS) -> float:
+    """The impact speed (c) of preset ``name`` at ``v0_over_c_wall``, or at a named
+    ``regime`` of :data:`REGIMES` (e.g. ``"calibrated"``)."""
+    if regime is not None:
+        known = REGIMES.get(name, {})
+        if regime not in known:
+            raise ValueError(f"preset {name!r} has no regime {regime!r}; it has: "
+                             f"{', '.join(known) or 'none'}")
+        v0_over_c_wall = known[regime].v0_over_c_wall
+    check_positive("v0/c_wall", v0_over_c_wall)
+    scene = preset(name, wall_ratio=wall_ratio)
+    return v0_over_c_wall * scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
+
+
+def reference_units(disk: Disk, wall: Wall) -> Units:
+    """The mean natural bond lengths of ``disk`` and ``wall`` built with ``REFERENCE_SEED``."""
+    return Units(
+        spacing_disk=disk_lattice(disk.n, disk.radius, REFERENCE_SEED,
+                                  disk.min_distance).mean_bond_length,
+        spacing_wall=rect_lattice(wall.n, wall.width, wall.height, REFERENCE_SEED,
+                                  wall.min_distance).mean_bond_length)
 
 
 def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
@@ -268,16 +317,14 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
     ``k_b = 1e-3 k_a / R^2``, ``|v(0)| = 0.1 c``.  ``small`` and ``tiny`` keep the geometry and
     the ratios with fewer particles.
 
-    The unit of velocity is fixed once per preset, not per sample: ``l_ref`` is the mean natural
-    bond length of the preset's disk lattice built with ``REFERENCE_SEED``, and
-    ``k_a,disk = m c^2 / l_ref^2``.  Samples of other seeds then have ``v0/c_disk`` within the
-    seed-to-seed spread of ``l_d`` (about 0.2 %) of the nominal value; every result reports the
-    measured ratio.
+    The unit of velocity is fixed once per preset, not per sample: ``l_ref``
+    (``scene.units.spacing_disk``) is the mean natural bond length of the preset's disk
+    lattice built with ``REFERENCE_SEED``, and ``k_a,disk = m c^2 / l_ref^2``.  Samples of
+    other seeds then have ``v0/c_disk`` within the seed-to-seed spread of ``l_d`` (about
+    0.2 %) of the nominal value; every result reports the measured ratio.
 
-    Contact defaults, in units of ``l_ref``: ``lam = 0.1``, ``rc = 1.5`` (the cut force is
-    ``e^-10`` of the core force), and ``A`` such that the pair force at ``r = l_ref / 2`` equals
-    ``k_a,disk l_ref``: a hard core at half a spacing, so that a surface particle cannot slip
-    between two neighbours of the other surface.  ``gap = 1.05 rc``.
+    The contact law follows ``CONTACT_RULE`` (:class:`latticeimpact.physics.ContactRule`) at
+    ``l_ref`` and ``k_a,disk``; ``gap = 1.05 rc``.
 
     ``wall_ratio`` sets ``k_a,wall / k_a,disk`` (the seed: 1e-2); ``changes`` go to
     :meth:`Scene.replaced`.
@@ -285,15 +332,14 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
     if name not in PRESET_SIZES:
         raise ValueError(f"unknown preset {name!r}; choose one of {', '.join(PRESET_SIZES)}")
     n_disk, n_wall = PRESET_SIZES[name]
-    l_ref = disk_lattice(n_disk, 1.0, REFERENCE_SEED).mean_bond_length
-    ka = 1.0 / l_ref**2
     check_positive("wall_ratio", wall_ratio)
-    disk_mat = Material(ka=ka, kb=QUARTIC_RATIO * ka)
-    wall_mat = Material(ka=wall_ratio * ka, kb=QUARTIC_RATIO * wall_ratio * ka)
-    lam = CONTACT_LAMBDA * l_ref
-    A = ka * l_ref * lam * math.exp(CONTACT_CORE * l_ref / lam)
-    contact = Contact(A=A, lam=lam, rc=CONTACT_CUTOFF * l_ref)
-    scene = Scene(name=name, disk=Disk(n_disk, disk_mat), wall=Wall(n_wall, wall_mat),
-                  contact=contact, impact=Impact(gap=GAP * contact.rc),
-                  seeds=Seeds.from_int(seed), seed=seed)
+    disk, wall = Disk(n_disk, Material(ka=1.0)), Wall(n_wall, Material(ka=1.0))
+    l_ref = reference_units(disk, wall).spacing_disk
+    ka = 1.0 / l_ref**2
+    disk = dataclasses.replace(disk, material=Material(ka=ka, kb=QUARTIC_RATIO * ka))
+    wall = dataclasses.replace(wall, material=Material(ka=wall_ratio * ka,
+                                                       kb=QUARTIC_RATIO * wall_ratio * ka))
+    contact = Contact(**CONTACT_RULE.parameters(l_ref, ka))
+    scene = Scene(name=name, disk=disk, wall=wall, contact=contact,
+                  impact=Impact(gap=GAP * contact.rc), seeds=Seeds.from_int(seed), seed=seed)
     return scene.replaced(**changes) if changes else scene

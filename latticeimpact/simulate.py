@@ -1,4 +1,6 @@
-"""One impact: integrate a scene until the disk leaves the wall, and measure it (physics.md §3).
+"""One impact: integrate a scene until the disk leaves the wall, and measure it.
+
+Conventions: docs/conventions.md.
 
 Observables, all from the lattice:
 
@@ -9,10 +11,12 @@ Observables, all from the lattice:
   ``V_x + omega R``;
 - ``contact_duration``: time from the first to the last step with a pair inside rc;
 - at the moment of maximum normal force: ``x_a``, ``x_c`` (the x-range of wall surface
-  particles in contact, measured from the disk centre's abscissa) and ``tan_alpha_lattice``
-  (the slope of a line fitted to those particles, signed so that > 0 means the surface rises
-  in the direction of the incident tangential velocity, i.e. the normal turns toward the
-  incoming disk);
+  particles in contact, measured from the disk centre's abscissa) and two tilts of those
+  particles: ``tan_alpha_lattice``, the slope of a least-squares line through them, and
+  ``tan_alpha_chord``, the slope of the chord between the two end particles (the FEM's
+  definition, :mod:`fem_reference.active_set`); both signed so that > 0 means the surface
+  rises in the direction of the incident tangential velocity, i.e. the normal turns toward
+  the incoming disk;
 - ``energy_error`` = max |E(t) - E(0)| / KE(0) over the records, and the energy budget;
 - diagnostics of the regime: ``penetration_max`` (how far the disk's lowest point went below
   the undeformed wall top, from the centre of mass: ``H - (y_cm - R)``), the lab-frame range
@@ -35,8 +39,11 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from . import kernels as K
+from . import driver as D
+from .kernels import compute_forces, new_tally
+from .observables import COLUMNS, RECORD, C, as_table, measure
 from .integrators import DEFAULT_INTEGRATOR, scheme as get_scheme
+from .physics import kinetic_energy, sound_speed
 from .scene import Scene, check_positive
 from .system import System, build_system
 
@@ -131,6 +138,7 @@ class ImpactResult:
     x_a: float | None
     x_c: float | None
     tan_alpha_lattice: float | None
+    tan_alpha_chord: float | None
     normal_force_max: float | None
     tangential_force_at_max: float | None
     time_of_max_force: float | None
@@ -179,18 +187,6 @@ class Trajectory:
     slid_off: bool = False
 
 
-def _contact_tuple(system: System, numerics: Numerics):
-    c = system.scene.contact
-    skin = numerics.skin if numerics.skin is not None else 0.3 * c.rc
-    return (system.surf_d, system.surf_w, c.A, c.lam, c.rc, skin, len(system.surf_w) > 0)
-
-
-def _neighbour_list(system: System):
-    cap = max(1, len(system.surf_d) * len(system.surf_w))
-    return (np.zeros((cap, 2), dtype=np.int64), np.zeros(1, dtype=np.int64),
-            np.full((len(system.surf_d) + len(system.surf_w), 2), np.inf))
-
-
 def evaluate(system: System, pos: np.ndarray) -> tuple[np.ndarray, dict]:
     """Forces ``(n, 2)`` and energies at positions ``pos`` (n, 2).
 
@@ -201,11 +197,12 @@ def evaluate(system: System, pos: np.ndarray) -> tuple[np.ndarray, dict]:
     if pos.shape != system.pos0.shape:
         raise ValueError(f"pos must have shape {system.pos0.shape}, got {pos.shape}")
     frc = np.zeros_like(pos)
-    scal = np.zeros(6)
-    K.compute_forces(pos, frc, system.bonds, _contact_tuple(system, Numerics()),
-                     _neighbour_list(system), scal)
-    keys = ("springs_disk", "springs_wall", "contact", "fx", "fy", "pairs")
-    return frc, dict(zip(keys, scal.tolist()))
+    tally = new_tally()
+    compute_forces(pos, frc, system.bonds, system.contact_set(), system.neighbour_list(), tally)
+    t = tally[0]
+    return frc, {"springs_disk": float(t["pe_disk"]), "springs_wall": float(t["pe_wall"]),
+                 "contact": float(t["pe_contact"]), "fx": float(t["fx"]),
+                 "fy": float(t["fy"]), "pairs": float(t["pairs"])}
 
 
 def integrate(system: System, numerics: Numerics, max_steps: int, *,
@@ -220,26 +217,24 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     numerics = numerics.resolved(system)
     sch = get_scheme(numerics.integrator)
     every = max(1, int(round(numerics.record_dt / numerics.dt)))
-    pos = np.array(system.pos0 if pos is None else pos, dtype=np.float64, order="C")
-    vel = np.array(system.vel0 if vel is None else vel, dtype=np.float64, order="C")
-    frc = np.zeros_like(pos)
-    scal = np.zeros(6)
-    nlist = _neighbour_list(system)
-    pairs, npairs, _ = nlist
-    c = scene.contact
-    contact = _contact_tuple(system, numerics)
-    rec = np.zeros((max_steps // every + 2, K.NCOL))
-    nrec = np.zeros(1, dtype=np.int64)
-    contact_steps = -np.ones(2, dtype=np.int64)
-    drift, kick = sch.arrays
+    state = D.State(np.array(system.pos0 if pos is None else pos, dtype=np.float64, order="C"),
+                    np.array(system.vel0 if vel is None else vel, dtype=np.float64, order="C"),
+                    np.zeros_like(system.pos0, dtype=np.float64))
+    tally = new_tally()
+    nlist = system.neighbour_list()
+    contact = system.contact_set(numerics.skin)
+    log = D.Log(np.zeros(max_steps // every + 2, dtype=RECORD), np.zeros(1, dtype=np.int64),
+                -np.ones(2, dtype=np.int64))
+    scheme = D.Scheme(*sch.arrays)
 
-    K.compute_forces(pos, frc, system.bonds, contact, nlist, scal)
-    K.measure(0.0, pos, vel, system.mass, system.nd, system.surf_w, pairs, npairs[0], c.rc,
-              scal, rec[0])
-    nrec[0] = 1
-    e0 = rec[0, K.C["e_total"]]
-    ke0 = float(0.5 * (system.mass[:, None] * vel**2).sum())
-    frames = [(0.0, pos.copy(), vel.copy())] if frame_dt is not None else []
+    compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally)
+    measure(0.0, state.pos, state.vel, system.mass, system.nd, system.surf_w, nlist.pairs,
+            nlist.count[0], contact.law.rc, tally, log.rec[0])
+    log.count[0] = 1
+    e0 = float(log.rec[0]["e_total"])
+    ke0 = kinetic_energy(system.mass, state.vel)
+    rule = D.StopRule(e0, ke0, numerics.energy_bound, stop_on_separation)
+    frames = [(0.0, state.pos.copy(), state.vel.copy())] if frame_dt is not None else []
     chunk = max(every, int(round((frame_dt or 1.0) / numerics.dt)))
 
     bar = None
@@ -247,26 +242,25 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
         from tqdm import tqdm
         bar = tqdm(total=round(max_steps * numerics.dt, 3), unit="R/c", leave=False,
                    desc=f"{scene.name} {scene.impact.angle_deg:g} deg")
-    step, status = 0, K.RUNNING
+    step, status = 0, D.RUNNING
     try:
-        while step < max_steps and status == K.RUNNING:
-            n = min(chunk, max_steps - step)
-            status, done = K.advance(
-                pos, vel, frc, system.mass, system.inv_mass, system.n_mobile, system.nd,
-                system.bonds, contact, nlist, scal, drift, kick, numerics.dt, step, n, every,
-                rec, nrec, e0, ke0, numerics.energy_bound, contact_steps, stop_on_separation)
+        while step < max_steps and status == D.RUNNING:
+            clock = D.Clock(numerics.dt, step, min(chunk, max_steps - step), every)
+            status, done = D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
+                                     scheme, clock, log, rule)
             step += done
             if bar is not None:
                 bar.update(round(done * numerics.dt, 3))
-            if frame_dt is not None and status in (K.RUNNING, K.SEPARATED, K.SLID_OFF):
-                frames.append((step * numerics.dt, pos.copy(), vel.copy()))
+            if frame_dt is not None and status in (D.RUNNING, D.SEPARATED, D.SLID_OFF):
+                frames.append((step * numerics.dt, state.pos.copy(), state.vel.copy()))
     finally:
         if bar is not None:
             bar.close()
-    if status in (K.NONFINITE, K.ENERGY_DRIFT):
-        _raise_divergence(status, step, numerics, system, rec[nrec[0] - 1], e0, ke0)
-    return Trajectory(pos, vel, rec[: nrec[0]], contact_steps, step, status == K.SEPARATED,
-                      frames, status == K.SLID_OFF)
+    records = as_table(log.rec[: log.count[0]])
+    if status in (D.NONFINITE, D.ENERGY_DRIFT):
+        _raise_divergence(status, step, numerics, system, records[-1], e0, ke0)
+    return Trajectory(state.pos, state.vel, records, log.contact_steps, step,
+                      status == D.SEPARATED, frames, status == D.SLID_OFF)
 
 
 def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool = False,
@@ -309,10 +303,10 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
 def _raise_divergence(status, step, numerics, system, row, e0, ke0):
     t = step * numerics.dt
     limit = dt_limit(system, numerics.integrator)
-    if status == K.NONFINITE:
+    if status == D.NONFINITE:
         what = "positions or velocities became non-finite"
     else:
-        err = abs(row[K.C["e_total"]] - e0) / ke0
+        err = abs(row[C["e_total"]] - e0) / ke0
         what = (f"relative energy error {err:.3g} passed the bound {numerics.energy_bound:g}")
     ratio = numerics.dt / limit
     if ratio > 0.5:
@@ -329,8 +323,8 @@ def _raise_divergence(status, step, numerics, system, row, e0, ke0):
 def _observe(system, numerics, traj, limit, wall_time):
     scene = system.scene
     records, contact_steps, separated = traj.records, traj.contact_steps, traj.separated
-    col = K.C
-    hist = {name: records[:, k].copy() for k, name in enumerate(K.COLUMNS)}
+    col = C
+    hist = {name: records[:, k].copy() for k, name in enumerate(COLUMNS)}
     first, last = records[0], records[-1]
     mass = system.disk_mass
     radius = scene.disk.radius
@@ -355,6 +349,7 @@ def _observe(system, numerics, traj, limit, wall_time):
         at_max = dict(
             x_a=_finite_or_none(row[col["x_a"]]), x_c=_finite_or_none(row[col["x_c"]]),
             tan_alpha_lattice=_finite_or_none(sign * slope),
+            tan_alpha_chord=_finite_or_none(sign * row[col["chord"]]),
             normal_force_max=float(row[col["fy"]]),
             tangential_force_at_max=float(row[col["fx"]]),
             time_of_max_force=float(row[col["t"]]))
@@ -376,8 +371,8 @@ def _observe(system, numerics, traj, limit, wall_time):
     l_w = system.wall.mean_bond_length
     ka_d = scene.disk.material.ka
     ka_w = scene.wall.material.ka
-    c_disk = l_d * math.sqrt(ka_d / scene.disk.material.mass)
-    c_wall = l_w * math.sqrt(ka_w / scene.wall.material.mass)
+    c_disk = sound_speed(l_d, ka_d, scene.disk.material.mass)
+    c_wall = sound_speed(l_w, ka_w, scene.wall.material.mass)
     return ImpactResult(
         preset=scene.name, seed=scene.seed, angle_deg=scene.impact.angle_deg,
         speed=scene.impact.speed, integrator=numerics.integrator, dt=numerics.dt, steps=traj.steps,
@@ -389,6 +384,7 @@ def _observe(system, numerics, traj, limit, wall_time):
                           if touched and separated else None),
         x_a=at_max.get("x_a"), x_c=at_max.get("x_c"),
         tan_alpha_lattice=at_max.get("tan_alpha_lattice"),
+        tan_alpha_chord=at_max.get("tan_alpha_chord"),
         normal_force_max=at_max.get("normal_force_max"),
         tangential_force_at_max=at_max.get("tangential_force_at_max"),
         time_of_max_force=at_max.get("time_of_max_force"),

@@ -1,19 +1,14 @@
-"""Statics of a lattice: the harmonic stiffness matrix and the band test (physics.md §3).
+"""Statics of a lattice: its harmonic stiffness, the band test and a quasi-static contact.
 
-Band test: a strip ``[0, L] x [-w/2, w/2]`` of the random lattice, built by this package's own
-generator with a body's density, spring constant and minimum distance, is pulled axially by
-its grips (the particles on its left and right sides) to a small strain, and relaxed
-statically (the quartic term vanishes to first order at rest).
+Band test (docs/conventions.md): a strip ``[0, L] x [-w/2, w/2]`` of the random lattice, built by
+this package's own generator with a body's density, spring constant and minimum distance, is
+pulled by its grips and relaxed statically (the quartic term vanishes to first order at rest),
+then measured by the protocol of :mod:`fem_reference.protocol`, the same as the FEM band test
+(``clamped`` grips, or ``sliding`` ones with one particle of the left grip also held
+vertically, against the rigid translation).
 
-- ``clamped`` grips: the left grip is fixed, the right one moved by ``(eps L, 0)``;
-- ``sliding`` grips: only the axial displacement of the grips is imposed (one particle of the
-  left grip is also held vertically, against the rigid translation).
-
-Strains come from a least-squares fit ``u_x = a + e_xx x + c y``, ``u_y = b + e_yy y + d x``
-over the particles of the gauge section (the middle third of the length), or over every
-particle (the full-length average, with ``e_xx = eps``).  ``nu = -e_yy / e_xx`` and the 2D
-Young's modulus ``E = (F / w) / e_xx``, F being the grip's reaction force.  The FEM band test in
-``fem_reference.band`` applies the same protocol to a continuum.
+Quasi-static contact (:func:`lattice_tilt`): the wall lattice pressed by a sliding rigid
+circle, solved with the FEM's active-set method on the lattice's own stiffness.
 """
 
 from __future__ import annotations
@@ -24,11 +19,10 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
+from fem_reference.active_set import influence, solve_active_set
+from fem_reference.protocol import GRIPS, STRAIN, gauge_mask, strain_fit
+
 from .lattice import rect_lattice
-
-GRIPS = ("clamped", "sliding")
-STRAIN = 1e-3
-
 
 def stiffness_matrix(points, bonds, ka) -> sp.csr_matrix:
     """Harmonic stiffness ``K = sum_bonds ka e e^T`` (2n x 2n, DOF ``2i + axis``) at rest."""
@@ -47,19 +41,6 @@ def stiffness_matrix(points, bonds, ka) -> sp.csr_matrix:
                 vals.append(sign * kab)
     return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                          shape=(2 * n, 2 * n))
-
-
-def strain_fit(x, u):
-    """Least-squares ``(e_xx, e_yy)`` of displacements ``u`` (m, 2) at points ``x`` (m, 2)."""
-    A = np.column_stack([np.ones(len(x)), x[:, 0], x[:, 1]])
-    cx = np.linalg.lstsq(A, u[:, 0], rcond=None)[0]
-    cy = np.linalg.lstsq(A, u[:, 1], rcond=None)[0]
-    return float(cx[1]), float(cy[2])
-
-
-def gauge_mask(x, length):
-    """The middle third of the length: the gauge section, away from the grips."""
-    return (x >= length / 3) & (x <= 2 * length / 3)
 
 
 @dataclass(frozen=True)
@@ -140,3 +121,26 @@ def body_band(scene, body, seeds=10, **kwargs) -> dict:
     out["nu_mean"], out["nu_sd"] = out["nu_gauge_mean"], out["nu_gauge_sd"]
     out["E_mean"], out["E_sd"] = out["E_gauge_mean"], out["E_gauge_sd"]
     return out
+
+
+def lattice_tilt(wall_lattice, ka, mu, load, R=1.0, fixed=("left", "right", "bottom")):
+    """The same quasi-static sliding contact on a random lattice instead of a continuum.
+
+    The wall lattice (top at its maximum y) with its harmonic stiffness at rest
+    (:func:`stiffness_matrix`) replaces the FEM model; the rigid circle acts on the
+    top-surface particles, solved by :func:`fem_reference.active_set.solve_active_set`.
+    Returns the linear-gap :class:`~fem_reference.active_set.ContactSolution`.
+    """
+    pts = wall_lattice.points - [0.0, wall_lattice.points[:, 1].max()]
+    K = stiffness_matrix(pts, wall_lattice.bonds, ka)
+    fixed_nodes = wall_lattice.on(*fixed)
+    free = np.setdiff1d(np.arange(2 * wall_lattice.n),
+                        np.concatenate([2 * fixed_nodes, 2 * fixed_nodes + 1]))
+    top = np.setdiff1d(wall_lattice.on("top"), fixed_nodes)
+    top = top[np.argsort(pts[top, 0])]
+    tdofs = np.column_stack([2 * top, 2 * top + 1])
+    Gx, Gy, *_ = influence(K, free, tdofs, mu)
+    xt = pts[top, 0]
+    h = float(np.diff(xt).mean())
+    E = ka                       # only scales the complementarity test, not the solution
+    return solve_active_set(Gx, Gy, xt, np.gradient(xt), load, None, R, E, h, "linear", mu)

@@ -255,32 +255,49 @@ def _result_columns():
 
 
 ROW_COLUMNS = _result_columns()
-EDGE_MARGIN_WARNING = 1.0
-"""Impacts whose contact came closer than this (R) to the wall's fixed sides are counted as
-``edge_limited`` in the summary: they measure the wall's edge as much as the impact."""
+EDGE_MARGIN_MIN = 1.0
+"""An impact whose contact came closer than this (R) to the wall's fixed sides measures the
+wall's edge as much as the impact: it is counted as ``edge_limited`` and left out of means."""
 SUMMARY_FIELDS = ("cor", "mu", "J_n", "J_t", "spin_after", "contact_duration", "x_a", "x_c",
-                  "tan_alpha_lattice", "energy_error", "edge_margin", "wall_time_s")
+                  "tan_alpha_lattice", "tan_alpha_chord", "energy_error", "edge_margin",
+                  "wall_time_s")
 
 
-def parse_angles(text: str) -> list[float]:
-    """``"0,30,45"`` or ``"START:STOP:N"`` (N evenly spaced angles, both ends included)."""
+def _parse_values(text: str, name: str, example: str) -> list[float]:
+    """``"a,b,c"`` or ``"START:STOP:N"`` (N evenly spaced values, both ends included)."""
     try:
         if ":" in text:
             start, stop, n = text.split(":")
             n = int(n)
             if n < 1:
                 raise ValueError
-            angles = list(np.linspace(float(start), float(stop), n)) if n > 1 else [float(start)]
+            values = list(np.linspace(float(start), float(stop), n)) if n > 1 else [float(start)]
         else:
-            angles = [float(a) for a in text.split(",") if a.strip()]
+            values = [float(a) for a in text.split(",") if a.strip()]
     except ValueError:
-        raise ValueError(f"angles must be a list like 0,30,45 or START:STOP:N, got {text!r}")
-    if not angles:
-        raise ValueError("angles must name at least one angle")
+        raise ValueError(f"{name} must be a list like {example} or START:STOP:N, got {text!r}")
+    if not values:
+        raise ValueError(f"{name} must name at least one value")
+    return values
+
+
+def parse_angles(text: str) -> list[float]:
+    """Angles in degrees, ``"0,30,45"`` or ``"START:STOP:N"``, each in [0, 90)."""
+    angles = _parse_values(text, "angles", "0,30,45")
     for a in angles:
         if not (np.isfinite(a) and 0.0 <= a < 90.0):
             raise ValueError(f"angles must be in [0, 90) degrees, got {a}")
     return [round(float(a), 9) for a in angles]
+
+
+def parse_psi1(text: str) -> list[float]:
+    """Angles given as Psi1 = tan(angle), ``"0,1,5"`` or ``"START:STOP:N"``, each finite and
+    >= 0; returns the angles in degrees."""
+    values = _parse_values(text, "psi1", "0,1,5")
+    for p in values:
+        if not (np.isfinite(p) and p >= 0.0):
+            raise ValueError(f"psi1 values must be finite and >= 0, got {p}")
+    return [round(float(np.degrees(np.arctan(p))), 9) for p in values]
 
 
 def sweep_tasks(preset_name, angles, samples, seed, **numerics) -> list[Task]:
@@ -289,30 +306,53 @@ def sweep_tasks(preset_name, angles, samples, seed, **numerics) -> list[Task]:
             for a in angles for s in range(samples)]
 
 
-def outcome_counts(rows) -> dict:
-    """How many of ``rows`` ran without a COR: ``not_separated`` (of which ``slid_off``) and
-    ``failed`` (refused or diverged)."""
-    ran = [r for r in rows if r.get("status") == "ok"]
-    return {"not_separated": sum(1 for r in ran if not r.get("separated")),
-            "slid_off": sum(1 for r in ran if r.get("slid_off")),
-            "failed": len(rows) - len(ran)}
+OUTCOMES = ("valid", "edge_limited", "slid_off", "capped", "failed")
+
+
+def outcome(row) -> str:
+    """What became of one impact: ``valid`` (separated, contact at least ``EDGE_MARGIN_MIN``
+    from the wall's fixed sides), ``edge_limited`` (separated, but closer), ``slid_off`` (the
+    disk left the wall sideways), ``capped`` (the time cap came first) or ``failed``
+    (refused or diverged).  Only ``valid`` impacts enter the means."""
+    if row.get("status") != "ok":
+        return "failed"
+    if not row.get("separated"):
+        return "slid_off" if row.get("slid_off") else "capped"
+    margin = row.get("edge_margin")
+    return "valid" if margin is not None and margin >= EDGE_MARGIN_MIN else "edge_limited"
+
+
+def aggregate(rows, fields=SUMMARY_FIELDS, by="task_angle_deg") -> list[dict]:
+    """Per value of ``by``: ``count`` valid impacts of ``total``, the count of each other
+    :data:`OUTCOMES` (and ``not_separated``, slid off or capped), and each field's mean, sd
+    and se over the valid impacts (``f``,
+    ``f_sd``, ``f_se``; None where undefined).  The sweep summary and the report both use it."""
+    groups = {}
+    for row in rows:
+        groups.setdefault(row[by], []).append(row)
+    out = []
+    for key in sorted(groups):
+        g = groups[key]
+        kinds = [outcome(r) for r in g]
+        ok = [r for r, k in zip(g, kinds) if k == "valid"]
+        entry = {by: key, "count": len(ok), "total": len(g),
+                 **{k: kinds.count(k) for k in OUTCOMES[1:]}}
+        entry["not_separated"] = entry["slid_off"] + entry["capped"]
+        for f in fields:
+            v = np.array([r[f] for r in ok if r.get(f) is not None], dtype=float)
+            entry[f] = float(v.mean()) if len(v) else None
+            entry[f + "_sd"] = float(v.std(ddof=1)) if len(v) > 1 else None
+            entry[f + "_se"] = entry[f + "_sd"] / np.sqrt(len(v)) if len(v) > 1 else None
+        out.append(entry)
+    return out
 
 
 def summarise(rows) -> list[dict]:
-    """Mean, sd and count per angle over the finished, separated impacts."""
+    """:func:`aggregate` per angle, with ``psi1 = tan(angle)``."""
     out = []
-    for angle in sorted({r["task_angle_deg"] for r in rows}):
-        g = [r for r in rows if r["task_angle_deg"] == angle]
-        ok = [r for r in g if r.get("status") == "ok" and r.get("separated")]
-        entry = {"angle_deg": angle, "psi1": float(np.tan(np.radians(angle))), "count": len(ok),
-                 **outcome_counts(g),
-                 "edge_limited": sum(1 for r in ok if r.get("edge_margin") is not None
-                                     and r["edge_margin"] < EDGE_MARGIN_WARNING)}
-        for f in SUMMARY_FIELDS:
-            v = np.array([r[f] for r in ok if r.get(f) is not None], dtype=float)
-            entry[f"{f}_mean"] = float(v.mean()) if len(v) else None
-            entry[f"{f}_sd"] = float(v.std(ddof=1)) if len(v) > 1 else None
-        out.append(entry)
+    for e in aggregate(rows):
+        angle = e.pop("task_angle_deg")
+        out.append({"angle_deg": angle, "psi1": float(np.tan(np.radians(angle))), **e})
     return out
 
 
@@ -346,11 +386,13 @@ def write_outputs(store: Store, rows, directory) -> dict:
 
 def main(args) -> int:
     from .integrators import scheme
-    from .scene import preset as get_preset
+    from .scene import WALL_TO_DISK_STIFFNESS, preset as get_preset
+
+    from .cli import scene_changes
 
     get_preset(args.preset)                       # validates the name
     scheme(args.integrator)
-    angles = parse_angles(args.angles)
+    angles = parse_angles(args.angles) if args.angles is not None else parse_psi1(args.psi1)
     for name in ("samples", "workers"):
         v = getattr(args, name)
         if v is not None and v < 1:
@@ -360,10 +402,13 @@ def main(args) -> int:
     if args.dt is not None and not (np.isfinite(args.dt) and args.dt > 0):
         raise ValueError(f"dt must be > 0, got {args.dt}")
     numerics = dict(dt=args.dt, integrator=args.integrator)
-    if args.speed is not None:
-        if not (np.isfinite(args.speed) and args.speed > 0):
-            raise ValueError(f"speed must be > 0, got {args.speed}")
-        numerics["speed"] = args.speed
+    changes = scene_changes(args)
+    if "speed" in changes:
+        if not (np.isfinite(changes["speed"]) and changes["speed"] > 0):
+            raise ValueError(f"speed must be > 0, got {changes['speed']}")
+        numerics["speed"] = changes.pop("speed")
+    if changes["wall_ratio"] != WALL_TO_DISK_STIFFNESS:
+        numerics["changes"] = tuple(sorted(changes.items()))
     tasks = sweep_tasks(args.preset, angles, args.samples, args.seed, **numerics)
     store = Store(args.out, csv_columns=ROW_COLUMNS)
     have = len(set(store.load()) & {t.key for t in tasks})
@@ -374,15 +419,13 @@ def main(args) -> int:
     print(f"sweep   {len(tasks)} impacts ({len(tasks) - have} run now, {have} reused) in "
           f"{args.out}")
     for e in out["summary"]:
-        m, sd = e["cor_mean"], e["cor_sd"]
+        m, se = e["cor"], e["cor_se"]
+        others = ", ".join(f"{e[k]} {k.replace('_', ' ')}" for k in OUTCOMES[1:] if e[k])
         print(f"  angle {e['angle_deg']:7.3f}  Psi1 {e['psi1']:7.3f}  n={e['count']:4d}  "
               f"e = {'n/a' if m is None else f'{m:.4f}'} +- "
-              f"{'n/a' if sd is None else f'{sd:.4f}'}"
-              + (f"  ({e['not_separated'] - e['slid_off']} capped, {e['slid_off']} slid off "
-                 f"the wall, {e['failed']} failed)"
-                 if e["not_separated"] or e["failed"] else "")
-              + (f"  [{e['edge_limited']} edge-limited]" if e["edge_limited"] else ""))
+              f"{'n/a' if se is None else f'{se:.4f}'} (se)"
+              + (f"  [left out: {others}]" if others else ""))
     if any(e["edge_limited"] for e in out["summary"]):
-        print(f"warning: edge-limited impacts came within {EDGE_MARGIN_WARNING:g} R of the "
-              "wall's fixed sides; the wall is too narrow for them (see edge_margin)")
+        print(f"note: edge-limited impacts came within {EDGE_MARGIN_MIN:g} R of the wall's fixed "
+              "sides (the wall is too narrow for them) and are left out of the means")
     return 0

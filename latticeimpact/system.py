@@ -16,7 +16,10 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import eigsh
 
+from .driver import Bodies
+from .kernels import Bonds, ContactSet, NeighbourList
 from .lattice import Lattice, disk_lattice, rect_lattice
+from .physics import closest_approach, contact_curvature, exp_contact, kinetic_energy
 from .scene import Scene
 
 
@@ -58,8 +61,8 @@ class System:
         return len(self.pos0)
 
     @functools.cached_property
-    def bonds(self) -> tuple:
-        """The kernels' bond tuple: one material per body.
+    def bonds(self) -> Bonds:
+        """The kernels' bonds: one material per body.
 
         The kernels index with the flat offsets ``2 bi``, ``2 bj`` as unsigned 32-bit
         integers: numba then emits no negative-index wraparound code and no stride
@@ -67,10 +70,31 @@ class System:
         """
         kd = (self.ka[0], self.kb[0]) if self.nbd else (0.0, 0.0)
         kw = (self.ka[-1], self.kb[-1]) if len(self.ka) > self.nbd else (0.0, 0.0)
-        mats = (float(kd[0]), float(kd[1]), float(kw[0]), float(kw[1]))
         bi, bj = (2 * self.bi).astype(np.uint32), (2 * self.bj).astype(np.uint32)
         _readonly(bi, bj)
-        return (bi, bj, self.rest, mats, self.quartic, self.nbd)
+        return Bonds(bi, bj, self.rest, float(kd[0]), float(kd[1]), float(kw[0]), float(kw[1]),
+                     self.quartic, self.nbd)
+
+    @functools.cached_property
+    def bodies(self) -> Bodies:
+        """The driver's view of the bodies (masses, mobile degrees of freedom)."""
+        inv_dof = np.repeat(self.inv_mass[: self.n_mobile], 2)
+        _readonly(inv_dof)
+        return Bodies(self.mass, inv_dof, self.n_mobile, self.nd)
+
+    def contact_set(self, skin: float | None = None) -> ContactSet:
+        """The kernels' contact: the two surfaces, the pair law, and the neighbour-list skin
+        (default 0.3 rc)."""
+        c = self.scene.contact
+        skin = 0.3 * c.rc if skin is None else skin
+        return ContactSet(self.surf_d, self.surf_w, exp_contact(c.A, c.lam, c.rc), float(skin),
+                          len(self.surf_w) > 0)
+
+    def neighbour_list(self) -> NeighbourList:
+        """An empty contact neighbour list (built at the first force evaluation)."""
+        cap = max(1, len(self.surf_d) * len(self.surf_w))
+        return NeighbourList(np.zeros((cap, 2), dtype=np.int64), np.zeros(1, dtype=np.int64),
+                             np.full((len(self.surf_d) + len(self.surf_w), 2), np.inf))
 
     @property
     def disk_mass(self) -> float:
@@ -78,7 +102,7 @@ class System:
 
     @property
     def kinetic_energy0(self) -> float:
-        return float(0.5 * (self.mass[:, None] * self.vel0**2).sum())
+        return kinetic_energy(self.mass, self.vel0)
 
     @functools.cached_property
     def omega_springs(self) -> float:
@@ -93,27 +117,14 @@ class System:
         """Bound on the contact's angular frequency.
 
         No pair can hold more than the total energy E, so ``r >= r_min`` with
-        ``U_s(r_min) = E``; the pair stiffness there is ``k = U''(r_min) = A e^{-r_min/lam}/lam^2``
-        and ``omega_c^2 = 2 k / m_min``.
+        ``U_s(r_min) = E``; the pair stiffness there is ``k = U_s''(r_min)`` and
+        ``omega_c^2 = 2 k / m_min``.
         """
         energy = self.kinetic_energy0
         if energy <= 0.0:
             return 0.0
-        A, lam, rc = contact.A, contact.lam, contact.rc
-        u_cut, f_cut = A * math.exp(-rc / lam), A / lam * math.exp(-rc / lam)
-
-        def u_s(r):
-            return A * math.exp(-r / lam) - u_cut + (r - rc) * f_cut
-
-        if u_s(0.0) <= energy:
-            r_min = 0.0
-        else:
-            lo, hi = 0.0, rc
-            for _ in range(100):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (mid, hi) if u_s(mid) > energy else (lo, mid)
-            r_min = hi
-        k = A * math.exp(-r_min / lam) / lam**2
+        law = exp_contact(contact.A, contact.lam, contact.rc)
+        k = contact_curvature(closest_approach(energy, law), law)
         return math.sqrt(2.0 * k / float(self.mass.min()))
 
     @functools.cached_property

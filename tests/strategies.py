@@ -9,8 +9,17 @@ from latticeimpact import Numerics, preset
 from latticeimpact.scene import Disk, Material, Wall
 
 lattice_seeds = st.integers(0, 2**32 - 1)
+small_seeds = st.integers(0, 10_000)
 angles = st.floats(0.0, 80.0)
 speeds = st.floats(0.005, 0.15)
+press_depths = st.floats(0.0, 0.6)           # of rc: the disk lowered into contact range
+jitters = st.floats(0.0, 0.05)               # of the spacing: random strains
+
+# the theory's arguments
+psi1s = st.floats(0.0, 20.0)
+tilts = st.floats(-0.2, 0.2)
+mus = st.floats(0.0, 1.0)
+cors = st.floats(0.05, 1.0)
 
 
 @st.composite

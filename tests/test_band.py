@@ -51,7 +51,8 @@ def test_bad_band_input_names_the_parameter():
 def test_quasi_static_lattice_tilt_agrees_with_the_fem_tilt():
     """The wall lattice pressed by a sliding rigid circle (same active-set solver on the
     lattice's stiffness) tilts like the continuum with the lattice's own nu2D and E2D."""
-    from fem_reference.contact import lattice_tilt, solve_tilt
+    from fem_reference.contact import solve_tilt
+    from latticeimpact.statics import lattice_tilt
     from latticeimpact.lattice import rect_lattice
 
     from .tolerances import LATTICE_TILT_SE

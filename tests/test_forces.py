@@ -10,6 +10,7 @@ from latticeimpact import build_system, evaluate
 from latticeimpact.bench import pressed_configuration
 from latticeimpact.scene import Material
 
+from .strategies import jitters, press_depths, small_seeds
 from .tolerances import FD_RTOL, FD_STEP, NEWTON_ATOL
 
 
@@ -23,7 +24,7 @@ def _pressed(system, depth, jitter, seed):
     return pressed_configuration(system, depth=depth, jitter=jitter, seed=seed)
 
 
-@given(seed=st.integers(0, 10_000), depth=st.floats(0.0, 0.6), jitter=st.floats(0.0, 0.05))
+@given(seed=small_seeds, depth=press_depths, jitter=jitters)
 def test_force_is_minus_the_gradient_of_the_energy(tiny, seed, depth, jitter):
     system = build_system(tiny.replaced(seed=seed % 5))
     pos = _pressed(system, depth, jitter, seed)
@@ -45,7 +46,7 @@ def test_contact_is_active_in_the_pressed_configuration(tiny):
     assert e["pairs"] > 0 and e["contact"] > 0 and e["fy"] > 0
 
 
-@given(seed=st.integers(0, 10_000), depth=st.floats(0.0, 0.6))
+@given(seed=small_seeds, depth=press_depths)
 def test_forces_are_equal_and_opposite(tiny, seed, depth):
     system = build_system(tiny)
     pos = _pressed(system, depth, 0.03, seed)

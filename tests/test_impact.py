@@ -169,7 +169,7 @@ def test_wall_ratio_sets_the_stiffness_ratio_and_is_checked():
 
 
 def test_beyond_the_wall_needs_the_whole_disk_past_an_end_by_rc():
-    from latticeimpact.kernels import beyond_the_wall
+    from latticeimpact.observables import beyond_the_wall
     pos = np.array([[4.2, 1.0], [5.0, 1.0],             # disk surface
                     [-4.0, 0.0], [0.0, 0.0], [4.0, 0.0]])   # wall contact surface
     disk, wall = np.array([0, 1]), np.array([2, 3, 4])

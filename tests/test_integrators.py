@@ -8,7 +8,7 @@ import pytest
 from latticeimpact import (DivergenceError, Numerics, build_system, default_dt, dt_limit,
                            integrate, preset, run_impact)
 from latticeimpact.integrators import SCHEMES, scheme
-from latticeimpact.kernels import C
+from latticeimpact.observables import C
 
 from .tolerances import (DEFAULT_DT_COR_ATOL, DETERMINISTIC_SPEED, MOMENTUM_ATOL, ORDER_SLOPE_TOL,
                          STABILITY_LIMITS, STABILITY_RTOL)

@@ -8,20 +8,18 @@ from latticeimpact import Numerics, build_system, evaluate, preset, run_impact
 from latticeimpact.bench import pressed_configuration
 from latticeimpact.reference import numpy_forces, reference_forces
 
-# Summation order differs (per-body loops, neighbour list): agreement to a few ulps of the
-# largest force.
-PIN_RTOL = 1e-12
+from .strategies import small_seeds
+from .tolerances import PIN_RTOL
 
 
 def _reference(system, pos):
-    c = system.scene.contact
     frc, out = np.zeros_like(pos), np.zeros(5)
     reference_forces(pos, frc, system.bi, system.bj, system.rest, system.ka, system.kb,
-                     system.surf_d, system.surf_w, c.A, c.lam, c.rc, out)
+                     system.surf_d, system.surf_w, system.contact_set().law, out)
     return frc, out
 
 
-@given(seed=st.integers(0, 10_000), depth=st.floats(0.0, 0.8), name=st.sampled_from(["tiny",
+@given(seed=small_seeds, depth=st.floats(0.0, 0.8), name=st.sampled_from(["tiny",
                                                                                     "small"]))
 def test_production_forces_equal_the_reference(seed, depth, name):
     system = build_system(preset(name))
@@ -35,8 +33,7 @@ def test_production_forces_equal_the_reference(seed, depth, name):
     assert e["pairs"] == out[4]
     npf, e_np, ec_np = numpy_forces(pos, system.bi, system.bj, system.rest, system.ka,
                                     system.kb, system.surf_d, system.surf_w,
-                                    system.scene.contact.A, system.scene.contact.lam,
-                                    system.scene.contact.rc)
+                                    system.contact_set().law)
     np.testing.assert_allclose(npf, ref, atol=PIN_RTOL * scale)
 
 

@@ -1,4 +1,4 @@
-"""Random lattices: construction rules of physics.md §2, determinism and bad input."""
+"""Random lattices: construction rules of docs/conventions.md, determinism and bad input."""
 
 import numpy as np
 import pytest

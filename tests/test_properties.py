@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from latticeimpact import Numerics, build_system, integrate, preset, run_impact
-from latticeimpact.kernels import C
+from latticeimpact.observables import C
 from latticeimpact.simulate import DivergenceError
 
 from .strategies import BAD_SCENE_CHANGES, numerics, small_scenes

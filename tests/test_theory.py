@@ -7,10 +7,7 @@ from scipy.integrate import quad
 
 from fem_reference import theory as th
 
-psi = st.floats(0.0, 20.0)
-tilt = st.floats(-0.2, 0.2)
-mus = st.floats(0.0, 1.0)
-cors = st.floats(0.05, 1.0)
+from .strategies import cors, mus, psi1s as psi, tilts as tilt
 
 
 @given(psi, cors, mus)

@@ -3,7 +3,7 @@
 import math
 
 from validation.cases import normal_regime, seed_fig2
-from validation.cases.common import aggregate
+from latticeimpact.sweep import aggregate
 from validation.report import _claims
 from validation.cases import seed_fig4
 

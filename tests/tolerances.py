@@ -6,6 +6,10 @@
 FD_STEP = 1e-6
 FD_RTOL = 1e-6
 
+# Production against straightforward kernels: the summation order differs (per-body loops,
+# neighbour list), so forces agree to a few ulps of the largest force.
+PIN_RTOL = 1e-12
+
 # Newton's third law: forces are accumulated pairwise with opposite signs, so the total force
 # cancels to round-off, a few ulps of the largest force times the number of bonds.
 NEWTON_ATOL = 1e-11

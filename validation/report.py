@@ -25,7 +25,9 @@ from latticeimpact.sweep import Store, run_tasks
 
 from .cases import (contact_law, elastic, hard_cases, normal_regime, seed_fig2, seed_fig4, tilt,
                     work_precision)
-from .cases.common import EDGE_MARGIN_MIN, PAPER, angle_tasks
+from latticeimpact.sweep import EDGE_MARGIN_MIN
+
+from .cases.common import PAPER, angle_tasks
 from .profiles import profile as get_profile
 
 log = logging.getLogger("validation.report")

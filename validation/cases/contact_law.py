@@ -1,4 +1,4 @@
-"""How the COR depends on the contact law's A, lambda and rc (physics.md §2).
+"""How the COR depends on the contact law's A, lambda and rc (docs/conventions.md).
 
 The scan runs where a single impact is deterministic (v0/c_wall = 0.1, normal incidence),
 so that differences are the contact's and not chaos; one parameter moves at a time, about the
@@ -7,10 +7,10 @@ preset's defaults (lambda = 0.1 l, rc = 1.5 l, A with a pair force of k_a l at r
 
 from __future__ import annotations
 
-import math
+import dataclasses
 
 from latticeimpact import preset
-from latticeimpact.scene import CONTACT_CORE, GAP
+from latticeimpact.scene import CONTACT_RULE, GAP
 from latticeimpact.sweep import Task
 
 SPEED = 0.01
@@ -20,13 +20,12 @@ DT = 4e-3
 def _variants(preset_name):
     base = preset(preset_name)
     c = base.contact
-    ell = c.lam / 0.1
-    ka = base.disk.material.ka
+    ell, ka = base.units.spacing_disk, base.disk.material.ka
     out = [("defaults", {})]
     for lam_l in (0.05, 0.2):                        # same core force at l/2, other decay
-        lam = lam_l * ell
-        out.append((f"lambda = {lam_l:g} l", {
-            "lam": lam, "A": ka * ell * lam * math.exp(CONTACT_CORE * ell / lam)}))
+        rule = dataclasses.replace(CONTACT_RULE, lam_over_l=lam_l)
+        law = rule.parameters(ell, ka)
+        out.append((f"lambda = {lam_l:g} l", {"lam": law["lam"], "A": law["A"]}))
     for rc_l in (1.2, 2.0):
         out.append((f"rc = {rc_l:g} l", {"rc": rc_l * ell, "gap": GAP * rc_l * ell}))
     for factor in (0.1, 10.0):

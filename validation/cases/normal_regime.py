@@ -1,10 +1,12 @@
-"""The normal-impact regime: e(gamma = 0) against v0/c_wall (physics.md §4)."""
+"""The normal-impact regime: e(gamma = 0) against v0/c_wall (docs/conventions.md)."""
 
 from __future__ import annotations
 
 from latticeimpact.sweep import Task, sample_seed
 
-from .common import PAPER, aggregate, style
+from latticeimpact.sweep import aggregate
+
+from .common import PAPER, style
 
 
 def tasks(profile):

@@ -11,9 +11,12 @@ import numpy as np
 
 from fem_reference import theory as th
 
-from .common import PAPER, aggregate, psi_of, style
+from latticeimpact.sweep import aggregate
 
-FIELDS = ("cor", "mu", "x_a", "x_c", "tan_alpha_lattice", "contact_duration", "penetration_max",
+from .common import PAPER, psi_of, style
+
+FIELDS = ("cor", "mu", "x_a", "x_c", "tan_alpha_lattice", "tan_alpha_chord",
+          "contact_duration", "penetration_max",
           "normal_force_max", "wall_time_s")
 
 

@@ -1,0 +1,174 @@
+"""Calibrate the impact speed on the normal-impact COR.
+
+The seed fixes its units loosely: its ``v0 = 0.1 c`` is sonic for the wall under this project's
+units (docs/conventions.md), where the lattice gives e(0) ~ 0.2, not the paper's 0.95.  The
+one number the paper gives for its regime is the normal-impact COR, ``e^alpha = 0.95``.  So the
+one ambiguous unit, the impact speed over the wall's sound speed, is *calibrated* on that one
+number, and every other claim of the paper is then a prediction.  This is a calibration, not a
+fit: one parameter, one target; nothing else (lattice, contact law, stiffness ratios) changes.
+
+Method.  The mean e(0) over ``samples`` lattices (the same lattices at every speed, so that
+differences between speeds are paired) is measured at ``v0/c_wall = start`` and then at
+speeds a factor ``factor`` apart until the target is bracketed.  The bracket is then narrowed
+by regula falsi in ``log v0`` (Illinois variant) until the bracketing means differ from the
+target by less than their standard error, or the bracket is within ``rtol``.  The calibrated
+speed interpolates the final bracket linearly in ``log v0``; its confidence interval is
+``log v* +- z se / |de/dlog v|``, from the interpolated standard error and the bracket's slope.
+Every impact goes through the sweep's store, so an interrupted calibration resumes.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import asdict, dataclass
+
+from .scene import preset
+from .sweep import Store, Task, aggregate, run_tasks, sample_seed
+
+log = logging.getLogger(__name__)
+
+SPEED_RANGE = (1e-3, 3.0)
+"""The v0/c_wall range searched for a bracket."""
+Z_95 = 1.959963984540054
+
+
+@dataclass(frozen=True)
+class Point:
+    """The mean normal-impact COR at one speed."""
+
+    v0_over_c_wall: float
+    speed: float
+    cor: float | None
+    se: float | None
+    n: int
+    total: int
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """The calibrated speed, its 95 % interval, and every point evaluated (in order)."""
+
+    preset: str
+    target_cor: float
+    samples: int
+    seed: int
+    v0_over_c_wall: float
+    v0_over_c_disk: float
+    ci: tuple
+    slope_per_log_speed: float
+    points: tuple
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["ci"] = list(self.ci)
+        return d
+
+
+def normal_tasks(preset_name, speed, samples, seed):
+    """``samples`` normal impacts at ``speed`` (c), on the lattices of sweep seed ``seed``."""
+    return [Task(preset=preset_name, seed=sample_seed(seed, 0.0, s), angle_deg=0.0,
+                 speed=speed, sample=s) for s in range(samples)]
+
+
+def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int = 2004,
+              store: Store | None = None, workers: int | None = None, progress: bool = False,
+              start: float = 0.1, factor: float = 3.0, rtol: float = 0.02,
+              max_points: int = 12) -> Calibration:
+    """Find the v0/c_wall at which the mean e(0) over ``samples`` lattices is ``target_cor``.
+
+    Raises ``ValueError`` for a target outside (0, 1) (a normal impact cannot return more
+    energy than it had), for too few samples, or when no speed in :data:`SPEED_RANGE` brackets
+    the target; the message names the range of e(0) found.
+    """
+    if not (isinstance(target_cor, (int, float)) and 0.0 < target_cor < 1.0):
+        raise ValueError(f"target COR must be in (0, 1) for a normal impact, got {target_cor}")
+    if not (isinstance(samples, int) and samples >= 2):
+        raise ValueError(f"samples must be an integer >= 2 (a standard error needs two), "
+                         f"got {samples!r}")
+    if not (SPEED_RANGE[0] <= start <= SPEED_RANGE[1]):
+        raise ValueError(f"start must be a v0/c_wall in {SPEED_RANGE}, got {start}")
+    scene = preset(preset_name)
+    c_wall = scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
+    points = []
+
+    def measure(x):
+        tasks = normal_tasks(preset_name, x * c_wall, samples, seed)
+        rows = run_tasks(tasks, store, workers=workers, progress=progress,
+                         desc=f"e(0) at v0/c_wall = {x:.4g}")
+        (agg,) = aggregate(rows, ("cor",))
+        p = Point(x, x * c_wall, agg["cor"], agg["cor_se"], agg["count"], agg["total"])
+        if p.n < 2:
+            raise ValueError(f"only {p.n} of {p.total} normal impacts at v0/c_wall = {x:.4g} "
+                             "gave a COR; cannot calibrate there")
+        log.info("v0/c_wall = %.4g: e(0) = %.4f +- %.4f (n = %d)", x, p.cor, p.se, p.n)
+        points.append(p)
+        return p
+
+    # 1. bracket: e(0) falls as the impact gets faster
+    a = measure(start)
+    step = factor if a.cor > target_cor else 1.0 / factor
+    b = a
+    while (b.cor > target_cor) == (a.cor > target_cor):
+        x = b.v0_over_c_wall * step
+        if not SPEED_RANGE[0] <= x <= SPEED_RANGE[1] or len(points) >= max_points:
+            lo, hi = min(p.cor for p in points), max(p.cor for p in points)
+            xs = [p.v0_over_c_wall for p in points]
+            raise ValueError(
+                f"target COR {target_cor} is outside the range found: e(0) = {lo:.3f} to "
+                f"{hi:.3f} over v0/c_wall = {min(xs):.3g} to {max(xs):.3g}")
+        a, b = b, measure(x)
+    # 2. regula falsi in log v0 (Illinois), to the resolution the noise allows
+    lo, hi = sorted((a, b), key=lambda p: p.v0_over_c_wall)       # e(lo) > target > e(hi)
+    wlo = whi = 1.0
+    last = None
+    while len(points) < max_points:
+        if (hi.v0_over_c_wall / lo.v0_over_c_wall - 1.0 < rtol
+                or max(abs(lo.cor - target_cor) - lo.se, abs(hi.cor - target_cor) - hi.se) < 0):
+            break
+        flo, fhi = (lo.cor - target_cor) * wlo, (hi.cor - target_cor) * whi
+        ulo, uhi = math.log(lo.v0_over_c_wall), math.log(hi.v0_over_c_wall)
+        m = measure(math.exp((ulo * fhi - uhi * flo) / (fhi - flo)))
+        if m.cor > target_cor:       # Illinois: halve the side that stayed twice
+            lo, wlo, whi, last = m, 1.0, (0.5 * whi if last == "lo" else 1.0), "lo"
+        else:
+            hi, whi, wlo, last = m, 1.0, (0.5 * wlo if last == "hi" else 1.0), "hi"
+    # 3. interpolate the final bracket
+    ulo, uhi = math.log(lo.v0_over_c_wall), math.log(hi.v0_over_c_wall)
+    slope = (hi.cor - lo.cor) / (uhi - ulo)
+    w = (target_cor - lo.cor) / (hi.cor - lo.cor)
+    u_star = ulo + w * (uhi - ulo)
+    se = (1.0 - w) * lo.se + w * hi.se
+    half = Z_95 * se / abs(slope)
+    x_star = math.exp(u_star)
+    return Calibration(
+        preset=preset_name, target_cor=float(target_cor), samples=samples, seed=seed,
+        v0_over_c_wall=x_star, v0_over_c_disk=x_star * c_wall,
+        ci=(math.exp(u_star - half), math.exp(u_star + half)), slope_per_log_speed=slope,
+        points=tuple(points))
+
+
+def main(args) -> int:
+    """``python -m latticeimpact calibrate``: see :func:`calibrate`."""
+    import json
+    import sys
+
+    store = Store(args.out)
+    cal = calibrate(args.preset, args.target_cor, samples=args.samples, seed=args.seed,
+                    store=store, workers=args.workers, progress=sys.stderr.isatty(),
+                    start=args.start)
+    out = cal.to_dict()
+    (store.directory / "calibration.json").write_text(json.dumps(out, indent=1) + "\n")
+    if args.json:
+        sys.stdout.write(json.dumps(out) + "\n")
+        return 0
+    print(f"calibrate  {cal.preset}: mean e(0) over {cal.samples} lattices = "
+          f"{cal.target_cor} (a calibration of the impact speed, nothing else)")
+    print(f"  v0/c_wall = {cal.v0_over_c_wall:.4g}  (95 % interval {cal.ci[0]:.4g} to "
+          f"{cal.ci[1]:.4g}),  v0/c_disk = {cal.v0_over_c_disk:.4g}")
+    print(f"  slope de(0)/dln(v0) = {cal.slope_per_log_speed:.4g}")
+    for p in cal.points:
+        print(f"  v0/c_wall = {p.v0_over_c_wall:8.4g}  e(0) = {p.cor:.4f} +- {p.se:.4f} (se, "
+              f"n = {p.n} of {p.total})")
+    print(f"  stored in {store.directory}/ (rerun the same command to resume)")
+    return 0

@@ -1,0 +1,128 @@
+"""The integrator driver: any splitting scheme of :mod:`latticeimpact.integrators`, advanced
+in three parts, stepping (:func:`step`), recording (:func:`record`) and stop tests
+(:func:`stop_status`), which :func:`advance` strings together.
+
+The drift and the kick act on the mobile particles through :data:`Bodies`, the seam where
+another body model (a rigid disk) would enter; the forces come from
+:func:`latticeimpact.kernels.compute_forces`.  Layout: see :mod:`latticeimpact.kernels`.
+"""
+
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+
+from ._jit import kernel
+from .kernels import compute_forces
+from .observables import beyond_the_wall, measure
+
+Bodies = namedtuple("Bodies", "mass inv_mass_dof n_mobile nd")
+"""Masses (n,), inverse masses per mobile degree of freedom (2 n_mobile,), the number of
+mobile particles (they come first) and of disk particles."""
+State = namedtuple("State", "pos vel frc")
+Scheme = namedtuple("Scheme", "drift kick")
+Clock = namedtuple("Clock", "dt step0 nsteps record_every")
+StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation")
+Log = namedtuple("Log", "rec count contact_steps")
+"""Records (a :data:`latticeimpact.observables.RECORD` array), how many are filled (1,), and
+``contact_steps = [first, last]``, the global steps with an active contact pair (-1 before)."""
+
+# status codes of advance()
+RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED, SLID_OFF = 0, 1, 2, 3, 4
+
+
+@kernel
+def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_at_end):
+    """One step of ``scheme``.  ``valid``: the forces in ``state.frc`` belong to the current
+    positions (first-same-as-last reuse).  With ``energy_at_end``, a force evaluation at the
+    step's last kick also computes the energies.  Returns ``(valid, fresh)``: whether the
+    final forces belong to the final positions, and whether they carry the energies."""
+    n = 2 * bodies.n_mobile
+    x = state.pos.reshape(-1)[:n]
+    v = state.vel.reshape(-1)[:n]
+    f = state.frc.reshape(-1)[:n]
+    w = bodies.inv_mass_dof
+    nstage = scheme.kick.shape[0]
+    fresh = False
+    for k in range(nstage + 1):
+        a = scheme.drift[k] * dt
+        if a != 0.0:
+            for q in range(n):
+                x[q] += a * v[q]
+            valid = False
+        if k < nstage and scheme.kick[k] != 0.0:
+            if not valid:
+                fresh = energy_at_end and k == nstage - 1
+                compute_forces(state.pos, state.frc, bonds, contact, nlist, tally, fresh)
+                valid = True
+            b = scheme.kick[k] * dt
+            for q in range(n):
+                v[q] += b * w[q] * f[q]
+    return valid, fresh
+
+
+@kernel
+def record(t, state, bodies, bonds, contact, nlist, tally, log, fresh):
+    """Append one record at time ``t``; a force evaluation with energies first unless
+    ``fresh``.  Returns the row."""
+    if not fresh:
+        compute_forces(state.pos, state.frc, bonds, contact, nlist, tally, True)
+    row = log.rec[log.count[0]]
+    measure(t, state.pos, state.vel, bodies.mass, bodies.nd, contact.surf_w, nlist.pairs,
+            nlist.count[0], contact.law.rc, tally, row)
+    log.count[0] += 1
+    return row
+
+
+@kernel
+def stop_status(row, state, contact, tally, log, rule):
+    """``NONFINITE`` or ``ENERGY_DRIFT`` (the run diverged: the state is garbage),
+    ``SEPARATED`` (no pair inside rc and the disk moves away), ``SLID_OFF`` (the disk left
+    the wall sideways, see :func:`~latticeimpact.observables.beyond_the_wall`), or
+    ``RUNNING``."""
+    e = row.e_total
+    if not np.isfinite(e):
+        return NONFINITE
+    if abs(e - rule.e0) > rule.energy_bound * rule.ke0:
+        return ENERGY_DRIFT
+    if rule.on_separation and log.contact_steps[0] >= 0 and tally[0].pairs == 0:
+        if row.vy > 0.0:
+            return SEPARATED
+        if beyond_the_wall(state.pos, contact.surf_d, contact.surf_w, contact.law.rc):
+            return SLID_OFF
+    return RUNNING
+
+
+@kernel
+def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rule):
+    """Advance ``clock.nsteps`` steps from global step ``clock.step0``, recording every
+    ``clock.record_every`` global steps.
+
+    ``state.frc`` and ``tally`` must hold the forces of the current positions on entry; they
+    hold those of the final positions on return.  Returns ``(status, steps_done)``.
+    """
+    nstage = scheme.kick.shape[0]
+    # a scheme ending in a kick evaluates its last force at the step's final positions: on a
+    # record step that evaluation also computes the energies, instead of an extra one
+    kick_last = scheme.drift[nstage] == 0.0 and scheme.kick[nstage - 1] != 0.0
+    valid = True
+    for s in range(clock.nsteps):
+        n = clock.step0 + s + 1
+        recording = n % clock.record_every == 0
+        valid, fresh = step(state, bodies, bonds, contact, nlist, tally, scheme, clock.dt,
+                            valid, recording and kick_last)
+        if tally[0].pairs > 0:
+            if log.contact_steps[0] < 0:
+                log.contact_steps[0] = n
+            log.contact_steps[1] = n
+        if recording:
+            row = record(n * clock.dt, state, bodies, bonds, contact, nlist, tally, log,
+                         valid and fresh)
+            valid = True
+            status = stop_status(row, state, contact, tally, log, rule)
+            if status != RUNNING:
+                return status, s + 1
+    if not valid:
+        compute_forces(state.pos, state.frc, bonds, contact, nlist, tally, True)
+    return RUNNING, clock.nsteps

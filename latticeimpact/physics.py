@@ -1,0 +1,127 @@
+"""The physics layer: every interaction formula, the contact law's rule and the units, once.
+
+Kernels, the straightforward reference kernels, the frequency estimate, the presets and the
+validation cases all call these; changing a formula here changes it everywhere.  The pair
+formulas are jit-compiled scalar functions; ``f.py_func`` is the same formula in plain Python
+(it also takes NumPy arrays, for the vectorised reference).
+
+Units (docs/conventions.md): lengths in R, masses in m, velocities in c, the one-dimensional
+sound speed of the disk lattice, times in R/c and energies in m c^2.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._jit import kernel
+
+
+@kernel
+def spring_energy(s, ka, kb):
+    """Bond energy ``V(s) = ka s^2/2 + kb s^4/4`` at stretch ``s`` (seed, Sec. 2)."""
+    s2 = s * s
+    return 0.5 * ka * s2 + 0.25 * kb * s2 * s2
+
+
+@kernel
+def spring_tension(s, ka, kb):
+    """``dV/ds = (ka + kb s^2) s``: the bond's tension (> 0 pulls its ends together)."""
+    return (ka + kb * s * s) * s
+
+
+ExpContact = namedtuple("ExpContact", "A lam rc u_cut f_cut")
+"""The exponential contact law ``U(r) = A e^{-r/lam}`` cut at ``rc``, with ``U(rc)`` and
+``-U'(rc)`` precomputed for the shift (the kernels' form of a
+:class:`latticeimpact.scene.Contact`)."""
+
+
+def exp_contact(A, lam, rc) -> ExpContact:
+    """The kernels' contact law for amplitude ``A``, range ``lam`` and cutoff ``rc``."""
+    A, lam, rc = float(A), float(lam), float(rc)
+    return ExpContact(A, lam, rc, A * math.exp(-rc / lam), A / lam * math.exp(-rc / lam))
+
+
+@kernel
+def contact_pair(r, law):
+    """Shifted-force contact at distance ``r < law.rc``: ``(U_s(r), -dU_s/dr)``.
+
+    ``U_s(r) = U(r) - U(rc) - (r - rc) U'(rc)`` with ``U = A e^{-r/lam}``, so that both the
+    energy and the force vanish continuously at the cutoff (a plain cut would break energy
+    conservation at every crossing; Allen & Tildesley, *Computer Simulation of Liquids*,
+    Sec. 5.2.3).
+    """
+    u = law.A * np.exp(-r / law.lam)
+    return u - law.u_cut + (r - law.rc) * law.f_cut, u / law.lam - law.f_cut
+
+
+def contact_curvature(r, law):
+    """``U_s''(r) = A e^{-r/lam} / lam^2``: the pair stiffness (the shift is linear in r)."""
+    return law.A * math.exp(-r / law.lam) / law.lam**2
+
+
+def closest_approach(energy, law):
+    """The smallest pair distance that ``energy`` can reach: ``U_s(r) = energy`` (0 if
+    ``U_s(0) <= energy``), by bisection."""
+    u_s = contact_pair.py_func
+    if u_s(0.0, law)[0] <= energy:
+        return 0.0
+    lo, hi = 0.0, law.rc
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if u_s(mid, law)[0] > energy else (lo, mid)
+    return hi
+
+
+def kinetic_energy(mass, vel) -> float:
+    """``sum m v^2 / 2`` of particles with masses ``(n,)`` and velocities ``(n, 2)``."""
+    return float(0.5 * (np.asarray(mass)[:, None] * np.asarray(vel) ** 2).sum())
+
+
+def sound_speed(spacing, ka, mass=1.0) -> float:
+    """One-dimensional sound speed ``l sqrt(ka / m)`` of a lattice of mean bond length ``l``."""
+    return spacing * math.sqrt(ka / mass)
+
+
+@dataclass(frozen=True)
+class ContactRule:
+    """How a preset sets the contact law from a reference spacing ``l`` and stiffness ``k``.
+
+    ``lam = lam_over_l * l``, ``rc = rc_over_l * l``, and ``A`` such that the pair force at
+    ``r = core_over_l * l`` equals ``k l``: a hard core at half a spacing by default, so that a
+    surface particle cannot slip between two neighbours of the other surface.  The cut force
+    at ``rc`` is then ``e^{-(rc - core)/lam} = e^{-10}`` of the core force.
+    """
+
+    lam_over_l: float = 0.1
+    rc_over_l: float = 1.5
+    core_over_l: float = 0.5
+
+    def parameters(self, spacing: float, k_core: float) -> dict:
+        """``A``, ``lam`` and ``rc`` for reference spacing ``spacing`` and core stiffness
+        ``k_core``."""
+        lam = self.lam_over_l * spacing
+        A = k_core * spacing * lam * math.exp(self.core_over_l * spacing / lam)
+        return {"A": A, "lam": lam, "rc": self.rc_over_l * spacing}
+
+
+@dataclass(frozen=True)
+class Units:
+    """The reference lengths that fix a preset's units, kept on its scene.
+
+    ``spacing_disk`` is the mean natural bond length of the preset's disk lattice at the
+    reference seed; ``k_a,disk = m c^2 / spacing_disk^2`` makes c its sound speed.
+    ``spacing_wall`` is the same for the wall lattice, for the wall's nominal sound speed.
+    Each sample's own lattice differs from these by its seed-to-seed spread (~0.2 %); results
+    report their measured ratios.
+    """
+
+    spacing_disk: float
+    spacing_wall: float
+
+    def c_wall(self, ka_wall: float, mass: float = 1.0) -> float:
+        """The wall's nominal sound speed, c."""
+        return sound_speed(self.spacing_wall, ka_wall, mass)
