@@ -24,7 +24,7 @@ import math
 from dataclasses import asdict, dataclass
 
 from .scene import preset
-from .sweep import Store, Task, aggregate, run_tasks, sample_seed
+from .sweep import Store, Task, aggregate, check_writable, run_tasks, sample_seed
 
 log = logging.getLogger(__name__)
 
@@ -153,6 +153,7 @@ def main(args) -> int:
     import json
     import sys
 
+    check_writable(args.out, "out")
     store = Store(args.out)
     cal = calibrate(args.preset, args.target_cor, samples=args.samples, seed=args.seed,
                     store=store, workers=args.workers, progress=sys.stderr.isatty(),

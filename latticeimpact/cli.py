@@ -14,7 +14,7 @@ import math
 import sys
 
 from .integrators import DEFAULT_INTEGRATOR, SCHEMES
-from .scene import PRESET_SIZES, WALL_TO_DISK_STIFFNESS, preset, speed_for
+from .scene import EDGE_MARGIN_MIN, PRESET_SIZES, WALL_TO_DISK_STIFFNESS, preset, speed_for
 from .simulate import DivergenceError, Numerics, run_impact
 from .sweep import ClusterError
 
@@ -24,6 +24,17 @@ EXIT_CLUSTER = 4
 DT_HELP = ("time step, R/c (default: "
            + ", ".join(f"{n} {s.dt_fraction:g}" for n, s in SCHEMES.items())
            + " of the integrator's stability limit)")
+
+
+WARNINGS = {
+    "edge_limited": f"the contact came within {EDGE_MARGIN_MIN:g} R of the wall's fixed sides; "
+                    "the wall is too narrow for this impact",
+    "slid_off": "the disk slid off the end of the wall before it bounced; no COR is reported",
+    "punched_through": "the disk went through the wall (its centre fell a radius below the "
+                       "wall's bottom); no COR is reported",
+    "time_cap": "the time cap was reached before the disk left the wall; no COR is reported",
+}
+"""The text of each code of ``ImpactResult.warnings``."""
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -44,7 +55,7 @@ def _summary(r) -> str:
         f"{r.wall_time_s:.1f} s",
         f"groups  v0/c_disk={r.v0_over_c_disk:.4g}  v0/c_wall={r.v0_over_c_wall:.4g}  "
         f"k_wall/k_disk={r.k_wall_over_k_disk:g}  rc/l_disk={r.rc_over_l_disk:.3g}",
-        f"result  separated={r.separated}{'  slid_off=True' if r.slid_off else ''}  "
+        f"result  separated={r.separated}{''.join(f'  {w}' for w in r.warnings)}  "
         f"e={f(r.cor)}  mu={f(r.mu)}  "
         f"J_n={f(r.J_n)}  J_t={f(r.J_t)}",
         f"        spin after={f(r.spin_after)} c/R  u_t before={r.u_t_before:.4g} "
@@ -55,15 +66,7 @@ def _summary(r) -> str:
         f"[{f(r.contact_x_min)}, {f(r.contact_x_max)}]  edge margin={f(r.edge_margin)} R",
         f"energy  max|E-E0|/KE0={r.energy_error:.3g}",
     ]
-    if r.edge_margin is not None and r.edge_margin < 1.0:
-        lines.append("warning: the contact came within 1 R of the wall's fixed sides; the wall "
-                     "is too narrow for this impact")
-    if r.slid_off:
-        lines.append("warning: the disk slid off the end of the wall before it bounced; "
-                     "no COR is reported")
-    elif not r.separated:
-        lines.append("warning: the time cap was reached before the disk left the wall; "
-                     "no COR is reported")
+    lines += [f"warning: {WARNINGS[code]}" for code in r.warnings]
     return "\n".join(lines)
 
 
@@ -91,6 +94,9 @@ def _impact(args) -> int:
     changes = {k: v for k, v in dict(angle_deg=_angle(args),
                                      temperature=args.temperature).items() if v is not None}
     scene = preset(args.preset, seed=args.seed, **scene_changes(args), **changes)
+    if args.save:
+        from .sweep import check_writable
+        check_writable(args.save, "save")
     numerics = Numerics(integrator=args.integrator, dt=args.dt, t_max=args.t_max,
                         allow_unstable=args.force_dt)
     progress = sys.stderr.isatty()

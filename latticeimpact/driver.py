@@ -23,13 +23,16 @@ mobile particles (they come first) and of disk particles."""
 State = namedtuple("State", "pos vel frc")
 Scheme = namedtuple("Scheme", "drift kick")
 Clock = namedtuple("Clock", "dt step0 nsteps record_every")
-StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation")
+StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation floor")
+"""Stop when the energy error passes ``energy_bound * ke0``, when the collision has ended (if
+``on_separation``), or when the disk's centre of mass falls below ``floor`` (it punched
+through the wall)."""
 Log = namedtuple("Log", "rec count contact_steps")
 """Records (a :data:`latticeimpact.observables.RECORD` array), how many are filled (1,), and
 ``contact_steps = [first, last]``, the global steps with an active contact pair (-1 before)."""
 
 # status codes of advance()
-RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED, SLID_OFF = 0, 1, 2, 3, 4
+RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED, SLID_OFF, PUNCHED_THROUGH = 0, 1, 2, 3, 4, 5
 
 
 @kernel
@@ -79,13 +82,15 @@ def record(t, state, bodies, bonds, contact, nlist, tally, log, fresh):
 def stop_status(row, state, contact, tally, log, rule):
     """``NONFINITE`` or ``ENERGY_DRIFT`` (the run diverged: the state is garbage),
     ``SEPARATED`` (no pair inside rc and the disk moves away), ``SLID_OFF`` (the disk left
-    the wall sideways, see :func:`~latticeimpact.observables.beyond_the_wall`), or
-    ``RUNNING``."""
+    the wall sideways, see :func:`~latticeimpact.observables.beyond_the_wall`),
+    ``PUNCHED_THROUGH`` (the whole disk passed below the wall's bottom), or ``RUNNING``."""
     e = row.e_total
     if not np.isfinite(e):
         return NONFINITE
     if abs(e - rule.e0) > rule.energy_bound * rule.ke0:
         return ENERGY_DRIFT
+    if row.cy < rule.floor:
+        return PUNCHED_THROUGH
     if rule.on_separation and log.contact_steps[0] >= 0 and tally[0].pairs == 0:
         if row.vy > 0.0:
             return SEPARATED

@@ -268,6 +268,9 @@ WALL_TO_DISK_STIFFNESS = 1e-2      # seed: k_a,wall / k_a,disk
 QUARTIC_RATIO = 1e-3               # seed: k_b = k_a * 1e-3 / R^2
 CONTACT_RULE = ContactRule()       # lambda = 0.1 l, rc = 1.5 l, core force k_a,disk l at l/2
 GAP = 1.05                         # gap / rc
+EDGE_MARGIN_MIN = 1.0
+"""An impact whose contact came closer than this (R) to the wall's fixed sides measures the
+wall's edge as much as the impact: it is ``edge_limited`` and left out of means."""
 
 
 @dataclass(frozen=True)
@@ -280,8 +283,15 @@ class Regime:
     provenance: str
 
 
-REGIMES: dict = {}
-"""``{preset: {name: Regime}}``; see :func:`speed_for`."""
+REGIMES = {"kuninaka2004": {"calibrated": Regime(
+    v0_over_c_wall=0.026197682053974627, ci=(0.02404182714056055, 0.028546854654123526),
+    provenance="a calibration, not a fit: the speed at which the mean normal-impact COR over "
+               "40 lattices equals the paper's e(0) = 0.95; python -m latticeimpact calibrate "
+               "--preset kuninaka2004 --target-cor 0.95 --samples 40 --seed 2004 (6 speeds, "
+               "3.1 min on 2 cores; 95 % interval from the se and the local slope "
+               "de(0)/dln v0 = -0.032)")}}
+"""``{preset: {name: Regime}}``; see :func:`speed_for`.  ``calibrated`` is the one speed
+calibrated on the paper's normal COR; nothing else in the scene is adjusted."""
 
 
 def speed_for(name: str, v0_over_c_wall: float | None = None, regime: str | None = None,

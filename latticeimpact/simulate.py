@@ -25,7 +25,8 @@ Observables, all from the lattice:
   the wall is too narrow for this impact).
 
 The collision ends when no pair is inside rc and the disk's centre of mass moves away from the
-wall.  A disk that slides off the end of the wall (the whole disk beyond the wall's contact
+wall.  A disk whose centre of mass falls a radius below the wall's bottom has punched through
+the wall: it stops there with ``punched_through: true`` and no COR.  A disk that slides off the end of the wall (the whole disk beyond the wall's contact
 surface, the only face it can touch) stops there with ``slid_off: true``; neither it nor a run
 that reaches ``t_max`` first is ``separated``, and neither has a COR.
 """
@@ -44,7 +45,7 @@ from .kernels import compute_forces, new_tally
 from .observables import COLUMNS, RECORD, C, as_table, measure
 from .integrators import DEFAULT_INTEGRATOR, scheme as get_scheme
 from .physics import kinetic_energy, sound_speed
-from .scene import Scene, check_positive
+from .scene import EDGE_MARGIN_MIN, Scene, check_positive
 from .system import System, build_system
 
 log = logging.getLogger(__name__)
@@ -127,6 +128,7 @@ class ImpactResult:
     steps: int
     separated: bool
     slid_off: bool
+    punched_through: bool
     cor: float | None
     mu: float | None
     J_n: float | None
@@ -161,11 +163,29 @@ class ImpactResult:
     history: dict = field(repr=False, compare=False, default_factory=dict)
     frames: list = field(repr=False, compare=False, default_factory=list)
 
+    @property
+    def warnings(self) -> list[str]:
+        """Stable codes of what makes this impact less than a clean measurement:
+        ``edge_limited`` (its contact came within ``EDGE_MARGIN_MIN`` of the wall's fixed
+        sides), ``slid_off``, ``punched_through`` and ``time_cap`` (no COR for the last three).
+        """
+        out = []
+        if self.edge_margin is not None and self.edge_margin < EDGE_MARGIN_MIN:
+            out.append("edge_limited")
+        if self.slid_off:
+            out.append("slid_off")
+        elif self.punched_through:
+            out.append("punched_through")
+        elif not self.separated:
+            out.append("time_cap")
+        return out
+
     def to_dict(self) -> dict:
-        """JSON-ready fields (no histories, no frames)."""
+        """JSON-ready fields (no histories, no frames) and the ``warnings`` list."""
         d = asdict(self)
         d.pop("history")
         d.pop("frames")
+        d["warnings"] = self.warnings
         return d
 
 
@@ -185,6 +205,7 @@ class Trajectory:
     separated: bool
     frames: list
     slid_off: bool = False
+    punched_through: bool = False
 
 
 def evaluate(system: System, pos: np.ndarray) -> tuple[np.ndarray, dict]:
@@ -233,7 +254,8 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     log.count[0] = 1
     e0 = float(log.rec[0]["e_total"])
     ke0 = kinetic_energy(system.mass, state.vel)
-    rule = D.StopRule(e0, ke0, numerics.energy_bound, stop_on_separation)
+    floor = -scene.disk.radius if system.wall is not None else -np.inf   # wall bottom: y = 0
+    rule = D.StopRule(e0, ke0, numerics.energy_bound, stop_on_separation, float(floor))
     frames = [(0.0, state.pos.copy(), state.vel.copy())] if frame_dt is not None else []
     chunk = max(every, int(round((frame_dt or 1.0) / numerics.dt)))
 
@@ -251,7 +273,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
             step += done
             if bar is not None:
                 bar.update(round(done * numerics.dt, 3))
-            if frame_dt is not None and status in (D.RUNNING, D.SEPARATED, D.SLID_OFF):
+            if frame_dt is not None and status not in (D.NONFINITE, D.ENERGY_DRIFT):
                 frames.append((step * numerics.dt, state.pos.copy(), state.vel.copy()))
     finally:
         if bar is not None:
@@ -260,7 +282,8 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     if status in (D.NONFINITE, D.ENERGY_DRIFT):
         _raise_divergence(status, step, numerics, system, records[-1], e0, ke0)
     return Trajectory(state.pos, state.vel, records, log.contact_steps, step,
-                      status == D.SEPARATED, frames, status == D.SLID_OFF)
+                      status == D.SEPARATED, frames, status == D.SLID_OFF,
+                      status == D.PUNCHED_THROUGH)
 
 
 def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool = False,
@@ -290,7 +313,8 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
         raise ValueError(
             f"dt = {numerics.dt:g} R/c exceeds the stability limit {limit:.4g} R/c of "
             f"{sch.name} (omega_max dt <= {sch.stability_limit:.3f}, omega_max = "
-            f"{system.omega_max:.4g} c/R); lower dt or override the check explicitly")
+            f"{system.omega_max:.4g} c/R); lower dt, or override the check explicitly "
+            "(Numerics(allow_unstable=True); --force-dt on the command line)")
     if frame_dt is not None:
         check_positive("frame_dt", frame_dt)
     v_n = -scene.impact.velocity[1]
@@ -376,7 +400,8 @@ def _observe(system, numerics, traj, limit, wall_time):
     return ImpactResult(
         preset=scene.name, seed=scene.seed, angle_deg=scene.impact.angle_deg,
         speed=scene.impact.speed, integrator=numerics.integrator, dt=numerics.dt, steps=traj.steps,
-        separated=bool(separated), slid_off=bool(traj.slid_off), cor=after.get("cor"),
+        separated=bool(separated), slid_off=bool(traj.slid_off),
+        punched_through=bool(traj.punched_through), cor=after.get("cor"),
         mu=after.get("mu"), J_n=after.get("J_n"), J_t=after.get("J_t"),
         spin_after=after.get("spin_after"),
         u_t_before=u_t_before, u_t_after=after.get("u_t_after"),

@@ -16,6 +16,7 @@ import hashlib
 import json
 import logging
 import os
+import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -23,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .integrators import DEFAULT_INTEGRATOR
+from .scene import EDGE_MARGIN_MIN
 
 log = logging.getLogger(__name__)
 
@@ -162,7 +164,11 @@ class Store:
 
 
 def _initialise_worker():
+    """Workers run serial kernels and leave Ctrl-C to the parent, which stops the sweep."""
+    import signal
+
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 class ClusterError(RuntimeError):
@@ -203,10 +209,15 @@ def _finished(todo, workers, scheduler):
         for t in todo:
             yield run_task(t)
     else:
-        with ProcessPoolExecutor(max_workers=min(workers, len(todo)),
-                                 initializer=_initialise_worker) as pool:
+        pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)),
+                                   initializer=_initialise_worker)
+        try:
             for fut in as_completed([pool.submit(run_task, t) for t in todo]):
                 yield fut.result()
+        except BaseException:          # Ctrl-C or a failure: drop the queue, keep the store
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        pool.shutdown()
 
 
 def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
@@ -255,9 +266,6 @@ def _result_columns():
 
 
 ROW_COLUMNS = _result_columns()
-EDGE_MARGIN_MIN = 1.0
-"""An impact whose contact came closer than this (R) to the wall's fixed sides measures the
-wall's edge as much as the impact: it is counted as ``edge_limited`` and left out of means."""
 SUMMARY_FIELDS = ("cor", "mu", "J_n", "J_t", "spin_after", "contact_duration", "x_a", "x_c",
                   "tan_alpha_lattice", "tan_alpha_chord", "energy_error", "edge_margin",
                   "wall_time_s")
@@ -279,6 +287,24 @@ def _parse_values(text: str, name: str, example: str) -> list[float]:
     if not values:
         raise ValueError(f"{name} must name at least one value")
     return values
+
+
+MAX_SWEEP = 10_000_000
+"""The most impacts one sweep command takes (its task list is built in memory)."""
+
+
+def check_writable(path, name="path"):
+    """Create directory ``path`` if needed and check that files can be written there;
+    ``ValueError`` naming the path and the reason otherwise (before any work starts)."""
+    directory = Path(path)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        probe = directory / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise ValueError(f"{name} {str(path)!r} is not a writable directory: "
+                         f"{exc.strerror or exc}") from None
 
 
 def parse_angles(text: str) -> list[float]:
@@ -306,18 +332,21 @@ def sweep_tasks(preset_name, angles, samples, seed, **numerics) -> list[Task]:
             for a in angles for s in range(samples)]
 
 
-OUTCOMES = ("valid", "edge_limited", "slid_off", "capped", "failed")
+OUTCOMES = ("valid", "edge_limited", "slid_off", "punched_through", "capped", "failed")
 
 
 def outcome(row) -> str:
     """What became of one impact: ``valid`` (separated, contact at least ``EDGE_MARGIN_MIN``
     from the wall's fixed sides), ``edge_limited`` (separated, but closer), ``slid_off`` (the
-    disk left the wall sideways), ``capped`` (the time cap came first) or ``failed``
+    disk left the wall sideways), ``punched_through`` (it passed through the wall), ``capped`` (the time cap came first) or ``failed``
     (refused or diverged).  Only ``valid`` impacts enter the means."""
     if row.get("status") != "ok":
         return "failed"
     if not row.get("separated"):
-        return "slid_off" if row.get("slid_off") else "capped"
+        for kind in ("slid_off", "punched_through"):
+            if row.get(kind):
+                return kind
+        return "capped"
     margin = row.get("edge_margin")
     return "valid" if margin is not None and margin >= EDGE_MARGIN_MIN else "edge_limited"
 
@@ -337,7 +366,7 @@ def aggregate(rows, fields=SUMMARY_FIELDS, by="task_angle_deg") -> list[dict]:
         ok = [r for r, k in zip(g, kinds) if k == "valid"]
         entry = {by: key, "count": len(ok), "total": len(g),
                  **{k: kinds.count(k) for k in OUTCOMES[1:]}}
-        entry["not_separated"] = entry["slid_off"] + entry["capped"]
+        entry["not_separated"] = entry["slid_off"] + entry["punched_through"] + entry["capped"]
         for f in fields:
             v = np.array([r[f] for r in ok if r.get(f) is not None], dtype=float)
             entry[f] = float(v.mean()) if len(v) else None
@@ -409,12 +438,25 @@ def main(args) -> int:
         numerics["speed"] = changes.pop("speed")
     if changes["wall_ratio"] != WALL_TO_DISK_STIFFNESS:
         numerics["changes"] = tuple(sorted(changes.items()))
+    if len(angles) * args.samples > MAX_SWEEP:
+        raise ValueError(f"a sweep of {len(angles)} angles x {args.samples} samples = "
+                         f"{len(angles) * args.samples} impacts exceeds the limit of {MAX_SWEEP}; "
+                         "split it into several sweeps")
+    check_writable(args.out, "out")
     tasks = sweep_tasks(args.preset, angles, args.samples, args.seed, **numerics)
     store = Store(args.out, csv_columns=ROW_COLUMNS)
     have = len(set(store.load()) & {t.key for t in tasks})
-    log.info("%d of %d impacts already in %s", have, len(tasks), args.out)
-    rows = run_tasks(tasks, store, workers=args.workers, progress=True,
-                     desc=f"sweep {args.preset}", scheduler=args.scheduler)
+    print(f"sweep   {len(tasks)} impacts of {args.preset} ({len(angles)} angles x "
+          f"{args.samples} samples): {have} already in {args.out}, {len(tasks) - have} to run",
+          flush=True)
+    try:
+        rows = run_tasks(tasks, store, workers=args.workers, progress=True,
+                         desc=f"sweep {args.preset}", scheduler=args.scheduler)
+    except KeyboardInterrupt:
+        saved = len(set(store.load()) & {t.key for t in tasks})
+        print(f"interrupted: {saved} of {len(tasks)} impacts are saved in {args.out}; resume "
+              f"with: python -m latticeimpact {' '.join(sys.argv[1:])}", file=sys.stderr)
+        return 130
     out = write_outputs(store, rows, args.out)
     print(f"sweep   {len(tasks)} impacts ({len(tasks) - have} run now, {have} reused) in "
           f"{args.out}")

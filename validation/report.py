@@ -25,7 +25,7 @@ from latticeimpact.sweep import Store, run_tasks
 
 from .cases import (contact_law, elastic, hard_cases, normal_regime, seed_fig2, seed_fig4, tilt,
                     work_precision)
-from latticeimpact.sweep import EDGE_MARGIN_MIN
+from latticeimpact.scene import EDGE_MARGIN_MIN
 
 from .cases.common import PAPER, angle_tasks
 from .profiles import profile as get_profile

@@ -1,0 +1,102 @@
+"""What a newcomer meets first: physicist's parameters, warnings in the JSON, punch-through,
+bad paths, a huge sweep and Ctrl-C."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from latticeimpact import Numerics, preset, run_impact
+from latticeimpact.scene import speed_for
+
+
+def _run(*args, timeout=600):
+    return subprocess.run([sys.executable, "-m", "latticeimpact", *args], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def _one_line_error(p, *words):
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in p.stderr, p.stderr
+    for w in words:
+        assert w in lines[0], lines[0]
+
+
+def test_psi1_and_v0_over_c_wall_are_the_angle_and_speed_a_physicist_gives():
+    p = _run("impact", "--preset", "tiny", "--psi1", "2", "--v0-over-c-wall", "0.1",
+             "--wall-ratio", "0.02", "--dt", "4e-3", "--json")
+    assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout)
+    assert r["angle_deg"] == pytest.approx(math.degrees(math.atan(2.0)), rel=1e-12)
+    assert r["speed"] == pytest.approx(speed_for("tiny", 0.1, wall_ratio=0.02), rel=1e-12)
+    assert r["v0_over_c_wall"] == pytest.approx(0.1, rel=0.02)     # this lattice's own c_wall
+    assert r["k_wall_over_k_disk"] == pytest.approx(0.02)
+    assert r["warnings"] == []
+
+
+def test_bad_physical_parameters_exit_2_with_one_line():
+    _one_line_error(_run("impact", "--preset", "tiny", "--psi1", "-1"), "psi1")
+    _one_line_error(_run("impact", "--preset", "tiny", "--v0-over-c-wall", "0"), "v0/c_wall")
+    _one_line_error(_run("impact", "--preset", "tiny", "--regime", "calibrated"), "regime")
+    _one_line_error(_run("impact", "--preset", "tiny", "--wall-ratio", "-2"), "wall_ratio")
+    _one_line_error(_run("sweep", "--preset", "tiny", "--psi1", "0,x", "--out", "/tmp/x"),
+                    "psi1")
+    _one_line_error(_run("impact", "--preset", "tiny", "--dt", "5"), "--force-dt")
+
+
+def test_every_capped_impact_says_so_in_its_warnings(tiny):
+    r = run_impact(tiny, Numerics(dt=2e-3, t_max=20.0))
+    assert r.warnings == ["time_cap"] and r.to_dict()["warnings"] == ["time_cap"]
+
+
+def test_a_disk_that_goes_through_the_wall_is_stopped_and_flagged(tiny):
+    """At 5 c the tiny disk passes through its 2R wall; it is stopped a radius below the
+    wall's bottom, flagged, and has no COR (it used to be reported as sliding off)."""
+    r = run_impact(tiny.replaced(speed=5.0), Numerics(allow_unstable=True, energy_bound=1e9))
+    assert r.punched_through and not r.slid_off and not r.separated
+    assert r.cor is None and r.warnings == ["punched_through"]
+    assert r.penetration_max >= tiny.wall.height + tiny.disk.radius - 0.1
+
+
+@pytest.mark.parametrize("args", [
+    ["impact", "--preset", "tiny", "--save", "/proc/nope"],
+    ["sweep", "--preset", "tiny", "--angles", "0", "--out", "/etc/passwd/x"],
+    ["calibrate", "--preset", "tiny", "--out", "/etc/passwd/x"],
+])
+def test_unwritable_paths_exit_2_with_one_line_before_any_work(args):
+    t = time.perf_counter()
+    p = _run(*args)
+    _one_line_error(p, "not a writable directory")
+    assert time.perf_counter() - t < 30                        # nothing was simulated
+
+
+def test_a_huge_sweep_is_refused_at_once(tmp_path):
+    p = _run("sweep", "--preset", "tiny", "--angles", "0", "--samples", "1000000000", "--out",
+             str(tmp_path / "s"), timeout=60)
+    _one_line_error(p, "exceeds the limit")
+
+
+def test_ctrl_c_on_a_sweep_prints_one_line_and_the_sweep_resumes(tmp_path):
+    out = tmp_path / "s"
+    cmd = [sys.executable, "-m", "latticeimpact", "sweep", "--preset", "tiny", "--angles",
+           "0,25,50", "--samples", "2", "--out", str(out), "--dt", "4e-3", "--workers", "2"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    jsonl = out / "results.jsonl"
+    deadline = time.time() + 300
+    while time.time() < deadline and not (jsonl.exists() and jsonl.read_text().count("\n")):
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 130
+    last = [line for line in err.splitlines() if line.strip()][-1]
+    assert "Traceback" not in err and last.startswith("interrupted: ")
+    assert "resume with: python -m latticeimpact sweep" in last
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0
+    assert len(jsonl.read_text().splitlines()) == 6
