@@ -100,6 +100,9 @@ def _impact(args) -> int:
     numerics = Numerics(integrator=args.integrator, dt=args.dt, t_max=args.t_max,
                         allow_unstable=args.force_dt)
     progress = sys.stderr.isatty()
+    if progress:
+        sys.stderr.write("impact: building the scene (the numba kernels compile on the first "
+                         "run only)\n")
     result = run_impact(scene, numerics, progress=progress,
                         frame_dt=args.frame_dt if args.save else None)
     if args.save:

@@ -427,6 +427,13 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     contact_scan = contact_law.tasks(prof)
     sections["contact_law"] = [t for _, t in contact_scan]
     everything = [t for ts in sections.values() for t in ts]
+
+    def stage(text):
+        if progress:
+            print(text, file=sys.stderr, flush=True)
+
+    stage(f"report ({prof.name}): {len(everything)} impacts (reused from {store.directory} "
+          "where already run; the numba kernels compile on the first run only)")
     rows = run_tasks(everything, store, workers=workers, progress=progress,
                      desc=f"report ({prof.name})")
     by_key = {r["key"]: r for r in rows}
@@ -434,6 +441,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
                                     for t in {t.key: t for t in ts}.values()))
                     for name, ts in sections.items()}
 
+    stage(f"band tests: {prof.band_seeds} lattice seeds per body, and the FEM band tests")
     t_el = time.perf_counter()
     el = elastic.analyse(prof.preset, prof.band_seeds)
     section_time["elastic"] = time.perf_counter() - t_el
@@ -441,6 +449,8 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     fig2 = seed_fig2.analyse(rows_by_speed, el["nu_disk"],
                              "the lattice's own nu2D (band test, disk lattice, clamped, gauge)")
     mu_fit = seed_fig4.analyse(fig2)
+    stage("tilt: one FEM solve per angle and speed, and the quasi-static lattice against the "
+          "FEM (about a minute)")
     t_tilt = time.perf_counter()
     tilts = tilt.analyse(fig2, el["E_wall"])
     quasi = tilt.quasi_static(prof.preset, el["E_wall"], el["nu_wall"], prof.band_seeds)
@@ -496,7 +506,9 @@ def main(argv=None):
     except ValueError as exc:
         sys.stderr.write(f"python -m validation.report: error: {exc}\n")
         return 2
-    print(f"wrote {Path(args.out) / 'index.html'} and report.json in {rep['wall_time_s']:.0f} s")
+    page = (Path(args.out) / "index.html").resolve()
+    print(f"wrote {Path(args.out) / 'index.html'} and {Path(args.out) / 'report.json'} in "
+          f"{rep['wall_time_s']:.0f} s; open {page.as_uri()}")
     for c in rep["claims"]:
         print(f"  {c['verdict']:>15}: {c['claim']} [{c['regime']}]")
     return 0
