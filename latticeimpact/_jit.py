@@ -46,5 +46,9 @@ _drop_stale_cache()
 
 
 def kernel(fn):
-    """Compile ``fn`` with the project's jit options."""
-    return njit(**JIT_OPTIONS)(fn)
+    """Compile ``fn`` with the project's jit options.  ``kernel(fn).py_func`` is the plain
+    Python function, also under ``NUMBA_DISABLE_JIT=1``."""
+    compiled = njit(**JIT_OPTIONS)(fn)
+    if not hasattr(compiled, "py_func"):       # NUMBA_DISABLE_JIT: njit returns fn itself
+        compiled.py_func = fn
+    return compiled

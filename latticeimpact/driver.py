@@ -84,15 +84,15 @@ def stop_status(row, state, contact, tally, log, rule):
     ``SEPARATED`` (no pair inside rc and the disk moves away), ``SLID_OFF`` (the disk left
     the wall sideways, see :func:`~latticeimpact.observables.beyond_the_wall`),
     ``PUNCHED_THROUGH`` (the whole disk passed below the wall's bottom), or ``RUNNING``."""
-    e = row.e_total
+    e = row["e_total"]
     if not np.isfinite(e):
         return NONFINITE
     if abs(e - rule.e0) > rule.energy_bound * rule.ke0:
         return ENERGY_DRIFT
-    if row.cy < rule.floor:
+    if row["cy"] < rule.floor:
         return PUNCHED_THROUGH
-    if rule.on_separation and log.contact_steps[0] >= 0 and tally[0].pairs == 0:
-        if row.vy > 0.0:
+    if rule.on_separation and log.contact_steps[0] >= 0 and tally[0]["pairs"] == 0:
+        if row["vy"] > 0.0:
             return SEPARATED
         if beyond_the_wall(state.pos, contact.surf_d, contact.surf_w, contact.law.rc):
             return SLID_OFF
@@ -117,7 +117,7 @@ def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rul
         recording = n % clock.record_every == 0
         valid, fresh = step(state, bodies, bonds, contact, nlist, tally, scheme, clock.dt,
                             valid, recording and kick_last)
-        if tally[0].pairs > 0:
+        if tally[0]["pairs"] > 0:
             if log.contact_steps[0] < 0:
                 log.contact_steps[0] = n
             log.contact_steps[1] = n

@@ -172,19 +172,19 @@ def compute_forces(pos, frc, bonds, contact, nlist, tally, want_energy=True):
     frc[:, :] = 0.0
     e_disk, e_wall = spring_forces(pos, frc, bonds, want_energy)
     t = tally[0]
-    t.pe_contact = 0.0
-    t.fx = 0.0
-    t.fy = 0.0
-    t.pairs = 0.0
+    t["pe_contact"] = 0.0
+    t["fx"] = 0.0
+    t["fy"] = 0.0
+    t["pairs"] = 0.0
     if contact.on:
         if needs_rebuild(pos, contact.surf_d, contact.surf_w, nlist.ref, 0.5 * contact.skin):
             nlist.count[0] = build_pairs(pos, contact.surf_d, contact.surf_w,
                                          contact.law.rc + contact.skin, nlist.pairs, nlist.ref)
         e_c, fx, fy, active = contact_forces(pos, frc, nlist.pairs, nlist.count[0],
                                              contact.law)
-        t.pe_contact = e_c
-        t.fx = fx
-        t.fy = fy
-        t.pairs = active
-    t.pe_disk = e_disk
-    t.pe_wall = e_wall
+        t["pe_contact"] = e_c
+        t["fx"] = fx
+        t["fy"] = fy
+        t["pairs"] = active
+    t["pe_disk"] = e_disk
+    t["pe_wall"] = e_wall

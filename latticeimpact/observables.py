@@ -114,25 +114,25 @@ def measure(t, pos, vel, mass, nd, surf_w, pairs, npairs, rc, tally, row):
         xa -= cx
         xc -= cx
     s = tally[0]
-    row.t = t
-    row.vx = vx
-    row.vy = vy
-    row.omega = ang / inertia
-    row.fx = s.fx
-    row.fy = s.fy
-    row.pairs = s.pairs
-    row.x_a = xa
-    row.x_c = xc
-    row.slope = slope
-    row.chord = chord
-    row.e_trans = e_trans
-    row.e_rot = e_rot
-    row.e_disk_internal = ke_disk - e_trans - e_rot + s.pe_disk
-    row.e_wall = ke_wall + s.pe_wall
-    row.e_contact = s.pe_contact
-    row.e_total = ke_disk + ke_wall + s.pe_disk + s.pe_wall + s.pe_contact
-    row.cx = cx
-    row.cy = cy
+    row["t"] = t
+    row["vx"] = vx
+    row["vy"] = vy
+    row["omega"] = ang / inertia
+    row["fx"] = s["fx"]
+    row["fy"] = s["fy"]
+    row["pairs"] = s["pairs"]
+    row["x_a"] = xa
+    row["x_c"] = xc
+    row["slope"] = slope
+    row["chord"] = chord
+    row["e_trans"] = e_trans
+    row["e_rot"] = e_rot
+    row["e_disk_internal"] = ke_disk - e_trans - e_rot + s["pe_disk"]
+    row["e_wall"] = ke_wall + s["pe_wall"]
+    row["e_contact"] = s["pe_contact"]
+    row["e_total"] = ke_disk + ke_wall + s["pe_disk"] + s["pe_wall"] + s["pe_contact"]
+    row["cx"] = cx
+    row["cy"] = cy
 
 
 @kernel
