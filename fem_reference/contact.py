@@ -33,7 +33,8 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from . import theory as th
-from .active_set import MIN_CONTACT_NODES, hertz_half_width, influence, solve_active_set
+from .active_set import (MIN_CONTACT_NODES, ContactSolution, hertz_half_width, influence,
+                         solve_active_set)
 from .elasticity import assemble, check_nu, graded_nodes
 
 BLOCKS = {"seed": (8.0, 2.0), "halfplane": (400.0, 200.0)}

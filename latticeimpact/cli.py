@@ -184,13 +184,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     p = sub.add_parser("impact", help="simulate one impact and measure it")
     _scene_options(p)
-    p.add_argument("--seed", type=int, default=0, metavar="N", help="lattice seed (>= 0)")
+    p.add_argument("--seed", type=int, default=0, metavar="N",
+                   help="lattice seed (>= 0; default 0)")
     p.add_argument("--temperature", type=float, metavar="T",
-                   help="initial internal temperature, m c^2 (>= 0)")
+                   help="initial internal temperature, m c^2 per particle (>= 0; default 0)")
     p.add_argument("--dt", type=float, metavar="DT", help=DT_HELP)
     p.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
                    help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
-    p.add_argument("--t-max", type=float, metavar="T", help="time cap, R/c")
+    p.add_argument("--t-max", type=float, metavar="T",
+                   help="time cap, R/c (default: the free flight + 400 R/c)")
     p.add_argument("--force-dt", action="store_true",
                    help="run even if dt exceeds the estimated stability limit")
     p.add_argument("--json", action="store_true", help="print exactly one JSON object")
@@ -201,15 +203,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_impact)
     b = sub.add_parser("band", help="band test of a preset's disk or wall lattice")
     b.add_argument("--body", required=True, help="disk | wall")
-    b.add_argument("--preset", default="kuninaka2004", metavar="NAME")
-    b.add_argument("--seeds", type=int, default=10, metavar="N", help="lattice seeds (>= 2)")
-    b.add_argument("--grips", default="clamped", help="clamped | sliding")
+    b.add_argument("--preset", default="kuninaka2004", metavar="NAME",
+                   help="scene preset (default kuninaka2004)")
+    b.add_argument("--seeds", type=int, default=10, metavar="N",
+                   help="lattice seeds (>= 2; default 10)")
+    b.add_argument("--grips", default="clamped", help="clamped | sliding (default clamped)")
     b.add_argument("--aspect", type=float, default=4.0, help="length / width (default 4)")
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=_band)
     c = sub.add_parser("bench", help="time the kernels, the integrators and one impact")
-    c.add_argument("--preset", default="kuninaka2004", metavar="NAME")
-    c.add_argument("--repeats", type=int, default=7, metavar="N")
+    c.add_argument("--preset", default="kuninaka2004", metavar="NAME",
+                   help="scene preset (default kuninaka2004)")
+    c.add_argument("--repeats", type=int, default=7, metavar="N",
+                   help="repeats of each timing; medians are printed (default 7)")
     c.add_argument("--no-impact", action="store_true", help="skip the whole-impact timing")
     c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
     c.add_argument("--json", action="store_true")
@@ -220,12 +226,14 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--angles", metavar="LIST|START:STOP:N", help="degrees: 0,30,45 or 0:80:9")
     a.add_argument("--psi1", metavar="LIST|START:STOP:N",
                    help="Psi1 = tan(angle) values: 0,1,2,5 or 0:10:11")
-    w.add_argument("--samples", type=int, default=10, metavar="N", help="lattice samples per angle")
+    w.add_argument("--samples", type=int, default=10, metavar="N",
+                   help="lattice samples per angle (default 10)")
     w.add_argument("--out", required=True, metavar="DIR", help="result directory (resumable)")
     w.add_argument("--workers", type=int, metavar="N", help="local processes (default: all cores)")
     w.add_argument("--scheduler", metavar="ADDRESS",
                    help="a Dask distributed scheduler, tcp://host:port (needs the dist extra)")
-    w.add_argument("--seed", type=int, default=0, metavar="S", help="sweep seed (>= 0)")
+    w.add_argument("--seed", type=int, default=0, metavar="S",
+                   help="sweep seed, from which each impact's lattice seed is derived (default 0)")
     w.add_argument("--dt", type=float, metavar="DT", help=DT_HELP)
     w.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
                    help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
@@ -251,7 +259,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def dispatch(parser, argv=None) -> int:
     """Parse ``argv`` and run the chosen subcommand; bad input (ValueError) and divergence
-    become one line on stderr and exit codes 2 and 3.  Shared by both packages' CLIs."""
+    become one line on stderr and exit codes 2 and 3, a failed cluster exit code 4.
+    (``fem_reference`` has its own, smaller one: it imports nothing of this package.)"""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     args = parser.parse_args(argv)
     try:

@@ -289,7 +289,11 @@ REGIMES = {"kuninaka2004": {"calibrated": Regime(
                "40 lattices equals the paper's e(0) = 0.95; python -m latticeimpact calibrate "
                "--preset kuninaka2004 --target-cor 0.95 --samples 40 --seed 2004 (6 speeds, "
                "3.1 min on 2 cores; 95 % interval from the se and the local slope "
-               "de(0)/dln v0 = -0.032)")}}
+               "de(0)/dln v0 = -0.032)")},
+           "tiny": {"calibrated": Regime(
+    v0_over_c_wall=0.05463929941738887, ci=(0.04992860219383356, 0.05979444465985451),
+    provenance="a calibration, for the tests' smoke report: python -m latticeimpact calibrate "
+               "--preset tiny --target-cor 0.95 --samples 20 --seed 2004")}}
 """``{preset: {name: Regime}}``; see :func:`speed_for`.  ``calibrated`` is the one speed
 calibrated on the paper's normal COR; nothing else in the scene is adjusted."""
 

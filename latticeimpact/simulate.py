@@ -25,10 +25,11 @@ Observables, all from the lattice:
   the wall is too narrow for this impact).
 
 The collision ends when no pair is inside rc and the disk's centre of mass moves away from the
-wall.  A disk whose centre of mass falls a radius below the wall's bottom has punched through
-the wall: it stops there with ``punched_through: true`` and no COR.  A disk that slides off the end of the wall (the whole disk beyond the wall's contact
-surface, the only face it can touch) stops there with ``slid_off: true``; neither it nor a run
-that reaches ``t_max`` first is ``separated``, and neither has a COR.
+wall.  A disk that slides off the end of the wall (the whole disk beyond the wall's contact
+surface, the only face it can touch) stops there with ``slid_off: true``; a disk whose centre
+of mass falls a radius below the wall's bottom has punched through the wall and stops there
+with ``punched_through: true``.  None of these, nor a run that reaches ``t_max`` first, is
+``separated``, and none has a COR.
 """
 
 from __future__ import annotations

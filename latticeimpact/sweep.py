@@ -338,8 +338,9 @@ OUTCOMES = ("valid", "edge_limited", "slid_off", "punched_through", "capped", "f
 def outcome(row) -> str:
     """What became of one impact: ``valid`` (separated, contact at least ``EDGE_MARGIN_MIN``
     from the wall's fixed sides), ``edge_limited`` (separated, but closer), ``slid_off`` (the
-    disk left the wall sideways), ``punched_through`` (it passed through the wall), ``capped`` (the time cap came first) or ``failed``
-    (refused or diverged).  Only ``valid`` impacts enter the means."""
+    disk left the wall sideways), ``punched_through`` (it passed through the wall), ``capped``
+    (the time cap came first) or ``failed`` (refused or diverged).  Only ``valid`` impacts
+    enter the means."""
     if row.get("status") != "ok":
         return "failed"
     if not row.get("separated"):

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
 
 from latticeimpact import build_system, evaluate
 from latticeimpact.bench import pressed_configuration

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from latticeimpact import Numerics, preset, run_impact
+from latticeimpact import Numerics, run_impact
 from latticeimpact.scene import speed_for
 
 
@@ -43,7 +43,7 @@ def test_psi1_and_v0_over_c_wall_are_the_angle_and_speed_a_physicist_gives():
 def test_bad_physical_parameters_exit_2_with_one_line():
     _one_line_error(_run("impact", "--preset", "tiny", "--psi1", "-1"), "psi1")
     _one_line_error(_run("impact", "--preset", "tiny", "--v0-over-c-wall", "0"), "v0/c_wall")
-    _one_line_error(_run("impact", "--preset", "tiny", "--regime", "calibrated"), "regime")
+    _one_line_error(_run("impact", "--preset", "tiny", "--regime", "nope"), "regime")
     _one_line_error(_run("impact", "--preset", "tiny", "--wall-ratio", "-2"), "wall_ratio")
     _one_line_error(_run("sweep", "--preset", "tiny", "--psi1", "0,x", "--out", "/tmp/x"),
                     "psi1")

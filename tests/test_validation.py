@@ -2,10 +2,7 @@
 
 import math
 
-from validation.cases import normal_regime, seed_fig2
 from latticeimpact.sweep import aggregate
-from validation.report import _claims
-from validation.cases import seed_fig4
 
 
 def _row(angle, cor, mu=0.1, edge=3.0, separated=True, speed=0.1):
@@ -23,34 +20,71 @@ def test_aggregate_leaves_out_edge_limited_and_unseparated_rows():
     assert math.isclose(entry["cor"], 0.85) and math.isclose(entry["cor_sd"], math.sqrt(0.005))
 
 
-def _fig2(cors, edge_from_psi=math.inf):
-    """Two rows (cor +- 0.01) per Psi1; from ``edge_from_psi`` on they are edge-limited."""
-    psis = [0.0, 1.0, 2.0, 3.0, 5.0, 8.0]
-    rows = [_row(math.degrees(math.atan(p)), c + d, mu=0.05 * p / (1 + p),
-                 edge=0.2 if p >= edge_from_psi else 3.0)
-            for p, c in zip(psis, cors) for d in (-0.01, 0.01)]
-    return seed_fig2.analyse({0.1: rows}, 0.075, "test")
+def _calibrated(means, n=8, sd=0.01, edge_from_psi=math.inf):
+    """Synthetic calibrated-regime rows: ``n`` lattices per Psi1 of ``PSIS`` around ``means``
+    (spread +-sd), the normal control 0.02 below; from ``edge_from_psi`` on, edge-limited."""
+    from validation.cases import calibrated
+    from validation.profiles import profile
+
+    oblique, control = [], []
+    for p, m in zip(PSIS, means):
+        for s in range(n):
+            e = m + sd * (s - (n - 1) / 2) / ((n - 1) / 2)
+            row = dict(_row(math.degrees(math.atan(p)), e, mu=0.02 * p / (1 + p),
+                            edge=0.2 if p >= edge_from_psi else 3.0),
+                       task_seed=s + 100 * PSIS.index(p), task_sample=s,
+                       normal_force_max=0.01)
+            oblique.append(row)
+            control.append(dict(row, cor=e - 0.02, edge_margin=3.0))
+    return calibrated.analyse(profile("quick"), oblique, control, 0.28, 1.0)
 
 
-def _verdicts(cors, edge_from_psi=math.inf):
-    fig2 = _fig2(cors, edge_from_psi)
-    regime = normal_regime.analyse([dict(_row(0.0, cors[0]), task_speed=0.1)])
-    return {c["claim"]: c["verdict"] for c in _claims(fig2, seed_fig4.analyse(fig2), regime)}
+PSIS = [0.0, 1.0, 2.0, 3.0, 5.0, 8.0]
+
+
+def _verdicts(means, **kw):
+    from validation import claims
+    r = {"calibrated": _calibrated(means, **kw)}
+    return {name: fn(r)[0] for name, fn in (("trend", claims.trend),
+                                            ("exceeds", claims.exceeds_one),
+                                            ("peak", claims.peak))}
 
 
 def test_claims_reproduced_when_the_data_rise_past_one_and_peak_at_five():
-    claims = _verdicts([0.95, 0.97, 1.0, 1.03, 1.08, 1.02])
-    assert claims["the COR grows with Psi1 = tan(gamma)"] == "reproduced"
-    assert claims["the COR exceeds 1 at oblique incidence"] == "reproduced"
-    assert claims["the COR peaks near Psi1 = 5"] == "reproduced"
-    assert claims["normal-impact COR e(0) = 0.95 at v0 = 0.1 c"] == "reproduced"
+    v = _verdicts([0.95, 0.97, 1.0, 1.03, 1.08, 1.02])
+    assert v == {"trend": "reproduced", "exceeds": "reproduced", "peak": "reproduced"}
 
 
-def test_claims_not_reproduced_when_the_data_fall():
-    claims = _verdicts([0.6, 0.5, 0.45, 0.4, 0.3, 0.2])
-    assert claims["the COR grows with Psi1 = tan(gamma)"] == "not reproduced"
-    assert claims["the COR exceeds 1 at oblique incidence"] == "not reproduced"
-    assert claims["normal-impact COR e(0) = 0.95 at v0 = 0.1 c"] == "not reproduced"
+def test_claims_not_reproduced_when_the_data_fall_or_rise_to_the_last_angle():
+    assert _verdicts([0.6, 0.5, 0.45, 0.4, 0.3, 0.2]) == {
+        "trend": "not reproduced", "exceeds": "not reproduced", "peak": "not reproduced"}
+    # a rise that stays below 1 and keeps rising: no interior peak, no e > 1
+    v = _verdicts([0.90, 0.92, 0.94, 0.96, 0.97, 0.99])
+    assert v == {"trend": "reproduced", "exceeds": "not reproduced", "peak": "not reproduced"}
+
+
+def test_a_mean_just_above_one_within_its_noise_is_not_e_above_one():
+    # the largest mean is 1.002 with se ~ 0.0027 at n = 8: not significant after Holm
+    assert _verdicts([0.95, 0.97, 0.99, 1.0, 1.002, 0.99])["exceeds"] == "not reproduced"
+
+
+def test_claims_are_untestable_below_the_sample_size_the_tests_need():
+    few = _verdicts([0.95, 0.97, 1.0, 1.03, 1.08, 1.02], n=3)
+    assert set(few.values()) == {"untestable"}
+    edge = _verdicts([0.95, 0.97, 1.0, 1.03, 1.08, 1.02], edge_from_psi=2.0)
+    assert edge["peak"] == "untestable" and edge["exceeds"] == "not reproduced"
+
+
+def test_holm_rejects_stepwise():
+    from validation.stats import holm
+    assert holm([0.01, 0.04, 0.03], 0.05).tolist() == [True, False, False]
+    assert holm([0.001, 0.02, 0.02], 0.05).tolist() == [True, True, True]
+
+
+def test_the_oblique_gain_is_paired_by_lattice():
+    res = _calibrated([0.95, 0.97, 1.0, 1.03, 1.08, 1.02])
+    assert all(abs(g - 0.02) < 1e-12 for g in res.gain.mean)
+    assert all(se < 1e-12 for se in res.gain.se)          # paired: the lattice spread cancels
 
 
 def test_contact_scan_keeps_the_core_force_when_lambda_changes():
@@ -66,25 +100,6 @@ def test_contact_scan_keeps_the_core_force_when_lambda_changes():
             assert math.isclose(force, core, rel_tol=1e-12), name
         if "rc" in ch:
             assert ch["gap"] > ch["rc"]
-
-
-def test_a_dip_within_the_noise_is_not_a_fall():
-    # standard error of each mean: 0.01; the 0.005 dip is well inside 2 se of the difference
-    assert _verdicts([0.90, 0.895, 0.93, 0.95, 0.97, 0.96])[
-        "the COR grows with Psi1 = tan(gamma)"] == "reproduced"
-    assert _verdicts([0.90, 0.80, 0.93, 0.95, 0.97, 0.96])[
-        "the COR grows with Psi1 = tan(gamma)"] == "partly"
-    assert _verdicts([0.90, 0.91, 0.90, 0.905, 0.91, 0.90])[
-        "the COR grows with Psi1 = tan(gamma)"] == "not reproduced"
-
-
-def test_claims_are_untestable_when_only_small_angles_stay_off_the_walls_edges():
-    verdicts = _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], 2.0)   # valid only at Psi1 < 2
-    for claim in ("the COR grows with Psi1 = tan(gamma)", "the COR exceeds 1 at oblique incidence",
-                  "the COR peaks near Psi1 = 5"):
-        assert verdicts[claim] == "untestable"
-    assert _verdicts([0.2, 0.3, 0.35, 0.4, 0.5, 0.6], 5.0)[
-        "the COR grows with Psi1 = tan(gamma)"] == "reproduced"
 
 
 def test_work_precision_case_runs_and_checks_the_default_fractions(tmp_path):

@@ -1,6 +1,7 @@
 """Report profiles: how many samples, which angles, speeds and time steps.
 
-``quick`` finishes in minutes on 2 cores; ``paper`` uses the seed's 100 samples per angle.
+``quick`` finishes in minutes on 2 cores; ``paper`` uses the seed's 100 samples per angle,
+at the calibrated regime and at the literal v0 = 0.1 c.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ class Profile:
     preset: str
     samples: int
     psis: tuple
-    speeds: tuple            # the seed's speed first, then the comparison regimes
+    speeds: tuple            # the literal reading of the seed's speed
     regime_speeds: tuple
     regime_samples: int
     wp_preset: str
@@ -30,6 +31,11 @@ class Profile:
     wp_fractions: tuple = (0.9, 0.75, 0.6, 0.45, 0.3, 0.15)   # of each scheme's dt limit
     wp_reference_fraction: float = 0.03              # PEFRL
     band_seeds: int = 10
+    cal_psis: tuple = (0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5,
+                       7.0, 8.0, 10.0)     # the calibrated regime: denser between 2 and 8
+    cal_samples: int = 6
+    aspects: tuple = (0.25, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0, 4.0)   # the FEM band: >= 0.25
+    hard_preset: str = "small"
     wall_ratios: tuple = (1e-2, 3e-2, 1e-1, 3e-1)
     sweep_seed: int = 2004
 
@@ -37,19 +43,32 @@ class Profile:
     def angles(self):
         return angles_for_psi(self.psis)
 
+    @property
+    def cal_angles(self):
+        return angles_for_psi(self.cal_psis)
+
 
 PROFILES = {
     "quick": Profile(
         name="quick", preset="kuninaka2004", samples=2,
-        psis=(0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0), speeds=(0.1, 0.01),
-        regime_speeds=(0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=2,
-        wp_preset="kuninaka2004", wp_chaos_samples=4),
+        psis=(0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0), speeds=(0.1,),
+        regime_speeds=(0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=4,
+        wp_preset="kuninaka2004", wp_chaos_samples=2, wp_fractions=(0.9, 0.6, 0.3)),
     "paper": Profile(
         name="paper", preset="kuninaka2004", samples=100,
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),
-        speeds=(0.1, 0.01), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
-        regime_samples=10, wp_preset="kuninaka2004", wp_chaos_samples=16, band_seeds=50),
+        speeds=(0.1,), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
+        regime_samples=10, wp_preset="kuninaka2004", wp_chaos_samples=16, band_seeds=50,
+        cal_samples=100),
 }
+
+
+PROFILES["smoke"] = Profile(
+    name="smoke", preset="tiny", samples=1, psis=(0.0, 2.0), speeds=(0.1,),
+    regime_speeds=(0.01, 0.1), regime_samples=2, wp_preset="tiny", wp_chaos_samples=2,
+    wp_angles=(0.0,), wp_fractions=(0.9,), band_seeds=2, wall_ratios=(1e-2,),
+    cal_psis=(0.0, 1.0, 2.0, 3.0), cal_samples=5, aspects=(0.5, 1.0, 4.0), hard_preset="tiny")
+"""A minute on the tiny preset: the whole report end to end, for the tests."""
 
 
 def profile(name: str) -> Profile:

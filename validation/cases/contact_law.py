@@ -14,7 +14,7 @@ from latticeimpact.scene import CONTACT_RULE, GAP
 from latticeimpact.sweep import Task
 
 SPEED = 0.01
-DT = 4e-3
+DT = None                  # each scheme's default: COR error < 1e-6 here (work-precision)
 
 
 def _variants(preset_name):

@@ -74,3 +74,54 @@ def figure(res, path):
     axes[1].legend()
     fig.savefig(path)
     plt.close(fig)
+
+
+def aspect_scan(preset_name, seeds, aspects, nu_true):
+    """Apparent nu (the whole strip's, clamped grips) against the band's aspect L / w, for
+    both lattices over ``seeds`` seeds and for the FEM at the lattice's own ``nu_true``; and
+    the aspect at which each falls to the paper's 0.075 (with an interval from mean +- se)."""
+    scene = preset(preset_name)
+    out = {"aspects": list(aspects), "paper_nu": PAPER["nu"]}
+    for body in ("disk", "wall"):
+        rows = [body_band(scene, body, seeds=seeds, grips="clamped", aspect=float(a))
+                for a in aspects]
+        mean = [r["nu_average_mean"] for r in rows]
+        se = [r["nu_average_sd"] / np.sqrt(seeds) for r in rows]
+        out[body] = {"nu": mean, "se": se, "seeds": seeds,
+                     "crossing": _crossing(aspects, mean),
+                     "crossing_interval": sorted(c for c in (
+                         _crossing(aspects, np.add(mean, se)),
+                         _crossing(aspects, np.subtract(mean, se))) if c is not None)}
+    fem = [band_fem(nu_true, "clamped", float(a)).nu_average for a in aspects]
+    out["fem"] = {"nu": fem, "nu_true": nu_true, "crossing": _crossing(aspects, fem)}
+    return out
+
+
+def _crossing(x, y, level=PAPER["nu"]):
+    """The first x (log-interpolated) at which y rises through ``level``; None if it does not."""
+    for (x0, y0), (x1, y1) in zip(zip(x, y), zip(x[1:], y[1:])):
+        if y0 <= level <= y1 and y1 != y0:
+            w = (level - y0) / (y1 - y0)
+            return float(np.exp(np.log(x0) + w * (np.log(x1) - np.log(x0))))
+    return None
+
+
+def aspect_figure(scan, path):
+    plt = style()
+    fig, ax = plt.subplots()
+    a = scan["aspects"]
+    for body, mk in (("disk", "o-"), ("wall", "s-")):
+        ax.errorbar(a, scan[body]["nu"], yerr=scan[body]["se"], fmt=mk, ms=4,
+                    label=f"{body} lattice, mean ± se over {scan[body]['seeds']} seeds")
+    ax.plot(a, scan["fem"]["nu"], "k^--", ms=5, mfc="none",
+            label=fr"FEM at the lattice's $\nu$ = {scan['fem']['nu_true']:.3f}")
+    ax.axhline(scan["paper_nu"], color="r", ls=":", label="paper: 0.075")
+    ax.set_xscale("log")
+    ax.set_xticks(a, [f"{x:g}" for x in a], minor=False)
+    ax.minorticks_off()
+    ax.set_xlabel("band aspect ratio L / w")
+    ax.set_ylabel(r"apparent $\nu$ (whole strip, clamped grips)")
+    ax.set_ylim(bottom=0)
+    ax.legend()
+    fig.savefig(path)
+    plt.close(fig)

@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-from latticeimpact.sweep import Task, sample_seed
-
-from latticeimpact.sweep import aggregate
+from latticeimpact.sweep import Task, aggregate, sample_seed
 
 from .common import PAPER, style
 
@@ -44,7 +42,9 @@ def analyse(rows):
                                      None)}
 
 
-def figure(res, path, stiffness=None):
+def figure(res, path, stiffness=None, calibration=None):
+    """e(0) against v0/c_wall (and k_wall/k_disk); ``calibration = (v, (lo, hi))`` marks
+    the calibrated speed and its interval."""
     plt = style()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     ax = axes[0]
@@ -68,8 +68,10 @@ def figure(res, path, stiffness=None):
     axes[1].set_ylim(0, 1.05)
     axes[1].legend()
     ax.axhline(PAPER["e_normal"], color="gray", ls=":", label="paper's $e^\\alpha$ = 0.95")
-    if res["v0_over_c_wall_at_paper_e"]:
-        ax.axvline(res["v0_over_c_wall_at_paper_e"], color="gray", lw=0.6)
+    if calibration is not None:
+        v, (lo, hi) = calibration
+        ax.axvspan(lo, hi, color="C3", alpha=0.2, lw=0)
+        ax.axvline(v, color="C3", lw=0.8, label=f"calibrated: $v_0/c_{{wall}}$ = {v:.3g}")
     ax.set_xscale("log")
     ax.set_xlabel(r"$v_0 / c_{wall}$")
     ax.set_ylabel(r"$e(\gamma = 0)$")

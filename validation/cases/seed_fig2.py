@@ -13,7 +13,7 @@ from fem_reference import theory as th
 
 from latticeimpact.sweep import aggregate
 
-from .common import PAPER, psi_of, style
+from .common import psi_of
 
 FIELDS = ("cor", "mu", "x_a", "x_c", "tan_alpha_lattice", "tan_alpha_chord",
           "contact_duration", "penetration_max",
@@ -55,30 +55,3 @@ def _johnson(x_a, x_c, mu, nu):
 def _mean_field(rows, name):
     vals = [r[name] for r in rows if r.get(name) is not None]
     return float(np.mean(vals)) if vals else None
-
-
-def figure(result, path):
-    plt = style()
-    fig, ax = plt.subplots()
-    markers = iter("osd^v")
-    for key, res in result.items():
-        c = [a for a in res["curve"] if a["cor"] is not None]
-        psi = np.array([a["psi1"] for a in c])
-        mean = np.array([a["cor"] for a in c])
-        sd = np.array([a["cor_sd"] or 0.0 for a in c])
-        label = f"lattice, $v_0/c_{{wall}}$ = {res['v0_over_c_wall']:.2g}"
-        line = ax.errorbar(psi, mean, yerr=sd, fmt=next(markers), ms=4, label=label)
-        for name, ls in (("seed", "-"), ("johnson", "--")):
-            eq = [(a["psi1"], a[f"eq1_{name}"]) for a in c if a[f"eq1_{name}"] is not None]
-            if eq:
-                x, y = np.array(eq).T
-                ax.plot(x, y, ls, color=line[0].get_color(), lw=1,
-                        label=f"Eq. (1), {name} tilt" if key == next(iter(result)) else None)
-    ax.axhline(1.0, color="k", lw=0.6)
-    ax.axvline(PAPER["psi_peak"], color="gray", lw=0.6, ls=":", label="paper's peak")
-    ax.set_xlabel(r"$\Psi_1 = \tan\gamma$")
-    ax.set_ylabel("coefficient of normal restitution $e$")
-    ax.set_ylim(bottom=0)
-    ax.legend()
-    fig.savefig(path)
-    plt.close(fig)

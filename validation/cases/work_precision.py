@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from latticeimpact import Numerics, build_system, dt_limit, preset, run_impact
+from latticeimpact import build_system, dt_limit, preset
 from latticeimpact.integrators import SCHEMES
 from latticeimpact.sweep import Task
 
@@ -148,19 +148,6 @@ def analyse(profile, rows):
     return out
 
 
-def energy_histories(profile):
-    """Energy error over time of one deterministic-regime run per integrator at its default
-    dt (not stored: about a second each)."""
-    scene = preset(profile.wp_preset, seed=0, speed=profile.wp_speed)
-    out = {}
-    for name in INTEGRATORS:
-        r = run_impact(scene, Numerics(integrator=name, record_dt=0.01))
-        e = r.history["e_total"]
-        ke0 = 0.5 * scene.disk.n * scene.impact.speed**2
-        out[name] = (r.history["t"], np.abs(e - e[0]) / ke0, r.dt)
-    return out
-
-
 def figure(res, path):
     plt = style()
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
@@ -203,18 +190,5 @@ def figure(res, path):
     axes[2].set_title(f"v0 = {ch['speed']:g} c (chaotic): {ch['samples']} lattices", fontsize=9)
     axes[2].legend(fontsize=7)
     fig.suptitle(f"work-precision, preset {res['preset']}", fontsize=10)
-    fig.savefig(path)
-    plt.close(fig)
-
-
-def history_figure(hist, path):
-    plt = style()
-    fig, ax = plt.subplots()
-    for name, (t, err, dt) in hist.items():
-        ax.semilogy(t, np.maximum(err, 1e-17), lw=0.8, label=f"{name}, dt = {dt:.3g}")
-    ax.set_xlabel("t (R/c)")
-    ax.set_ylabel(r"$|E(t) - E_0|$ / KE$_0$")
-    ax.set_title("energy error over one impact at each default dt", fontsize=10)
-    ax.legend()
     fig.savefig(path)
     plt.close(fig)

@@ -1,0 +1,52 @@
+"""The whole report end to end on the smoke profile (tiny preset): what a reader sees."""
+
+import json
+import re
+
+import pytest
+
+VERDICTS = {"reproduced", "not reproduced", "untestable", "calibrated"}
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    from validation.report import build
+    out = tmp_path_factory.mktemp("report")
+    rep = build("smoke", out, workers=2, progress=False)
+    return out, rep
+
+
+def test_report_json_carries_the_calibrated_regime_and_every_test(report):
+    out, rep = report
+    on_disk = json.loads((out / "report.json").read_text())
+    cal = on_disk["calibrated"]
+    lo, hi = cal["ci"]
+    assert lo < cal["v0_over_c_wall"] < hi
+    for key, value in (("cor_vs_psi", "cor"), ("mu_vs_psi", "mu")):
+        curve = cal[key]
+        assert {"psi1", value, "sd", "se", "n"} <= set(curve)
+        assert len(curve["psi1"]) == len(curve[value]) == 4
+    assert {"psi1", "gain", "se"} <= set(cal["oblique_gain"])
+    for c in on_disk["claims"]:
+        assert c["verdict"] in VERDICTS, c
+        assert "test" in c and c["measured"]
+    tests = cal["tests"]
+    assert {"trend", "exceeds_one", "peak"} <= set(tests)
+    assert all({"name", "statistic", "n", "testable"} <= set(t) for t in tests.values())
+
+
+def test_the_page_has_no_broken_image_and_no_raw_json_or_errors_in_its_tables(report):
+    out, _ = report
+    page = (out / "index.html").read_text()
+    images = re.findall(r'<img src="([^"]+)"', page)
+    assert len(images) >= 5
+    for src in images:
+        assert (out / src).stat().st_size > 5_000, src
+    cells = re.findall(r"<td>(.*?)</td>", page, flags=re.S)
+    assert cells
+    for cell in cells:
+        assert "{" not in cell and "Traceback" not in cell and "Error" not in cell, cell
+        assert not re.search(r"\d\.\d{7,}", cell), cell         # rounded, not 16 digits
+    for anchor in re.findall(r'href="#([^"]+)"', page):
+        assert f'id="{anchor}"' in page, anchor
+    assert "partly" not in page

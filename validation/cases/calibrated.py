@@ -1,0 +1,236 @@
+"""The paper at its own calibration point: Figs. 2 and 4 at the calibrated speed, and the
+statistics that decide its claims.
+
+The speed is the one calibrated on the paper's normal COR e(0) = 0.95
+(``latticeimpact.scene.REGIMES``); nothing else is adjusted.  Each angle's lattices also hit
+the wall normally at the oblique impact's normal speed ``v0 cos(gamma)``: e(Psi1) minus that
+control, paired by lattice, is the oblique effect itself, apart from the slower normal impact.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from fem_reference import theory as th
+from latticeimpact.scene import REGIMES, speed_for
+from latticeimpact.sweep import Task, outcome
+
+from .. import stats
+from .common import PAPER, angle_tasks, psi_of, style
+
+PAPER_C = PAPER["speed"]
+"""The paper's v0 = 0.1 c: under the calibration its unit of velocity is c_paper = v0 / 0.1."""
+
+
+def speed(profile) -> float:
+    return speed_for(profile.preset, regime="calibrated")
+
+
+def tasks(profile):
+    """The oblique impacts, and the normal control of each at ``v0 cos(gamma)``."""
+    v = speed(profile)
+    oblique = angle_tasks(profile, v, profile.cal_angles, profile.cal_samples)
+    control = [Task(preset=t.preset, seed=t.seed, angle_deg=0.0,
+                    speed=v * math.cos(math.radians(t.angle_deg)), sample=t.sample)
+               for t in oblique]
+    return oblique, control
+
+
+@dataclass(frozen=True)
+class Curve:
+    """Per Psi1: mean, sd, se and count over the valid impacts."""
+
+    psi1: list
+    mean: list
+    sd: list
+    se: list
+    n: list
+
+
+@dataclass(frozen=True)
+class CalibratedResult:
+    v0_over_c_wall: float
+    ci: tuple
+    provenance: str
+    speed: float
+    cor: Curve
+    mu: Curve
+    normal_control: Curve
+    gain: Curve
+    tilt: Curve
+    left_out: dict
+    tests: dict
+    eq1: dict
+    eq2: dict
+
+    def to_dict(self):
+        d = asdict(self)
+        d["tests"] = {k: t.to_dict() for k, t in self.tests.items()}
+        for name in ("cor", "mu"):
+            d[f"{name}_vs_psi"] = {"psi1": d[name]["psi1"], name: d[name]["mean"],
+                                   "sd": d[name]["sd"], "se": d[name]["se"], "n": d[name]["n"]}
+        d["oblique_gain"] = {"psi1": d["gain"]["psi1"], "gain": d["gain"]["mean"],
+                             "se": d["gain"]["se"], "n": d["gain"]["n"]}
+        return d
+
+
+def _curve(groups) -> Curve:
+    keys = sorted(groups)
+    cols = [stats.mean_se(groups[k]) for k in keys]
+    return Curve(keys, *[[c[i] for c in cols] for i in range(4)])
+
+
+def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilt=None):
+    """Curves, the oblique gain, and the tests.  ``fem_tilt(load, mu, nu)`` gives the FEM's
+    chord tilt at a load in E_wall R (None: leave that reading of Eq. (1) out)."""
+    regime = REGIMES[profile.preset]["calibrated"]
+    v = speed(profile)
+    by_seed = {(r["task_seed"], r["task_sample"]): r for r in control_rows}
+    groups = {k: {} for k in ("cor", "mu", "control", "gain", "tilt", "x_a", "x_c", "force")}
+    left_out = {}
+    for r in oblique_rows:
+        p = round(psi_of(r["task_angle_deg"]), 9)
+        kind = outcome(r)
+        if kind != "valid":
+            left_out.setdefault(kind, {}).setdefault(p, 0)
+            left_out[kind][p] += 1
+            continue
+        c = by_seed.get((r["task_seed"], r["task_sample"]))
+        c_cor = c["cor"] if c is not None and outcome(c) == "valid" else None
+        for name, value in (("cor", r["cor"]), ("mu", r["mu"]), ("control", c_cor),
+                            ("gain", None if c_cor is None else r["cor"] - c_cor),
+                            ("tilt", r.get("tan_alpha_lattice")), ("x_a", r.get("x_a")),
+                            ("x_c", r.get("x_c")), ("force", r.get("normal_force_max"))):
+            if value is not None:
+                groups[name].setdefault(p, []).append(value)
+    cor, mu = _curve(groups["cor"]), _curve(groups["mu"])
+    tests = {"trend": stats.trend(groups["cor"], upto=PAPER["psi_peak"]),
+             "exceeds_one": stats.exceeds_one(groups["cor"]),
+             "peak": stats.peak(groups["cor"], target=PAPER["psi_peak"])}
+    means = {k: {p: float(np.mean(vals)) for p, vals in groups[k].items()}
+             for k in ("mu", "tilt", "x_a", "x_c", "force")}
+    e0 = cor.mean[cor.psi1.index(0.0)] if 0.0 in cor.psi1 else None
+    return CalibratedResult(
+        v0_over_c_wall=regime.v0_over_c_wall, ci=tuple(regime.ci), provenance=regime.provenance,
+        speed=v, cor=cor, mu=mu, normal_control=_curve(groups["control"]),
+        gain=_curve(groups["gain"]), tilt=_curve(groups["tilt"]), left_out=left_out, tests=tests,
+        eq1=_eq1(cor, means, e0, nu, E_wall, fem_tilt), eq2=_eq2(cor, mu, v))
+
+
+def _eq1(cor, means, e0, nu, E_wall, fem_tilt):
+    """Eq. (1) with e^alpha = the measured e(0), read three ways: the seed's printed tilt, each
+    angle's mean measured lattice tilt, and the FEM's tilt at the same load and mu."""
+    if e0 is None:
+        return {}
+    out = {}
+    ways = {"seed formula": lambda p: float(th.tan_alpha_seed(
+                means["x_a"][p], means["x_c"][p], means["mu"][p], nu)),
+            "lattice (measured)": lambda p: means["tilt"][p]}
+    if fem_tilt is not None:
+        ways["FEM, same load and mu"] = lambda p: fem_tilt(means["force"][p] / E_wall,
+                                                           means["mu"][p], nu)
+    for name, tilt in ways.items():
+        pts = []
+        for p, e, se in zip(cor.psi1, cor.mean, cor.se):
+            if p == 0.0 or p not in means["tilt"] or se is None:
+                continue
+            t = tilt(p)
+            if t is None:
+                continue
+            pred = float(th.cor_seed(p, e0, means["mu"][p], t))
+            pts.append({"psi1": p, "tan_alpha": t, "eq1": pred, "residual": e - pred,
+                        "z": (e - pred) / se})
+        res = np.array([q["residual"] for q in pts])
+        z = np.array([q["z"] for q in pts])
+        out[name] = {"points": pts, "rms_residual": float(np.sqrt(np.mean(res**2))) if pts
+                     else None, "reduced_chi2": float(np.mean(z**2)) if pts else None}
+    return out
+
+
+def _eq2(cor, mu, v):
+    """Fit Eq. (2) to mu(Psi1 > 0), in lattice units (c) and in the paper's units
+    (c_paper = v0 / 0.1), where zeta and eta*rho compare directly with 0.317 and 0.0416.
+
+    In the paper's units the log term is ``ln(4 c_paper / (v0 cos g)) = ln(40 / cos g)`` and
+    ``eta*rho`` is in ``c_paper / R``: the fit (in lattice units, c/R) divided by c_paper."""
+    rows = [(p, m, s, e) for p, m, s, e in zip(mu.psi1, mu.mean, mu.sd, cor.mean)
+            if p > 0 and m is not None and e is not None]
+    if len(rows) < 3:
+        return {"points": len(rows)}
+    psi, m, sd, e = (np.array(x, dtype=float) for x in zip(*rows))
+    sigma = None if np.any(~np.isfinite(sd)) or np.any(sd <= 0) else sd
+    out = {"points": len(rows)}
+    for units, c in (("lattice", 1.0), ("paper", v / PAPER_C)):
+        try:
+            popt, perr, _ = th.fit_mu_toy(psi, m, e, v, sigma, c=c)
+        except (RuntimeError, ValueError) as exc:
+            out[units] = {"fit_error": str(exc)}
+            continue
+        fit = {"zeta": float(popt[0]), "zeta_err": float(perr[0]),
+               "eta_rho": float(popt[1] / c), "eta_rho_err": float(perr[1] / c), "c": c}
+        if units == "paper":
+            fit["zeta_z"] = (fit["zeta"] - PAPER["zeta"]) / fit["zeta_err"]
+            fit["eta_rho_z"] = (fit["eta_rho"] - PAPER["eta_rho"]) / fit["eta_rho_err"]
+        out[units] = fit
+    return out
+
+
+def figure_cor(res: CalibratedResult, path):
+    plt = style()
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    c, n = res.cor, res.normal_control
+    psi, mean = np.array(c.psi1), np.array(c.mean, float)
+    sd = np.array([s or 0.0 for s in c.sd])
+    se = np.array([s or 0.0 for s in c.se])
+    ax.fill_between(psi, mean - se, mean + se, color="C0", alpha=0.25, lw=0, label="± se")
+    ax.errorbar(psi, mean, yerr=sd, fmt="o", ms=4, color="C0", label="oblique, mean ± sd")
+    ax.errorbar(n.psi1, n.mean, yerr=[s or 0 for s in n.se], fmt="s", ms=3, color="C2",
+                mfc="none", label=r"normal control at $v_0\cos\gamma$, mean ± se")
+    x = np.linspace(0, max(psi), 200)
+    ax.plot(x, th.cor_seed(x, PAPER["e_normal"], np.interp(x, c.psi1, res.mu.mean),
+                           np.interp(x, [q["psi1"] for q in _pts(res, "seed formula")],
+                                     [q["tan_alpha"] for q in _pts(res, "seed formula")])),
+            "-", color="C3", lw=1, label=r"Eq. (1), $e^\alpha$ = 0.95, seed's tilt")
+    ax.axhline(1.0, color="k", lw=0.6)
+    ax.axvline(PAPER["psi_peak"], color="gray", lw=0.6, ls=":", label="paper's peak")
+    ax.set_xlabel(r"$\Psi_1 = \tan\gamma$")
+    ax.set_ylabel("coefficient of normal restitution $e$")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def _pts(res, name):
+    return res.eq1.get(name, {}).get("points") or [{"psi1": 0.0, "tan_alpha": 0.0}]
+
+
+def figure_mu(res: CalibratedResult, path):
+    plt = style()
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    m = res.mu
+    keep = [k for k, p in enumerate(m.psi1) if p > 0]        # mu at Psi1 = 0 is noise
+    psi = np.array([m.psi1[k] for k in keep])
+    ax.errorbar(psi, [m.mean[k] for k in keep], yerr=[m.sd[k] or 0 for k in keep], fmt="o",
+                ms=4, label="lattice, mean ± sd")
+    x = np.linspace(1e-3, max(psi), 200)
+    cor = np.interp(x, res.cor.psi1, res.cor.mean)
+    c_paper = res.speed / PAPER_C
+    # eta*rho in c_paper / R is eta*rho * c_paper in the lattice's c / R
+    ax.plot(x, th.mu_toy(x, PAPER["zeta"], PAPER["eta_rho"] * c_paper, cor, res.speed,
+                         c=c_paper), "-",
+            color="C3", lw=1, label=r"Eq. (2), paper's $\zeta$ = 0.317, $\eta\rho$ = 0.0416")
+    fit = res.eq2.get("paper", {})
+    if "zeta" in fit:
+        ax.plot(x, th.mu_toy(x, fit["zeta"], fit["eta_rho"] * c_paper, cor, res.speed,
+                             c=c_paper), "--",
+                color="C0", lw=1, label=fr"Eq. (2) fit: $\zeta$ = {fit['zeta']:.3g}, "
+                                        fr"$\eta\rho$ = {fit['eta_rho']:.3g}")
+    ax.set_xlabel(r"$\Psi_1 = \tan\gamma$")
+    ax.set_ylabel(r"$\mu = |J_t| / |J_n|$")
+    ax.set_ylim(bottom=0)
+    ax.legend(loc="upper right")
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,0 +1,153 @@
+"""The paper's claims as data: each with its statement, the paper's value, the test that
+judges it, its threshold and the report section that shows it.
+
+A judge takes the report's results and returns ``(verdict, measured, test)``: the verdict
+(``reproduced``, ``not reproduced``, ``untestable`` or ``calibrated``), one plain sentence of
+rounded numbers, and the :class:`validation.stats.Test` (or a dict) behind it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .cases.common import PAPER
+from .html import unc
+
+Z_MAX = 2.0
+"""A measured value within this many standard errors of the paper's reproduces it."""
+CHI2_MAX = 2.0
+"""Eq. (1) follows the data when the reduced chi^2 of its residuals (in se) is at most this."""
+P_MAX = 0.05
+"""Significance level of the one-sided tests."""
+
+
+def _untestable(test, what):
+    return "untestable", f"{what}: {test.detail.get('needed', 'too few samples')}", test
+
+
+def calibration(r):
+    c = r["calibrated"]
+    return ("calibrated", f"used to calibrate the speed: v0/c_wall = {c.v0_over_c_wall:.4f} "
+                          f"(95 % interval {c.ci[0]:.4f}–{c.ci[1]:.4f})", None)
+
+
+def trend(r):
+    t = r["calibrated"].tests["trend"]
+    if not t.testable:
+        return _untestable(t, "trend")
+    grows = t.value > 0 and t.p_value < P_MAX
+    return ("reproduced" if grows else "not reproduced",
+            f"slope de/dΨ1 = {unc(t.value, t.detail['se'])} up to Ψ1 = 5 "
+            f"(one-sided p = {t.p_value:.2g}, n = {t.n} impacts)", t)
+
+
+def exceeds_one(r):
+    t = r["calibrated"].tests["exceeds_one"]
+    if not t.testable:
+        return _untestable(t, "e > 1")
+    above = t.detail["angles_above_1"]
+    text = (f"largest mean e = {unc(t.value, t.detail['se'])} at Ψ1 = {t.detail['at_psi1']:g}; "
+            + (f"e > 1 at Ψ1 = {', '.join(f'{p:g}' for p in above)} (Holm 5 %)" if above else
+               f"no angle has e > 1 at 5 % after Holm's correction (smallest p = "
+               f"{t.p_value:.2g})"))
+    return ("reproduced" if above else "not reproduced"), text, t
+
+
+def peak(r):
+    t = r["calibrated"].tests["peak"]
+    if not t.testable:
+        return _untestable(t, "peak")
+    lo, hi = t.interval
+    d = t.detail
+    # an interior peak needs the interval to exclude the last angle, and "near 5" needs 5 in it
+    ok = d["interval_excludes_last"] and d["target_in_interval"]
+    where = "an interior maximum" if d["interior"] else "the maximum at the last angle"
+    return ("reproduced" if ok else "not reproduced",
+            f"{where}, at Ψ1 = {t.value:g} (90 % bootstrap interval {lo:g}–{hi:g}; the last "
+            f"angle is the maximum in {100 * d['fraction_at_last_angle']:.0f} % of resamples)", t)
+
+
+def eq2(r):
+    fit = r["calibrated"].eq2.get("paper")
+    if not fit or "zeta" not in fit:
+        return "untestable", "Eq. (2) could not be fitted: " + str(
+            (fit or {}).get("fit_error", "too few angles")), fit
+    ok = abs(fit["zeta_z"]) <= Z_MAX and abs(fit["eta_rho_z"]) <= Z_MAX
+    return ("reproduced" if ok else "not reproduced",
+            f"in the paper's units ζ = {unc(fit['zeta'], fit['zeta_err'])} "
+            f"({fit['zeta'] / PAPER['zeta']:.2g} × the paper's), ηρ = "
+            f"{unc(fit['eta_rho'], fit['eta_rho_err'])} "
+            f"({fit['eta_rho'] / PAPER['eta_rho']:.2g} ×)", fit)
+
+
+def eq1(r):
+    ways = r["calibrated"].eq1
+    if not ways:
+        return "untestable", "no normal-impact COR to use as e^α", None
+    seed = ways["seed formula"]
+    best = min(ways, key=lambda k: ways[k]["reduced_chi2"] or math.inf)
+    ok = seed["reduced_chi2"] is not None and seed["reduced_chi2"] <= CHI2_MAX
+    parts = ", ".join(f"{k}: rms {v['rms_residual']:.3f}, χ²/n {v['reduced_chi2']:.2g}"
+                      for k, v in ways.items() if v["rms_residual"] is not None)
+    return ("reproduced" if ok else "not reproduced",
+            f"residuals of e − Eq. (1): {parts}; closest: {best}", ways)
+
+
+def nu(r):
+    el = r["elastic"]
+    z = abs(el["nu_disk"] - PAPER["nu"]) / math.hypot(el["nu_disk_sd"], PAPER["nu_sd"])
+    return ("reproduced" if z <= Z_MAX else "not reproduced",
+            f"ν2D = {unc(el['nu_disk'], el['nu_disk_sd'])} (sd, disk lattice), "
+            f"{el['nu_ratio_to_paper']:.1f} × the paper's (z = {z:.1f})",
+            {"z": z, "nu2D": el["nu_disk"], "sd": el["nu_disk_sd"]})
+
+
+def tilt_sign(r):
+    if not r["tilt_quasi_static"]:
+        return "untestable", "the wall lattice is too coarse for the quasi-static contact", None
+    q = max(r["tilt_quasi_static"], key=lambda q: q["mu"])
+    z = q["lattice"] / q["lattice_se"]
+    verdict = ("reproduced" if z > Z_MAX else "not reproduced" if z < -Z_MAX else "untestable")
+    return (verdict, f"quasi-static tilt at μ = {q['mu']:g}: lattice "
+                     f"{unc(q['lattice'], q['lattice_se'])} (se), FEM {q['fem_linear']:.3f}, "
+                     f"seed formula {q['seed_formula']:+.3f}",
+            {"z": z, **q})
+
+
+def literal(r):
+    e0 = r["literal"]["e_normal"]
+    sd = next((a["cor_sd"] for a in r["literal"]["curve"] if a["psi1"] == 0.0), None)
+    return ("not reproduced" if e0 is None or abs(e0 - PAPER["e_normal"]) > 0.05 else
+            "reproduced", f"e(0) = {unc(e0, sd)} (sd) at v0/c_wall = "
+                          f"{r['literal']['v0_over_c_wall']:.2f}", None)
+
+
+CLAIMS = [
+    ("normal-impact COR e(0) = 0.95", "0.95", "calibrated regime", calibration, "calibrated"),
+    ("the COR grows with Ψ1 = tan γ", "grows up to Ψ1 ≈ 5", "calibrated regime", trend,
+     "calibrated"),
+    ("the COR exceeds 1 at oblique incidence", "e > 1", "calibrated regime", exceeds_one,
+     "calibrated"),
+    ("the COR peaks near Ψ1 = 5", "peak at Ψ1 ≈ 5", "calibrated regime", peak, "calibrated"),
+    ("Eq. (2) fits μ(Ψ1) with ζ = 0.317, ηρ = 0.0416", "ζ = 0.317, ηρ = 0.0416 c/R",
+     "calibrated regime", eq2, "calibrated"),
+    ("Eq. (1) with the seed's tilt reproduces e(Ψ1)", "the solid curve of Fig. 2",
+     "calibrated regime", eq1, "calibrated"),
+    ("the lattice's Poisson ratio is ν = 0.075", "0.0750 ± 0.0011", "band test", nu,
+     "elastic"),
+    ("friction tilts the surface so that its normal turns toward the incoming disk",
+     "tan α > 0 (the seed's formula)", "quasi-static contact", tilt_sign, "tilt"),
+    ("e(0) = 0.95 at the literal v0 = 0.1 c", "0.95", "literal reading", literal, "literal"),
+]
+"""``(claim, paper, regime, judge, section)`` for each claim, in the report's order."""
+
+
+def judge(results) -> list[dict]:
+    out = []
+    for claim, paper, regime, fn, section in CLAIMS:
+        verdict, measured, test = fn(results)
+        if hasattr(test, "to_dict"):
+            test = test.to_dict()
+        out.append({"claim": claim, "paper": paper, "regime": regime, "verdict": verdict,
+                    "measured": measured, "test": test, "section": section})
+    return out

@@ -1,0 +1,138 @@
+"""The statistics behind the report's verdicts, as plain functions of per-impact samples.
+
+Each test returns a :class:`Test`: its name, the statistic, a p-value or an interval, and the
+sample size, so that ``report.json`` carries every number a verdict rests on.  A test whose
+data are below its minimum sample size says so (``testable = False``) instead of guessing.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from scipy import stats as sps
+
+MIN_PER_ANGLE = 5
+"""Fewer valid lattices than this at an angle: its mean and se are not used in a verdict."""
+BOOTSTRAP = 2000
+ALPHA = 0.05
+
+
+@dataclass(frozen=True)
+class Test:
+    """One statistical test: what was computed, on how many samples, and its outcome."""
+
+    name: str
+    statistic: str
+    value: float | None
+    n: int
+    p_value: float | None = None
+    interval: tuple | None = None
+    testable: bool = True
+    detail: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["interval"] = list(self.interval) if self.interval is not None else None
+        return d
+
+
+def mean_se(values):
+    """Mean, sample sd and standard error of ``values`` (None where undefined)."""
+    v = np.asarray([x for x in values if x is not None], dtype=float)
+    if len(v) == 0:
+        return None, None, None, 0
+    if len(v) == 1:
+        return float(v[0]), None, None, 1
+    sd = float(v.std(ddof=1))
+    return float(v.mean()), sd, sd / math.sqrt(len(v)), len(v)
+
+
+def trend(groups, upto=5.0) -> Test:
+    """Does e grow with Psi1 up to ``upto``?  Least-squares slope of e on Psi1 over the
+    individual impacts of the angles with at least ``MIN_PER_ANGLE`` lattices, one-sided t
+    test of slope > 0.  ``groups``: ``{psi1: [e of each lattice]}``."""
+    pairs = [(p, e) for p, v in groups.items() if p <= upto + 1e-9 and len(v) >= MIN_PER_ANGLE
+             for e in v]
+    n = len(pairs)
+    if len({p for p, _ in pairs}) < 3:
+        return Test("linear trend of e in Psi1", "slope de/dPsi1", None, n, testable=False,
+                    detail={"needed": f">= 3 angles up to Psi1 = {upto:g} with >= "
+                                      f"{MIN_PER_ANGLE} lattices"})
+    psi, e = np.array(pairs, dtype=float).T
+    fit = sps.linregress(psi, e)
+    t = fit.slope / fit.stderr if fit.stderr > 0 else math.inf
+    p = float(sps.t.sf(t, n - 2))
+    return Test("linear trend of e in Psi1", "slope de/dPsi1", float(fit.slope), n, p_value=p,
+                detail={"se": float(fit.stderr), "t": float(t), "psi1_max": upto})
+
+
+def exceeds_one(groups) -> Test:
+    """Is e > 1 at some angle?  One-sided t test per angle (H0: mean <= 1), Holm-corrected
+    at 5 % over the testable angles.  ``groups``: ``{psi1: [e of each lattice]}``."""
+    rows = []
+    for p, values in sorted(groups.items()):
+        m, sd, se, n = mean_se(values)
+        if n < MIN_PER_ANGLE or not se:
+            continue
+        t = (m - 1.0) / se
+        rows.append({"psi1": p, "mean": m, "se": se, "n": n, "t": t,
+                     "p": float(sps.t.sf(t, n - 1))})
+    if not rows:
+        return Test("one-sided t test of e > 1 per angle, Holm 5 %", "largest mean e", None, 0,
+                    testable=False, detail={"needed": f">= {MIN_PER_ANGLE} lattices per angle"})
+    reject = holm([r["p"] for r in rows], ALPHA)
+    for r, rej in zip(rows, reject):
+        r["rejects_e_le_1"] = bool(rej)
+    best = max(rows, key=lambda r: r["mean"])
+    return Test("one-sided t test of e > 1 per angle, Holm 5 %", "largest mean e",
+                best["mean"], sum(r["n"] for r in rows), p_value=min(r["p"] for r in rows),
+                detail={"at_psi1": best["psi1"], "se": best["se"],
+                        "angles_above_1": [r["psi1"] for r in rows if r["rejects_e_le_1"]],
+                        "per_angle": rows})
+
+
+def holm(pvalues, alpha=ALPHA):
+    """Holm's step-down procedure: which hypotheses are rejected at family-wise ``alpha``."""
+    order = np.argsort(pvalues)
+    m = len(pvalues)
+    reject = np.zeros(m, dtype=bool)
+    for k, i in enumerate(order):
+        if pvalues[i] > alpha / (m - k):
+            break
+        reject[i] = True
+    return reject
+
+
+def peak(groups, target=5.0, level=0.90, seed=0) -> Test:
+    """Where is the maximum of the per-angle mean e?  Bootstrap over the lattices of each
+    angle; the ``level`` interval of the arg-max Psi1, whether the measured peak is interior
+    (not the last angle), whether the interval excludes the last angle (an interior peak beyond
+    the noise) and whether ``target`` lies inside the interval."""
+    keys = sorted(p for p, v in groups.items() if len(v) >= MIN_PER_ANGLE)
+    if len(keys) < 3:
+        return Test("bootstrap of the arg-max of the mean e(Psi1)", "Psi1 of the maximum", None,
+                    0, testable=False, detail={"needed": f">= 3 angles with >= {MIN_PER_ANGLE} "
+                                                         "lattices"})
+    data = [np.asarray(groups[k], float) for k in keys]
+    means = np.array([d.mean() for d in data])
+    rng = np.random.default_rng(seed)
+    boot = np.empty((BOOTSTRAP, len(keys)))
+    for j, d in enumerate(data):
+        boot[:, j] = rng.choice(d, size=(BOOTSTRAP, len(d)), replace=True).mean(axis=1)
+    arg = np.asarray(keys)[np.argmax(boot, axis=1)]
+    lo, hi = np.quantile(arg, [(1 - level) / 2, (1 + level) / 2])
+    best = keys[int(np.argmax(means))]
+    interior = best not in (keys[0], keys[-1])
+    return Test("bootstrap of the arg-max of the mean e(Psi1)", "Psi1 of the maximum",
+                float(best), int(sum(len(d) for d in data)), interval=(float(lo), float(hi)),
+                detail={"interior": bool(interior), "target_in_interval": bool(lo <= target <= hi),
+                        "interval_excludes_last": bool(hi < keys[-1]),
+                        "fraction_at_last_angle": float(np.mean(arg == keys[-1])),
+                        "level": level, "resamples": BOOTSTRAP})
+
+
+def paired_difference(pairs):
+    """Mean and se of ``a - b`` over ``(a, b)`` pairs with both present."""
+    return mean_se([a - b for a, b in pairs if a is not None and b is not None])
