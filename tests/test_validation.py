@@ -24,13 +24,13 @@ def _calibrated(means, n=8, sd=0.01, edge_from_psi=math.inf):
     """Synthetic calibrated-regime rows: ``n`` lattices per Psi1 of ``PSIS`` around ``means``
     (spread +-sd), the normal control 0.02 below; from ``edge_from_psi`` on, edge-limited."""
     from validation.cases import calibrated
-    from validation.profiles import profile
+    from validation.profiles import angles_for_psi, profile
 
     oblique, control = [], []
-    for p, m in zip(PSIS, means):
+    for p, a, m in zip(PSIS, angles_for_psi(PSIS), means):     # angles as the tasks round them
         for s in range(n):
             e = m + sd * (s - (n - 1) / 2) / ((n - 1) / 2)
-            row = dict(_row(math.degrees(math.atan(p)), e, mu=0.02 * p / (1 + p),
+            row = dict(_row(a, e, mu=0.02 * p / (1 + p),
                             edge=0.2 if p >= edge_from_psi else 3.0),
                        task_seed=s + 100 * PSIS.index(p), task_sample=s,
                        normal_force_max=0.01)

@@ -92,7 +92,7 @@ def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilt=None):
     groups = {k: {} for k in ("cor", "mu", "control", "gain", "tilt", "x_a", "x_c", "force")}
     left_out = {}
     for r in oblique_rows:
-        p = round(psi_of(r["task_angle_deg"]), 9)
+        p = round(psi_of(r["task_angle_deg"]), 6)     # the angles are rounded to 1e-6 deg
         kind = outcome(r)
         if kind != "valid":
             left_out.setdefault(kind, {}).setdefault(p, 0)
