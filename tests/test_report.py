@@ -10,10 +10,22 @@ VERDICTS = {"reproduced", "not reproduced", "untestable", "calibrated"}
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
+    import contextlib
+    import io
+
     from validation.report import build
     out = tmp_path_factory.mktemp("report")
-    rep = build("smoke", out, workers=2, progress=False)
-    return out, rep
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        rep = build("smoke", out, workers=2, progress=True)
+    return out, dict(rep, stderr=err.getvalue())
+
+
+def test_every_long_stage_says_what_it_is_doing(report):
+    _, rep = report
+    for words in ("impacts (reused from", "compile on the first run only", "band tests:",
+                  "FEM tilts:"):
+        assert words in rep["stderr"], words
 
 
 def test_report_json_carries_the_calibrated_regime_and_every_test(report):
