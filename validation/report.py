@@ -189,12 +189,24 @@ def _slow_end(c):
         return ""
     slow = len(n.psi1) - 1
     v_slow = c.v0_over_c_wall / math.sqrt(1 + n.psi1[slow] ** 2)
-    return (f"<p>The slow end, from the normal controls of §1 (the same lattices at v0 cos γ): "
+    text = (f"<p>The slow end, from the normal controls of §1 (the same lattices at v0 cos γ): "
             f"at the calibrated v0/c_wall = {c.v0_over_c_wall:.4f}, e(0) = "
             f"{H.unc(n.mean[0], n.se[0])} (sd {H.num(n.sd[0], 2)}); at v0/c_wall = "
             f"{v_slow:.4f} (Ψ1 = {n.psi1[slow]:g}), e(0) = {H.unc(n.mean[slow], n.se[slow])} "
             f"(sd {H.num(n.sd[slow], 2)}, n = {n.n[slow]}). A slower normal impact is "
-            f"{'not ' if n.mean[slow] <= n.mean[0] else ''}more elastic here.</p>")
+            f"{'not ' if n.mean[slow] <= n.mean[0] else ''}more elastic here.")
+    rot, wall, span = c.control_rotation, c.control_wall, c.control_contact
+    if len(rot.psi1) == len(n.psi1) and len(wall.psi1) == len(n.psi1) == len(span.psi1):
+        text += (f" Where the energy goes: the disk leaves spinning with "
+                 f"{H.unc(rot.mean[0], rot.se[0])} of the initial energy at the calibrated "
+                 f"speed and {H.unc(rot.mean[slow], rot.se[slow])} at the slowest, while the "
+                 f"wall keeps {H.unc(wall.mean[0], wall.se[0])} and "
+                 f"{H.unc(wall.mean[slow], wall.se[slow])}; the contact spans "
+                 f"{H.num(span.mean[0], 2)} R and {H.num(span.mean[slow], 2)} R.")
+        if rot.mean[slow] > rot.mean[0] and span.mean[slow] < span.mean[0]:
+            text += (" The slower disk rests on fewer surface particles and rocks off them: "
+                     "its normal impact spins it, and that energy is missing from e.")
+    return text + "</p>"
 
 
 def _elastic_section(r):

@@ -61,6 +61,9 @@ class CalibratedResult:
     normal_control: Curve
     gain: Curve
     tilt: Curve
+    control_rotation: Curve        # the controls' disk rotation energy / initial energy
+    control_wall: Curve            # the controls' wall energy / initial energy
+    control_contact: Curve         # the controls' contact length x_c - x_a at maximum force, R
     left_out: dict
     tests: dict
     eq1: dict
@@ -89,7 +92,8 @@ def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilt=None):
     regime = REGIMES[profile.preset]["calibrated"]
     v = speed(profile)
     by_seed = {(r["task_seed"], r["task_sample"]): r for r in control_rows}
-    groups = {k: {} for k in ("cor", "mu", "control", "gain", "tilt", "x_a", "x_c", "force")}
+    groups = {k: {} for k in ("cor", "mu", "control", "gain", "tilt", "x_a", "x_c", "force",
+                              "rot", "wall", "contact")}
     left_out = {}
     for r in oblique_rows:
         p = round(psi_of(r["task_angle_deg"]), 6)     # the angles are rounded to 1e-6 deg
@@ -99,8 +103,12 @@ def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilt=None):
             left_out[kind][p] += 1
             continue
         c = by_seed.get((r["task_seed"], r["task_sample"]))
-        c_cor = c["cor"] if c is not None and outcome(c) == "valid" else None
-        for name, value in (("cor", r["cor"]), ("mu", r["mu"]), ("control", c_cor),
+        c = c if c is not None and outcome(c) == "valid" else None
+        c_cor = c["cor"] if c is not None else None
+        span = (c["x_c"] - c["x_a"]) if c is not None and c.get("x_a") is not None else None
+        for name, value in (("rot", c and c.get("budget_e_rot")), ("contact", span),
+                            ("wall", c and c.get("budget_e_wall")),
+                            ("cor", r["cor"]), ("mu", r["mu"]), ("control", c_cor),
                             ("gain", None if c_cor is None else r["cor"] - c_cor),
                             ("tilt", r.get("tan_alpha_lattice")), ("x_a", r.get("x_a")),
                             ("x_c", r.get("x_c")), ("force", r.get("normal_force_max"))):
@@ -116,7 +124,9 @@ def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilt=None):
     return CalibratedResult(
         v0_over_c_wall=regime.v0_over_c_wall, ci=tuple(regime.ci), provenance=regime.provenance,
         speed=v, cor=cor, mu=mu, normal_control=_curve(groups["control"]),
-        gain=_curve(groups["gain"]), tilt=_curve(groups["tilt"]), left_out=left_out, tests=tests,
+        gain=_curve(groups["gain"]), tilt=_curve(groups["tilt"]),
+        control_rotation=_curve(groups["rot"]), control_wall=_curve(groups["wall"]),
+        control_contact=_curve(groups["contact"]), left_out=left_out, tests=tests,
         eq1=_eq1(cor, means, e0, nu, E_wall, fem_tilt), eq2=_eq2(cor, mu, v))
 
 
