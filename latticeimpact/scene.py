@@ -230,12 +230,6 @@ class Scene:
         ``REFERENCE_SEED``), which fix the unit of velocity of its preset."""
         return reference_units(self.disk, self.wall)
 
-    @property
-    def v0_over_c_wall(self) -> float:
-        """The impact speed over the wall's nominal sound speed."""
-        return self.impact.speed / self.units.c_wall(self.wall.material.ka,
-                                                     self.wall.material.mass)
-
     def replaced(self, **changes) -> "Scene":
         """A copy with changed initial conditions (``angle_deg``, ``speed``, ``gap``,
         ``contact_x``, ``temperature``), contact (``A``, ``lam``, ``rc``) or ``seed``."""

@@ -30,16 +30,7 @@ def analyse_stiffness(rows):
 def analyse(rows):
     agg = aggregate(rows, ("cor", "v0_over_c_wall", "k_wall_over_k_disk", "contact_duration",
                            "penetration_max", "wall_time_s"), by="task_speed")
-    pts = [(a["v0_over_c_wall"], a["cor"]) for a in agg if a["cor"] is not None]
-    crossing = None
-    for (x0, e0), (x1, e1) in zip(pts, pts[1:]):
-        lo, hi = sorted((e0, e1))
-        if lo <= PAPER["e_normal"] <= hi and e0 != e1:
-            crossing = x0 + (PAPER["e_normal"] - e0) * (x1 - x0) / (e1 - e0)
-    return {"points": agg, "v0_over_c_wall_at_paper_e": crossing,
-            "paper_e_normal": PAPER["e_normal"],
-            "e_at_paper_speed": next((a["cor"] for a in agg if a["task_speed"] == PAPER["speed"]),
-                                     None)}
+    return {"points": agg}          # the speed at e(0) = 0.95 is latticeimpact.calibrate's
 
 
 def figure(res, path, stiffness=None, calibration=None):

@@ -21,7 +21,8 @@ FIELDS = ("cor", "mu", "x_a", "x_c", "tan_alpha_lattice", "tan_alpha_chord",
 
 
 def analyse(rows_by_speed, nu, nu_source):
-    """Per speed: the aggregated curve, Eq. (1) with both tilts, and the peak."""
+    """Per speed: the aggregated curve and Eq. (1) with both tilts (the verdicts on the
+    curve are in :mod:`validation.stats`)."""
     out = {}
     for speed, rows in rows_by_speed.items():
         agg = aggregate(rows, FIELDS)
@@ -37,12 +38,8 @@ def analyse(rows_by_speed, nu, nu_source):
                     entry[f"eq1_{name}"] = float(th.cor_seed(entry["psi1"], e0, entry["mu"], t))
                 else:
                     entry[f"tan_alpha_{name}"] = entry[f"eq1_{name}"] = None
-        means = [(a["psi1"], a["cor"], a["cor_sd"]) for a in agg if a["cor"] is not None]
-        peak = max(means, key=lambda m: m[1]) if means else (None, None, None)
         out[str(speed)] = {
             "speed": speed, "e_normal": e0, "curve": agg, "nu": nu, "nu_source": nu_source,
-            "peak_psi1": peak[0], "peak_cor": peak[1], "peak_cor_sd": peak[2],
-            "exceeds_one": bool(any(m[1] > 1.0 for m in means)),
             "v0_over_c_wall": _mean_field(rows, "v0_over_c_wall"),
         }
     return out
