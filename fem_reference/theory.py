@@ -118,7 +118,8 @@ def tan_alpha_seed(x_a, x_c, mu, nu, R=1.0):
     sign.
     """
     theta = seed_theta(nu, mu)
-    return np.abs(np.asarray(x_c) - np.asarray(x_a)) * (1.0 - 2.0 * theta) / (R * (2.0 - 2.0 * theta))
+    width = np.abs(np.asarray(x_c) - np.asarray(x_a))
+    return width * (1.0 - 2.0 * theta) / (R * (2.0 - 2.0 * theta))
 
 
 def psi1_alpha(psi1, tan_alpha):

@@ -93,14 +93,15 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
     n_steps = 1000
     log = D.Log(np.zeros(n_steps + 2, dtype=RECORD), np.zeros(1, dtype=np.int64),
                 -np.ones(2, dtype=np.int64))
-    free_run = D.StopRule(0.0, 1.0, 1e300, False)
+    free_run = D.StopRule(0.0, 1.0, 1e300, False, -np.inf)
     for _ in range(repeats):
         prod.append(_time(lambda n: _loop_production(pos, frc, system.bonds, contact, nlist,
                                                      tally, n), n_prod))
         ref.append(_time(lambda n: _loop_reference(pos, frc, *args_ref, n), n_ref))
         npy.append(_time(lambda n: [numpy_forces(pos, *args_ref[:-1]) for _ in range(n)], n_np))
         for name, (drift, kick) in drift_kick.items():
-            state = D.State(pos.copy(), system.vel0.copy(), np.zeros_like(pos))
+            state = D.State(pos.copy(), system.vel0.copy(), np.zeros_like(pos),
+                            system.rigid_state())
             compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally, True)
             log.count[0] = 0
             t = time.perf_counter()

@@ -14,7 +14,8 @@ import math
 import sys
 
 from .integrators import DEFAULT_INTEGRATOR, SCHEMES
-from .scene import EDGE_MARGIN_MIN, PRESET_SIZES, WALL_TO_DISK_STIFFNESS, preset, speed_for
+from .scene import (DISK_MODELS, EDGE_MARGIN_MIN, PRESET_SIZES, WALL_TO_DISK_STIFFNESS, preset,
+                    speed_for)
 from .simulate import DivergenceError, Numerics, run_impact
 from .sweep import ClusterError
 
@@ -50,7 +51,8 @@ def _summary(r) -> str:
         return "n/a" if x is None else format(x, fmt)
 
     lines = [
-        f"impact  preset={r.preset} seed={r.seed} angle={r.angle_deg:g} deg speed={r.speed:g} c",
+        f"impact  preset={r.preset} seed={r.seed} angle={r.angle_deg:g} deg speed={r.speed:g} c "
+        f"disk={r.disk_model}",
         f"        {r.integrator}, dt={r.dt:g} R/c (limit {r.dt_limit:.3g}), {r.steps} steps, "
         f"{r.wall_time_s:.1f} s",
         f"groups  v0/c_disk={r.v0_over_c_disk:.4g}  v0/c_wall={r.v0_over_c_wall:.4g}  "
@@ -72,8 +74,10 @@ def _summary(r) -> str:
 
 def scene_changes(args) -> dict:
     """The scene options shared by ``impact`` and ``sweep`` as :func:`preset` keywords:
-    ``--speed``, ``--v0-over-c-wall`` or ``--regime``, and ``--wall-ratio``."""
+    ``--speed``, ``--v0-over-c-wall`` or ``--regime``, ``--wall-ratio`` and ``--disk``."""
     changes = {"wall_ratio": args.wall_ratio}
+    if args.disk != "elastic":
+        changes["disk_model"] = args.disk
     if args.v0_over_c_wall is not None or args.regime is not None:
         changes["speed"] = speed_for(args.preset, args.v0_over_c_wall, args.regime,
                                      args.wall_ratio)
@@ -176,6 +180,10 @@ def _scene_options(p, angles=True):
                         "calibrated on the paper's e(0) = 0.95)")
     p.add_argument("--wall-ratio", type=float, default=WALL_TO_DISK_STIFFNESS, metavar="R",
                    help=f"k_wall / k_disk (default {WALL_TO_DISK_STIFFNESS:g}, the seed's)")
+    p.add_argument("--disk", choices=DISK_MODELS, default="elastic",
+                   help="elastic (default): springs; rigid: the same particles as one body, "
+                        "with the same contact law (valid where the disk stores no energy; "
+                        "see the report)")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -2,9 +2,15 @@
 in three parts, stepping (:func:`step`), recording (:func:`record`) and stop tests
 (:func:`stop_status`), which :func:`advance` strings together.
 
-The drift and the kick act on the mobile particles through :data:`Bodies`, the seam where
-another body model (a rigid disk) would enter; the forces come from
-:func:`latticeimpact.kernels.compute_forces`.  Layout: see :mod:`latticeimpact.kernels`.
+The drift and the kick act on the mobile particles through :data:`Bodies`.  A rigid disk
+(``Bodies.rigid``) is one body: its coordinates ``(X, Y, theta)`` drift with its momenta
+``(P / M, L / I)`` and its momenta are kicked by the total contact force and torque on its
+particles.  In 2D the free rigid body's flow is exact (theta grows linearly), so every
+scheme stays symplectic and time-reversible with it.  The disk particles' positions and
+velocities are kept equal to the body's (``x_i = X + R(theta) b_i``,
+``v_i = V + omega z x (x_i - X)``), so that the forces and the records see them as usual.
+The forces come from :func:`latticeimpact.kernels.compute_forces`.  Layout: see
+:mod:`latticeimpact.kernels`.
 """
 
 from __future__ import annotations
@@ -17,10 +23,13 @@ from ._jit import kernel
 from .kernels import compute_forces
 from .observables import beyond_the_wall, measure
 
-Bodies = namedtuple("Bodies", "mass inv_mass_dof n_mobile nd")
+Bodies = namedtuple("Bodies", "mass inv_mass_dof n_mobile nd rigid body inertia")
 """Masses (n,), inverse masses per mobile degree of freedom (2 n_mobile,), the number of
-mobile particles (they come first) and of disk particles."""
-State = namedtuple("State", "pos vel frc")
+mobile particles (they come first) and of disk particles; for a ``rigid`` disk, its particles'
+offsets ``body`` (nd, 2) from its centre of mass at ``theta = 0``, and ``inertia`` = (M, I)."""
+State = namedtuple("State", "pos vel frc rb")
+"""Particle positions, velocities and forces (n, 2); ``rb`` = (X, Y, theta, V_x, V_y, omega),
+the rigid disk's coordinates and velocities (unused for an elastic disk)."""
 Scheme = namedtuple("Scheme", "drift kick")
 Clock = namedtuple("Clock", "dt step0 nsteps record_every")
 StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation floor")
@@ -42,6 +51,7 @@ def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_
     step's last kick also computes the energies.  Returns ``(valid, fresh)``: whether the
     final forces belong to the final positions, and whether they carry the energies."""
     n = 2 * bodies.n_mobile
+    lo = 2 * bodies.nd if bodies.rigid else 0      # a rigid disk moves as one body
     x = state.pos.reshape(-1)[:n]
     v = state.vel.reshape(-1)[:n]
     f = state.frc.reshape(-1)[:n]
@@ -51,8 +61,10 @@ def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_
     for k in range(nstage + 1):
         a = scheme.drift[k] * dt
         if a != 0.0:
-            for q in range(n):
+            for q in range(lo, n):
                 x[q] += a * v[q]
+            if bodies.rigid:
+                rigid_drift(state, bodies, a)
             valid = False
         if k < nstage and scheme.kick[k] != 0.0:
             if not valid:
@@ -60,9 +72,58 @@ def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_
                 compute_forces(state.pos, state.frc, bonds, contact, nlist, tally, fresh)
                 valid = True
             b = scheme.kick[k] * dt
-            for q in range(n):
+            for q in range(lo, n):
                 v[q] += b * w[q] * f[q]
+            if bodies.rigid:
+                rigid_kick(state, bodies, b)
     return valid, fresh
+
+
+@kernel
+def rigid_place(state, bodies):
+    """Set the disk particles' positions and velocities from the rigid body's ``rb``."""
+    rb = state.rb
+    c = np.cos(rb[2])
+    s = np.sin(rb[2])
+    for i in range(bodies.nd):
+        rx = c * bodies.body[i, 0] - s * bodies.body[i, 1]
+        ry = s * bodies.body[i, 0] + c * bodies.body[i, 1]
+        state.pos[i, 0] = rb[0] + rx
+        state.pos[i, 1] = rb[1] + ry
+        state.vel[i, 0] = rb[3] - rb[5] * ry
+        state.vel[i, 1] = rb[4] + rb[5] * rx
+
+
+@kernel
+def rigid_drift(state, bodies, a):
+    """``(X, Y, theta) += a (V_x, V_y, omega)``: the free flow of a 2D rigid body."""
+    rb = state.rb
+    rb[0] += a * rb[3]
+    rb[1] += a * rb[4]
+    rb[2] += a * rb[5]
+    rigid_place(state, bodies)
+
+
+@kernel
+def rigid_kick(state, bodies, b):
+    """``(P, L) += b (F, tau)``: the total force and torque (about the centre of mass) of the
+    forces on the disk particles."""
+    rb = state.rb
+    fx = 0.0
+    fy = 0.0
+    tau = 0.0
+    for i in range(bodies.nd):
+        fi = state.frc[i, 0]
+        fj = state.frc[i, 1]
+        fx += fi
+        fy += fj
+        tau += (state.pos[i, 0] - rb[0]) * fj - (state.pos[i, 1] - rb[1]) * fi
+    rb[3] += b * fx / bodies.inertia[0]
+    rb[4] += b * fy / bodies.inertia[0]
+    rb[5] += b * tau / bodies.inertia[1]
+    for i in range(bodies.nd):
+        state.vel[i, 0] = rb[3] - rb[5] * (state.pos[i, 1] - rb[1])
+        state.vel[i, 1] = rb[4] + rb[5] * (state.pos[i, 0] - rb[0])
 
 
 @kernel

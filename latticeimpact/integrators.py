@@ -62,23 +62,27 @@ class Scheme:
                     moved = False
         return count
 
-    def transfer_matrix(self, z: float) -> np.ndarray:
-        """One step on ``x'' = -x`` with ``dt = z``, acting on ``(x, v)``."""
-        m = np.eye(2)
+    def transfer_matrix(self, z) -> np.ndarray:
+        """One step on ``x'' = -x`` with ``dt = z``, acting on ``(x, v)``; for an array of
+        ``z``, a stack of matrices (..., 2, 2)."""
+        z = np.asarray(z, dtype=float)
+        one, zero = np.ones_like(z), np.zeros_like(z)
+        m = np.broadcast_to(np.eye(2), z.shape + (2, 2))
         for k, a in enumerate(self.drift):
-            m = np.array([[1.0, a * z], [0.0, 1.0]]) @ m
+            m = np.stack([np.stack([one, a * z], -1), np.stack([zero, one], -1)], -2) @ m
             if k < len(self.kick):
-                m = np.array([[1.0, 0.0], [-self.kick[k] * z, 1.0]]) @ m
+                m = np.stack([np.stack([one, zero], -1),
+                              np.stack([-self.kick[k] * z, one], -1)], -2) @ m
         return m
 
     @functools.cached_property
     def stability_limit(self) -> float:
         """The smallest ``omega dt > 0`` at which the harmonic step stops being stable."""
         def unstable(z):
-            return abs(np.trace(self.transfer_matrix(z))) >= 2.0
+            return np.abs(np.trace(self.transfer_matrix(z), axis1=-2, axis2=-1)) >= 2.0
 
-        zs = np.linspace(1e-3, 8.0, 8000)
-        bad = np.flatnonzero([unstable(z) for z in zs])
+        zs = np.linspace(1e-3, 8.0, 2000)
+        bad = np.flatnonzero(unstable(zs))
         lo, hi = zs[bad[0] - 1], zs[bad[0]]
         for _ in range(60):
             mid = 0.5 * (lo + hi)
@@ -120,9 +124,18 @@ SCHEMES = {
 }
 
 
-DEFAULT_INTEGRATOR = "pefrl"
-"""Fourth order like the seed's; at each scheme's default dt it runs an impact of the seed's
-scene 1.4x faster than Forest-Ruth (measured), with a ~30x smaller error constant."""
+def cost_per_time(s: Scheme) -> float:
+    """Force evaluations per unit of ``omega_max t`` at the scheme's default dt: the cost of
+    simulating a given time span, in units of one force evaluation."""
+    return s.force_evaluations / (s.dt_fraction * s.stability_limit)
+
+
+DEFAULT_INTEGRATOR = min(SCHEMES, key=lambda name: cost_per_time(SCHEMES[name]))
+"""The rule: the scheme with the least :func:`cost_per_time`, among schemes that meet the COR
+criterion (|e - e_ref| < 1e-4) at their default dt.  Every scheme meets it (the work-precision
+measurement; the report checks it again), so this is velocity Verlet: one force evaluation
+per step at 0.9 of a limit of 2, against 4 at 0.9 of 2.99 for PEFRL (2.7x the cost per R/c).
+Its COR error at its default dt is ~1e-7 (README, speed)."""
 
 
 def scheme(name: str) -> Scheme:

@@ -80,19 +80,36 @@ class Material:
         check_positive("mass", self.mass)
 
 
+DISK_MODELS = ("elastic", "rigid")
+
+
 @dataclass(frozen=True)
 class Disk:
-    """A disk of ``radius`` filled with ``n`` particles; none is fixed."""
+    """A disk of ``radius`` filled with ``n`` particles; none is fixed.
+
+    ``model="elastic"`` bonds the particles by springs of ``material``; ``model="rigid"``
+    keeps the same particles (and so the same surface) moving as one body, with the mass and
+    moment of inertia of its particles and no springs (``material.mass`` still sets the
+    particle mass).  The contact law is the scene's in both cases.
+    """
 
     n: int
     material: Material
     radius: float = 1.0
     min_distance: float = 0.6
+    model: str = "elastic"
 
     def __post_init__(self):
         _count("n_disk", self.n, 8)
         check_positive("radius", self.radius)
         _check_min_distance(self.min_distance)
+        if self.model not in DISK_MODELS:
+            raise ValueError(f"disk model must be one of {', '.join(DISK_MODELS)}, "
+                             f"got {self.model!r}")
+
+    @property
+    def rigid(self) -> bool:
+        return self.model == "rigid"
 
 
 @dataclass(frozen=True)
@@ -232,10 +249,13 @@ class Scene:
 
     def replaced(self, **changes) -> "Scene":
         """A copy with changed initial conditions (``angle_deg``, ``speed``, ``gap``,
-        ``contact_x``, ``temperature``), contact (``A``, ``lam``, ``rc``) or ``seed``."""
+        ``contact_x``, ``temperature``), contact (``A``, ``lam``, ``rc``), ``disk_model``
+        (``"elastic"`` or ``"rigid"``: the contact law stays as it is) or ``seed``."""
         impact = {k: changes.pop(k) for k in self._IMPACT_KEYS if k in changes}
         contact = {k: changes.pop(k) for k in self._CONTACT_KEYS if k in changes}
         kw = {}
+        if "disk_model" in changes:
+            kw["disk"] = dataclasses.replace(self.disk, model=changes.pop("disk_model"))
         if "seed" in changes:
             kw["seed"] = changes.pop("seed")
             kw["seeds"] = Seeds.from_int(kw["seed"])

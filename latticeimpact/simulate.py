@@ -67,7 +67,8 @@ class Numerics:
 
     Parameters
     ----------
-    integrator : ``verlet``, ``forest-ruth``, ``pefrl`` (default) or ``yoshida6``
+    integrator : ``verlet`` (the default, :data:`~latticeimpact.integrators.DEFAULT_INTEGRATOR`),
+        ``forest-ruth``, ``pefrl`` or ``yoshida6``
     dt : time step, R/c; ``None`` (default) = the scheme's ``dt_fraction`` of its stability
         limit at the scene's estimated ``omega_max`` (see :mod:`latticeimpact.integrators`).
         A given dt is refused beyond that limit unless ``allow_unstable``
@@ -124,6 +125,7 @@ class ImpactResult:
     seed: int | None
     angle_deg: float
     speed: float
+    disk_model: str
     integrator: str
     dt: float
     steps: int
@@ -241,7 +243,10 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     every = max(1, int(round(numerics.record_dt / numerics.dt)))
     state = D.State(np.array(system.pos0 if pos is None else pos, dtype=np.float64, order="C"),
                     np.array(system.vel0 if vel is None else vel, dtype=np.float64, order="C"),
-                    np.zeros_like(system.pos0, dtype=np.float64))
+                    np.zeros_like(system.pos0, dtype=np.float64),
+                    system.rigid_state(pos, vel))
+    if system.rigid:
+        D.rigid_place(state, system.bodies)
     tally = new_tally()
     nlist = system.neighbour_list()
     contact = system.contact_set(numerics.skin)
@@ -294,7 +299,7 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     Parameters
     ----------
     scene : the scene (see :func:`latticeimpact.preset`)
-    numerics : how to integrate; defaults to ``Numerics()`` (PEFRL at its default dt)
+    numerics : how to integrate; defaults to ``Numerics()`` (Verlet at its default dt)
     progress : show a progress bar (tqdm, on stderr)
     frame_dt : also keep snapshots ``(t, pos, vel)`` of every particle each ``frame_dt`` R/c,
         for :func:`latticeimpact.io.save_run`
@@ -400,7 +405,8 @@ def _observe(system, numerics, traj, limit, wall_time):
     c_wall = sound_speed(l_w, ka_w, scene.wall.material.mass)
     return ImpactResult(
         preset=scene.name, seed=scene.seed, angle_deg=scene.impact.angle_deg,
-        speed=scene.impact.speed, integrator=numerics.integrator, dt=numerics.dt, steps=traj.steps,
+        speed=scene.impact.speed, disk_model=scene.disk.model, integrator=numerics.integrator,
+        dt=numerics.dt, steps=traj.steps,
         separated=bool(separated), slid_off=bool(traj.slid_off),
         punched_through=bool(traj.punched_through), cor=after.get("cor"),
         mu=after.get("mu"), J_n=after.get("J_n"), J_t=after.get("J_t"),

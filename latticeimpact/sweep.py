@@ -437,7 +437,9 @@ def main(args) -> int:
         if not (np.isfinite(changes["speed"]) and changes["speed"] > 0):
             raise ValueError(f"speed must be > 0, got {changes['speed']}")
         numerics["speed"] = changes.pop("speed")
-    if changes["wall_ratio"] != WALL_TO_DISK_STIFFNESS:
+    if changes["wall_ratio"] == WALL_TO_DISK_STIFFNESS:
+        del changes["wall_ratio"]                 # the default: keep the tasks' keys as before
+    if changes:
         numerics["changes"] = tuple(sorted(changes.items()))
     if len(angles) * args.samples > MAX_SWEEP:
         raise ValueError(f"a sweep of {len(angles)} angles x {args.samples} samples = "

@@ -75,12 +75,42 @@ class System:
         return Bonds(bi, bj, self.rest, float(kd[0]), float(kd[1]), float(kw[0]), float(kw[1]),
                      self.quartic, self.nbd)
 
+    @property
+    def rigid(self) -> bool:
+        """Whether the disk is one rigid body (``scene.disk.model == "rigid"``)."""
+        return self.scene.disk.rigid
+
     @functools.cached_property
     def bodies(self) -> Bodies:
-        """The driver's view of the bodies (masses, mobile degrees of freedom)."""
+        """The driver's view of the bodies (masses, mobile degrees of freedom, and the rigid
+        disk's particle offsets and (M, I))."""
         inv_dof = np.repeat(self.inv_mass[: self.n_mobile], 2)
-        _readonly(inv_dof)
-        return Bodies(self.mass, inv_dof, self.n_mobile, self.nd)
+        body = self.pos0[: self.nd] - self.disk_centre_of_mass
+        inertia = np.array([self.disk_mass, float((self.mass[: self.nd, None] * body**2).sum())])
+        if not self.rigid:
+            body = np.zeros((0, 2))
+        _readonly(inv_dof, body, inertia)
+        return Bodies(self.mass, inv_dof, self.n_mobile, self.nd, self.rigid, body, inertia)
+
+    @property
+    def disk_centre_of_mass(self) -> np.ndarray:
+        m = self.mass[: self.nd, None]
+        return (m * self.pos0[: self.nd]).sum(axis=0) / m.sum()
+
+    def rigid_state(self, pos=None, vel=None) -> np.ndarray:
+        """The driver's ``rb`` = (X, Y, theta, V_x, V_y, omega) of the disk at ``pos``, ``vel``
+        (default: the initial state), fitted to the particles (exact for a rigid disk)."""
+        pos = self.pos0 if pos is None else np.asarray(pos)
+        vel = self.vel0 if vel is None else np.asarray(vel)
+        m = self.mass[: self.nd, None]
+        x, v = pos[: self.nd], vel[: self.nd]
+        com, vcm = (m * x).sum(axis=0) / m.sum(), (m * v).sum(axis=0) / m.sum()
+        r, b = x - com, self.pos0[: self.nd] - self.disk_centre_of_mass
+        theta = math.atan2((m[:, 0] * (b[:, 0] * r[:, 1] - b[:, 1] * r[:, 0])).sum(),
+                           (m[:, 0] * (b * r).sum(axis=1)).sum())
+        spin = ((m[:, 0] * (r[:, 0] * (v[:, 1] - vcm[1]) - r[:, 1] * (v[:, 0] - vcm[0]))).sum()
+                / (m[:, 0] * (r**2).sum(axis=1)).sum())
+        return np.array([com[0], com[1], theta, vcm[0], vcm[1], spin])
 
     def contact_set(self, skin: float | None = None) -> ContactSet:
         """The kernels' contact: the two surfaces, the pair law, and the neighbour-list skin
@@ -106,45 +136,69 @@ class System:
 
     @functools.cached_property
     def omega_springs(self) -> float:
-        """Largest angular frequency of the harmonic spring network about the rest state.
+        """Largest angular frequency of the harmonic spring network about the rest state
+        (:func:`hessian_omega` without the contact)."""
+        return hessian_omega(self, contact_stiffness=0.0)
 
-        Lanczos (``eigsh``) on ``M^-1/2 K M^-1/2`` over the mobile degrees of freedom, with
-        ``K = sum_bonds ka e e^T`` (the quartic and geometric terms vanish at rest).
-        """
-        return _spring_omega(self)
-
-    def omega_contact(self, contact) -> float:
-        """Bound on the contact's angular frequency.
+    def contact_stiffness(self, contact=None) -> float:
+        """The contact's stiffest expected pair stiffness, ``U_s''(r_min)``.
 
         No pair can hold more than the total energy E, so ``r >= r_min`` with
-        ``U_s(r_min) = E``; the pair stiffness there is ``k = U_s''(r_min)`` and
-        ``omega_c^2 = 2 k / m_min``.
+        ``U_s(r_min) = E``.
         """
+        c = self.scene.contact if contact is None else contact
         energy = self.kinetic_energy0
-        if energy <= 0.0:
+        if energy <= 0.0 or self.wall is None:
             return 0.0
-        law = exp_contact(contact.A, contact.lam, contact.rc)
-        k = contact_curvature(closest_approach(energy, law), law)
-        return math.sqrt(2.0 * k / float(self.mass.min()))
+        law = exp_contact(c.A, c.lam, c.rc)
+        return contact_curvature(closest_approach(energy, law), law)
 
     @functools.cached_property
     def omega_max(self) -> float:
-        """Estimate of the largest angular frequency: ``sqrt(omega_springs^2 + omega_c^2)``."""
-        oc = self.omega_contact(self.scene.contact) if self.wall is not None else 0.0
-        return math.hypot(self.omega_springs, oc)
+        """Estimate of the largest angular frequency: :func:`hessian_omega` of the springs
+        plus the contact at its stiffest expected state (:meth:`contact_stiffness`)."""
+        return hessian_omega(self, self.contact_stiffness())
 
 
-def _spring_omega(system: System) -> float:
+def hessian_omega(system: System, contact_stiffness: float) -> float:
+    """Largest eigenfrequency of the mass-weighted Hessian about the rest state.
+
+    The Hessian holds the springs (``sum_bonds ka e e^T``: the quartic and geometric terms
+    vanish at rest) and, if ``contact_stiffness`` > 0, one contact pair of that stiffness
+    between the disk's lowest surface particle and the wall-top particle nearest below it,
+    along the normal: the state in which one pair carries the whole energy.  The coordinates
+    are the mobile degrees of freedom, with a rigid disk's particles replaced by its
+    ``(X, Y, theta)`` (masses M, M, I).  Largest eigenvalue by Lanczos (``eigsh``).
+    """
     from .statics import stiffness_matrix
 
-    free = np.zeros(system.n, dtype=bool)
-    free[system.mobile] = True
+    n, nd = system.n, system.nd
     bonds = np.column_stack([system.bi, system.bj])
     k = stiffness_matrix(system.pos0, bonds, system.ka)
-    dof = np.flatnonzero(np.repeat(free, 2))
-    scale = sp.diags(np.sqrt(np.repeat(system.inv_mass, 2)[dof]))
-    dyn = scale @ k[dof][:, dof] @ scale
-    if dyn.shape[0] <= 2:
+    if contact_stiffness > 0.0 and len(system.surf_w):
+        i = system.surf_d[np.argmin(system.pos0[system.surf_d, 1])]
+        j = system.surf_w[np.argmin(np.abs(system.pos0[system.surf_w, 0]
+                                           - system.pos0[i, 0]))]
+        yi, yj = 2 * i + 1, 2 * j + 1
+        k = k + sp.csr_matrix((contact_stiffness * np.array([1.0, 1.0, -1.0, -1.0]),
+                               ([yi, yj, yi, yj], [yi, yj, yj, yi])), shape=k.shape)
+    dof = np.flatnonzero(np.repeat(np.isin(np.arange(n), system.mobile), 2))
+    mass = np.repeat(system.mass, 2)[dof]
+    t = sp.identity(2 * n, format="csr")[:, dof]
+    if system.rigid:
+        # the disk's 2 nd coordinates become (X, Y, theta), linearised about the rest state
+        inertia = system.bodies.inertia
+        body = system.bodies.body
+        rows = np.arange(2 * nd)
+        rig = sp.csr_matrix((np.concatenate([np.ones(2 * nd), -body[:, 1], body[:, 0]]),
+                             (np.concatenate([rows, rows[0::2], rows[1::2]]),
+                              np.concatenate([rows % 2, np.full(nd, 2), np.full(nd, 2)]))),
+                            shape=(2 * n, 3))
+        t = sp.hstack([rig, t[:, 2 * nd:]]).tocsr()
+        mass = np.concatenate([[inertia[0], inertia[0], inertia[1]], mass[2 * nd:]])
+    scale = sp.diags(1.0 / np.sqrt(mass))
+    dyn = (scale @ (t.T @ k @ t) @ scale).tocsr()
+    if dyn.shape[0] <= 8:
         return float(np.sqrt(np.abs(np.linalg.eigvalsh(dyn.toarray())).max()))
     lam = eigsh(dyn, k=1, which="LA", v0=np.ones(dyn.shape[0]), return_eigenvectors=False,
                 tol=1e-6)
@@ -175,9 +229,10 @@ def build_system(scene: Scene, with_wall: bool = True) -> System:
     nd = dl.n
     pos = [dl.points + disk_centre(scene)]
     mass = [np.full(nd, scene.disk.material.mass)]
-    bonds = [dl.bonds]
-    mats = [(scene.disk.material, len(dl.bonds))]
-    rest = [dl.rest]
+    nbd = 0 if scene.disk.rigid else len(dl.bonds)      # a rigid disk has no springs
+    bonds = [dl.bonds[:nbd]]
+    mats = [(scene.disk.material, nbd)]
+    rest = [dl.rest[:nbd]]
     n_fixed = 0
     wall_index = np.zeros(0, dtype=np.int64)
     if wl is not None:
@@ -205,13 +260,15 @@ def build_system(scene: Scene, with_wall: bool = True) -> System:
     vel[:nd] = scene.impact.velocity
     if scene.impact.temperature > 0.0:
         vel += _thermal_velocities(scene, pos, mass, mobile, nd)
+        if scene.disk.rigid:
+            vel[:nd] = scene.impact.velocity      # a rigid disk has no internal motion
     surf_d = dl.surface.astype(np.int64)
     surf_w = wall_index[wl.on("top")] if wl is not None else np.zeros(0, np.int64)
     system = System(
         scene=scene, disk=dl, wall=wl, pos0=pos, vel0=vel, mass=mass, inv_mass=1.0 / mass,
         mobile=mobile, nd=nd, bi=np.ascontiguousarray(bonds[:, 0]),
         bj=np.ascontiguousarray(bonds[:, 1]), rest=np.concatenate(rest), ka=ka, kb=kb,
-        nbd=len(dl.bonds), quartic=bool(np.any(kb != 0.0)), surf_d=surf_d, surf_w=surf_w,
+        nbd=nbd, quartic=bool(np.any(kb != 0.0)), surf_d=surf_d, surf_w=surf_w,
         wall_index=wall_index)
     _readonly(system.pos0, system.vel0, system.mass, system.inv_mass, system.mobile, system.bi,
               system.bj, system.rest, system.ka, system.kb, system.surf_d, system.surf_w,

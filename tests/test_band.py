@@ -65,7 +65,8 @@ def test_quasi_static_lattice_tilt_agrees_with_the_fem_tilt():
     for seed in range(12):
         wall = rect_lattice(2000, 8.0, 2.0, seed)
         slide = lattice_tilt(wall, ka, mu, load * band["E_mean"])
-        paired.append(slide.tan_alpha - lattice_tilt(wall, ka, 0.0, load * band["E_mean"]).tan_alpha)
+        still = lattice_tilt(wall, ka, 0.0, load * band["E_mean"])
+        paired.append(slide.tan_alpha - still.tan_alpha)
         lengths.append(slide.contact_length)
     fem = solve_tilt(band["nu_mean"], mu, load=load, block="seed")
     se = np.std(paired, ddof=1) / np.sqrt(len(paired))

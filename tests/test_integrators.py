@@ -120,3 +120,37 @@ def test_default_dt_keeps_the_cor_error_below_the_criterion(deterministic_refere
     assert r.dt == pytest.approx(default_dt(build_system(scene), name))
     assert r.separated and ref.separated
     assert abs(r.cor - ref.cor) < DEFAULT_DT_COR_ATOL
+
+
+def test_the_default_is_the_cheapest_scheme_per_simulated_time():
+    from latticeimpact.integrators import DEFAULT_INTEGRATOR, cost_per_time
+    costs = {name: cost_per_time(s) for name, s in SCHEMES.items()}
+    assert DEFAULT_INTEGRATOR == min(costs, key=costs.get) == "verlet"
+    assert costs["pefrl"] > 2.5 * costs["verlet"]
+
+
+@pytest.mark.parametrize("regime", [{"speed": DETERMINISTIC_SPEED}, {"regime": "calibrated"}])
+def test_the_refused_dt_is_within_5_percent_of_the_dt_that_diverges(regime):
+    """A blow-up scan: Verlet runs the whole impact at the estimated limit and diverges at
+    1.05 of it.  (The old estimate, sqrt(omega_springs^2 + 2 k_c / m), refused dt 26 % below
+    the divergence on kuninaka2004; the Hessian with the contact pair in it is within 2 %.)"""
+    from latticeimpact.scene import speed_for
+    speed = regime.get("speed") or speed_for("tiny", regime=regime["regime"])
+    scene = preset("tiny", speed=speed)
+    limit = dt_limit(build_system(scene), "verlet")
+    r = run_impact(scene, Numerics(integrator="verlet", dt=limit))
+    assert r.separated and r.energy_error < 1e-3
+    with pytest.raises(DivergenceError):
+        run_impact(scene, Numerics(integrator="verlet", dt=1.05 * limit, allow_unstable=True))
+
+
+def test_the_rigid_disks_limit_is_safe():
+    """For a rigid disk the contact sets the limit, estimated with one pair holding the whole
+    energy: a bound, not a sharp estimate.  The run is stable at it (measured: it diverges at
+    1.2x on the tiny preset and 1.5x on kuninaka2004, where the wall's springs take over)."""
+    from latticeimpact.scene import speed_for
+    scene = preset("tiny", speed=speed_for("tiny", regime="calibrated")).replaced(
+        disk_model="rigid")
+    limit = dt_limit(build_system(scene), "verlet")
+    r = run_impact(scene, Numerics(integrator="verlet", dt=limit))
+    assert r.separated and r.energy_error < 0.01

@@ -58,3 +58,14 @@ LATTICE_TILT_SE = 3.0
 # It is the criterion the fractions were chosen by; measured errors there are below 1e-6.
 DEFAULT_DT_COR_ATOL = 1e-4
 DETERMINISTIC_SPEED = 0.01          # v0/c_wall = 0.1 at the presets' stiffness ratio
+
+# The rigid disk: its particles are placed from (X, Y, theta) each drift, so their distances
+# change only by the round-off of a rotation (a few ulps of R).
+RIGID_DISTANCE_ATOL = 1e-12
+# Through a contact on the tiny preset at v0/c_wall = 0.1, Verlet at 0.3 of its limit: the
+# energy error is ~1e-5 (measured); 1e-3 leaves room for hard seeds.
+RIGID_ENERGY_ERROR = 1e-3
+# Elastic disks 10x stiffer (k_disk/k_wall 100 -> 1000) come ~10x closer to the rigid disk in
+# e and mu (measured 10x and 10x on the tiny preset); at least 4x, for seeds where the
+# elastic disk's own discretisation error is a larger part of the difference.
+RIGID_APPROACH_FACTOR = 4.0

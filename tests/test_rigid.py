@@ -1,0 +1,122 @@
+"""The rigid disk (``Disk(model="rigid")``): one body driven by the contact alone."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from latticeimpact import Numerics, build_system, integrate, preset, run_impact
+from latticeimpact.observables import C
+from latticeimpact.scene import Material, speed_for
+from latticeimpact.simulate import dt_limit
+
+from .tolerances import (MOMENTUM_ATOL, RIGID_APPROACH_FACTOR, RIGID_DISTANCE_ATOL,
+                         RIGID_ENERGY_ERROR)
+
+
+def _rigid(seed=0, **changes):
+    return preset("tiny", seed=seed, **changes).replaced(disk_model="rigid")
+
+
+def _momenta(system, pos, vel):
+    m = system.mass[system.mobile, None]
+    x, v = pos[system.mobile], vel[system.mobile]
+    return (m * v).sum(axis=0), float((m[:, 0] * (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0])).sum())
+
+
+def _free_wall(scene):
+    """``scene`` with nothing fixed: total momentum and angular momentum are conserved."""
+    return dataclasses.replace(scene, wall=dataclasses.replace(scene.wall, fixed=()))
+
+
+def test_a_rigid_disk_has_no_springs_and_keeps_its_surface():
+    elastic, rigid = build_system(preset("tiny")), build_system(_rigid())
+    assert rigid.nbd == 0 and len(rigid.bi) == len(elastic.bi) - elastic.nbd
+    np.testing.assert_array_equal(rigid.surf_d, elastic.surf_d)
+    np.testing.assert_array_equal(rigid.pos0, elastic.pos0)
+    assert rigid.omega_springs < 0.2 * elastic.omega_springs     # the wall's springs only
+
+
+def test_distances_within_the_rigid_disk_never_change_through_an_impact():
+    scene = _rigid(angle_deg=60.0, speed=speed_for("tiny", 0.1))
+    r = run_impact(scene, frame_dt=5.0)
+    assert r.separated and r.spin_after != 0.0
+    nd = r.n_disk
+    d0 = np.linalg.norm(r.frames[0][1][:nd, None] - r.frames[0][1][None, :nd], axis=-1)
+    for _, pos, _ in r.frames[1:]:
+        d = np.linalg.norm(pos[:nd, None] - pos[None, :nd], axis=-1)
+        assert np.abs(d - d0).max() < RIGID_DISTANCE_ATOL
+    assert abs(r.energy_budget["e_disk_internal"]) < 1e-12
+
+
+@given(seed=st.integers(0, 1000), angle=st.floats(0.0, 80.0))
+def test_energy_and_momentum_are_conserved_through_a_contact(seed, angle):
+    """A wall with nothing fixed: the contact is the only force on the disk and an internal one
+    of the whole system, so P and L are conserved to round-off, and E to the scheme's error."""
+    scene = _free_wall(_rigid(seed, angle_deg=angle, speed=speed_for("tiny", 0.1)))
+    system = build_system(scene)
+    num = Numerics(dt=0.3 * dt_limit(system, "verlet"))
+    traj = integrate(system, num, int(60.0 / num.dt), stop_on_separation=False)
+    assert traj.contact_steps[0] >= 0
+    p0, l0 = _momenta(system, system.pos0, system.vel0)
+    p1, l1 = _momenta(system, traj.pos, traj.vel)
+    assert np.abs(p1 - p0).max() < MOMENTUM_ATOL
+    assert abs(l1 - l0) < MOMENTUM_ATOL * 100          # |x| ~ 10 R: a larger lever arm
+    e = traj.records[:, C["e_total"]]
+    assert np.abs(e - e[0]).max() / system.kinetic_energy0 < RIGID_ENERGY_ERROR
+
+
+def test_a_spinning_rigid_disk_in_free_flight_keeps_its_energy_and_momenta():
+    system = build_system(_rigid(), with_wall=False)
+    vel = np.array(system.vel0)
+    r = system.pos0[: system.nd] - system.disk_centre_of_mass
+    vel[: system.nd] += 0.05 * np.column_stack([-r[:, 1], r[:, 0]])
+    traj = integrate(system, Numerics(dt=0.5), 400, stop_on_separation=False, vel=vel)
+    p0, l0 = _momenta(system, system.pos0, vel)
+    p1, l1 = _momenta(system, traj.pos, traj.vel)
+    assert np.abs(p1 - p0).max() < MOMENTUM_ATOL and abs(l1 - l0) < MOMENTUM_ATOL
+    e = traj.records[:, C["e_total"]]
+    assert np.abs(e - e[0]).max() < 1e-14
+    assert traj.records[-1, C["omega"]] == pytest.approx(0.05, rel=1e-12)
+
+
+@given(seed=st.integers(0, 1000), name=st.sampled_from(["verlet", "pefrl"]))
+def test_the_rigid_disk_is_time_reversible_through_a_contact(seed, name):
+    scene = _rigid(seed, angle_deg=45.0, speed=speed_for("tiny", 0.1))
+    system = build_system(scene)
+    num = Numerics(integrator=name, dt=0.5 * dt_limit(system, name))
+    steps = int(40.0 / num.dt)
+    fwd = integrate(system, num, steps, stop_on_separation=False)
+    assert fwd.contact_steps[0] >= 0
+    back = integrate(system, num, steps, stop_on_separation=False, pos=fwd.pos, vel=-fwd.vel)
+    assert np.abs(back.pos - system.pos0).max() < 1e-9
+    assert np.abs(-back.vel - system.vel0).max() < 1e-9
+
+
+@pytest.mark.parametrize("psi1", [0.0, 5.0])
+def test_stiffer_elastic_disks_approach_the_rigid_disk(psi1):
+    """k_disk/k_wall = 100, 300, 1000 with the contact law held fixed (the preset's, in the
+    wall's terms): e and mu approach the rigid disk's, roughly as 1/k_disk (measured on the
+    tiny preset at its calibrated speed: the e difference falls 8e-4, 2.6e-4, 8e-5)."""
+    base = preset("tiny", seed=3, speed=speed_for("tiny", regime="calibrated"),
+                  angle_deg=math.degrees(math.atan(psi1)))
+    rigid = base.replaced(disk_model="rigid")
+    ref = run_impact(rigid, Numerics(dt=0.1 * dt_limit(build_system(rigid), "verlet")))
+    diffs = []
+    for factor in (1, 3, 10):
+        m = base.disk.material
+        stiff = dataclasses.replace(base, disk=dataclasses.replace(
+            base.disk, material=Material(m.ka * factor, m.kb * factor, m.mass)))
+        assert stiff.contact == base.contact
+        r = run_impact(stiff)
+        diffs.append((abs(r.cor - ref.cor), abs(r.mu - ref.mu)))
+    de, dmu = np.array(diffs).T
+    assert de[0] > de[1] > de[2] and de[0] > RIGID_APPROACH_FACTOR * de[2]
+    assert dmu[0] > dmu[2] and dmu[0] > RIGID_APPROACH_FACTOR * dmu[2]
+
+
+def test_bad_disk_model_is_refused_with_the_choices():
+    with pytest.raises(ValueError, match="elastic, rigid"):
+        preset("tiny").replaced(disk_model="soft")
