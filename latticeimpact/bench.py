@@ -5,11 +5,18 @@ reference (:mod:`latticeimpact.reference`) and the NumPy baseline on the same co
 preset's disk pressed into the wall, contact active); the medians over repeats are reported.
 On a shared virtual machine absolute times drift by tens of percent between runs, so the ratios
 measured within one run are the robust figures.
+
+``impacts`` times one whole impact (:func:`impact_costs`) at the calibrated regime and at
+v0/c_wall = 0.1, three ways: the default (elastic disk, :data:`DEFAULT_INTEGRATOR` at its
+default dt), the rigid disk at its default, and PEFRL at the old default (0.9 of its limit at
+the old estimate ``omega^2 = omega_springs^2 + 2 k_c / m_min``), each with its COR error
+against a fine reference of the same model.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -23,10 +30,9 @@ from . import driver as D
 from ._jit import kernel
 from .integrators import SCHEMES
 from .kernels import compute_forces, new_tally
-from .observables import RECORD
 from .reference import numpy_forces, reference_forces
-from .scene import preset
-from .simulate import Numerics, run_impact
+from .scene import REGIMES, preset, speed_for
+from .simulate import Numerics, dt_limit, integrate, run_impact
 from .system import build_system
 
 
@@ -73,6 +79,68 @@ def _compile_times():
     return {"cold_s": out[0], "cached_s": out[1]}
 
 
+def _old_default_dt(system) -> float:
+    """PEFRL's default dt before the Hessian estimate: 0.9 of its limit at
+    ``sqrt(omega_springs^2 + 2 k_c / m_min)``."""
+    old = math.hypot(system.omega_springs,
+                     math.sqrt(2.0 * system.contact_stiffness() / float(system.mass.min())))
+    return 0.9 * SCHEMES["pefrl"].stability_limit / old
+
+
+def _fresh_impact(scene, numerics):
+    """One impact with nothing cached: lattices, assembly and frequency estimate included."""
+    from .lattice import disk_lattice, rect_lattice
+    for f in (build_system, disk_lattice, rect_lattice):
+        f.cache_clear()
+    t = time.perf_counter()
+    r = run_impact(scene, numerics)
+    return r, time.perf_counter() - t
+
+
+def impact_costs(preset_name, v0_over_c_wall=None, regime=None, seed=0, repeats=3,
+                 reference_fraction=0.03) -> dict:
+    """``{default, rigid, pefrl_old_default}``: each with ``loop_s`` (the integration alone),
+    ``total_s`` (one impact from nothing: lattices, assembly, frequency estimate and loop),
+    ``steps``, ``dt``, ``integrator``, ``cor`` and ``cor_error`` (against the same model at
+    ``reference_fraction`` of PEFRL's limit); the rigid disk also has ``cor_minus_elastic``,
+    its model error against the elastic reference.  Times are the fastest of ``repeats``, the
+    three runs interleaved: on a shared machine the noise only ever adds time."""
+    speed = speed_for(preset_name, v0_over_c_wall, regime)
+    elastic = preset(preset_name, seed=seed, speed=speed)
+    rigid = elastic.replaced(disk_model="rigid")
+    runs = {"pefrl_old_default": (elastic, Numerics(
+                integrator="pefrl", dt=_old_default_dt(build_system(elastic)))),
+            "default": (elastic, Numerics()), "rigid": (rigid, Numerics())}
+    refs = {}
+    for name, scene in (("elastic", elastic), ("rigid", rigid)):
+        dt = reference_fraction * dt_limit(build_system(scene), "pefrl")
+        refs[name] = run_impact(scene, Numerics(integrator="pefrl", dt=dt)).cor
+    out = {"preset": preset_name, "seed": seed, "repeats": repeats,
+           "reference": {"integrator": "pefrl", "fraction_of_limit": reference_fraction, **refs}}
+    best = {name: [math.inf, math.inf] for name in runs}
+    results = {}
+    for _ in range(repeats):
+        for name, (scene, num) in runs.items():
+            r, total = _fresh_impact(scene, num)
+            t = time.perf_counter()
+            integrate(build_system(scene), num, r.steps)
+            best[name] = [min(best[name][0], time.perf_counter() - t), min(best[name][1], total)]
+            results[name] = r
+    for name, (scene, _) in runs.items():
+        r = results[name]
+        ref = refs["rigid" if scene.disk.rigid else "elastic"]
+        out[name] = {"loop_s": best[name][0], "total_s": best[name][1], "steps": r.steps,
+                     "dt": r.dt, "integrator": r.integrator, "disk": scene.disk.model,
+                     "cor": r.cor, "cor_error": abs(r.cor - ref)}
+        out["v0_over_c_wall"] = r.v0_over_c_wall
+    out["rigid"]["cor_minus_elastic"] = out["rigid"]["cor"] - refs["elastic"]
+    base = out["pefrl_old_default"]
+    for name in ("default", "rigid"):
+        out[name]["loop_speedup"] = base["loop_s"] / out[name]["loop_s"]
+        out[name]["total_speedup"] = base["total_s"] / out[name]["total_s"]
+    return out
+
+
 def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=True,
               progress=False) -> dict:
     """Medians over ``repeats`` of every timing; see the module docstring."""
@@ -91,8 +159,7 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
     steps = {name: [] for name in SCHEMES}
     drift_kick = {name: s.arrays for name, s in SCHEMES.items()}
     n_steps = 1000
-    log = D.Log(np.zeros(n_steps + 2, dtype=RECORD), np.zeros(1, dtype=np.int64),
-                -np.ones(2, dtype=np.int64))
+    log = D.new_log(n_steps + 2, system.n)
     free_run = D.StopRule(0.0, 1.0, 1e300, False, -np.inf)
     for _ in range(repeats):
         prod.append(_time(lambda n: _loop_production(pos, frc, system.bonds, contact, nlist,
@@ -119,15 +186,13 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
         "numba_threads": os.environ.get("NUMBA_NUM_THREADS"),
     }
     if impact:
-        times = []
-        r = None
-        for _ in range(max(1, min(3, repeats // 3))):
-            r = run_impact(preset(preset_name), num)
-            times.append(r.wall_time_s)
-        result["impact_s"] = med(times)
-        result["impact_steps"] = r.steps
-        result["impact_dt"] = num.dt
-        result["impact_integrator"] = num.integrator
+        n = max(1, min(5, repeats))
+        regimes = {"v0/c_wall=0.1": dict(v0_over_c_wall=0.1)}
+        if "calibrated" in REGIMES.get(preset_name, {}):
+            regimes = {"calibrated": dict(regime="calibrated"), **regimes}
+        by_regime = {k: impact_costs(preset_name, repeats=n, **kw) for k, kw in regimes.items()}
+        result["impacts"] = next(iter(by_regime.values()))
+        result["impacts_by_regime"] = by_regime
     if compile_times:
         result["compile"] = _compile_times()
     return result
@@ -144,9 +209,19 @@ def summary(r) -> str:
         "step    " + ",  ".join(f"{k}: {v:.1f} us ({r['force_evaluations_per_step'][k]} forces)"
                                for k, v in r["step_us"].items()),
     ]
-    if "impact_s" in r:
-        lines.append(f"impact  {r['impact_s']:.1f} s ({r['impact_steps']} steps of "
-                     f"{r['impact_integrator']}, dt = {r['impact_dt']:g})")
+    for regime, imp in r.get("impacts_by_regime", {}).items():
+        ref = imp["reference"]
+        lines.append(f"impact  {regime} (v0/c_wall = {imp['v0_over_c_wall']:.3g}), seed "
+                     f"{imp['seed']}, fastest of {imp['repeats']}: loop / whole impact; |de| "
+                     f"against {ref['integrator']} at {ref['fraction_of_limit']:g} of its limit")
+        for name, d in ((k, imp[k]) for k in ("pefrl_old_default", "default", "rigid")):
+            speed = (f"  x{d['loop_speedup']:.1f} / x{d['total_speedup']:.1f}"
+                     if "loop_speedup" in d else "")
+            lines.append(f"  {name:18s} {d['disk']:7s} {d['integrator']:7s} dt={d['dt']:<8.4g} "
+                         f"{d['steps']:6d} steps  {d['loop_s']:6.3f} s / {d['total_s']:6.3f} s  "
+                         f"|de| = {d['cor_error']:.1e}{speed}")
+        lines.append("  rigid - elastic disk: e differs by "
+                     f"{imp['rigid']['cor_minus_elastic']:+.1e}")
     if "compile" in r:
         lines.append(f"compile first impact: {r['compile']['cold_s']:.1f} s cold, "
                      f"{r['compile']['cached_s']:.1f} s with the numba cache")

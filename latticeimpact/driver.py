@@ -21,7 +21,7 @@ import numpy as np
 
 from ._jit import kernel
 from .kernels import compute_forces
-from .observables import beyond_the_wall, measure
+from .observables import RECORD, beyond_the_wall, measure
 
 Bodies = namedtuple("Bodies", "mass inv_mass_dof n_mobile nd rigid body inertia")
 """Masses (n,), inverse masses per mobile degree of freedom (2 n_mobile,), the number of
@@ -36,9 +36,19 @@ StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation floor")
 """Stop when the energy error passes ``energy_bound * ke0``, when the collision has ended (if
 ``on_separation``), or when the disk's centre of mass falls below ``floor`` (it punched
 through the wall)."""
-Log = namedtuple("Log", "rec count contact_steps")
-"""Records (a :data:`latticeimpact.observables.RECORD` array), how many are filled (1,), and
-``contact_steps = [first, last]``, the global steps with an active contact pair (-1 before)."""
+Log = namedtuple("Log", "rec count contact_steps peak peak_pos")
+"""Records (a :data:`latticeimpact.observables.RECORD` array), how many are filled (1,),
+``contact_steps = [first, last]``, the global steps with an active contact pair (-1 before),
+and the state of maximum normal contact force: ``peak = [t, fx, fy]`` (fy = -inf before) and
+the positions then, ``peak_pos`` (n, 2).  The peak is checked at every step whose final
+forces are known (every step of a scheme that ends in a kick, the record steps of others), so
+it needs no record clock."""
+
+
+def new_log(n_records, n_particles):
+    return Log(np.zeros(n_records, dtype=RECORD), np.zeros(1, dtype=np.int64),
+               -np.ones(2, dtype=np.int64), np.array([0.0, 0.0, -np.inf]),
+               np.zeros((n_particles, 2)))
 
 # status codes of advance()
 RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED, SLID_OFF, PUNCHED_THROUGH = 0, 1, 2, 3, 4, 5
@@ -186,6 +196,12 @@ def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rul
             row = record(n * clock.dt, state, bodies, bonds, contact, nlist, tally, log,
                          valid and fresh)
             valid = True
+        if valid and tally[0]["fy"] > log.peak[2]:
+            log.peak[0] = n * clock.dt
+            log.peak[1] = tally[0]["fx"]
+            log.peak[2] = tally[0]["fy"]
+            log.peak_pos[:, :] = state.pos
+        if recording:
             status = stop_status(row, state, contact, tally, log, rule)
             if status != RUNNING:
                 return status, s + 1

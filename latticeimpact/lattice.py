@@ -144,9 +144,12 @@ def _triangulate(points):
                         - (p[:, 2, 0] - p[:, 0, 0]) * (p[:, 1, 1] - p[:, 0, 1]))
     simplices = simplices[area > 1e-12 * area.max()]
     edges = np.concatenate([simplices[:, [0, 1]], simplices[:, [1, 2]], simplices[:, [0, 2]]])
-    edges = np.sort(edges, axis=1)
-    bonds = np.unique(edges, axis=0).astype(np.int64)
-    if len(np.unique(bonds)) != len(points):
+    edges = np.sort(edges, axis=1).astype(np.int64)
+    n = len(points)
+    # unique rows in lexicographic order, as unique keys i n + j (a 1D sort: ~10x faster)
+    keys = np.unique(edges[:, 0] * n + edges[:, 1])
+    bonds = np.column_stack([keys // n, keys % n])
+    if np.count_nonzero(np.bincount(bonds.ravel(), minlength=n)) != n:
         raise RuntimeError("Delaunay triangulation left a particle without bonds")
     rest = np.hypot(*(points[bonds[:, 1]] - points[bonds[:, 0]]).T)
     return bonds, rest

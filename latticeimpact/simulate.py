@@ -42,7 +42,7 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from . import driver as D
-from .kernels import compute_forces, new_tally
+from .kernels import build_pairs, compute_forces, new_tally
 from .observables import COLUMNS, RECORD, C, as_table, measure
 from .integrators import DEFAULT_INTEGRATOR, scheme as get_scheme
 from .physics import kinetic_energy, sound_speed
@@ -74,7 +74,9 @@ class Numerics:
         A given dt is refused beyond that limit unless ``allow_unstable``
     t_max : time cap, R/c; ``None`` = free flight to the wall + ``contact_time_cap``
     contact_time_cap : R/c allowed after the free flight (default 400)
-    record_dt : interval of the recorded histories, R/c (rounded to whole steps)
+    record_dt : interval of the recorded histories, R/c (rounded to whole steps, at least one):
+        the energies, the stop tests and the contact range are taken on this clock; the state
+        of maximum normal force (x_a, x_c, the tilts) is found at every step regardless
     energy_bound : a relative energy error |E - E0| / KE0 above this stops the run as diverged
     skin : neighbour-list skin, R; ``None`` = 0.3 rc
     """
@@ -83,7 +85,7 @@ class Numerics:
     dt: float | None = None
     t_max: float | None = None
     contact_time_cap: float = 400.0
-    record_dt: float = 0.05
+    record_dt: float = 0.5
     energy_bound: float = 0.05
     skin: float | None = None
     allow_unstable: bool = False
@@ -197,7 +199,10 @@ class Trajectory:
     """The outcome of :func:`integrate`: final state, records and how the run ended.
 
     ``records`` is (nrec, len(COLUMNS)); ``contact_steps`` = [first, last] step with a contact
-    pair (-1 if none); ``frames`` is a list of ``(t, pos, vel)``.
+    pair (-1 if none); ``frames`` is a list of ``(t, pos, vel)``; ``peak`` is the record row
+    (len(COLUMNS),) of the state of maximum normal force, checked at every step (see
+    :data:`latticeimpact.driver.Log`; only its time, force and geometry are filled), or
+    None if the disk never touched.
     """
 
     pos: np.ndarray
@@ -209,6 +214,7 @@ class Trajectory:
     frames: list
     slid_off: bool = False
     punched_through: bool = False
+    peak: np.ndarray | None = None
 
 
 def evaluate(system: System, pos: np.ndarray) -> tuple[np.ndarray, dict]:
@@ -250,8 +256,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     tally = new_tally()
     nlist = system.neighbour_list()
     contact = system.contact_set(numerics.skin)
-    log = D.Log(np.zeros(max_steps // every + 2, dtype=RECORD), np.zeros(1, dtype=np.int64),
-                -np.ones(2, dtype=np.int64))
+    log = D.new_log(max_steps // every + 2, system.n)
     scheme = D.Scheme(*sch.arrays)
 
     compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally)
@@ -289,7 +294,24 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
         _raise_divergence(status, step, numerics, system, records[-1], e0, ke0)
     return Trajectory(state.pos, state.vel, records, log.contact_steps, step,
                       status == D.SEPARATED, frames, status == D.SLID_OFF,
-                      status == D.PUNCHED_THROUGH)
+                      status == D.PUNCHED_THROUGH, _peak_row(system, contact, log))
+
+
+def _peak_row(system, contact, log):
+    """The record of the state of maximum normal force (its geometry: the contact ends and
+    tilts, from the positions then), or None if the disk never touched."""
+    if not np.isfinite(log.peak[2]):
+        return None
+    pos = log.peak_pos
+    pairs = np.zeros((max(1, len(system.surf_d) * len(system.surf_w)), 2), dtype=np.int64)
+    ref = np.zeros((len(system.surf_d) + len(system.surf_w), 2))
+    npairs = build_pairs(pos, system.surf_d, system.surf_w, contact.law.rc, pairs, ref)
+    tally = new_tally()
+    tally[0]["fx"], tally[0]["fy"], tally[0]["pairs"] = log.peak[1], log.peak[2], npairs
+    row = np.zeros(1, dtype=RECORD)
+    measure(log.peak[0], pos, np.zeros_like(pos), system.mass, system.nd, system.surf_w, pairs,
+            npairs, contact.law.rc, tally, row[0])
+    return as_table(row)[0]
 
 
 def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool = False,
@@ -371,9 +393,8 @@ def _observe(system, numerics, traj, limit, wall_time):
             mu=float(abs(j_t) / abs(j_n)), spin_after=float(last[col["omega"]]),
             u_t_after=float(v_after[0] + last[col["omega"]] * radius))
     at_max = {}
-    if touched:
-        k = int(np.argmax(records[:, col["fy"]]))
-        row = records[k]
+    if touched and traj.peak is not None:
+        row = traj.peak
         sign = 1.0 if v_before[0] >= 0 else -1.0
         slope = row[col["slope"]]
         at_max = dict(

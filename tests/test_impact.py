@@ -40,8 +40,13 @@ def test_observables_are_consistent_with_the_histories(normal, tiny):
     m = build_system(tiny).disk_mass
     assert normal.J_n == pytest.approx(m * (h["vy"][-1] - h["vy"][0]), rel=1e-12)
     assert normal.cor == pytest.approx(-h["vy"][-1] / h["vy"][0], rel=1e-12)
-    k = np.argmax(h["fy"])
-    assert normal.normal_force_max == h["fy"][k]
+    # the maximum is found at every step, whatever the record clock: it is the maximum of
+    # the histories recorded at every step
+    assert h["fy"].max() <= normal.normal_force_max
+    every = run_impact(tiny, dataclasses.replace(FAST, record_dt=FAST.dt))
+    assert every.normal_force_max == every.history["fy"].max() == normal.normal_force_max
+    assert (every.x_a, every.x_c, every.tan_alpha_chord) == (normal.x_a, normal.x_c,
+                                                             normal.tan_alpha_chord)
     # the impulse is the time integral of the contact force on the disk
     assert np.trapezoid(h["fy"], h["t"]) == pytest.approx(normal.J_n, rel=2e-2)
     # energy budget: the parts add up to the total, which stays E0
