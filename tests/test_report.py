@@ -62,3 +62,18 @@ def test_the_page_has_no_broken_image_and_no_raw_json_or_errors_in_its_tables(re
     for anchor in re.findall(r'href="#([^"]+)"', page):
         assert f'id="{anchor}"' in page, anchor
     assert "partly" not in page
+
+
+def test_the_rigid_disk_is_paired_with_the_elastic_one_in_every_regime(report):
+    out, _ = report
+    rigid = json.loads((out / "report.json").read_text())["rigid"]
+    assert [p["regime"] for p in rigid] == ["calibrated", "v0/c_wall = 0.1",
+                                            "literal v0 = 0.1 c"]
+    for p in rigid:
+        assert len(p["psi1"]) == len(p["de"]) == len(p["internal"]) == len(p["n"])
+        assert p["overall"]["n"] == sum(p["n"]) > 0
+        assert p["speedup"] > 1.0
+    page = (out / "index.html").read_text()
+    assert 'id="rigid"' in page and "rigid.png" in page
+    wp = json.loads((out / "report.json").read_text())["work_precision"]["integrators"]
+    assert [k for k, v in wp.items() if v["default"]] == ["verlet"]

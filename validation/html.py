@@ -31,6 +31,9 @@ def unc(x, err, sig=2) -> str:
         return "–"
     if err is None or not math.isfinite(err) or err <= 0:
         return num(x)
+    if max(abs(x), err) < 1e-3:          # small: in powers of ten, (x ± err) × 10^k
+        k = int(math.floor(math.log10(max(abs(x), err))))
+        return f"({unc(x / 10**k, err / 10**k, sig)})×10<sup>{k}</sup>"
     decimals = max(0, sig - 1 - int(math.floor(math.log10(err))))
     return f"{x:.{decimals}f} ± {err:.{decimals}f}"
 

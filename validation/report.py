@@ -10,6 +10,7 @@ of the results, and every number in its text comes from them.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import logging
 import math
@@ -28,8 +29,8 @@ from latticeimpact.sweep import Store, run_tasks
 
 from . import claims as C
 from . import html as H
-from .cases import (calibrated, contact_law, elastic, hard_cases, normal_regime, seed_fig2,
-                    tilt, work_precision)
+from .cases import (calibrated, contact_law, elastic, hard_cases, normal_regime, rigid,
+                    seed_fig2, tilt, work_precision)
 from .cases.common import PAPER, angle_tasks
 from .profiles import profile as get_profile
 
@@ -298,11 +299,16 @@ def _numerics_section(r):
     return H.section(
         "numerics", "6. Speed against error, hard cases and the contact law",
         H.figure("work_precision.png", "Cost (wall time per impact) against the COR error "
+                 "(star: the default scheme at its default Δt) "
                  f"|e − e_ref| at v0 = {wp['speed']:g} c, against PEFRL at "
                  f"{wp['reference_fraction']:g} of its limit; and the seed's speed, mean e(0) "
                  f"± se over {ch['samples']} lattices at each default Δt."),
         H.table(rows, [
-            H.col("integrator", "integrator", "splitting scheme"),
+            H.Col("integrator", "splitting scheme; the default is the cheapest per simulated "
+                  "time among those within the COR tolerance at their default Δt",
+                  lambda q: q["integrator"] + (" (default)" if q["default"] else "")),
+            H.col("cost", "cost_per_time", "force evaluations per unit of ω_max t at the "
+                  "default Δt", 3),
             H.col("largest fraction", "largest_fraction_within_tolerance", "largest tested "
                   f"fraction of the stability limit with |e − e_ref| < {wp['cor_tolerance']:g}"),
             H.col("default", "default_fraction", "the default Δt's fraction of the limit"),
@@ -321,10 +327,49 @@ def _numerics_section(r):
             caption="How e(0) depends on the contact law"))
 
 
+def _rigid_section(r):
+    ps = r["rigid"]
+    rows = [{"regime": p.regime, "v": p.v0_over_c_wall, "psi1": q, "de": de, "de_se": se,
+             "dmu": dm, "dmu_se": dms, "internal": u, "n": n}
+            for p in ps for q, de, se, dm, dms, u, n in
+            zip(p.psi1, p.de, p.de_se, p.dmu, p.dmu_se, p.internal, p.n)]
+    lines = []
+    for p in ps:
+        o = p.overall
+        if o["de"] is None:
+            lines.append(f"<li><b>{p.regime}</b>: no impact valid with both disks.</li>")
+            continue
+        use = "may be used" if o["within"] else "may not be used"
+        lines.append(
+            f"<li><b>{p.regime}</b> (v0/c_wall = {H.num(p.v0_over_c_wall, 3)}): over "
+            f"{o['n']} paired impacts e<sub>rigid</sub> − e<sub>elastic</sub> = "
+            f"{H.unc(o['de'], o['de_se'])} (largest |Δe| {H.num(o['max_abs_de'], 2)}); the "
+            f"bound is {H.num(o['bound'], 2)} (the larger of 2 se and {rigid.TOLERANCE:g}), so "
+            f"the rigid disk <b>{use}</b> here. The elastic disk keeps at most "
+            f"{H.num(max(p.internal), 2)} of the initial energy inside it. The rigid disk "
+            f"ran {H.num(p.speedup, 2)}× faster (summed wall times).</li>")
+    return H.section(
+        "rigid", "7. The rigid disk: where the disk needs no elasticity",
+        "<p>The rigid disk keeps each lattice's particles and surface and the scene's contact "
+        "law, and drops the disk's springs: it moves as one body (docs/conventions.md). Each "
+        "impact below ran with both disks on the same lattice.</p>",
+        f"<ul>{''.join(lines)}</ul>",
+        H.figure("rigid.png", "Left: e(rigid) − e(elastic) per angle, paired by lattice, ± se; "
+                 f"dotted: ±{rigid.TOLERANCE:g}. Right: the energy the elastic disk keeps as "
+                 "vibration after the impact, the criterion: the rigid disk has none."),
+        H.table(rows, [
+            H.col("regime", "regime", "impact speed"), H.col("Ψ1", "psi1", "tan γ"),
+            H.col_unc("Δe", "de", "de_se", "e(rigid) − e(elastic), paired, mean ± se"),
+            H.col_unc("Δμ", "dmu", "dmu_se", "μ(rigid) − μ(elastic), paired, mean ± se"),
+            H.col("internal energy", "internal", "the elastic disk's internal energy after "
+                  "the impact, over the initial energy (mean)", 2),
+            H.col("n", "n", "impacts valid with both disks")]))
+
+
 def _setup_section(r):
     s = r["setup"]
     return H.section(
-        "setup", "7. Set-up, versions and compute time",
+        "setup", "8. Set-up, versions and compute time",
         H.table([{"k": k, "v": v} for k, v in s["dimensionless_groups"].items()],
                 [H.col("dimensionless group", "k", ""), H.col("value", "v", "", 4)],
                 caption="At the calibrated speed"),
@@ -336,7 +381,7 @@ def _setup_section(r):
 
 
 SECTIONS = (_calibrated_section, _normal_section, _elastic_section, _tilt_section,
-            _literal_section, _numerics_section, _setup_section)
+            _literal_section, _numerics_section, _rigid_section, _setup_section)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -345,12 +390,15 @@ SECTIONS = (_calibrated_section, _normal_section, _elastic_section, _tilt_sectio
 def _tasks(prof):
     oblique, control = calibrated.tasks(prof)
     hard, contact_scan = hard_cases.scenarios(prof.hard_preset), contact_law.tasks(prof)
-    return {"calibrated": oblique + control,
-            "literal": [t for v in prof.speeds for t in angle_tasks(prof, v)],
+    literal = [t for v in prof.speeds for t in angle_tasks(prof, v)]
+    paired = rigid.elastic_tasks(prof, oblique, literal)
+    return {"calibrated": oblique + control, "literal": literal,
+            "rigid disk": [t for ts in paired.values() for t in ts] + [
+                rigid.rigid_twin(t) for ts in paired.values() for t in ts],
             "normal_regime": normal_regime.tasks(prof) + normal_regime.stiffness_tasks(prof),
             "work_precision": work_precision.tasks(prof),
             "hard_cases": [t for _, t in hard], "contact_law": [t for _, t in contact_scan]
-            }, (oblique, control, hard, contact_scan)
+            }, (oblique, control, hard, contact_scan, paired)
 
 
 def build(profile_name="quick", out_dir="report", workers=None, progress=True):
@@ -360,7 +408,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     out.mkdir(parents=True, exist_ok=True)
     store = Store(out / "store")
     stage = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else log.info
-    sections, (oblique, control, hard, contact_scan) = _tasks(prof)
+    sections, (oblique, control, hard, contact_scan, paired) = _tasks(prof)
     everything = [t for ts in sections.values() for t in ts]
     stage(f"report ({prof.name}): {len(everything)} impacts (reused from {store.directory} "
           "where already run; the numba kernels compile on the first run only)")
@@ -396,6 +444,8 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     normal_regime.figure(regime, out / "normal_regime.png", regime["stiffness"],
                          calibration=(cal.v0_over_c_wall, cal.ci))
     work_precision.figure(wp, out / "work_precision.png")
+    pairings = rigid.analyse(paired, rows)
+    rigid.figure(pairings, out / "rigid.png")
 
     first = next(r for r in rows(oblique) if r.get("status") == "ok")
     results = {
@@ -412,10 +462,12 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
         "literal": literal, "normal_regime": regime, "work_precision": wp,
         "hard_cases": hard_cases.analyse([(n, by_key[t.key]) for n, t in hard]),
         "contact_law": contact_law.analyse([(n, by_key[t.key]) for n, t in contact_scan]),
+        "rigid": pairings,
     }
     results["claims"] = C.judge(results)
     results["wall_time_s"] = time.perf_counter() - t0
-    rep = dict(results, calibrated=cal.to_dict())
+    rep = dict(results, calibrated=cal.to_dict(),
+               rigid=[dataclasses.asdict(p) for p in pairings])
     (out / "report.json").write_text(json.dumps(rep, indent=1, default=_json) + "\n")
     (out / "index.html").write_text(H.page(
         "latticeimpact validation report", _header(results), _summary(results),

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from latticeimpact import build_system, dt_limit, preset
-from latticeimpact.integrators import SCHEMES
+from latticeimpact.integrators import DEFAULT_INTEGRATOR, SCHEMES, cost_per_time
 from latticeimpact.sweep import Task
 
 from .common import PAPER, style
@@ -138,6 +138,9 @@ def analyse(profile, rows):
         largest = max(within) if within else None
         default = SCHEMES[name].dt_fraction
         out["integrators"][name] = {
+            "default": name == DEFAULT_INTEGRATOR,
+            "force_evaluations_per_step": SCHEMES[name].force_evaluations,
+            "cost_per_time": cost_per_time(SCHEMES[name]),
             "points": pts, "energy_order": order, "largest_fraction_within_tolerance": largest,
             "default_fraction": default,
             "default_within_tolerance": largest is not None and default <= largest,
@@ -164,6 +167,12 @@ def figure(res, path):
                            color=colours[name], label=f"{name}, {a:.3g}°")
             axes[1].loglog(t, [max(p["energy_error"], 1e-16) for p in ok], ls, ms=4,
                            color=colours[name], label=lab)
+        at = [p for p in d["points"] if p["status"] == "ok" and p["fraction"] == d[
+            "default_fraction"] and p.get("cor_error") is not None]
+        if d["default"] and at:
+            axes[0].loglog([p["wall_time_s"] for p in at],
+                           [max(p["cor_error"], 1e-16) for p in at], "*", ms=16, mfc="none",
+                           color="k", label=f"the default: {name} at {d['default_fraction']:g}")
     axes[0].axhline(res["cor_tolerance"], color="gray", ls=":", label="COR tolerance")
     axes[0].set_ylabel("|e - e_ref|")
     axes[1].set_ylabel(r"max$|E - E_0|$ / KE$_0$")
