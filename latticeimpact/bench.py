@@ -141,6 +141,61 @@ def impact_costs(preset_name, v0_over_c_wall=None, regime=None, seed=0, repeats=
     return out
 
 
+def against_lammps(preset_name="kuninaka2004", v0_over_c_wall=0.1, seed=0, repeats=3,
+                   reference_fraction=0.03) -> dict:
+    """One impact here (the default) and in LAMMPS (velocity Verlet at its largest stable dt,
+    found by a scan in steps of 1 % from this project's limit, with the table pair style and
+    a lean stop check: everything, contact pairs included, on the record clock): the
+    integration loop (LAMMPS: the "Loop time" of its run) and the whole impact (LAMMPS:
+    reading the export, set-up and run; here: lattices, assembly, frequency estimate and
+    loop), fastest of ``repeats``, and each code's
+    COR error against this project's PEFRL at ``reference_fraction`` of its limit."""
+    import re
+    import tempfile
+    from pathlib import Path
+
+    from validation.lammps import lammps_module, run_lammps
+
+    from .lammps import export
+
+    if lammps_module() is None:
+        raise ValueError("LAMMPS's Python module is not importable: pip install -e '.[lammps]'")
+    scene = preset(preset_name, seed=seed, speed=speed_for(preset_name, v0_over_c_wall))
+    system = build_system(scene)
+    ref = run_impact(scene, Numerics(integrator="pefrl", dt=reference_fraction
+                                     * dt_limit(system, "pefrl"))).cor
+    limit = dt_limit(system, "verlet")
+    with tempfile.TemporaryDirectory() as tmp:
+        stable, scan = None, []
+        for k in range(40):
+            dt = limit * (1.0 + 0.01 * k)
+            d = Path(tmp) / f"scan{k}"
+            export(scene, Numerics(integrator="verlet", dt=dt, allow_unstable=True), d,
+                   lean=True)
+            status = run_lammps(d)["status"]
+            scan.append({"dt": dt, "status": status})
+            if status != "separated":
+                break
+            stable = (dt, d)
+        if stable is None:
+            raise ValueError("LAMMPS diverged at this project's own Verlet limit")
+        best = {"loop_s": math.inf, "total_s": math.inf}
+        for _ in range(repeats):
+            r = run_lammps(stable[1])
+            loop = float(re.findall(r"Loop time of (\S+) on", (stable[1] / "log.lammps")
+                                    .read_text())[-1])
+            best = {"loop_s": min(best["loop_s"], loop), "total_s": min(best["total_s"],
+                                                                          r["time_s"])}
+    lmp = dict(best, dt=stable[0], steps=r["steps"], cor=r["cor"],
+               cor_error=abs(r["cor"] - ref), scan=scan, integrator="verlet (fix nve)")
+    ours = impact_costs(preset_name, v0_over_c_wall, seed=seed, repeats=repeats,
+                        reference_fraction=reference_fraction)["default"]
+    return {"preset": preset_name, "v0_over_c_wall": v0_over_c_wall, "seed": seed,
+            "lammps": lmp, "latticeimpact": ours,
+            "loop_ratio": lmp["loop_s"] / ours["loop_s"],
+            "total_ratio": lmp["total_s"] / ours["total_s"]}
+
+
 def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=True,
               progress=False) -> dict:
     """Medians over ``repeats`` of every timing; see the module docstring."""
@@ -228,7 +283,28 @@ def summary(r) -> str:
     return "\n".join(lines)
 
 
+def against_summary(r) -> str:
+    a, b = r["lammps"], r["latticeimpact"]
+    lines = [f"against LAMMPS  {r['preset']}, v0/c_wall = {r['v0_over_c_wall']:g}, seed "
+             f"{r['seed']}: loop / whole impact (fastest of repeats); |de| against PEFRL at "
+             "0.03 of its limit"]
+    for name, d in (("LAMMPS", a), ("latticeimpact", b)):
+        lines.append(f"  {name:14s} {d['integrator']:16s} dt={d['dt']:<9.5g} {d['steps']:6d} "
+                     f"steps  {d['loop_s']:6.3f} s / {d['total_s']:6.3f} s  "
+                     f"|de| = {d['cor_error']:.1e}")
+    lines.append(f"  LAMMPS / latticeimpact: loop x{r['loop_ratio']:.2f}, whole x"
+                 f"{r['total_ratio']:.2f}; LAMMPS's largest stable dt from a scan of "
+                 f"{len(a['scan'])} runs")
+    return "\n".join(lines)
+
+
 def main(args) -> int:
+    if getattr(args, "against", None):
+        if args.against != "lammps":
+            raise ValueError(f"--against must be lammps, got {args.against!r}")
+        r = against_lammps(args.preset, repeats=args.repeats)
+        print(json.dumps(r) if args.json else against_summary(r))
+        return 0
     r = run_bench(args.preset, args.repeats, impact=not args.no_impact,
                   compile_times=not args.no_compile)
     if args.json:

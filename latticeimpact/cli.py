@@ -152,6 +152,28 @@ def _sweep(args) -> int:
     return sweep_main(args)
 
 
+def _export(args) -> int:
+    from .lammps import export
+    from .sweep import check_writable
+
+    if args.format != "lammps":
+        raise ValueError(f"format must be lammps, got {args.format!r}")
+    check_writable(args.out, "out")
+    changes = {k: v for k, v in dict(angle_deg=_angle(args),
+                                     temperature=args.temperature).items() if v is not None}
+    scene = preset(args.preset, seed=args.seed, **scene_changes(args), **changes)
+    info = export(scene, Numerics(integrator=args.integrator, dt=args.dt), args.out)
+    if args.json:
+        sys.stdout.write(json.dumps(info) + "\n")
+    else:
+        print(f"export  {', '.join(info['files'])} in {info['directory']}: {info['atoms']} "
+              f"atoms, {info['bonds']} bonds, velocity Verlet at dt = {info['dt']:.6g} R/c, "
+              f"stop rule every {info['check_every']} steps")
+        print(f"        run: cd {info['directory']} && lmp -in in.impact   (or python -m "
+              "validation.lammps to compare)")
+    return 0
+
+
 def _calibrate(args) -> int:
     from .calibrate import main as calibrate_main
 
@@ -226,6 +248,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="repeats of each timing; medians are printed (default 7)")
     c.add_argument("--no-impact", action="store_true", help="skip the whole-impact timing")
     c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
+    c.add_argument("--against", metavar="CODE",
+                   help="lammps: time one impact here and in LAMMPS (needs the lammps extra)")
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=_bench)
     w = sub.add_parser("sweep", help="many impacts over angles and samples, resumable")
@@ -246,6 +270,18 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
                    help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
     w.set_defaults(func=_sweep)
+    x = sub.add_parser("export", help="write a scene as a LAMMPS data file and input script "
+                                      "that run the impact as here")
+    _scene_options(x)
+    x.add_argument("--format", default="lammps", help="lammps (the only one)")
+    x.add_argument("--out", required=True, metavar="DIR", help="directory to write into")
+    x.add_argument("--seed", type=int, default=0, metavar="N", help="lattice seed (default 0)")
+    x.add_argument("--temperature", type=float, metavar="T", help="initial temperature")
+    x.add_argument("--dt", type=float, metavar="DT", help="time step (default: Verlet's)")
+    x.add_argument("--integrator", default="verlet", metavar="NAME",
+                   help="verlet (LAMMPS's fix nve; the only one it runs)")
+    x.add_argument("--json", action="store_true", help="print exactly one JSON object")
+    x.set_defaults(func=_export)
     k = sub.add_parser("calibrate", help="find the speed at which the mean normal-impact COR "
                                          "equals a target (the paper's 0.95)")
     k.add_argument("--preset", default="kuninaka2004", metavar="NAME")

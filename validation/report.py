@@ -339,15 +339,16 @@ def _rigid_section(r):
         if o["de"] is None:
             lines.append(f"<li><b>{p.regime}</b>: no impact valid with both disks.</li>")
             continue
-        use = "may be used" if o["within"] else "may not be used"
+        use = {"untestable": "cannot be judged (too few pairs)"}.get(o["verdict"], o["verdict"])
         lines.append(
             f"<li><b>{p.regime}</b> (v0/c_wall = {H.num(p.v0_over_c_wall, 3)}): over "
             f"{o['n']} paired impacts e<sub>rigid</sub> − e<sub>elastic</sub> = "
             f"{H.unc(o['de'], o['de_se'])} (largest |Δe| {H.num(o['max_abs_de'], 2)}); the "
-            f"bound is {H.num(o['bound'], 2)} (the larger of 2 se and {rigid.TOLERANCE:g}), so "
-            f"the rigid disk <b>{use}</b> here. The elastic disk keeps at most "
-            f"{H.num(max(p.internal), 2)} of the initial energy inside it. The rigid disk "
-            f"ran {H.num(p.speedup, 2)}× faster (summed wall times).</li>")
+            f"bound is {H.num(o['bound'], 2)} (the larger of 2 se and {rigid.TOLERANCE:g}), "
+            f"and the elastic disk keeps at most {H.num(o['internal_max'], 2)} of the initial "
+            f"energy inside it (criterion ≤ {rigid.INTERNAL_MAX:g}): the rigid disk "
+            f"<b>{use}</b> here. It ran {H.num(p.speedup, 2)}× faster (summed wall "
+            "times).</li>")
     return H.section(
         "rigid", "7. The rigid disk: where the disk needs no elasticity",
         "<p>The rigid disk keeps each lattice's particles and surface and the scene's contact "

@@ -5,7 +5,10 @@ only its springs are gone.  Each elastic impact of the report is run again with 
 on the same lattices: at the calibrated speed (every oblique impact of section 1), at
 v0/c_wall = 0.1 and at the literal v0 = 0.1 c (v0/c_wall ~ 1, the literal section's impacts).
 The criterion for the rigid disk is the energy the elastic disk keeps inside it after the
-impact (its vibrations): the rigid disk cannot store any.
+impact (its vibrations): the rigid disk cannot store any.  The verdict: the rigid disk may be
+used in a regime where, over at least ``MIN_PAIRS`` paired impacts, the mean e difference is
+within the larger of 2 se and ``TOLERANCE`` and the elastic disk keeps at most
+``INTERNAL_MAX`` of the initial energy inside it at every angle.
 """
 
 from __future__ import annotations
@@ -25,6 +28,11 @@ RIGID = (("disk_model", "rigid"),)
 TOLERANCE = 0.002
 """|e_rigid - e_elastic| below which the rigid disk is as good as the elastic one for the
 report's purposes, whatever the standard error (issue: the larger of 2 se and this)."""
+INTERNAL_MAX = 1e-3
+"""The elastic disk's internal energy after the impact, over the initial energy, below which
+the disk's elasticity can matter for e at most at ~ this level (the rigid disk stores none)."""
+MIN_PAIRS = 10
+"""Fewer paired impacts than this: no verdict on the rigid disk ("untestable")."""
 PSIS_0_1 = (0.0, 2.0, 5.0)
 
 
@@ -86,8 +94,12 @@ def analyse_regime(regime, elastic_rows, rigid_rows) -> Pairing:
         cols["n"].append(len(pairs))
     m, _, se, _ = stats.mean_se(all_de)
     bound = max(2.0 * (se or 0.0), TOLERANCE)
-    overall = {"de": m, "de_se": se, "n": len(all_de), "bound": bound,
-               "within": m is not None and abs(m) <= bound,
+    internal = max(cols["internal"], default=None)
+    within = m is not None and abs(m) <= bound
+    verdict = ("untestable" if len(all_de) < MIN_PAIRS else
+               "may be used" if within and internal <= INTERNAL_MAX else "may not be used")
+    overall = {"de": m, "de_se": se, "n": len(all_de), "bound": bound, "within": within,
+               "internal_max": internal, "verdict": verdict,
                "max_abs_de": float(np.max(np.abs(all_de))) if all_de else None}
     t_el = sum(e.get("wall_time_s") or 0.0 for e in elastic_rows)
     t_rg = sum(r.get("wall_time_s") or 0.0 for r in rigid_rows)

@@ -1,0 +1,67 @@
+"""The LAMMPS export (no LAMMPS needed) and, where LAMMPS is importable, the cross-check."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from latticeimpact import Numerics, build_system, preset
+from latticeimpact.lammps import TABLE_POINTS, atom_types, export
+from latticeimpact.scene import speed_for
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "latticeimpact", *args], capture_output=True,
+                          text=True)
+
+
+def test_the_export_holds_the_scene_exactly(tmp_path):
+    scene = preset("tiny", speed=speed_for("tiny", 0.1), angle_deg=30.0)
+    info = export(scene, Numerics(integrator="verlet"), tmp_path)
+    system = build_system(scene)
+    data = (tmp_path / "data.impact").read_text()
+    assert f"{system.n} atoms" in data and f"{len(system.bi)} bonds" in data
+    atoms = data.split("Atoms # bond")[1].split("Velocities")[0].split()
+    atoms = np.array(atoms, dtype=float).reshape(-1, 6)
+    np.testing.assert_array_equal(atoms[:, 3:5], system.pos0)       # repr round-trips
+    np.testing.assert_array_equal(atoms[:, 2].astype(int), atom_types(system))
+    coeffs = data.split("Bond Coeffs # class2")[1].split("Atoms")[0].split()
+    coeffs = np.array(coeffs, dtype=float).reshape(-1, 5)
+    np.testing.assert_array_equal(coeffs[:, 1], system.rest)
+    np.testing.assert_array_equal(coeffs[:, 2], system.ka / 2)
+    np.testing.assert_array_equal(coeffs[:, 4], system.kb / 4)
+    script = (tmp_path / "in.impact").read_text()
+    assert f"timestep {info['dt']!r}" in script and "fix step mobile nve" in script
+    table = (tmp_path / "contact.table").read_text().splitlines()
+    assert sum(1 for line in table if line[:1].isdigit()) == TABLE_POINTS
+
+
+def test_only_the_elastic_disk_and_verlet_are_exported(tmp_path):
+    for extra in (["--disk", "rigid"], ["--integrator", "pefrl"]):
+        p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "x"), *extra)
+        assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "y"), "--json")
+    assert p.returncode == 0
+    assert set(json.loads(p.stdout)["files"]) == {"data.impact", "contact.table", "in.impact"}
+
+
+def _lammps():
+    from validation.lammps import lammps_module
+    return lammps_module()
+
+
+@pytest.mark.skipif(_lammps() is None, reason="LAMMPS's Python module is not installed "
+                                               "(pip install -e '.[lammps]')")
+@pytest.mark.parametrize("psi1", [0.0, 2.0])
+def test_lammps_runs_the_export_to_the_same_impact(psi1):
+    import math
+
+    from validation.lammps import TOLERANCE, compare
+    r = compare(preset("tiny", speed=speed_for("tiny", 0.1),
+                       angle_deg=math.degrees(math.atan(psi1))))
+    assert r["deterministic"] and r["agree"], r
+    assert r["lammps"]["steps"] == r["latticeimpact"]["steps"]
+    assert r["difference"]["cor"] < TOLERANCE
+    assert r["difference"]["contact_duration"] < 1e-9
