@@ -9,8 +9,8 @@ measured within one run are the robust figures.
 ``impacts`` times one whole impact (:func:`impact_costs`) at the calibrated regime and at
 v0/c_wall = 0.1, three ways: the default (elastic disk, :data:`DEFAULT_INTEGRATOR` at its
 default dt), the rigid disk at its default, and PEFRL at the old default (0.9 of its limit at
-the old estimate ``omega^2 = omega_springs^2 + 2 k_c / m_min``), each with its COR error
-against a fine reference of the same model.
+the old estimate ``omega^2 = omega_springs^2 + 2 k_c / m_min``, records every 0.05 R/c), each
+with its COR error against a fine reference of the same model.
 """
 
 from __future__ import annotations
@@ -108,8 +108,8 @@ def impact_costs(preset_name, v0_over_c_wall=None, regime=None, seed=0, repeats=
     speed = speed_for(preset_name, v0_over_c_wall, regime)
     elastic = preset(preset_name, seed=seed, speed=speed)
     rigid = elastic.replaced(disk_model="rigid")
-    runs = {"pefrl_old_default": (elastic, Numerics(
-                integrator="pefrl", dt=_old_default_dt(build_system(elastic)))),
+    runs = {"pefrl_old_default": (elastic, Numerics(       # with the old record clock too
+                integrator="pefrl", dt=_old_default_dt(build_system(elastic)), record_dt=0.05)),
             "default": (elastic, Numerics()), "rigid": (rigid, Numerics())}
     refs = {}
     for name, scene in (("elastic", elastic), ("rigid", rigid)):

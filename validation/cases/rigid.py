@@ -5,10 +5,10 @@ only its springs are gone.  Each elastic impact of the report is run again with 
 on the same lattices: at the calibrated speed (every oblique impact of section 1), at
 v0/c_wall = 0.1 and at the literal v0 = 0.1 c (v0/c_wall ~ 1, the literal section's impacts).
 The criterion for the rigid disk is the energy the elastic disk keeps inside it after the
-impact (its vibrations): the rigid disk cannot store any.  The verdict: the rigid disk may be
-used in a regime where, over at least ``MIN_PAIRS`` paired impacts, the mean e difference is
-within the larger of 2 se and ``TOLERANCE`` and the elastic disk keeps at most
-``INTERNAL_MAX`` of the initial energy inside it at every angle.
+impact (its vibrations): the rigid disk cannot store any.  The verdict: the rigid disk may not
+be used where the elastic disk keeps more than ``INTERNAL_MAX`` of the initial energy inside it
+at some angle; elsewhere it may be used if, over at least ``MIN_PAIRS`` paired impacts, the
+mean e difference is within the larger of 2 se and ``TOLERANCE``.
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ def elastic_tasks(profile, calibrated_oblique, literal):
     v01 = speed_for(profile.preset, 0.1)
     angles = [a for a, p in zip(profile.angles, profile.psis) if p in PSIS_0_1]
     return {"calibrated": list(calibrated_oblique),
-            "v0/c_wall = 0.1": angle_tasks(profile, v01, angles, max(profile.samples, 2)),
+            "v0/c_wall = 0.1": angle_tasks(profile, v01, angles, max(profile.samples, 4)),
             "literal v0 = 0.1 c": list(literal)}
 
 
@@ -96,8 +96,12 @@ def analyse_regime(regime, elastic_rows, rigid_rows) -> Pairing:
     bound = max(2.0 * (se or 0.0), TOLERANCE)
     internal = max(cols["internal"], default=None)
     within = m is not None and abs(m) <= bound
-    verdict = ("untestable" if len(all_de) < MIN_PAIRS else
-               "may be used" if within and internal <= INTERNAL_MAX else "may not be used")
+    # the elastic disk storing energy rules the rigid one out on its own; otherwise the
+    # paired difference decides, given enough pairs
+    verdict = ("untestable" if internal is None else
+               "may not be used" if internal > INTERNAL_MAX else
+               "untestable" if len(all_de) < MIN_PAIRS else
+               "may be used" if within else "may not be used")
     overall = {"de": m, "de_se": se, "n": len(all_de), "bound": bound, "within": within,
                "internal_max": internal, "verdict": verdict,
                "max_abs_de": float(np.max(np.abs(all_de))) if all_de else None}
