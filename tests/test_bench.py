@@ -1,0 +1,20 @@
+"""The bench command runs (its numbers are measurements, not asserted), on the tiny preset."""
+
+from latticeimpact.bench import impact_costs, run_bench, summary
+
+
+def test_bench_measures_the_kernels_and_the_steps():
+    r = run_bench("tiny", repeats=1, impact=False, compile_times=False)
+    assert r["force_eval_us"] > 0 and set(r["step_us"]) == set(r["force_evaluations_per_step"])
+    assert "force" in summary(r)
+
+
+def test_bench_times_one_impact_three_ways_with_their_cor_errors():
+    r = impact_costs("tiny", v0_over_c_wall=0.1, repeats=1)
+    for name in ("default", "rigid", "pefrl_old_default"):
+        d = r[name]
+        assert {"loop_s", "total_s", "steps", "dt", "integrator", "cor_error"} <= set(d)
+        assert d["loop_s"] > 0 and d["total_s"] >= d["loop_s"] * 0.5
+    assert r["default"]["integrator"] == "verlet" and r["rigid"]["disk"] == "rigid"
+    assert r["default"]["cor_error"] < 1e-4 and r["pefrl_old_default"]["cor_error"] < 1e-4
+    assert abs(r["rigid"]["cor_minus_elastic"]) < 0.01
