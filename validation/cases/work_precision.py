@@ -176,7 +176,9 @@ def figure(res, path):
     axes[0].axhline(res["cor_tolerance"], color="gray", ls=":", label="COR tolerance")
     axes[0].set_ylabel("|e - e_ref|")
     axes[1].set_ylabel(r"max$|E - E_0|$ / KE$_0$")
+    from matplotlib.ticker import NullFormatter
     for ax in axes[:2]:
+        ax.xaxis.set_minor_formatter(NullFormatter())      # no crowded minor labels
         ax.set_xlabel("wall time per impact (s)")
         ax.legend(fontsize=7)
     axes[0].set_title(f"v0 = {res['speed']:g} c (v0/c_wall = {res['v0_over_c_wall']:.2g}): "
