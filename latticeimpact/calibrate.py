@@ -58,6 +58,7 @@ class Calibration:
     ci: tuple
     slope_per_log_speed: float
     points: tuple
+    disk: str = "elastic"
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -65,16 +66,18 @@ class Calibration:
         return d
 
 
-def normal_tasks(preset_name, speed, samples, seed):
-    """``samples`` normal impacts at ``speed`` (c), on the lattices of sweep seed ``seed``."""
+def normal_tasks(preset_name, speed, samples, seed, disk="elastic"):
+    """``samples`` normal impacts at ``speed`` (c), on the lattices of sweep seed ``seed``,
+    with the ``disk`` model."""
+    changes = () if disk == "elastic" else (("disk_model", disk),)
     return [Task(preset=preset_name, seed=sample_seed(seed, 0.0, s), angle_deg=0.0,
-                 speed=speed, sample=s) for s in range(samples)]
+                 speed=speed, sample=s, changes=changes) for s in range(samples)]
 
 
 def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int = 2004,
               store: Store | None = None, workers: int | None = None, progress: bool = False,
               start: float = 0.1, factor: float = 3.0, rtol: float = 0.02,
-              max_points: int = 12) -> Calibration:
+              max_points: int = 12, disk: str = "elastic") -> Calibration:
     """Find the v0/c_wall at which the mean e(0) over ``samples`` lattices is ``target_cor``.
 
     Raises ``ValueError`` for a target outside (0, 1) (a normal impact cannot return more
@@ -88,12 +91,12 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
                          f"got {samples!r}")
     if not (SPEED_RANGE[0] <= start <= SPEED_RANGE[1]):
         raise ValueError(f"start must be a v0/c_wall in {SPEED_RANGE}, got {start}")
-    scene = preset(preset_name)
+    scene = preset(preset_name).replaced(disk_model=disk)          # checks the model
     c_wall = scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
     points = []
 
     def measure(x):
-        tasks = normal_tasks(preset_name, x * c_wall, samples, seed)
+        tasks = normal_tasks(preset_name, x * c_wall, samples, seed, disk)
         rows = run_tasks(tasks, store, workers=workers, progress=progress,
                          desc=f"e(0) at v0/c_wall = {x:.4g}")
         (agg,) = aggregate(rows, ("cor",))
@@ -145,7 +148,7 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
         preset=preset_name, target_cor=float(target_cor), samples=samples, seed=seed,
         v0_over_c_wall=x_star, v0_over_c_disk=x_star * c_wall,
         ci=(math.exp(u_star - half), math.exp(u_star + half)), slope_per_log_speed=slope,
-        points=tuple(points))
+        points=tuple(points), disk=disk)
 
 
 def main(args) -> int:
@@ -157,13 +160,13 @@ def main(args) -> int:
     store = Store(args.out)
     cal = calibrate(args.preset, args.target_cor, samples=args.samples, seed=args.seed,
                     store=store, workers=args.workers, progress=sys.stderr.isatty(),
-                    start=args.start)
+                    start=args.start, disk=args.disk)
     out = cal.to_dict()
     (store.directory / "calibration.json").write_text(json.dumps(out, indent=1) + "\n")
     if args.json:
         sys.stdout.write(json.dumps(out) + "\n")
         return 0
-    print(f"calibrate  {cal.preset}: mean e(0) over {cal.samples} lattices = "
+    print(f"calibrate  {cal.preset} ({cal.disk} disk): mean e(0) over {cal.samples} lattices = "
           f"{cal.target_cor} (a calibration of the impact speed, nothing else)")
     print(f"  v0/c_wall = {cal.v0_over_c_wall:.4g}  (95 % interval {cal.ci[0]:.4g} to "
           f"{cal.ci[1]:.4g}),  v0/c_disk = {cal.v0_over_c_disk:.4g}")

@@ -296,6 +296,8 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("--out", default="calibration", metavar="DIR",
                    help="result store, resumable (default ./calibration)")
     k.add_argument("--workers", type=int, metavar="N", help="local processes (default: all cores)")
+    k.add_argument("--disk", choices=DISK_MODELS, default="elastic",
+                   help="the disk model to calibrate (default elastic)")
     k.add_argument("--json", action="store_true", help="print exactly one JSON object")
     k.set_defaults(func=_calibrate)
     return parser

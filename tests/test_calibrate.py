@@ -54,3 +54,14 @@ def test_the_stored_calibrated_regime_lies_inside_a_fresh_small_calibration(tmp_
     assert fresh.ci[0] <= stored.v0_over_c_wall <= fresh.ci[1]
     assert stored.ci[0] < stored.v0_over_c_wall < stored.ci[1]
     assert math.isclose(fresh.target_cor, 0.95)
+
+
+def test_the_rigid_disk_calibrates_on_its_own_impacts(tmp_path):
+    from latticeimpact.sweep import Store
+    store = Store(tmp_path)
+    cal = calibrate("tiny", 0.9, samples=3, store=store, disk="rigid")
+    assert cal.disk == "rigid" and cal.ci[0] < cal.v0_over_c_wall < cal.ci[1]
+    rows = list(store.load().values())
+    assert rows and all(r["disk_model"] == "rigid" for r in rows)
+    with pytest.raises(ValueError, match="disk model"):
+        calibrate("tiny", 0.9, samples=3, disk="soft")
