@@ -108,8 +108,8 @@ def impact_costs(preset_name, v0_over_c_wall=None, regime=None, seed=0, repeats=
     speed = speed_for(preset_name, v0_over_c_wall, regime)
     elastic = preset(preset_name, seed=seed, speed=speed)
     rigid = elastic.replaced(disk_model="rigid")
-    runs = {"pefrl_old_default": (elastic, Numerics(       # with the old record clock too
-                integrator="pefrl", dt=_old_default_dt(build_system(elastic)), record_dt=0.05)),
+    runs = {"pefrl_old_default": (elastic, Numerics(       # its record clock is the old one
+                integrator="pefrl", dt=_old_default_dt(build_system(elastic)))),
             "default": (elastic, Numerics()), "rigid": (rigid, Numerics())}
     refs = {}
     for name, scene in (("elastic", elastic), ("rigid", rigid)):

@@ -86,6 +86,15 @@ def scene_changes(args) -> dict:
     return changes
 
 
+def scene_from_args(args):
+    """The scene of the ``impact``-like commands: the preset at ``--seed`` with the scene
+    options, the angle and (where the command has it) the temperature."""
+    changes = {k: v for k, v in dict(angle_deg=_angle(args),
+                                     temperature=getattr(args, "temperature", None)).items()
+               if v is not None}
+    return preset(args.preset, seed=args.seed, **scene_changes(args), **changes)
+
+
 def _angle(args):
     if args.psi1 is None:
         return args.angle
@@ -95,9 +104,7 @@ def _angle(args):
 
 
 def _impact(args) -> int:
-    changes = {k: v for k, v in dict(angle_deg=_angle(args),
-                                     temperature=args.temperature).items() if v is not None}
-    scene = preset(args.preset, seed=args.seed, **scene_changes(args), **changes)
+    scene = scene_from_args(args)
     if args.save:
         from .sweep import check_writable
         check_writable(args.save, "save")
@@ -159,9 +166,7 @@ def _export(args) -> int:
     if args.format != "lammps":
         raise ValueError(f"format must be lammps, got {args.format!r}")
     check_writable(args.out, "out")
-    changes = {k: v for k, v in dict(angle_deg=_angle(args),
-                                     temperature=args.temperature).items() if v is not None}
-    scene = preset(args.preset, seed=args.seed, **scene_changes(args), **changes)
+    scene = scene_from_args(args)
     info = export(scene, Numerics(integrator=args.integrator, dt=args.dt), args.out)
     if args.json:
         sys.stdout.write(json.dumps(info) + "\n")

@@ -62,6 +62,12 @@ class Scheme:
                     moved = False
         return count
 
+    @property
+    def ends_in_kick(self) -> bool:
+        """Whether the step's last force evaluation is at its final positions (no drift after
+        the last kick), so that the step's end state has its forces for free."""
+        return self.drift[-1] == 0.0 and self.kick[-1] != 0.0
+
     def transfer_matrix(self, z) -> np.ndarray:
         """One step on ``x'' = -x`` with ``dt = z``, acting on ``(x, v)``; for an array of
         ``z``, a stack of matrices (..., 2, 2)."""

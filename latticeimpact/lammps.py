@@ -26,7 +26,6 @@ contact_duration=...``, with this project's definitions.  The rigid disk is not 
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -194,10 +193,7 @@ def export(scene, numerics, out, lean=False) -> dict:
                          f"{dt_limit(system, 'verlet'):.4g}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    every = max(1, int(round(numerics.record_dt / numerics.dt)))
-    t_max = numerics.t_max or scene.impact.gap / -scene.impact.velocity[1] + \
-        numerics.contact_time_cap
-    max_steps = int(math.ceil(t_max / numerics.dt))
+    every, max_steps = numerics.record_every, numerics.max_steps(scene)
     write_data(system, out / "data.impact")
     r_lo = write_table(system, out / "contact.table")
     (out / "in.impact").write_text(input_script(system, numerics, every, max_steps,

@@ -75,8 +75,10 @@ class Numerics:
     t_max : time cap, R/c; ``None`` = free flight to the wall + ``contact_time_cap``
     contact_time_cap : R/c allowed after the free flight (default 400)
     record_dt : interval of the recorded histories, R/c (rounded to whole steps, at least one):
-        the energies, the stop tests and the contact range are taken on this clock; the state
-        of maximum normal force (x_a, x_c, the tilts) is found at every step regardless
+        the energies, the stop tests and the contact range are taken on this clock.  ``None``
+        (default): 0.5 for a scheme that ends in a kick, whose state of maximum normal force
+        (x_a, x_c, the tilts) is found at every step regardless; 0.05 for one that does not
+        (PEFRL), where that state is found on the record clock only
     energy_bound : a relative energy error |E - E0| / KE0 above this stops the run as diverged
     skin : neighbour-list skin, R; ``None`` = 0.3 rc
     """
@@ -85,7 +87,7 @@ class Numerics:
     dt: float | None = None
     t_max: float | None = None
     contact_time_cap: float = 400.0
-    record_dt: float = 0.5
+    record_dt: float | None = None
     energy_bound: float = 0.05
     skin: float | None = None
     allow_unstable: bool = False
@@ -97,10 +99,27 @@ class Numerics:
         if self.t_max is not None:
             check_positive("t_max", self.t_max)
         check_positive("contact_time_cap", self.contact_time_cap)
-        check_positive("record_dt", self.record_dt)
+        if self.record_dt is not None:
+            check_positive("record_dt", self.record_dt)
         check_positive("energy_bound", self.energy_bound)
         if self.skin is not None:
             check_positive("skin", self.skin)
+
+    @property
+    def record_every(self) -> int:
+        """Steps between records: ``record_dt`` rounded to whole steps, at least one (needs a
+        resolved ``dt``)."""
+        record_dt = self.record_dt
+        if record_dt is None:
+            record_dt = 0.5 if get_scheme(self.integrator).ends_in_kick else 0.05
+        return max(1, int(round(record_dt / self.dt)))
+
+    def max_steps(self, scene: Scene) -> int:
+        """The step cap: ``t_max``, or the free flight to the wall + ``contact_time_cap``
+        (needs a resolved ``dt``)."""
+        t_max = self.t_max or scene.impact.gap / -scene.impact.velocity[1] + \
+            self.contact_time_cap
+        return int(math.ceil(t_max / self.dt))
 
     def resolved(self, system: System) -> "Numerics":
         """These numerics with ``dt`` fixed: the default one for ``system`` if ``dt`` is None."""
@@ -246,7 +265,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     scene = system.scene
     numerics = numerics.resolved(system)
     sch = get_scheme(numerics.integrator)
-    every = max(1, int(round(numerics.record_dt / numerics.dt)))
+    every = numerics.record_every
     state = D.State(np.array(system.pos0 if pos is None else pos, dtype=np.float64, order="C"),
                     np.array(system.vel0 if vel is None else vel, dtype=np.float64, order="C"),
                     np.zeros_like(system.pos0, dtype=np.float64),
@@ -303,9 +322,9 @@ def _peak_row(system, contact, log):
     if not np.isfinite(log.peak[2]):
         return None
     pos = log.peak_pos
-    pairs = np.zeros((max(1, len(system.surf_d) * len(system.surf_w)), 2), dtype=np.int64)
-    ref = np.zeros((len(system.surf_d) + len(system.surf_w), 2))
-    npairs = build_pairs(pos, system.surf_d, system.surf_w, contact.law.rc, pairs, ref)
+    nl = system.neighbour_list()
+    pairs = nl.pairs
+    npairs = build_pairs(pos, system.surf_d, system.surf_w, contact.law.rc, pairs, nl.ref)
     tally = new_tally()
     tally[0]["fx"], tally[0]["fy"], tally[0]["pairs"] = log.peak[1], log.peak[2], npairs
     row = np.zeros(1, dtype=RECORD)
@@ -345,10 +364,8 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
             "(Numerics(allow_unstable=True); --force-dt on the command line)")
     if frame_dt is not None:
         check_positive("frame_dt", frame_dt)
-    v_n = -scene.impact.velocity[1]
-    t_max = numerics.t_max or scene.impact.gap / v_n + numerics.contact_time_cap
-    traj = integrate(system, numerics, int(math.ceil(t_max / numerics.dt)),
-                     progress=progress, frame_dt=frame_dt)
+    traj = integrate(system, numerics, numerics.max_steps(scene), progress=progress,
+                     frame_dt=frame_dt)
     return _observe(system, numerics, traj, limit, time.perf_counter() - t_start)
 
 

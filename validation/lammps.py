@@ -12,6 +12,7 @@ t ~ 40 R/c): there it prints the differences and exits 0.
 from __future__ import annotations
 
 import ctypes
+import dataclasses
 import json
 import os
 import re
@@ -73,7 +74,7 @@ def compare(scene, numerics=None, directory=None) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         info = export(scene, numerics, directory or tmp)
         theirs = run_lammps(info["directory"])
-    here = run_impact(scene, Numerics(**{**numerics.__dict__, "dt": info["dt"]}))
+    here = run_impact(scene, dataclasses.replace(numerics, dt=info["dt"]))
     ours = {"status": "separated" if here.separated else
             "slid_off" if here.slid_off else "punched_through" if here.punched_through
             else "capped", "steps": here.steps, "cor": here.cor, "mu": here.mu,
@@ -90,8 +91,7 @@ def compare(scene, numerics=None, directory=None) -> dict:
 
 
 def main(argv=None) -> int:
-    from latticeimpact.cli import OneLineParser, _angle, _scene_options, scene_changes
-    from latticeimpact.scene import preset
+    from latticeimpact.cli import OneLineParser, _scene_options, scene_from_args
     from latticeimpact.simulate import Numerics
 
     p = OneLineParser(prog="python -m validation.lammps",
@@ -102,8 +102,7 @@ def main(argv=None) -> int:
     p.add_argument("--json", action="store_true", help="print exactly one JSON object")
     args = p.parse_args(argv)
     try:
-        scene = preset(args.preset, seed=args.seed, angle_deg=_angle(args) or 0.0,
-                       **scene_changes(args))
+        scene = scene_from_args(args)
         r = compare(scene, Numerics(integrator="verlet", dt=args.dt))
     except (ValueError, RuntimeError) as exc:
         sys.stderr.write(f"{p.prog}: error: {exc}\n")
