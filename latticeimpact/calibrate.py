@@ -59,17 +59,20 @@ class Calibration:
     slope_per_log_speed: float
     points: tuple
     disk: str = "elastic"
+    options: tuple = ()            # the preset's other choices, sorted (name, value) pairs
 
     def to_dict(self) -> dict:
         d = asdict(self)
         d["ci"] = list(self.ci)
+        d["options"] = dict(self.options)
         return d
 
 
-def normal_tasks(preset_name, speed, samples, seed, disk="elastic"):
+def normal_tasks(preset_name, speed, samples, seed, disk="elastic", options=()):
     """``samples`` normal impacts at ``speed`` (c), on the lattices of sweep seed ``seed``,
-    with the ``disk`` model."""
-    changes = () if disk == "elastic" else (("disk_model", disk),)
+    with the ``disk`` model and the preset's ``options`` (sorted (name, value) pairs)."""
+    changes = tuple(sorted(tuple(options) + (() if disk == "elastic" else
+                                             (("disk_model", disk),))))
     return [Task(preset=preset_name, seed=sample_seed(seed, 0.0, s), angle_deg=0.0,
                  speed=speed, sample=s, changes=changes) for s in range(samples)]
 
@@ -77,8 +80,11 @@ def normal_tasks(preset_name, speed, samples, seed, disk="elastic"):
 def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int = 2004,
               store: Store | None = None, workers: int | None = None, progress: bool = False,
               start: float = 0.1, factor: float = 3.0, rtol: float = 0.02,
-              max_points: int = 12, disk: str = "elastic") -> Calibration:
+              max_points: int = 12, disk: str = "elastic", options=()) -> Calibration:
     """Find the v0/c_wall at which the mean e(0) over ``samples`` lattices is ``target_cor``.
+
+    ``options`` are the preset's choices (:func:`latticeimpact.scene.preset` keywords, as
+    (name, value) pairs or a dict): a variant of the scene is calibrated on its own impacts.
 
     Raises ``ValueError`` for a target outside (0, 1) (a normal impact cannot return more
     energy than it had), for too few samples, or when no speed in :data:`SPEED_RANGE` brackets
@@ -91,12 +97,13 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
                          f"got {samples!r}")
     if not (SPEED_RANGE[0] <= start <= SPEED_RANGE[1]):
         raise ValueError(f"start must be a v0/c_wall in {SPEED_RANGE}, got {start}")
-    scene = preset(preset_name).replaced(disk_model=disk)          # checks the model
+    options = tuple(sorted(dict(options).items()))
+    scene = preset(preset_name, **dict(options)).replaced(disk_model=disk)   # checks them
     c_wall = scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
     points = []
 
     def measure(x):
-        tasks = normal_tasks(preset_name, x * c_wall, samples, seed, disk)
+        tasks = normal_tasks(preset_name, x * c_wall, samples, seed, disk, options)
         rows = run_tasks(tasks, store, workers=workers, progress=progress,
                          desc=f"e(0) at v0/c_wall = {x:.4g}")
         (agg,) = aggregate(rows, ("cor",))
@@ -148,7 +155,7 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
         preset=preset_name, target_cor=float(target_cor), samples=samples, seed=seed,
         v0_over_c_wall=x_star, v0_over_c_disk=x_star * c_wall,
         ci=(math.exp(u_star - half), math.exp(u_star + half)), slope_per_log_speed=slope,
-        points=tuple(points), disk=disk)
+        points=tuple(points), disk=disk, options=options)
 
 
 def main(args) -> int:
@@ -156,11 +163,13 @@ def main(args) -> int:
     import json
     import sys
 
+    from .cli import lattice_options
+
     check_writable(args.out, "out")
     store = Store(args.out)
     cal = calibrate(args.preset, args.target_cor, samples=args.samples, seed=args.seed,
                     store=store, workers=args.workers, progress=sys.stderr.isatty(),
-                    start=args.start, disk=args.disk)
+                    start=args.start, disk=args.disk, options=lattice_options(args))
     out = cal.to_dict()
     (store.directory / "calibration.json").write_text(json.dumps(out, indent=1) + "\n")
     if args.json:

@@ -14,6 +14,7 @@ import math
 import sys
 
 from .integrators import DEFAULT_INTEGRATOR, SCHEMES
+from .lattice import SURFACES
 from .scene import (DISK_MODELS, EDGE_MARGIN_MIN, PRESET_SIZES, WALL_TO_DISK_STIFFNESS, preset,
                     speed_for)
 from .simulate import DivergenceError, Numerics, run_impact
@@ -72,15 +73,27 @@ def _summary(r) -> str:
     return "\n".join(lines)
 
 
+def lattice_options(args) -> dict:
+    """``--surface`` and ``--angular-ratio`` as :func:`preset` keywords (only where they
+    differ from the seed's reading, so that the tasks' keys stay as they were)."""
+    options = {}
+    if args.surface != "row":
+        options["surface"] = args.surface
+    if args.angular_ratio:
+        options["angular_ratio"] = args.angular_ratio
+    return options
+
+
 def scene_changes(args) -> dict:
     """The scene options shared by ``impact`` and ``sweep`` as :func:`preset` keywords:
-    ``--speed``, ``--v0-over-c-wall`` or ``--regime``, ``--wall-ratio`` and ``--disk``."""
-    changes = {"wall_ratio": args.wall_ratio}
+    ``--speed``, ``--v0-over-c-wall`` or ``--regime``, ``--wall-ratio``, ``--disk``,
+    ``--surface`` and ``--angular-ratio``."""
+    changes = {"wall_ratio": args.wall_ratio, **lattice_options(args)}
     if args.disk != "elastic":
         changes["disk_model"] = args.disk
     if args.v0_over_c_wall is not None or args.regime is not None:
         changes["speed"] = speed_for(args.preset, args.v0_over_c_wall, args.regime,
-                                     args.wall_ratio)
+                                     args.wall_ratio, **lattice_options(args))
     elif args.speed is not None:
         changes["speed"] = args.speed
     return changes
@@ -131,13 +144,14 @@ def _impact(args) -> int:
 def _band(args) -> int:
     from .statics import body_band
 
-    scene = preset(args.preset)
+    scene = preset(args.preset, **lattice_options(args))
     r = body_band(scene, args.body, seeds=args.seeds, grips=args.grips, aspect=args.aspect)
     if args.json:
         sys.stdout.write(json.dumps(r) + "\n")
     else:
         print(f"band    {args.preset} {r['body']} lattice, {r['seeds']} seeds, {r['n']} particles, "
-              f"{r['grips']} grips, aspect {r['aspect']:g}")
+              f"{r['grips']} grips, aspect {r['aspect']:g}, k_theta/(k_a l^2) = "
+              f"{args.angular_ratio:g}")
         print(f"        nu2D = {r['nu_mean']:.4f} +- {r['nu_sd']:.4f} (gauge), "
               f"{r['nu_average_mean']:.4f} +- {r['nu_average_sd']:.4f} (full length)")
         print(f"        E2D  = {r['E_mean']:.5g} +- {r['E_sd']:.3g} m c^2/R^2 "
@@ -211,6 +225,17 @@ def _scene_options(p, angles=True):
                    help="elastic (default): springs; rigid: the same particles as one body, "
                         "with the same contact law (valid where the disk stores no energy; "
                         "see the report)")
+    _lattice_options(p)
+
+
+def _lattice_options(p):
+    p.add_argument("--surface", choices=SURFACES, default="row",
+                   help="row (default): a regular row of particles on each contact surface; "
+                        "random: the random lattice up to the edge, its outer layer the surface")
+    p.add_argument("--angular-ratio", type=float, default=0.0, metavar="X",
+                   help="bond-bending springs k_theta (theta - theta0)^2/2 on every Delaunay "
+                        "angle, k_theta = X k_a l^2 (default 0: central springs only, the "
+                        "seed's; about 0.1 gives nu2D = 0.075)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -244,6 +269,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="lattice seeds (>= 2; default 10)")
     b.add_argument("--grips", default="clamped", help="clamped | sliding (default clamped)")
     b.add_argument("--aspect", type=float, default=4.0, help="length / width (default 4)")
+    _lattice_options(b)
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=_band)
     c = sub.add_parser("bench", help="time the kernels, the integrators and one impact")
@@ -303,6 +329,7 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("--workers", type=int, metavar="N", help="local processes (default: all cores)")
     k.add_argument("--disk", choices=DISK_MODELS, default="elastic",
                    help="the disk model to calibrate (default elastic)")
+    _lattice_options(k)
     k.add_argument("--json", action="store_true", help="print exactly one JSON object")
     k.set_defaults(func=_calibrate)
     return parser

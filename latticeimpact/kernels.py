@@ -7,7 +7,10 @@ once:
   particles, then its fixed ones;
 - :data:`Bonds`: ``bi, bj`` (nb,) uint32 flat offsets ``2 * particle`` into
   ``pos.reshape(-1)``, ``rest`` (nb,) float64, the disk's bonds first (``0 .. n_disk-1``),
-  one material per body; bonds between two fixed particles are not in the list;
+  one material per body; bonds between two fixed particles are not in the list.  The
+  bond-bending springs (none unless a material has ``k_theta > 0``) are angles at the vertex
+  ``ak`` between the edges to ``ai`` and ``aj`` (flat offsets), natural angle ``theta0``, the
+  disk's first (``0 .. nt_disk-1``);
 - :data:`ContactSet`: ``surf_d`` (disk surface) and ``surf_w`` (wall contact surface), global
   indices, and the pair law (:data:`latticeimpact.physics.ExpContact`);
 - :data:`NeighbourList`: ``pairs`` (cap, 2) int64 (disk, wall) candidates within
@@ -25,9 +28,10 @@ from collections import namedtuple
 import numpy as np
 
 from ._jit import kernel
-from .physics import contact_pair, spring_energy, spring_tension
+from .physics import bend_angle, bend_energy, contact_pair, spring_energy, spring_tension
 
-Bonds = namedtuple("Bonds", "bi bj rest ka_disk kb_disk ka_wall kb_wall quartic n_disk")
+Bonds = namedtuple("Bonds", "bi bj rest ka_disk kb_disk ka_wall kb_wall quartic n_disk "
+                   "ai aj ak theta0 kt_disk kt_wall nt_disk")
 ContactSet = namedtuple("ContactSet", "surf_d surf_w law skin on")
 NeighbourList = namedtuple("NeighbourList", "pairs count ref")
 
@@ -67,6 +71,37 @@ def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
 
 
 @kernel
+def _bend_range(x, f, ai, aj, ak, theta0, lo, hi, kt, want_energy):
+    """Bond-bending springs ``lo .. hi-1`` of one body: add forces, return the energy."""
+    e = 0.0
+    for a in range(lo, hi):
+        i = ai[a]
+        j = aj[a]
+        k = ak[a]
+        ux = x[i] - x[k]
+        uy = x[i + 1] - x[k + 1]
+        vx = x[j] - x[k]
+        vy = x[j + 1] - x[k + 1]
+        d = bend_angle(ux, uy, vx, vy) - theta0[a]
+        if want_energy:
+            e += bend_energy(d, kt)
+        g = kt * d
+        guu = g / (ux * ux + uy * uy)
+        gvv = g / (vx * vx + vy * vy)
+        fix = -guu * uy
+        fiy = guu * ux
+        fjx = gvv * vy
+        fjy = -gvv * vx
+        f[i] += fix
+        f[i + 1] += fiy
+        f[j] += fjx
+        f[j + 1] += fjy
+        f[k] -= fix + fjx
+        f[k + 1] -= fiy + fjy
+    return e
+
+
+@kernel
 def spring_forces(pos, frc, bonds, want_energy):
     """Add spring forces to ``frc``; return (disk energy, wall energy) (0 unless wanted)."""
     x = pos.reshape(-1)
@@ -76,6 +111,11 @@ def spring_forces(pos, frc, bonds, want_energy):
                            b.quartic, want_energy)
     e_wall = _spring_range(x, f, b.bi, b.bj, b.rest, b.n_disk, b.bi.shape[0], b.ka_wall,
                            b.kb_wall, b.quartic, want_energy)
+    if b.ak.shape[0]:
+        e_disk += _bend_range(x, f, b.ai, b.aj, b.ak, b.theta0, 0, b.nt_disk, b.kt_disk,
+                              want_energy)
+        e_wall += _bend_range(x, f, b.ai, b.aj, b.ak, b.theta0, b.nt_disk, b.ak.shape[0],
+                              b.kt_wall, want_energy)
     return e_disk, e_wall
 
 

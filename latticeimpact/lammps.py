@@ -182,6 +182,10 @@ def export(scene, numerics, out, lean=False) -> dict:
     if scene.disk.rigid:
         raise ValueError("the rigid disk cannot be exported to LAMMPS (only the elastic disk "
                          "runs there exactly as here); use --disk elastic")
+    if scene.disk.material.k_theta or scene.wall.material.k_theta:
+        raise ValueError("bond-bending springs cannot be exported to LAMMPS: its angle styles "
+                         "take the natural angle per angle type, and each angle of a random "
+                         "lattice has its own; use --angular-ratio 0")
     numerics = numerics or Numerics()
     if numerics.integrator != "verlet":
         raise ValueError(f"LAMMPS runs velocity Verlet only (fix nve); got integrator "

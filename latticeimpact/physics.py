@@ -33,6 +33,22 @@ def spring_tension(s, ka, kb):
     return (ka + kb * s * s) * s
 
 
+@kernel
+def bend_angle(ux, uy, vx, vy):
+    """The angle from ``u`` to ``v``, counter-clockwise, in (-pi, pi]: the angle at a
+    triangle's vertex between its edges ``u`` and ``v`` (positive for a counter-clockwise
+    triangle)."""
+    return np.arctan2(ux * vy - uy * vx, ux * vx + uy * vy)
+
+
+@kernel
+def bend_energy(d, kt):
+    """Bond-bending energy ``V = kt (theta - theta0)^2 / 2`` at ``d = theta - theta0``; its
+    derivative ``dV/dtheta = kt d``.  With ``dtheta/du = (u_y, -u_x)/|u|^2`` and
+    ``dtheta/dv = (-v_y, v_x)/|v|^2`` for ``theta`` = :func:`bend_angle` ``(u, v)``."""
+    return 0.5 * kt * d * d
+
+
 ExpContact = namedtuple("ExpContact", "A lam rc u_cut f_cut")
 """The exponential contact law ``U(r) = A e^{-r/lam}`` cut at ``rc``, with ``U(rc)`` and
 ``-U'(rc)`` precomputed for the shift (the kernels' form of a

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import kernel
-from .physics import contact_pair, spring_energy, spring_tension
+from .physics import bend_angle, bend_energy, contact_pair, spring_energy, spring_tension
 
 
 @kernel
@@ -90,3 +90,22 @@ def numpy_forces(pos, bi, bj, rest, ka, kb, surf_d, surf_w, law):
         np.add.at(frc, surf_w[b], fc)
         np.add.at(frc, surf_d[a], -fc)
     return frc, e, ec
+
+
+@kernel
+def reference_bending(pos, frc, angles, theta0, kt):
+    """Add the bond-bending forces of ``angles`` ((na, 3) rows (i, j, vertex), one ``kt`` per
+    angle) to ``frc`` by the chain rule written out per particle; return their energy."""
+    e = 0.0
+    for a in range(angles.shape[0]):
+        i, j, k = angles[a, 0], angles[a, 1], angles[a, 2]
+        u = pos[i] - pos[k]
+        v = pos[j] - pos[k]
+        d = bend_angle(u[0], u[1], v[0], v[1]) - theta0[a]
+        e += bend_energy(d, kt[a])
+        du = np.array([u[1], -u[0]]) / (u[0] ** 2 + u[1] ** 2)       # d theta / d x_i
+        dv = np.array([-v[1], v[0]]) / (v[0] ** 2 + v[1] ** 2)       # d theta / d x_j
+        frc[i] -= kt[a] * d * du
+        frc[j] -= kt[a] * d * dv
+        frc[k] += kt[a] * d * (du + dv)
+    return e

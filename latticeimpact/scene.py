@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .lattice import disk_lattice, rect_lattice
+from .lattice import SURFACES, disk_lattice, rect_lattice
 from .physics import ContactRule, Units
 
 # ---------------------------------------------------------------------------------------------
@@ -61,23 +61,28 @@ def _count(name, value, minimum):
 
 @dataclass(frozen=True)
 class Material:
-    """Springs ``V(x) = ka x^2/2 + kb x^4/4`` (x = stretch) and the particle mass.
+    """Springs ``V(x) = ka x^2/2 + kb x^4/4`` (x = stretch), the particle mass, and
+    bond-bending springs ``V = k_theta (theta - theta0)^2 / 2`` on every angle of the
+    lattice's Delaunay triangles (none when ``k_theta = 0``, the seed's model).
 
     Parameters
     ----------
     ka : harmonic stiffness, m c^2 / R^2, > 0
     kb : quartic stiffness, m c^2 / R^4, >= 0 (0 drops the quartic term from the kernel)
     mass : particle mass, m, > 0
+    k_theta : bending stiffness, m c^2 / rad^2, >= 0
     """
 
     ka: float
     kb: float = 0.0
     mass: float = 1.0
+    k_theta: float = 0.0
 
     def __post_init__(self):
         check_positive("ka", self.ka)
         check_nonnegative("kb", self.kb)
         check_positive("mass", self.mass)
+        check_nonnegative("k_theta", self.k_theta)
 
 
 DISK_MODELS = ("elastic", "rigid")
@@ -90,7 +95,8 @@ class Disk:
     ``model="elastic"`` bonds the particles by springs of ``material``; ``model="rigid"``
     keeps the same particles (and so the same surface) moving as one body, with the mass and
     moment of inertia of its particles and no springs (``material.mass`` still sets the
-    particle mass).  The contact law is the scene's in both cases.
+    particle mass).  The contact law is the scene's in both cases.  ``surface`` is how the
+    lattice builds its edge (:data:`latticeimpact.lattice.SURFACES`).
     """
 
     n: int
@@ -98,11 +104,13 @@ class Disk:
     radius: float = 1.0
     min_distance: float = 0.6
     model: str = "elastic"
+    surface: str = "row"
 
     def __post_init__(self):
         _count("n_disk", self.n, 8)
         check_positive("radius", self.radius)
         _check_min_distance(self.min_distance)
+        _check_surface(self.surface)
         if self.model not in DISK_MODELS:
             raise ValueError(f"disk model must be one of {', '.join(DISK_MODELS)}, "
                              f"got {self.model!r}")
@@ -117,7 +125,8 @@ class Wall:
     """A rectangular wall ``[-W/2, W/2] x [0, H]`` with ``n`` particles.
 
     ``fixed`` names the boundary pieces whose particles do not move (the seed: sides and
-    bottom).  The top is the contact surface.
+    bottom).  The top is the contact surface, built as ``surface`` says
+    (:data:`latticeimpact.lattice.SURFACES`).
     """
 
     n: int
@@ -126,15 +135,22 @@ class Wall:
     height: float = 2.0
     min_distance: float = 0.6
     fixed: tuple = ("left", "right", "bottom")
+    surface: str = "row"
 
     def __post_init__(self):
         _count("n_wall", self.n, 8)
+        _check_surface(self.surface)
         check_positive("wall width", self.width)
         check_positive("wall height", self.height)
         _check_min_distance(self.min_distance)
         bad = set(self.fixed) - {"left", "right", "bottom"}
         if bad:
             raise ValueError(f"wall fixed pieces must be among left, right, bottom; got {bad}")
+
+
+def _check_surface(value):
+    if value not in SURFACES:
+        raise ValueError(f"surface must be one of {', '.join(SURFACES)}, got {value!r}")
 
 
 def _check_min_distance(value):
@@ -313,9 +329,10 @@ calibrated on the paper's normal COR; nothing else in the scene is adjusted."""
 
 
 def speed_for(name: str, v0_over_c_wall: float | None = None, regime: str | None = None,
-              wall_ratio: float = WALL_TO_DISK_STIFFNESS) -> float:
+              wall_ratio: float = WALL_TO_DISK_STIFFNESS, **options) -> float:
     """The impact speed (c) of preset ``name`` at ``v0_over_c_wall``, or at a named
-    ``regime`` of :data:`REGIMES` (e.g. ``"calibrated"``)."""
+    ``regime`` of :data:`REGIMES` (e.g. ``"calibrated"``); ``options`` are the preset's
+    other choices (:func:`preset`), which can change the wall's nominal sound speed."""
     if regime is not None:
         known = REGIMES.get(name, {})
         if regime not in known:
@@ -323,21 +340,22 @@ def speed_for(name: str, v0_over_c_wall: float | None = None, regime: str | None
                              f"{', '.join(known) or 'none'}")
         v0_over_c_wall = known[regime].v0_over_c_wall
     check_positive("v0/c_wall", v0_over_c_wall)
-    scene = preset(name, wall_ratio=wall_ratio)
+    scene = preset(name, wall_ratio=wall_ratio, **options)
     return v0_over_c_wall * scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
 
 
 def reference_units(disk: Disk, wall: Wall) -> Units:
     """The mean natural bond lengths of ``disk`` and ``wall`` built with ``REFERENCE_SEED``."""
     return Units(
-        spacing_disk=disk_lattice(disk.n, disk.radius, REFERENCE_SEED,
-                                  disk.min_distance).mean_bond_length,
+        spacing_disk=disk_lattice(disk.n, disk.radius, REFERENCE_SEED, disk.min_distance,
+                                  disk.surface).mean_bond_length,
         spacing_wall=rect_lattice(wall.n, wall.width, wall.height, REFERENCE_SEED,
-                                  wall.min_distance).mean_bond_length)
+                                  wall.min_distance, wall.surface).mean_bond_length)
 
 
 def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
-           **changes) -> Scene:
+           angular_ratio: float = 0.0, surface: str = "row", contact_range: float | None = None,
+           contact_core: float | None = None, wall_scale: float = 1.0, **changes) -> Scene:
     """A named scene.
 
     ``kuninaka2004`` is the seed paper's scene: a 400-particle disk of radius R = 1 on a
@@ -354,20 +372,50 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
     The contact law follows ``CONTACT_RULE`` (:class:`latticeimpact.physics.ContactRule`) at
     ``l_ref`` and ``k_a,disk``; ``gap = 1.05 rc``.
 
-    ``wall_ratio`` sets ``k_a,wall / k_a,disk`` (the seed: 1e-2); ``changes`` go to
-    :meth:`Scene.replaced`.
+    The choices that the seed leaves open, each at the seed's reading by default:
+
+    - ``wall_ratio``: ``k_a,wall / k_a,disk`` (the seed: 1e-2);
+    - ``angular_ratio``: bond-bending springs on both bodies with
+      ``k_theta = angular_ratio * k_a * l^2`` (``l`` each body's reference spacing; 0: none);
+    - ``surface``: ``"row"`` or ``"random"`` for both bodies (:mod:`latticeimpact.lattice`);
+    - ``contact_range``: ``lam / l_ref`` (default 0.1), with ``rc = (0.5 + 10 lam / l_ref)
+      l_ref`` so that the cut force stays ``e^{-10}`` of the core force;
+    - ``contact_core``: the core stiffness in units of ``k_a,wall`` (the pair force at
+      ``l_ref / 2`` is ``contact_core k_a,wall l_ref``); default ``k_a,disk / k_a,wall``;
+    - ``wall_scale``: the wall's width and height times this, at the same particle density.
+
+    ``changes`` go to :meth:`Scene.replaced`.
     """
     if name not in PRESET_SIZES:
         raise ValueError(f"unknown preset {name!r}; choose one of {', '.join(PRESET_SIZES)}")
     n_disk, n_wall = PRESET_SIZES[name]
     check_positive("wall_ratio", wall_ratio)
-    disk, wall = Disk(n_disk, Material(ka=1.0)), Wall(n_wall, Material(ka=1.0))
-    l_ref = reference_units(disk, wall).spacing_disk
-    ka = 1.0 / l_ref**2
-    disk = dataclasses.replace(disk, material=Material(ka=ka, kb=QUARTIC_RATIO * ka))
-    wall = dataclasses.replace(wall, material=Material(ka=wall_ratio * ka,
-                                                       kb=QUARTIC_RATIO * wall_ratio * ka))
-    contact = Contact(**CONTACT_RULE.parameters(l_ref, ka))
+    check_nonnegative("angular_ratio", angular_ratio)
+    check_positive("wall_scale", wall_scale)
+    rule = CONTACT_RULE
+    if contact_range is not None:
+        check_positive("contact_range", contact_range)
+        rule = ContactRule(lam_over_l=contact_range,
+                           rc_over_l=rule.core_over_l + 10.0 * contact_range,
+                           core_over_l=rule.core_over_l)
+    wall = Wall(max(int(round(n_wall * wall_scale**2)), 8), Material(ka=1.0),
+                width=8.0 * wall_scale, height=2.0 * wall_scale, surface=surface)
+    disk = Disk(n_disk, Material(ka=1.0), surface=surface)
+    units = reference_units(disk, wall)
+    ka = 1.0 / units.spacing_disk**2
+    kw = wall_ratio * ka
+
+    def material(ratio, spacing):        # the products in the order they always had
+        k = ka if ratio is None else ratio * ka
+        kb = QUARTIC_RATIO * ka if ratio is None else QUARTIC_RATIO * ratio * ka
+        return Material(ka=k, kb=kb, k_theta=angular_ratio * k * spacing**2)
+
+    disk = dataclasses.replace(disk, material=material(None, units.spacing_disk))
+    wall = dataclasses.replace(wall, material=material(wall_ratio, units.spacing_wall))
+    k_core = ka if contact_core is None else contact_core * kw
+    if contact_core is not None:
+        check_positive("contact_core", contact_core)
+    contact = Contact(**rule.parameters(units.spacing_disk, k_core))
     scene = Scene(name=name, disk=disk, wall=wall, contact=contact,
                   impact=Impact(gap=GAP * contact.rc), seeds=Seeds.from_int(seed), seed=seed)
     return scene.replaced(**changes) if changes else scene

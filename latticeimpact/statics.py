@@ -22,10 +22,33 @@ from scipy.sparse.linalg import spsolve
 from fem_reference.active_set import influence, solve_active_set
 from fem_reference.protocol import GRIPS, STRAIN, gauge_mask, strain_fit
 
-from .lattice import rect_lattice
+from .lattice import rect_lattice, triangle_angles
 
-def stiffness_matrix(points, bonds, ka) -> sp.csr_matrix:
-    """Harmonic stiffness ``K = sum_bonds ka e e^T`` (2n x 2n, DOF ``2i + axis``) at rest."""
+def stiffness_matrix(points, bonds, ka, angles=None, kt=None) -> sp.csr_matrix:
+    """Harmonic stiffness ``K = sum_bonds ka e e^T`` (2n x 2n, DOF ``2i + axis``) at rest,
+    plus ``sum_angles kt g g^T`` (``g = grad theta``) for bond-bending springs ``angles``
+    ((na, 3) rows (i, j, vertex), :func:`latticeimpact.lattice.triangle_angles`)."""
+    k = _central(points, bonds, ka)
+    if angles is not None and len(angles):
+        k = k + _bending(points, np.asarray(angles), np.broadcast_to(kt, (len(angles),)))
+    return k
+
+
+def _bending(points, angles, kt):
+    i, j, v = angles.T
+    u, w = points[i] - points[v], points[j] - points[v]
+    gu = np.column_stack([u[:, 1], -u[:, 0]]) / (u**2).sum(axis=1)[:, None]
+    gw = np.column_stack([-w[:, 1], w[:, 0]]) / (w**2).sum(axis=1)[:, None]
+    grad = np.concatenate([gu, gw, -gu - gw], axis=1)                   # (na, 6)
+    dof = np.column_stack([2 * i, 2 * i + 1, 2 * j, 2 * j + 1, 2 * v, 2 * v + 1])
+    vals = kt[:, None, None] * grad[:, :, None] * grad[:, None, :]
+    rows = np.broadcast_to(dof[:, :, None], vals.shape)
+    cols = np.broadcast_to(dof[:, None, :], vals.shape)
+    return sp.csr_matrix((vals.ravel(), (rows.ravel(), cols.ravel())),
+                         shape=(2 * len(points), 2 * len(points)))
+
+
+def _central(points, bonds, ka):
     n = len(points)
     bi, bj = bonds[:, 0], bonds[:, 1]
     d = points[bj] - points[bi]
@@ -64,10 +87,11 @@ def _solve(K, fixed_dofs, fixed_values, ndof):
 
 
 def band_test(density, ka, seed, *, aspect=4.0, width=2.0, grips="clamped",
-              min_distance=0.6) -> BandResult:
+              min_distance=0.6, k_theta=0.0) -> BandResult:
     """Band test of a random-lattice strip ``aspect * width`` long.
 
-    ``density`` is the body's particles per unit area (R^-2), ``ka`` its spring constant.
+    ``density`` is the body's particles per unit area (R^-2), ``ka`` its spring constant,
+    ``k_theta`` its bond-bending stiffness (on every triangle angle; 0: central springs).
     """
     if grips not in GRIPS:
         raise ValueError(f"grips must be one of {', '.join(GRIPS)}, got {grips!r}")
@@ -77,7 +101,8 @@ def band_test(density, ka, seed, *, aspect=4.0, width=2.0, grips="clamped",
     n = int(round(density * length * width))
     lat = rect_lattice(n, length, width, seed, min_distance)
     pts = lat.points + [length / 2, -width / 2]          # [0, L] x [-w/2, w/2]
-    K = stiffness_matrix(pts, lat.bonds, ka)
+    K = stiffness_matrix(pts, lat.bonds, ka, triangle_angles(lat.triangles) if k_theta else None,
+                         k_theta)
     left, right = lat.on("left"), lat.on("right")
     disp = STRAIN * length
     if grips == "clamped":
@@ -112,7 +137,8 @@ def body_band(scene, body, seeds=10, **kwargs) -> dict:
         raise ValueError(f"body must be disk or wall, got {body!r}")
     if not (isinstance(seeds, int) and seeds >= 2):
         raise ValueError(f"seeds must be an integer >= 2, got {seeds!r}")
-    res = [band_test(density, mat.ka, s, min_distance=md, **kwargs) for s in range(seeds)]
+    res = [band_test(density, mat.ka, s, min_distance=md, k_theta=mat.k_theta, **kwargs)
+           for s in range(seeds)]
     out = {"body": body, "seeds": seeds, "ka": mat.ka, "density": density,
            "grips": res[0].grips, "aspect": res[0].aspect, "n": res[0].n}
     for name in ("nu_gauge", "nu_average", "E_gauge", "E_average"):
@@ -121,6 +147,45 @@ def body_band(scene, body, seeds=10, **kwargs) -> dict:
     out["nu_mean"], out["nu_sd"] = out["nu_gauge_mean"], out["nu_gauge_sd"]
     out["E_mean"], out["E_sd"] = out["E_gauge_mean"], out["E_gauge_sd"]
     return out
+
+
+@dataclass(frozen=True)
+class AngularFit:
+    """The bond-bending ratio ``k_theta / (k_a l^2)`` at which a body's band test gives
+    ``target`` (gauge nu2D, mean over ``seeds`` lattices), and the nu measured there."""
+
+    preset: str
+    body: str
+    target: float
+    ratio: float
+    nu: float
+    nu_sd: float
+    seeds: int
+
+
+ANGULAR_RATIO_RANGE = (0.0, 1.0)
+
+
+def angular_ratio_for_nu(preset_name, body, target, seeds=10, xtol=1e-3) -> AngularFit:
+    """Solve ``nu2D(ratio) = target`` for a preset's ``disk`` or ``wall`` by Brent's method
+    on :data:`ANGULAR_RATIO_RANGE`, with the same ``seeds`` lattices at every ratio (so the
+    mean is a smooth, decreasing function of the ratio: bending stiffens only shear)."""
+    from scipy.optimize import brentq
+
+    from .scene import preset
+
+    def nu(ratio):
+        return body_band(preset(preset_name, angular_ratio=ratio), body, seeds=seeds)
+
+    lo, hi = (nu(r)["nu_mean"] for r in ANGULAR_RATIO_RANGE)
+    if not hi < target < lo:
+        raise ValueError(f"target nu {target} is outside the range the bending springs reach: "
+                         f"nu2D = {hi:.3f} to {lo:.3f} over k_theta/(k_a l^2) in "
+                         f"{ANGULAR_RATIO_RANGE}")
+    ratio = brentq(lambda r: nu(r)["nu_mean"] - target, *ANGULAR_RATIO_RANGE, xtol=xtol)
+    at = nu(ratio)
+    return AngularFit(preset_name, body, float(target), float(ratio), at["nu_mean"],
+                      at["nu_sd"], seeds)
 
 
 def lattice_tilt(wall_lattice, ka, mu, load, R=1.0, fixed=("left", "right", "bottom")):

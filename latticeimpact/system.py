@@ -18,8 +18,9 @@ from scipy.sparse.linalg import eigsh
 
 from .driver import Bodies
 from .kernels import Bonds, ContactSet, NeighbourList
-from .lattice import Lattice, disk_lattice, rect_lattice
-from .physics import closest_approach, contact_curvature, exp_contact, kinetic_energy
+from .lattice import Lattice, disk_lattice, rect_lattice, triangle_angles
+from .physics import (bend_angle, closest_approach, contact_curvature, exp_contact,
+                      kinetic_energy)
 from .scene import Scene
 
 
@@ -51,6 +52,10 @@ class System:
     surf_d: np.ndarray
     surf_w: np.ndarray
     wall_index: np.ndarray
+    angles: np.ndarray          # (na, 3) bond-bending angles (i, j, vertex), the disk's first
+    theta0: np.ndarray
+    kt: np.ndarray
+    ntd: int
 
     @property
     def n_mobile(self) -> int:
@@ -72,8 +77,12 @@ class System:
         kw = (self.ka[-1], self.kb[-1]) if len(self.ka) > self.nbd else (0.0, 0.0)
         bi, bj = (2 * self.bi).astype(np.uint32), (2 * self.bj).astype(np.uint32)
         _readonly(bi, bj)
+        ai, aj, ak = (2 * self.angles.T).astype(np.uint32)
+        ktd = float(self.kt[0]) if self.ntd else 0.0
+        ktw = float(self.kt[-1]) if len(self.kt) > self.ntd else 0.0
+        _readonly(ai, aj, ak)
         return Bonds(bi, bj, self.rest, float(kd[0]), float(kd[1]), float(kw[0]), float(kw[1]),
-                     self.quartic, self.nbd)
+                     self.quartic, self.nbd, ai, aj, ak, self.theta0, ktd, ktw, self.ntd)
 
     @property
     def rigid(self) -> bool:
@@ -174,7 +183,7 @@ def hessian_omega(system: System, contact_stiffness: float) -> float:
 
     n, nd = system.n, system.nd
     bonds = np.column_stack([system.bi, system.bj])
-    k = stiffness_matrix(system.pos0, bonds, system.ka)
+    k = stiffness_matrix(system.pos0, bonds, system.ka, system.angles, system.kt)
     if contact_stiffness > 0.0 and len(system.surf_w):
         i = system.surf_d[np.argmin(system.pos0[system.surf_d, 1])]
         j = system.surf_w[np.argmin(np.abs(system.pos0[system.surf_w, 0]
@@ -221,11 +230,12 @@ def disk_centre(scene: Scene) -> np.ndarray:
 @functools.lru_cache(maxsize=8)
 def build_system(scene: Scene, with_wall: bool = True) -> System:
     """Assemble ``scene``.  ``with_wall=False`` gives a free disk (for conservation tests)."""
-    dl = disk_lattice(scene.disk.n, scene.disk.radius, scene.seeds.disk, scene.disk.min_distance)
+    dl = disk_lattice(scene.disk.n, scene.disk.radius, scene.seeds.disk, scene.disk.min_distance,
+                      scene.disk.surface)
     wl = None
     if with_wall:
         w = scene.wall
-        wl = rect_lattice(w.n, w.width, w.height, scene.seeds.wall, w.min_distance)
+        wl = rect_lattice(w.n, w.width, w.height, scene.seeds.wall, w.min_distance, w.surface)
     nd = dl.n
     pos = [dl.points + disk_centre(scene)]
     mass = [np.full(nd, scene.disk.material.mass)]
@@ -233,6 +243,9 @@ def build_system(scene: Scene, with_wall: bool = True) -> System:
     bonds = [dl.bonds[:nbd]]
     mats = [(scene.disk.material, nbd)]
     rest = [dl.rest[:nbd]]
+    kt_disk = 0.0 if scene.disk.rigid else scene.disk.material.k_theta
+    angles = [triangle_angles(dl.triangles) if kt_disk > 0.0 else np.zeros((0, 3), np.int64)]
+    kts = [np.full(len(angles[0]), kt_disk)]
     n_fixed = 0
     wall_index = np.zeros(0, dtype=np.int64)
     if wl is not None:
@@ -250,6 +263,11 @@ def build_system(scene: Scene, with_wall: bool = True) -> System:
         bonds.append(wall_index[wl.bonds[keep]])
         rest.append(wl.rest[keep])
         mats.append((scene.wall.material, int(keep.sum())))
+        if scene.wall.material.k_theta > 0.0:
+            a = triangle_angles(wl.triangles)
+            a = a[~fixed_w[a].all(axis=1)]
+            angles.append(wall_index[a])
+            kts.append(np.full(len(a), scene.wall.material.k_theta))
     pos = np.ascontiguousarray(np.concatenate(pos))
     mass = np.concatenate(mass)
     bonds = np.concatenate(bonds)
@@ -262,6 +280,9 @@ def build_system(scene: Scene, with_wall: bool = True) -> System:
         vel += _thermal_velocities(scene, pos, mass, mobile, nd)
         if scene.disk.rigid:
             vel[:nd] = scene.impact.velocity      # a rigid disk has no internal motion
+    angles = np.ascontiguousarray(np.concatenate(angles))
+    u, v = pos[angles[:, 0]] - pos[angles[:, 2]], pos[angles[:, 1]] - pos[angles[:, 2]]
+    theta0 = bend_angle.py_func(u[:, 0], u[:, 1], v[:, 0], v[:, 1])
     surf_d = dl.surface.astype(np.int64)
     surf_w = wall_index[wl.on("top")] if wl is not None else np.zeros(0, np.int64)
     system = System(
@@ -269,10 +290,11 @@ def build_system(scene: Scene, with_wall: bool = True) -> System:
         mobile=mobile, nd=nd, bi=np.ascontiguousarray(bonds[:, 0]),
         bj=np.ascontiguousarray(bonds[:, 1]), rest=np.concatenate(rest), ka=ka, kb=kb,
         nbd=nbd, quartic=bool(np.any(kb != 0.0)), surf_d=surf_d, surf_w=surf_w,
-        wall_index=wall_index)
+        wall_index=wall_index, angles=angles, theta0=theta0, kt=np.concatenate(kts),
+        ntd=len(kts[0]))
     _readonly(system.pos0, system.vel0, system.mass, system.inv_mass, system.mobile, system.bi,
               system.bj, system.rest, system.ka, system.kb, system.surf_d, system.surf_w,
-              system.wall_index)
+              system.wall_index, system.angles, system.theta0, system.kt)
     return system
 
 

@@ -129,14 +129,15 @@ def test_the_default_is_the_cheapest_scheme_per_simulated_time():
     assert costs["pefrl"] > 2.5 * costs["verlet"]
 
 
-@pytest.mark.parametrize("regime", [{"speed": DETERMINISTIC_SPEED}, {"regime": "calibrated"}])
+@pytest.mark.parametrize("regime", [{"speed": DETERMINISTIC_SPEED}, {"regime": "calibrated"},
+                                    {"speed": DETERMINISTIC_SPEED, "angular_ratio": 0.1}])
 def test_the_refused_dt_is_within_5_percent_of_the_dt_that_diverges(regime):
     """A blow-up scan: Verlet runs the whole impact at the estimated limit and diverges at
     1.05 of it.  (The old estimate, sqrt(omega_springs^2 + 2 k_c / m), refused dt 26 % below
     the divergence on kuninaka2004; the Hessian with the contact pair in it is within 2 %.)"""
     from latticeimpact.scene import speed_for
     speed = regime.get("speed") or speed_for("tiny", regime=regime["regime"])
-    scene = preset("tiny", speed=speed)
+    scene = preset("tiny", speed=speed, angular_ratio=regime.get("angular_ratio", 0.0))
     limit = dt_limit(build_system(scene), "verlet")
     r = run_impact(scene, Numerics(integrator="verlet", dt=limit))
     assert r.separated and r.energy_error < 1e-3

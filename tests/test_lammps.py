@@ -38,8 +38,8 @@ def test_the_export_holds_the_scene_exactly(tmp_path):
     assert sum(1 for line in table if line[:1].isdigit()) == TABLE_POINTS
 
 
-def test_only_the_elastic_disk_and_verlet_are_exported(tmp_path):
-    for extra in (["--disk", "rigid"], ["--integrator", "pefrl"]):
+def test_only_the_elastic_disk_central_springs_and_verlet_are_exported(tmp_path):
+    for extra in (["--disk", "rigid"], ["--integrator", "pefrl"], ["--angular-ratio", "0.1"]):
         p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "x"), *extra)
         assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
     p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "y"), "--json")

@@ -69,3 +69,8 @@ RIGID_ENERGY_ERROR = 1e-3
 # e and mu (measured 10x and 10x on the tiny preset); at least 4x, for seeds where the
 # elastic disk's own discretisation error is a larger part of the difference.
 RIGID_APPROACH_FACTOR = 4.0
+
+# Bond-bending springs: the band test's gauge nu2D at k_theta/(k_a l^2) = angular_ratio_for_nu's
+# answer is the target to within the bracket's noise (4 seeds with common lattices: the mean's
+# se ~0.003, measured sd 0.006 per seed).
+NU_TARGET_ATOL = 0.01

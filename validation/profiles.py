@@ -1,7 +1,9 @@
 """Report profiles: how many samples, which angles, speeds and time steps.
 
-``quick`` finishes in minutes on 2 cores; ``paper`` uses the seed's 100 samples per angle,
-at the calibrated regime and at the literal v0 = 0.1 c.
+``quick`` finishes in minutes on 2 cores; ``paper`` uses the seed's 100 samples per angle at
+the calibrated regime. ``samples`` is the literal reading's count per angle: that section is
+kept short (sonic impacts cost ~10x a calibrated one, and every e(Psi1) claim there is
+untestable: the disk slides off the wall), and the rigid disk's v0/c_wall = 0.1 pairing.
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ PROFILES = {
         regime_speeds=(0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=4,
         wp_preset="kuninaka2004", wp_chaos_samples=2, wp_fractions=(0.9, 0.6, 0.3)),
     "paper": Profile(
-        name="paper", preset="kuninaka2004", samples=100,
+        name="paper", preset="kuninaka2004", samples=10,
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),
         speeds=(0.1,), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
         regime_samples=10, wp_preset="kuninaka2004", wp_chaos_samples=16, band_seeds=50,

@@ -1,0 +1,147 @@
+"""The seed's unstated choices as options: bond-bending springs and the random surface."""
+
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from latticeimpact import Numerics, build_system, evaluate, preset, run_impact
+from latticeimpact.bench import pressed_configuration
+from latticeimpact.lattice import SURFACES, disk_lattice, rect_lattice, roughness
+from latticeimpact.reference import reference_bending, reference_forces
+from latticeimpact.statics import angular_ratio_for_nu, body_band
+
+from .strategies import jitters, press_depths, small_seeds
+from .tolerances import (FD_RTOL, FD_STEP, NEWTON_ATOL, NU_TARGET_ATOL, PIN_RTOL,
+                         TINY_ENERGY_ERROR)
+
+BENT = dict(angular_ratio=0.3)
+
+
+def _energy(system, pos):
+    _, e = evaluate(system, pos)
+    return e["springs_disk"] + e["springs_wall"] + e["contact"]
+
+
+@given(seed=small_seeds, depth=press_depths, jitter=jitters,
+       surface=st.sampled_from(SURFACES))
+def test_bending_force_is_minus_the_gradient_of_the_energy(seed, depth, jitter, surface):
+    system = build_system(preset("tiny", seed=seed % 5, surface=surface, **BENT))
+    assert len(system.angles) > 0
+    pos = pressed_configuration(system, depth=depth, jitter=max(jitter, 0.01), seed=seed)
+    frc, _ = evaluate(system, pos)
+    fd = np.zeros_like(pos)
+    for i in range(system.n):
+        for a in range(2):
+            p, m = pos.copy(), pos.copy()
+            p[i, a] += FD_STEP
+            m[i, a] -= FD_STEP
+            fd[i, a] = -(_energy(system, p) - _energy(system, m)) / (2 * FD_STEP)
+    np.testing.assert_allclose(frc, fd, atol=FD_RTOL * np.abs(frc).max())
+
+
+@given(seed=small_seeds, depth=press_depths)
+def test_production_bending_equals_the_reference_and_obeys_newton(seed, depth):
+    system = build_system(preset("tiny", **BENT))
+    pos = pressed_configuration(system, depth=depth, jitter=0.05, seed=seed)
+    frc, e = evaluate(system, pos)
+    ref, out = np.zeros_like(pos), np.zeros(5)
+    reference_forces(pos, ref, system.bi, system.bj, system.rest, system.ka, system.kb,
+                     system.surf_d, system.surf_w, system.contact_set().law, out)
+    e_bend = reference_bending(pos, ref, system.angles, system.theta0, system.kt)
+    assert e_bend > 0
+    np.testing.assert_allclose(frc, ref, atol=PIN_RTOL * np.abs(ref).max())
+    assert e["springs_disk"] + e["springs_wall"] == pytest.approx(out[0] + e_bend, rel=1e-11)
+    np.testing.assert_allclose(frc.sum(axis=0), 0.0, atol=NEWTON_ATOL)
+
+
+@given(seed=small_seeds, shift=st.tuples(st.floats(-3, 3), st.floats(-3, 3)),
+       theta=st.floats(-np.pi, np.pi))
+def test_bending_energy_is_invariant_and_forces_rotate_with_the_body(seed, shift, theta):
+    """A free bent disk, strained at random, then moved rigidly: the energy stays, the forces
+    turn with it, and they have no net force or torque."""
+    system = build_system(preset("tiny", **BENT), with_wall=False)
+    pos = pressed_configuration(system, depth=0.0, jitter=0.05, seed=seed)
+    frc, e = evaluate(system, pos)
+    rot = np.array([[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]])
+    moved = pos @ rot.T + np.array(shift)
+    frc2, e2 = evaluate(system, moved)
+    assert e2["springs_disk"] == pytest.approx(e["springs_disk"], rel=1e-9)
+    np.testing.assert_allclose(frc2, frc @ rot.T, atol=1e-9 * np.abs(frc).max())
+    r = pos - pos.mean(axis=0)
+    assert abs((r[:, 0] * frc[:, 1] - r[:, 1] * frc[:, 0]).sum()) < 1e-9 * np.abs(frc).max()
+    np.testing.assert_allclose(frc.sum(axis=0), 0.0, atol=NEWTON_ATOL)
+
+
+@pytest.mark.parametrize("options", [BENT, dict(surface="random"),
+                                     dict(surface="random", **BENT)])
+def test_an_impact_with_the_options_conserves_energy(options):
+    scene = preset("tiny", seed=2, speed=0.005, angle_deg=45.0, **options)
+    r = run_impact(scene, Numerics(integrator="forest-ruth", dt=2e-2))
+    assert r.separated and r.cor is not None
+    assert r.energy_error < 100 * TINY_ENERGY_ERROR
+
+
+def test_the_seeds_reading_has_no_bending_springs_and_row_surfaces():
+    system = build_system(preset("tiny"))
+    assert len(system.angles) == 0 and system.bonds.ak.shape == (0,)
+    assert preset("tiny").disk.surface == preset("tiny").wall.surface == "row"
+
+
+def test_bending_stiffens_shear_and_lowers_the_poisson_ratio():
+    """Angles do not change under a dilation, so bending springs stiffen only shear:
+    nu2D = (B - G)/(B + G) falls as k_theta grows (small preset, 3 seeds)."""
+    nus = [body_band(preset("small", angular_ratio=r), "disk", seeds=3)["nu_mean"]
+           for r in (0.0, 0.05, 0.1, 0.2)]
+    assert nus[0] == pytest.approx(body_band(preset("small"), "disk", seeds=3)["nu_mean"],
+                                   abs=1e-15)
+    assert all(a > b + 0.03 for a, b in zip(nus, nus[1:]))
+
+
+def test_the_angular_ratio_for_a_target_nu_gives_that_nu():
+    r = angular_ratio_for_nu("small", "wall", 0.075, seeds=4)
+    assert 0.05 < r.ratio < 0.2
+    nu = body_band(preset("small", angular_ratio=r.ratio), "wall", seeds=4)["nu_mean"]
+    assert nu == pytest.approx(0.075, abs=NU_TARGET_ATOL)
+    with pytest.raises(ValueError, match="nu"):
+        angular_ratio_for_nu("small", "wall", 0.6, seeds=2)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_random_surface_is_the_lattices_outer_layer(seed):
+    disk = disk_lattice.__wrapped__(400, 1.0, seed, surface="random")
+    wall = rect_lattice.__wrapped__(2000, 8.0, 2.0, seed, surface="random")
+    for lat in (disk, wall):
+        assert np.count_nonzero(np.bincount(lat.bonds.ravel(), minlength=lat.n)) == lat.n
+        assert lat.rest.max() < 3.0 * lat.spacing      # no hull slivers left as bonds
+    r_surf = np.hypot(*disk.points[disk.surface].T)
+    r_all = np.hypot(*disk.points.T)
+    assert r_surf.min() > 1.0 - 3 * disk.spacing and r_all.max() <= 1.0     # pits, no holes
+    # every particle farther out than the surface's mean radius is on the surface
+    assert set(np.flatnonzero(r_all > r_surf.mean() + 2 * r_surf.std())) <= set(disk.surface)
+    top = wall.on("top")
+    assert np.ptp(wall.points[top, 0]) == pytest.approx(8.0)
+    assert wall.points[:, 1].max() <= 2.0 and wall.points[top, 1].min() > 2.0 - 5 * wall.spacing
+    for lat, body in ((disk, "disk"), (wall, "wall")):
+        rough = roughness(lat, body)
+        assert 0.1 * lat.spacing < rough.rms < lat.spacing
+        assert rough.correlation_length is not None and rough.gap_sd > 0.1 * rough.gap_mean
+    again = rect_lattice.__wrapped__(2000, 8.0, 2.0, seed, surface="random")
+    assert again.points.tobytes() == wall.points.tobytes()
+    assert again.surface.tobytes() == wall.surface.tobytes()
+
+
+def test_a_row_surface_has_no_height_roughness():
+    for lat, body in ((disk_lattice(400, 1.0, 0), "disk"), (rect_lattice(2000, 8.0, 2.0, 0),
+                                                           "wall")):
+        rough = roughness(lat, body)
+        assert rough.rms < 1e-12 and rough.correlation_length is None
+        assert rough.gap_sd < 1e-9
+
+
+def test_bad_options_name_the_parameter():
+    with pytest.raises(ValueError, match="surface"):
+        preset("tiny", surface="bumpy")
+    with pytest.raises(ValueError, match="angular_ratio"):
+        preset("tiny", angular_ratio=-0.1)
+    with pytest.raises(ValueError, match="body"):
+        roughness(disk_lattice(40, 1.0, 0), "floor")
