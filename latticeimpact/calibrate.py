@@ -9,7 +9,9 @@ fit: one parameter, one target; nothing else (lattice, contact law, stiffness ra
 
 Method.  The mean e(0) over ``samples`` lattices (the same lattices at every speed, so that
 differences between speeds are paired) is measured at ``v0/c_wall = start`` and then at
-speeds a factor ``factor`` apart until the target is bracketed.  The bracket is then narrowed
+speeds a factor ``factor`` apart until the target is bracketed (in the direction in which
+e(0) approaches it; if a step takes e(0) farther away, beyond its se, the search turns back
+once and goes the other way from ``start``).  The bracket is then narrowed
 by regula falsi in ``log v0`` (Illinois variant) until the bracketing means differ from the
 target by less than their standard error, or the bracket is within ``rtol``.  The calibrated
 speed interpolates the final bracket linearly in ``log v0``; its confidence interval is
@@ -31,6 +33,10 @@ log = logging.getLogger(__name__)
 SPEED_RANGE = (1e-3, 3.0)
 """The v0/c_wall range searched for a bracket."""
 Z_95 = 1.959963984540054
+
+
+class NoCOR(ValueError):
+    """Too few impacts at a speed gave a COR (they punched through or slid off)."""
 
 
 @dataclass(frozen=True)
@@ -109,25 +115,39 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
         (agg,) = aggregate(rows, ("cor",))
         p = Point(x, x * c_wall, agg["cor"], agg["cor_se"], agg["count"], agg["total"])
         if p.n < 2:
-            raise ValueError(f"only {p.n} of {p.total} normal impacts at v0/c_wall = {x:.4g} "
+            raise NoCOR(f"only {p.n} of {p.total} normal impacts at v0/c_wall = {x:.4g} "
                              "gave a COR; cannot calibrate there")
         log.info("v0/c_wall = %.4g: e(0) = %.4f +- %.4f (n = %d)", x, p.cor, p.se, p.n)
         points.append(p)
         return p
 
-    # 1. bracket: e(0) falls as the impact gets faster
-    a = measure(start)
+    # 1. bracket: e(0) falls as the impact gets faster, usually; where a step moves e(0)
+    # away from the target (e(0) is not monotone: it falls again at the slow end), the
+    # search turns back and goes the other way from the start
+    first = a = b = measure(start)
     step = factor if a.cor > target_cor else 1.0 / factor
-    b = a
+    turned = False
     while (b.cor > target_cor) == (a.cor > target_cor):
         x = b.v0_over_c_wall * step
-        if not SPEED_RANGE[0] <= x <= SPEED_RANGE[1] or len(points) >= max_points:
+        c = None
+        if SPEED_RANGE[0] <= x <= SPEED_RANGE[1] and len(points) < max_points:
+            try:
+                c = measure(x)
+            except NoCOR:                  # the end of the range where e(0) exists
+                pass
+        if c is None:
+            if not turned and len(points) < max_points:
+                turned, step, a, b = True, 1.0 / step, first, first
+                continue
             lo, hi = min(p.cor for p in points), max(p.cor for p in points)
             xs = [p.v0_over_c_wall for p in points]
             raise ValueError(
                 f"target COR {target_cor} is outside the range found: e(0) = {lo:.3f} to "
                 f"{hi:.3f} over v0/c_wall = {min(xs):.3g} to {max(xs):.3g}")
-        a, b = b, measure(x)
+        a, b = b, c
+        if (not turned and (b.cor > target_cor) == (a.cor > target_cor)
+                and abs(b.cor - target_cor) > abs(a.cor - target_cor) + b.se):
+            turned, step, a, b = True, 1.0 / step, first, first
     # 2. regula falsi in log v0 (Illinois), to the resolution the noise allows
     lo, hi = sorted((a, b), key=lambda p: p.v0_over_c_wall)       # e(lo) > target > e(hi)
     wlo = whi = 1.0

@@ -188,7 +188,8 @@ def angular_ratio_for_nu(preset_name, body, target, seeds=10, xtol=1e-3) -> Angu
                       at["nu_sd"], seeds)
 
 
-def lattice_tilt(wall_lattice, ka, mu, load, R=1.0, fixed=("left", "right", "bottom")):
+def lattice_tilt(wall_lattice, ka, mu, load, R=1.0, fixed=("left", "right", "bottom"),
+                 k_theta=0.0):
     """The same quasi-static sliding contact on a random lattice instead of a continuum.
 
     The wall lattice (top at its maximum y) with its harmonic stiffness at rest
@@ -197,7 +198,8 @@ def lattice_tilt(wall_lattice, ka, mu, load, R=1.0, fixed=("left", "right", "bot
     Returns the linear-gap :class:`~fem_reference.active_set.ContactSolution`.
     """
     pts = wall_lattice.points - [0.0, wall_lattice.points[:, 1].max()]
-    K = stiffness_matrix(pts, wall_lattice.bonds, ka)
+    K = stiffness_matrix(pts, wall_lattice.bonds, ka,
+                         triangle_angles(wall_lattice.triangles) if k_theta else None, k_theta)
     fixed_nodes = wall_lattice.on(*fixed)
     free = np.setdiff1d(np.arange(2 * wall_lattice.n),
                         np.concatenate([2 * fixed_nodes, 2 * fixed_nodes + 1]))

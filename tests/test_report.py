@@ -77,3 +77,22 @@ def test_the_rigid_disk_is_paired_with_the_elastic_one_in_every_regime(report):
     assert 'id="rigid"' in page and "rigid.png" in page
     wp = json.loads((out / "report.json").read_text())["work_precision"]["integrators"]
     assert [k for k, v in wp.items() if v["default"]] == ["verlet"]
+
+
+def test_the_unstated_choices_study_is_in_the_json_and_on_the_page(report):
+    out, rep = report
+    variants = json.loads((out / "report.json").read_text())["variants"]
+    assert [v["name"] for v in variants] == ["seed's reading", "random surface"]
+    columns = {"v0_over_c_wall", "ci", "nu_disk", "nu_wall", "mu_at_2", "mu_at_5", "cor_at_5",
+               "cor_max", "peak_psi1", "peak_interval", "exceeds_one_verdict", "peak_verdict",
+               "wall_rms", "contact_time", "wall_period", "failure"}
+    for v in variants:
+        assert columns <= set(v)
+        assert v["exceeds_one_verdict"] in VERDICTS and v["peak_verdict"] in VERDICTS
+        # calibrated on its own impacts, or the reason it could not be, never silently
+        assert (v["ci"][0] < v["v0_over_c_wall"] < v["ci"][1]) if v["failure"] is None \
+            else "outside the range found" in v["failure"]
+    assert variants[0]["wall_rms"] == 0.0 and variants[1]["wall_rms"] > 0.1
+    page = (out / "index.html").read_text()
+    assert 'id="variants"' in page and "variants.png" in page
+    assert "the unstated choices:" in rep["stderr"]

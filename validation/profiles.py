@@ -38,6 +38,11 @@ class Profile:
     cal_samples: int = 6
     aspects: tuple = (0.25, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0, 4.0)   # the FEM band: >= 0.25
     hard_preset: str = "small"
+    variant_names: tuple = ()                # the unstated choices' study (cases/variants.py)
+    variant_samples: int = 16                # lattices per angle
+    variant_cal_samples: int = 20            # lattices per speed of each recalibration
+    variant_psis: tuple = (0.0, 1.0, 2.0, 3.0, 5.0, 8.0)
+    variant_band_seeds: int = 10
     wall_ratios: tuple = (1e-2, 3e-2, 1e-1, 3e-1)
     sweep_seed: int = 2004
 
@@ -50,18 +55,25 @@ class Profile:
         return angles_for_psi(self.cal_psis)
 
 
+ALL_VARIANTS = ("seed's reading", "random surface", "λ/ℓ = 0.05", "λ/ℓ = 0.3", "core × 10",
+                "k_wall/k_disk = 0.02", "bending springs, ν = 0.075", "wall 12R × 3R",
+                "wall 16R × 4R", "closest to the paper")
+QUICK_VARIANTS = ("seed's reading", "random surface", "core × 10")
+
 PROFILES = {
     "quick": Profile(
         name="quick", preset="kuninaka2004", samples=2,
         psis=(0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0), speeds=(0.1,),
         regime_speeds=(0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=4,
-        wp_preset="kuninaka2004", wp_chaos_samples=2, wp_fractions=(0.9, 0.6, 0.3)),
+        wp_preset="kuninaka2004", wp_chaos_samples=2, wp_fractions=(0.9, 0.6, 0.3),
+        variant_names=QUICK_VARIANTS, variant_samples=5, variant_cal_samples=6,
+        variant_psis=(0.0, 2.0, 5.0), variant_band_seeds=4),
     "paper": Profile(
         name="paper", preset="kuninaka2004", samples=10,
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),
         speeds=(0.1,), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
         regime_samples=10, wp_preset="kuninaka2004", wp_chaos_samples=16, band_seeds=50,
-        cal_samples=100),
+        cal_samples=100, variant_names=ALL_VARIANTS),
 }
 
 
@@ -69,7 +81,9 @@ PROFILES["smoke"] = Profile(
     name="smoke", preset="tiny", samples=1, psis=(0.0, 2.0), speeds=(0.1,),
     regime_speeds=(0.01, 0.1), regime_samples=2, wp_preset="tiny", wp_chaos_samples=2,
     wp_angles=(0.0,), wp_fractions=(0.9,), band_seeds=2, wall_ratios=(1e-2,),
-    cal_psis=(0.0, 1.0, 2.0, 3.0), cal_samples=5, aspects=(0.5, 1.0, 4.0), hard_preset="tiny")
+    cal_psis=(0.0, 1.0, 2.0, 3.0), cal_samples=5, aspects=(0.5, 1.0, 4.0), hard_preset="tiny",
+    variant_names=("seed's reading", "random surface"), variant_samples=5, variant_cal_samples=5,
+    variant_psis=(0.0, 2.0), variant_band_seeds=2)
 """A minute on the tiny preset: the whole report end to end, for the tests."""
 
 

@@ -30,7 +30,7 @@ from latticeimpact.sweep import Store, run_tasks
 from . import claims as C
 from . import html as H
 from .cases import (calibrated, contact_law, elastic, hard_cases, normal_regime, rigid,
-                    seed_fig2, tilt, work_precision)
+                    seed_fig2, tilt, variants, work_precision)
 from .cases.common import PAPER, angle_tasks
 from .profiles import profile as get_profile
 
@@ -163,11 +163,130 @@ def _eq_tables(c):
                   "(paper: 0.0416)")], caption="Eq. (2) fitted to μ(Ψ1)")
 
 
+def _variants_section(r):
+    vs, bend = r["variants"], r["bending"]
+    if not vs:
+        return H.section("variants", "2. What the seed's unstated choices do",
+                         "<p>Not in this profile.</p>")
+    rows = []
+    for v in vs:
+        q = v.to_dict()
+        q["ci_text"] = (f"{v.ci[0]:.4f}–{v.ci[1]:.4f}" if v.v0_over_c_wall else
+                        "not calibrated")
+        q["mu2_se"], q["mu5_se"], q["cor5_se"] = (v.at("mu_se", 2.0), v.at("mu_se", 5.0),
+                                                  v.at("cor_se", 5.0))
+        q["gain5"], q["gain5_se"] = v.at("gain", 5.0), v.at("gain_se", 5.0)
+        rows.append(q)
+    name = H.col("variant", "name", "the one choice changed from the seed's reading")
+    setup = [
+        name, H.col("choice", "choice", "which of the seed's open choices it is"),
+        H.col("v0/c_wall", "v0_over_c_wall", "its own calibration on e(0) = 0.95 (a "
+              "calibration of the speed, nothing else)", 3),
+        H.col("95 % interval", "ci_text", "of the calibrated v0/c_wall"),
+        H.col("ν2D disk", "nu_disk", "band test, gauge section", 2),
+        H.col("ν2D wall", "nu_wall", "band test, gauge section", 2),
+        H.col("rms (wall)", "wall_rms", "rms height of the wall's top surface over its "
+              "spacing (0 for a row)", 2),
+        H.col("contact (R/c)", "contact_time", "normal-impact contact time at the calibrated "
+              "speed", 3),
+        H.col("wall mode (R/c)", "wall_period", "period of the wall's lowest mode (fixed sides "
+              "and bottom)", 3),
+        H.col("wall share", "wall_share", "the wall's energy after a normal impact, of the "
+              "initial energy", 2)]
+    results = [
+        name,
+        H.col_unc("μ(2)", "mu_at_2", "mu2_se", "μ at Ψ1 = 2, mean ± se"),
+        H.col_unc("μ(5)", "mu_at_5", "mu5_se", "μ at Ψ1 = 5, mean ± se"),
+        H.col_unc("e(5)", "cor_at_5", "cor5_se", "e at Ψ1 = 5, mean ± se"),
+        H.col_unc("gain(5)", "gain5", "gain5_se", "e(5) − e of the same lattices hitting "
+                  "normally at v0 cos γ, paired, mean ± se"),
+        H.col("max e", "cor_max", "the largest per-angle mean e", 4),
+        H.col("at Ψ1", "cor_max_psi1", "where it is"),
+        H.Col("peak [90 %]", "bootstrap interval of the Ψ1 of the maximum", lambda q: "–" if
+              not q["peak_interval"] else "–".join(f"{x:g}" for x in q["peak_interval"])),
+        H.Col("e > 1", "one-sided t test per angle, Holm 5 %",
+              lambda q: H.verdict(q["exceeds_one_verdict"])),
+        H.Col("peak near 5", "the 90 % interval excludes the last angle and holds Ψ1 = 5",
+              lambda q: H.verdict(q["peak_verdict"]))]
+    failures = "".join(f"<li><b>{v.name}</b> could not be calibrated: {v.failure}.</li>"
+                       for v in vs if v.failure)
+    n = max((k for v in vs for k in v.n), default=0)
+    psis = sorted({p for v in vs for p in v.psi1})
+    check = bend.get("check") or {}
+    bend_text = (
+        f"<p>Bending springs V = k<sub>θ</sub>(θ − θ<sub>0</sub>)²/2 on every Delaunay angle "
+        f"reach ν<sub>2D</sub> = 0.075 at k<sub>θ</sub>/(k<sub>a</sub> ℓ²) = "
+        f"{bend['disk']['ratio']:.3f} (disk) and {bend['wall']['ratio']:.3f} (wall); the "
+        f"study uses their mean, {bend['ratio']:.3f}, for both bodies. The continuum check "
+        "at that ratio: the band's grip bias (full-length over gauge ν) is "
+        + ", ".join(f"{check[b]['lattice_bias']:.2f} for the {b} lattice against "
+                    f"{check[b]['fem_bias']:.2f} for the FEM at its ν" for b in ("disk", "wall")
+                    if b in check) + ".</p>") if "disk" in bend else ""
+    tilt_rows = check.get("tilt") or []
+    return H.section(
+        "variants", "2. What the seed's unstated choices do",
+        "<p>Each variant changes one choice that the seed leaves open, is calibrated again on "
+        "e(0) = 0.95 (each choice moves e(0)), and is then measured at its own speed against "
+        f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with up to {n} lattices per angle "
+        f"and {vs[0].calibration_samples} per calibration speed.</p>",
+        H.table(rows, setup, caption="Each variant's calibration and construction"),
+        f"<ul>{failures}</ul>" if failures else "",
+        H.table(rows, results, caption="At its calibrated speed: the paper's claims"),
+        H.figure("variants.png", "e (left) and μ (right) against Ψ1 for each variant at its "
+                 f"own calibrated speed: mean ± se over up to {n} lattices per angle."),
+        _what_it_would_take(vs),
+        bend_text,
+        H.table(tilt_rows, [
+            H.col("μ", "mu", "imposed friction"),
+            H.col_unc("lattice chord", "lattice", "lattice_se", "bending lattice, paired with "
+                      "its own μ = 0 tilt, mean ± se"),
+            H.col("FEM chord", "fem_linear", "the FEM at the bending lattice's ν, E and load", 3),
+            H.col("seeds", "seeds", "wall lattices")],
+            caption="Quasi-static tilt of the bending wall lattice against the FEM")
+        if tilt_rows else "")
+
+
+def _what_it_would_take(vs):
+    """Which choices move e and mu toward the paper, by how much, and whether any variant
+    reproduces both claims, from the table's numbers."""
+    base = next((v for v in vs if v.name == "seed's reading"), None)
+    lines = []
+    for v in vs:
+        if v is base or base is None:
+            continue
+        parts = []
+        for field, label in (("cor", "e(5)"), ("mu", "μ(5)")):
+            a, b = v.at(field, 5.0), base.at(field, 5.0)
+            sa, sb = v.at(f"{field}_se", 5.0), base.at(f"{field}_se", 5.0)
+            if a is None or b is None:
+                continue
+            se = math.hypot(sa or 0.0, sb or 0.0) or None
+            z = (a - b) / se if se else None
+            parts.append(f"{label} {'+' if a >= b else '−'}{H.unc(abs(a - b), se)}"
+                         + (f" (z = {z:.1f})" if z is not None else ""))
+        if parts:
+            lines.append(f"<li><b>{v.name}</b>: {', '.join(parts)}</li>")
+    both = [v.name for v in vs if v.exceeds_one_verdict == v.peak_verdict == "reproduced"]
+    best = variants.closest(vs)
+    if both:
+        end = (f"<p><b>{', '.join(both)}</b> reproduce{'s' if len(both) == 1 else ''} both e > 1 "
+               "and a peak near Ψ1 = 5 at e(0) = 0.95.</p>")
+    elif best is not None:
+        end = ("<p><b>No variant reproduces e > 1 with a peak near Ψ1 = 5 at e(0) = 0.95.</b> "
+               f"The closest is <b>{best.name}</b>: its largest mean e is "
+               f"{H.num(best.cor_max, 4)} at Ψ1 = {best.cor_max_psi1:g} (e > 1: "
+               f"{best.exceeds_one_verdict}; peak near 5: {best.peak_verdict}).</p>")
+    else:
+        end = ""
+    return ("<p>What each choice does, against the seed's reading at Ψ1 = 5 (difference ± "
+            "combined se; independent lattices):</p><ul>" + "".join(lines) + "</ul>" + end)
+
+
 def _normal_section(r):
     nr = r["normal_regime"]
     c = r["calibrated"]
     return H.section(
-        "normal", "2. Normal impacts: e(0) against the impact speed",
+        "normal", "3. Normal impacts: e(0) against the impact speed",
         H.figure("normal_regime.png", "Left: mean e(0) ± sd over "
                  f"{r['setup']['regime_samples']} lattices against v0/c_wall (circles), and "
                  "against k_wall/k_disk at v0 = 0.1 c (squares); the band marks the "
@@ -215,7 +334,7 @@ def _elastic_section(r):
     cross = [{"what": k, "at": a[k]["crossing"],
               "interval": a[k].get("crossing_interval")} for k in ("disk", "wall", "fem")]
     return H.section(
-        "elastic", "3. Elastic constants, and the paper's ν = 0.075",
+        "elastic", "4. Elastic constants, and the paper's ν = 0.075",
         f"<p>The band test (clamped grips, aspect 4, gauge section) gives ν<sub>2D</sub> = "
         f"{H.unc(el['nu_disk'], el['nu_disk_sd'])} (disk lattice, sd over seeds) and "
         f"{H.unc(el['nu_wall'], el['nu_wall_sd'])} (wall), E<sub>2D</sub> = "
@@ -246,7 +365,7 @@ def _tilt_section(r):
         for p in dyn.get(way, {}).get("points", []):
             pts.setdefault(p["psi1"], {})[key] = p["tan_alpha"]
     return H.section(
-        "tilt", "4. The tilt of the wall under the disk",
+        "tilt", "5. The tilt of the wall under the disk",
         "<p>tan α &gt; 0 turns the normal toward the incoming disk, as the seed assumes. "
         "Continuum elasticity (the FEM, and Johnson's solution) gives tan α &lt; 0: the "
         "contact moves backward under a sliding disk.</p>",
@@ -274,7 +393,7 @@ def _literal_section(r):
     lit = r["literal"]
     rows = lit["curve"]
     return H.section(
-        "literal", "5. The literal reading: v0 = 0.1 c",
+        "literal", "6. The literal reading: v0 = 0.1 c",
         f"<p>Read literally, the seed's v0 = 0.1 c is v0/c_wall = {lit['v0_over_c_wall']:.2f}: "
         "sonic for the wall. The disk drives the wall's surface past its fixed bottom row, the "
         "contact lasts long enough for the disk to slide to the 8R wall's fixed sides, and one "
@@ -297,7 +416,7 @@ def _numerics_section(r):
     notes = "".join(f"<li><b>{q['case']}</b>: {q['message']}</li>" for q in hard
                     if q.get("message"))
     return H.section(
-        "numerics", "6. Speed against error, hard cases and the contact law",
+        "numerics", "7. Speed against error, hard cases and the contact law",
         H.figure("work_precision.png", "Cost (wall time per impact) against the COR error "
                  "(star: the default scheme at its default Δt) "
                  f"|e − e_ref| at v0 = {wp['speed']:g} c, against PEFRL at "
@@ -350,7 +469,7 @@ def _rigid_section(r):
             f"<b>{use}</b> here. It ran {H.num(p.speedup, 2)}× faster (summed wall "
             "times).</li>")
     return H.section(
-        "rigid", "7. The rigid disk: where the disk needs no elasticity",
+        "rigid", "8. The rigid disk: where the disk needs no elasticity",
         "<p>The rigid disk keeps each lattice's particles and surface and the scene's contact "
         "law, and drops the disk's springs: it moves as one body (docs/conventions.md). Each "
         "impact below ran with both disks on the same lattice.</p>",
@@ -370,7 +489,7 @@ def _rigid_section(r):
 def _setup_section(r):
     s = r["setup"]
     return H.section(
-        "setup", "8. Set-up, versions and compute time",
+        "setup", "9. Set-up, versions and compute time",
         H.table([{"k": k, "v": v} for k, v in s["dimensionless_groups"].items()],
                 [H.col("dimensionless group", "k", ""), H.col("value", "v", "", 4)],
                 caption="At the calibrated speed"),
@@ -381,7 +500,8 @@ def _setup_section(r):
         f"{s['machine']['platform']}.</p>")
 
 
-SECTIONS = (_calibrated_section, _normal_section, _elastic_section, _tilt_section,
+SECTIONS = (_calibrated_section, _variants_section, _normal_section, _elastic_section,
+            _tilt_section,
             _literal_section, _numerics_section, _rigid_section, _setup_section)
 
 
@@ -448,6 +568,18 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     pairings = rigid.analyse(paired, rows)
     rigid.figure(pairings, out / "rigid.png")
 
+    stage(f"the unstated choices: {len(prof.variant_names)} variants, each calibrated on "
+          "e(0) = 0.95 and swept over Psi1")
+    t = time.perf_counter()
+    bending, study = {}, []
+    if prof.variant_names:
+        bending = variants.bending_fit(prof.preset, prof.variant_band_seeds)
+        bending["check"] = variants.bending_check(prof.preset, bending["ratio"],
+                                                  prof.variant_band_seeds)
+        study = variants.run(prof, store, workers, progress, bending["ratio"])
+        variants.figure(study, out / "variants.png")
+    section_time["variants"] = time.perf_counter() - t
+
     first = next(r for r in rows(oblique) if r.get("status") == "ok")
     results = {
         "profile": prof.name, "commit": _commit(),
@@ -463,12 +595,13 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
         "literal": literal, "normal_regime": regime, "work_precision": wp,
         "hard_cases": hard_cases.analyse([(n, by_key[t.key]) for n, t in hard]),
         "contact_law": contact_law.analyse([(n, by_key[t.key]) for n, t in contact_scan]),
-        "rigid": pairings,
+        "rigid": pairings, "variants": study, "bending": bending,
     }
     results["claims"] = C.judge(results)
     results["wall_time_s"] = time.perf_counter() - t0
     rep = dict(results, calibrated=cal.to_dict(),
-               rigid=[dataclasses.asdict(p) for p in pairings])
+               rigid=[dataclasses.asdict(p) for p in pairings],
+               variants=[v.to_dict() for v in study])
     (out / "report.json").write_text(json.dumps(rep, indent=1, default=_json) + "\n")
     (out / "index.html").write_text(H.page(
         "latticeimpact validation report", _header(results), _summary(results),

@@ -20,22 +20,24 @@ from latticeimpact.statics import lattice_tilt
 log = logging.getLogger(__name__)
 
 
-def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6)):
+def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6), options=()):
     """The wall lattice pressed by a sliding rigid circle, solved statically with the FEM's
     active-set method on the lattice's own stiffness, against the FEM (same nu2D, E2D, load)
     and the theory.  Each seed's tilt at mu > 0 is paired with its own tilt at mu = 0, which
-    removes the disorder offset of that lattice."""
-    scene = preset(preset_name)
+    removes the disorder offset of that lattice.  ``options``: the preset's choices (e.g.
+    bond-bending springs), as (name, value) pairs."""
+    scene = preset(preset_name, **dict(options))
     w = scene.wall
     out = []
     for mu in mus:
         paired, paired_fit, lengths = [], [], []
         for seed in range(seeds):
-            lat = rect_lattice(w.n, w.width, w.height, seed, w.min_distance)
+            lat = rect_lattice(w.n, w.width, w.height, seed, w.min_distance, w.surface)
             force = load * E_wall                    # an FEM load (E R) as a lattice force
             try:
-                slide = lattice_tilt(lat, w.material.ka, mu, force)
-                still = lattice_tilt(lat, w.material.ka, 0.0, force)
+                kw = dict(k_theta=w.material.k_theta)
+                slide = lattice_tilt(lat, w.material.ka, mu, force, **kw)
+                still = lattice_tilt(lat, w.material.ka, 0.0, force, **kw)
             except ValueError as exc:                # a wall too coarse for this contact
                 log.warning("quasi-static tilt left out (mu = %g, seed %d): %s", mu, seed, exc)
                 continue

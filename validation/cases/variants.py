@@ -1,0 +1,292 @@
+"""What the seed's unstated choices do, at the calibrated regime: one factor at a time.
+
+The seed leaves open how a body's surface is built, the contact law's range and hardness, the
+wall's stiffness ratio (1e-2 in the paper, 2e-2 on an earlier page of its authors) and size, and
+the bond network (central springs give nu2D ~ 0.28, not the paper's 0.075).  Each variant
+changes one of these from the seed's reading (plus one combination, the closest to the paper),
+is calibrated again on e(0) = 0.95 (the one calibration: each choice moves e(0)), and is then
+measured against Psi1 with its normal controls at ``v0 cos(gamma)``.  Nothing else is tuned.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import scipy.sparse.linalg as sla
+
+from latticeimpact.calibrate import calibrate
+from latticeimpact.lattice import disk_lattice, rect_lattice, roughness, triangle_angles
+from latticeimpact.scene import REGIMES, preset
+from latticeimpact.statics import angular_ratio_for_nu, body_band, stiffness_matrix
+from latticeimpact.sweep import Task, outcome, run_tasks, sample_seed
+
+from .. import stats
+from ..profiles import angles_for_psi
+from .common import PAPER, psi_of, style
+
+CAL_FACTOR = 1.6             # the calibrations start at the seed's reading's calibrated speed
+ROUGHNESS_SEEDS = 5
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One reading of the seed: a name, the choice it changes, and the preset's keywords."""
+
+    name: str
+    choice: str
+    options: tuple
+
+
+def variants(angular_ratio: float) -> list[Variant]:
+    """Every variant of the study; ``angular_ratio`` gives nu2D = 0.075 (bending springs)."""
+    bent = ("angular_ratio", round(angular_ratio, 4))
+    return [
+        Variant("seed's reading", "none", ()),
+        Variant("random surface", "surface", (("surface", "random"),)),
+        Variant("λ/ℓ = 0.05", "contact range", (("contact_range", 0.05),)),
+        Variant("λ/ℓ = 0.3", "contact range", (("contact_range", 0.3),)),
+        Variant("core × 10", "contact hardness", (("contact_core", 1000.0),)),
+        Variant("k_wall/k_disk = 0.02", "wall stiffness", (("wall_ratio", 0.02),)),
+        Variant("bending springs, ν = 0.075", "bond network", (bent,)),
+        Variant("wall 12R × 3R", "wall size", (("wall_scale", 1.5),)),
+        Variant("wall 16R × 4R", "wall size", (("wall_scale", 2.0),)),
+        Variant("closest to the paper", "combination",
+                (bent, ("surface", "random"), ("wall_ratio", 0.02))),
+    ]
+
+
+@dataclass(frozen=True)
+class VariantResult:
+    """One variant at its own calibrated speed (the table's row; lists are per Psi1)."""
+
+    name: str
+    choice: str
+    options: dict
+    v0_over_c_wall: float | None
+    ci: tuple
+    calibration_samples: int
+    nu_disk: float
+    nu_wall: float
+    wall_rms: float            # roughness of the wall's top, in its spacing
+    disk_rms: float
+    psi1: list
+    cor: list
+    cor_se: list
+    mu: list
+    mu_se: list
+    gain: list
+    gain_se: list
+    n: list
+    cor_max: float | None
+    cor_max_psi1: float | None
+    peak: dict
+    exceeds_one: dict
+    peak_verdict: str
+    exceeds_one_verdict: str
+    contact_time: float | None      # normal impact, R/c
+    wall_share: float | None        # normal impact: the wall's energy after, of the initial
+    wall_period: float              # the wall's lowest mode, R/c
+    failure: str | None = None      # why the variant could not be calibrated
+
+    def at(self, field, psi1):
+        values = getattr(self, field)
+        return values[self.psi1.index(psi1)] if psi1 in self.psi1 else None
+
+    def to_dict(self):
+        d = asdict(self)
+        d["ci"] = list(self.ci)
+        for p in (2.0, 5.0):
+            d[f"mu_at_{p:g}"], d[f"cor_at_{p:g}"] = self.at("mu", p), self.at("cor", p)
+        d["peak_psi1"], d["peak_interval"] = self.peak.get("value"), self.peak.get("interval")
+        return d
+
+
+def bending_fit(preset_name, seeds):
+    """The bending ratio k_theta/(k_a l^2) at nu2D = 0.075, for each body; the study uses their
+    mean for both bodies."""
+    fits = {b: angular_ratio_for_nu(preset_name, b, PAPER["nu"], seeds=seeds)
+            for b in ("disk", "wall")}
+    return {"ratio": float(np.mean([f.ratio for f in fits.values()])),
+            **{b: asdict(f) for b, f in fits.items()}}
+
+
+def bending_check(preset_name, ratio, seeds):
+    """The bending lattice's continuum limit: its band test against the FEM's at its own nu
+    (the full-length over gauge ratio, the protocol's grip bias), and its quasi-static tilt
+    against the FEM at the same nu, E and load."""
+    from fem_reference.band import band_fem
+
+    from .tilt import quasi_static
+
+    scene = preset(preset_name, angular_ratio=ratio)
+    band = {b: body_band(scene, b, seeds=seeds) for b in ("disk", "wall")}
+    out = {"ratio": ratio, "seeds": seeds}
+    for b, r in band.items():
+        fem = band_fem(r["nu_mean"], "clamped", r["aspect"])
+        out[b] = {"nu": r["nu_mean"], "nu_sd": r["nu_sd"], "E_over_ka": r["E_mean"] / r["ka"],
+                  "lattice_bias": r["nu_average_mean"] / r["nu_mean"],
+                  "fem_bias": fem.nu_average / fem.nu_gauge}
+    out["tilt"] = quasi_static(preset_name, band["wall"]["E_mean"], band["wall"]["nu_mean"],
+                               seeds, options=(("angular_ratio", ratio),))
+    return out
+
+
+def run(profile, store, workers, progress, ratio):
+    """Calibrate each of the profile's variants, run its sweep, and analyse it."""
+    chosen = [v for v in variants(ratio) if v.name in profile.variant_names]
+    start = REGIMES[profile.preset]["calibrated"].v0_over_c_wall
+    cals, failed = {}, {}
+    for v in chosen:
+        try:
+            cals[v.name] = calibrate(profile.preset, PAPER["e_normal"],
+                                     samples=profile.variant_cal_samples,
+                                     seed=profile.sweep_seed, store=store, workers=workers,
+                                     progress=progress, start=start, factor=CAL_FACTOR,
+                                     options=v.options)
+        except ValueError as exc:          # e(0) = 0.95 out of this variant's reach
+            failed[v.name] = str(exc)
+    tasks = {v.name: _tasks(profile, v, cals[v.name].v0_over_c_disk) if v.name in cals
+             else ([], []) for v in chosen}
+    rows = run_tasks([t for ob, ct in tasks.values() for t in ob + ct], store, workers=workers,
+                     progress=progress, desc="variants")
+    by_key = {r["key"]: r for r in rows}
+    nus = {}              # nu2D is a bulk property: it depends on the bending springs only
+    for v in chosen:
+        r = dict(v.options).get("angular_ratio", 0.0)
+        if r not in nus:
+            scene = preset(profile.preset, angular_ratio=r)
+            nus[r] = {b: body_band(scene, b, seeds=profile.variant_band_seeds)["nu_mean"]
+                      for b in ("disk", "wall")}
+    return [_analyse(profile, v, cals.get(v.name), [by_key[t.key] for t in tasks[v.name][0]],
+                     [by_key[t.key] for t in tasks[v.name][1]],
+                     nus[dict(v.options).get("angular_ratio", 0.0)], failed.get(v.name))
+            for v in chosen]
+
+
+def _tasks(profile, variant, speed):
+    oblique = [Task(preset=profile.preset, seed=sample_seed(profile.sweep_seed, a, s),
+                    angle_deg=a, speed=speed, sample=s, changes=variant.options)
+               for a in angles_for_psi(profile.variant_psis)
+               for s in range(profile.variant_samples)]
+    control = [Task(preset=t.preset, seed=t.seed, angle_deg=0.0, sample=t.sample,
+                    speed=speed * math.cos(math.radians(t.angle_deg)), changes=t.changes)
+               for t in oblique if t.angle_deg > 0]
+    return oblique, control
+
+
+def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
+    opts = dict(variant.options)
+    by_seed = {(r["task_seed"], r["task_sample"]): r for r in control if outcome(r) == "valid"}
+    groups = {k: {} for k in ("cor", "mu", "gain", "time", "wall")}
+    for r in oblique:
+        if outcome(r) != "valid":
+            continue
+        p = round(psi_of(r["task_angle_deg"]), 6)
+        c = by_seed.get((r["task_seed"], r["task_sample"]))
+        for name, value in (("cor", r["cor"]), ("mu", r["mu"]),
+                            ("gain", None if c is None or p == 0 else r["cor"] - c["cor"])):
+            if value is not None:
+                groups[name].setdefault(p, []).append(value)
+        if p == 0:
+            groups["time"].setdefault(p, []).append(r["contact_duration"])
+            groups["wall"].setdefault(p, []).append(r["budget_e_wall"])
+    psis = sorted(groups["cor"])
+    cols = {k: [stats.mean_se(groups[k].get(p, [])) for p in psis] for k in ("cor", "mu", "gain")}
+    peak = stats.peak(groups["cor"], target=PAPER["psi_peak"])
+    above = stats.exceeds_one(groups["cor"])
+    testable = {p: v for p, v in groups["cor"].items() if len(v) >= stats.MIN_PER_ANGLE}
+    best = max(testable, key=lambda p: np.mean(testable[p])) if testable else None
+    scene = preset(profile.preset, **opts)
+    rough = _roughness(scene)
+    return VariantResult(
+        name=variant.name, choice=variant.choice, options=opts,
+        v0_over_c_wall=cal.v0_over_c_wall if cal else None,
+        ci=tuple(cal.ci) if cal else (None, None),
+        calibration_samples=profile.variant_cal_samples, failure=failure,
+        nu_disk=nu["disk"], nu_wall=nu["wall"], wall_rms=rough["wall"], disk_rms=rough["disk"],
+        psi1=psis, cor=[c[0] for c in cols["cor"]], cor_se=[c[2] for c in cols["cor"]],
+        mu=[c[0] for c in cols["mu"]], mu_se=[c[2] for c in cols["mu"]],
+        gain=[c[0] for c in cols["gain"]], gain_se=[c[2] for c in cols["gain"]],
+        n=[c[3] for c in cols["cor"]],
+        cor_max=None if best is None else float(np.mean(testable[best])), cor_max_psi1=best,
+        peak=peak.to_dict(), exceeds_one=above.to_dict(), peak_verdict=_peak_verdict(peak),
+        exceeds_one_verdict=_above_verdict(above),
+        contact_time=stats.mean_se(groups["time"].get(0.0, []))[0],
+        wall_share=stats.mean_se(groups["wall"].get(0.0, []))[0],
+        wall_period=wall_period(scene))
+
+
+def _peak_verdict(t):
+    if not t.testable:
+        return "untestable"
+    d = t.detail
+    return ("reproduced" if d["interval_excludes_last"] and d["target_in_interval"]
+            else "not reproduced")
+
+
+def _above_verdict(t):
+    if not t.testable:
+        return "untestable"
+    return "reproduced" if t.detail["angles_above_1"] else "not reproduced"
+
+
+def _roughness(scene):
+    """The mean rms height of each body's contact surface, in its lattice spacing."""
+    out = {}
+    for body in ("disk", "wall"):
+        vals = []
+        for seed in range(ROUGHNESS_SEEDS):
+            if body == "disk":
+                d = scene.disk
+                lat = disk_lattice(d.n, d.radius, seed, d.min_distance, d.surface)
+            else:
+                w = scene.wall
+                lat = rect_lattice(w.n, w.width, w.height, seed, w.min_distance, w.surface)
+            vals.append(roughness(lat, body).rms / lat.spacing)
+        out[body] = float(np.mean(vals))
+    return out
+
+
+def wall_period(scene, seed=0) -> float:
+    """The period 2 pi / omega_1 of the wall's lowest mode (fixed sides and bottom, the
+    harmonic stiffness at rest, unit masses), in R/c."""
+    w = scene.wall
+    lat = rect_lattice(w.n, w.width, w.height, seed, w.min_distance, w.surface)
+    k = stiffness_matrix(lat.points, lat.bonds, w.material.ka,
+                         triangle_angles(lat.triangles) if w.material.k_theta else None,
+                         w.material.k_theta)
+    fixed = lat.on(*w.fixed)
+    free = np.setdiff1d(np.arange(2 * lat.n), np.concatenate([2 * fixed, 2 * fixed + 1]))
+    kf = (k[free][:, free] / w.material.mass).tocsc()
+    lam = sla.eigsh(kf, k=1, sigma=0.0, which="LM", return_eigenvectors=False)[0]
+    return float(2 * math.pi / math.sqrt(lam))
+
+
+def closest(results):
+    """The variant nearest the paper's Fig. 2: the largest max e, then the peak nearest 5."""
+    ok = [r for r in results if r.cor_max is not None]
+    return max(ok, key=lambda r: (r.cor_max, -abs((r.cor_max_psi1 or 0) - PAPER["psi_peak"])),
+               default=None)
+
+
+def figure(results, path):
+    plt = style()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for r in results:
+        mk = "o-"
+        axes[0].errorbar(r.psi1, r.cor, yerr=[s or 0 for s in r.cor_se], fmt=mk, ms=3,
+                         lw=0.8, label=r.name)
+        keep = [i for i, p in enumerate(r.psi1) if p > 0]
+        axes[1].errorbar([r.psi1[i] for i in keep], [r.mu[i] for i in keep],
+                         yerr=[r.mu_se[i] or 0 for i in keep], fmt=mk, ms=3, lw=0.8)
+    axes[0].axhline(1.0, color="k", lw=0.6)
+    axes[0].axvline(PAPER["psi_peak"], color="gray", lw=0.6, ls=":")
+    axes[0].set_xlabel(r"$\Psi_1 = \tan\gamma$")
+    axes[0].set_ylabel("e, mean ± se")
+    axes[1].set_xlabel(r"$\Psi_1 = \tan\gamma$")
+    axes[1].set_ylabel(r"$\mu = |J_t|/|J_n|$, mean ± se")
+    axes[0].legend(loc="upper center", bbox_to_anchor=(1.1, -0.14), ncol=4)
+    fig.savefig(path)
+    plt.close(fig)
