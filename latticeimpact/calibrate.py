@@ -35,6 +35,15 @@ SPEED_RANGE = (1e-3, 3.0)
 Z_95 = 1.959963984540054
 
 
+class Unreachable(ValueError):
+    """No speed in the range searched brings the mean e(0) to the target; ``points`` holds
+    every speed tried (so a caller can fall back on the closest one)."""
+
+    def __init__(self, message, points):
+        super().__init__(message)
+        self.points = tuple(points)
+
+
 class NoCOR(ValueError):
     """Too few impacts at a speed gave a COR (they punched through or slid off)."""
 
@@ -141,9 +150,9 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
                 continue
             lo, hi = min(p.cor for p in points), max(p.cor for p in points)
             xs = [p.v0_over_c_wall for p in points]
-            raise ValueError(
+            raise Unreachable(
                 f"target COR {target_cor} is outside the range found: e(0) = {lo:.3f} to "
-                f"{hi:.3f} over v0/c_wall = {min(xs):.3g} to {max(xs):.3g}")
+                f"{hi:.3f} over v0/c_wall = {min(xs):.3g} to {max(xs):.3g}", points)
         a, b = b, c
         if (not turned and (b.cor > target_cor) == (a.cor > target_cor)
                 and abs(b.cor - target_cor) > abs(a.cor - target_cor) + b.se):

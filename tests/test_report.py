@@ -90,8 +90,9 @@ def test_the_unstated_choices_study_is_in_the_json_and_on_the_page(report):
         assert columns <= set(v)
         assert v["exceeds_one_verdict"] in VERDICTS and v["peak_verdict"] in VERDICTS
         # calibrated on its own impacts, or the reason it could not be, never silently
-        assert (v["ci"][0] < v["v0_over_c_wall"] < v["ci"][1]) if v["failure"] is None \
-            else "outside the range found" in v["failure"]
+        assert (v["ci"][0] < v["v0_over_c_wall"] < v["ci"][1]) if v["calibrated"] \
+            else "outside the range found" in v["failure"] and "largest e(0)" in v["failure"]
+        assert v["cor"] and v["v0_over_c_wall"] > 0
     assert variants[0]["wall_rms"] == 0.0 and variants[1]["wall_rms"] > 0.1
     page = (out / "index.html").read_text()
     assert 'id="variants"' in page and "variants.png" in page

@@ -171,8 +171,8 @@ def _variants_section(r):
     rows = []
     for v in vs:
         q = v.to_dict()
-        q["ci_text"] = (f"{v.ci[0]:.4f}–{v.ci[1]:.4f}" if v.v0_over_c_wall else
-                        "not calibrated")
+        q["ci_text"] = (f"{v.ci[0]:.4f}–{v.ci[1]:.4f}" if v.calibrated else
+                        "not reachable: at max e(0)")
         q["mu2_se"], q["mu5_se"], q["cor5_se"] = (v.at("mu_se", 2.0), v.at("mu_se", 5.0),
                                                   v.at("cor_se", 5.0))
         q["gain5"], q["gain5_se"] = v.at("gain", 5.0), v.at("gain_se", 5.0)
@@ -181,7 +181,8 @@ def _variants_section(r):
     setup = [
         name, H.col("choice", "choice", "which of the seed's open choices it is"),
         H.col("v0/c_wall", "v0_over_c_wall", "its own calibration on e(0) = 0.95 (a "
-              "calibration of the speed, nothing else)", 3),
+              "calibration of the speed, nothing else), or, where 0.95 is out of its reach, "
+              "the speed of its largest e(0)", 3),
         H.col("95 % interval", "ci_text", "of the calibrated v0/c_wall"),
         H.col("ν2D disk", "nu_disk", "band test, gauge section", 2),
         H.col("ν2D wall", "nu_wall", "band test, gauge section", 2),
@@ -208,7 +209,7 @@ def _variants_section(r):
               lambda q: H.verdict(q["exceeds_one_verdict"])),
         H.Col("peak near 5", "the 90 % interval excludes the last angle and holds Ψ1 = 5",
               lambda q: H.verdict(q["peak_verdict"]))]
-    failures = "".join(f"<li><b>{v.name}</b> could not be calibrated: {v.failure}.</li>"
+    failures = "".join(f"<li><b>{v.name}</b> cannot reach e(0) = 0.95: {v.failure}.</li>"
                        for v in vs if v.failure)
     n = max((k for v in vs for k in v.n), default=0)
     psis = sorted({p for v in vs for p in v.psi1})
@@ -266,6 +267,18 @@ def _what_it_would_take(vs):
                          + (f" (z = {z:.1f})" if z is not None else ""))
         if parts:
             lines.append(f"<li><b>{v.name}</b>: {', '.join(parts)}</li>")
+    unreachable = [v.name for v in vs if not v.calibrated]
+    if unreachable:
+        lines.append(f"<li>e(0) = 0.95 is out of reach of <b>{', '.join(unreachable)}</b> at any "
+                     "speed tried: these rows are at their largest e(0), not at the paper's "
+                     "regime.</li>")
+    resonant = [f"{v.name} {v.contact_time / v.wall_period:.2f}" for v in vs
+                if v.contact_time and v.wall_period]
+    if resonant:
+        lines.append("<li>Normal-impact contact time over the period of the wall's lowest "
+                     f"mode: {', '.join(resonant)}. Near 1, the contact lasts one period of "
+                     "the whole wall: the wall rings as a resonator and hands energy back, "
+                     "rather than carrying it away as a half-space would.</li>")
     both = [v.name for v in vs if v.exceeds_one_verdict == v.peak_verdict == "reproduced"]
     best = variants.closest(vs)
     if both:

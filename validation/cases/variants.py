@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import scipy.sparse.linalg as sla
 
-from latticeimpact.calibrate import calibrate
+from latticeimpact.calibrate import Unreachable, calibrate
 from latticeimpact.lattice import disk_lattice, rect_lattice, roughness, triangle_angles
 from latticeimpact.scene import REGIMES, preset
 from latticeimpact.statics import angular_ratio_for_nu, body_band, stiffness_matrix
@@ -64,8 +64,9 @@ class VariantResult:
     name: str
     choice: str
     options: dict
-    v0_over_c_wall: float | None
+    v0_over_c_wall: float           # calibrated, or where e(0) came closest to 0.95
     ci: tuple
+    calibrated: bool
     calibration_samples: int
     nu_disk: float
     nu_wall: float
@@ -88,7 +89,7 @@ class VariantResult:
     contact_time: float | None      # normal impact, R/c
     wall_share: float | None        # normal impact: the wall's energy after, of the initial
     wall_period: float              # the wall's lowest mode, R/c
-    failure: str | None = None      # why the variant could not be calibrated
+    failure: str | None = None      # why the variant could not be calibrated, and instead
 
     def at(self, field, psi1):
         values = getattr(self, field)
@@ -145,10 +146,14 @@ def run(profile, store, workers, progress, ratio):
                                      seed=profile.sweep_seed, store=store, workers=workers,
                                      progress=progress, start=start, factor=CAL_FACTOR,
                                      options=v.options)
-        except ValueError as exc:          # e(0) = 0.95 out of this variant's reach
-            failed[v.name] = str(exc)
-    tasks = {v.name: _tasks(profile, v, cals[v.name].v0_over_c_disk) if v.name in cals
-             else ([], []) for v in chosen}
+        except Unreachable as exc:      # e(0) = 0.95 is out of this variant's reach: measure
+            best = max(exc.points, key=lambda p: p.cor)       # it where e(0) comes closest
+            failed[v.name] = (f"{exc}; measured instead at its largest e(0) = "
+                              f"{best.cor:.3f} ± {best.se:.3f}, v0/c_wall = "
+                              f"{best.v0_over_c_wall:.3g}", best)
+    speed = {v.name: cals[v.name].v0_over_c_disk if v.name in cals else failed[v.name][1].speed
+             for v in chosen}
+    tasks = {v.name: _tasks(profile, v, speed[v.name]) for v in chosen}
     rows = run_tasks([t for ob, ct in tasks.values() for t in ob + ct], store, workers=workers,
                      progress=progress, desc="variants")
     by_key = {r["key"]: r for r in rows}
@@ -165,6 +170,7 @@ def run(profile, store, workers, progress, ratio):
             for v in chosen]
 
 
+
 def _tasks(profile, variant, speed):
     oblique = [Task(preset=profile.preset, seed=sample_seed(profile.sweep_seed, a, s),
                     angle_deg=a, speed=speed, sample=s, changes=variant.options)
@@ -177,6 +183,8 @@ def _tasks(profile, variant, speed):
 
 
 def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
+    """``failure``: (message, the calibration point used instead) where e(0) = 0.95 is out
+    of reach."""
     opts = dict(variant.options)
     by_seed = {(r["task_seed"], r["task_sample"]): r for r in control if outcome(r) == "valid"}
     groups = {k: {} for k in ("cor", "mu", "gain", "time", "wall")}
@@ -202,9 +210,10 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
     rough = _roughness(scene)
     return VariantResult(
         name=variant.name, choice=variant.choice, options=opts,
-        v0_over_c_wall=cal.v0_over_c_wall if cal else None,
-        ci=tuple(cal.ci) if cal else (None, None),
-        calibration_samples=profile.variant_cal_samples, failure=failure,
+        v0_over_c_wall=cal.v0_over_c_wall if cal else failure[1].v0_over_c_wall,
+        ci=tuple(cal.ci) if cal else (None, None), calibrated=cal is not None,
+        calibration_samples=profile.variant_cal_samples,
+        failure=failure[0] if failure else None,
         nu_disk=nu["disk"], nu_wall=nu["wall"], wall_rms=rough["wall"], disk_rms=rough["disk"],
         psi1=psis, cor=[c[0] for c in cols["cor"]], cor_se=[c[2] for c in cols["cor"]],
         mu=[c[0] for c in cols["mu"]], mu_se=[c[2] for c in cols["mu"]],
