@@ -95,11 +95,13 @@ def normal_tasks(preset_name, speed, samples, seed, disk="elastic", options=()):
 def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int = 2004,
               store: Store | None = None, workers: int | None = None, progress: bool = False,
               start: float = 0.1, factor: float = 3.0, rtol: float = 0.02,
-              max_points: int = 12, disk: str = "elastic", options=()) -> Calibration:
+              max_points: int = 12, disk: str = "elastic", options=(),
+              speed_range: tuple = SPEED_RANGE) -> Calibration:
     """Find the v0/c_wall at which the mean e(0) over ``samples`` lattices is ``target_cor``.
 
     ``options`` are the preset's choices (:func:`latticeimpact.scene.preset` keywords, as
     (name, value) pairs or a dict): a variant of the scene is calibrated on its own impacts.
+    ``speed_range`` bounds the v0/c_wall searched (default :data:`SPEED_RANGE`).
 
     Raises ``ValueError`` for a target outside (0, 1) (a normal impact cannot return more
     energy than it had), for too few samples, or when no speed in :data:`SPEED_RANGE` brackets
@@ -110,8 +112,8 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
     if not (isinstance(samples, int) and samples >= 2):
         raise ValueError(f"samples must be an integer >= 2 (a standard error needs two), "
                          f"got {samples!r}")
-    if not (SPEED_RANGE[0] <= start <= SPEED_RANGE[1]):
-        raise ValueError(f"start must be a v0/c_wall in {SPEED_RANGE}, got {start}")
+    if not (speed_range[0] <= start <= speed_range[1]):
+        raise ValueError(f"start must be a v0/c_wall in {tuple(speed_range)}, got {start}")
     options = tuple(sorted(dict(options).items()))
     scene = preset(preset_name, **dict(options)).replaced(disk_model=disk)   # checks them
     c_wall = scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
@@ -139,7 +141,7 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
     while (b.cor > target_cor) == (a.cor > target_cor):
         x = b.v0_over_c_wall * step
         c = None
-        if SPEED_RANGE[0] <= x <= SPEED_RANGE[1] and len(points) < max_points:
+        if speed_range[0] <= x <= speed_range[1] and len(points) < max_points:
             try:
                 c = measure(x)
             except NoCOR:                  # the end of the range where e(0) exists

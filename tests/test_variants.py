@@ -145,3 +145,24 @@ def test_bad_options_name_the_parameter():
         preset("tiny", angular_ratio=-0.1)
     with pytest.raises(ValueError, match="body"):
         roughness(disk_lattice(40, 1.0, 0), "floor")
+
+
+def test_the_walls_lowest_mode_scales_with_its_size():
+    """At the same density and stiffness, the lowest mode's period grows as the wall's size
+    (omega_1 ~ c / L); the study compares it with the contact time."""
+    from validation.cases.variants import wall_period
+    small, large = (wall_period(preset("small", wall_scale=s)) for s in (1.0, 2.0))
+    assert large / small == pytest.approx(2.0, rel=0.1)
+
+
+def test_the_preset_options_change_what_they_name():
+    base, near = preset("tiny"), preset("tiny", contact_range=0.3, contact_core=1000.0,
+                                        wall_scale=1.5)
+    l_ref = base.units.spacing_disk
+    assert near.contact.lam == pytest.approx(0.3 * l_ref)
+    assert near.contact.rc == pytest.approx(3.5 * l_ref)
+    # the core force at l/2 is contact_core k_wall l
+    f_core = near.contact.A / near.contact.lam * np.exp(-0.5 * l_ref / near.contact.lam)
+    assert f_core == pytest.approx(1000.0 * near.wall.material.ka * l_ref, rel=1e-12)
+    assert (near.wall.width, near.wall.height, near.wall.n) == (12.0, 3.0, 450)
+    assert preset("tiny", contact_range=0.1).contact == base.contact     # the default rule

@@ -27,6 +27,7 @@ from ..profiles import angles_for_psi
 from .common import PAPER, psi_of, style
 
 CAL_FACTOR = 1.6             # the calibrations start at the seed's reading's calibrated speed
+CAL_SPAN = 10.0              # ... and search v0/c_wall within this factor of it
 ROUGHNESS_SEEDS = 5
 
 
@@ -145,7 +146,8 @@ def run(profile, store, workers, progress, ratio):
                                      samples=profile.variant_cal_samples,
                                      seed=profile.sweep_seed, store=store, workers=workers,
                                      progress=progress, start=start, factor=CAL_FACTOR,
-                                     options=v.options)
+                                     options=v.options,
+                                     speed_range=(start / CAL_SPAN, start * CAL_SPAN))
         except Unreachable as exc:      # e(0) = 0.95 is out of this variant's reach: measure
             best = max(exc.points, key=lambda p: p.cor)       # it where e(0) comes closest
             failed[v.name] = (f"{exc}; measured instead at its largest e(0) = "
