@@ -328,6 +328,17 @@ def _slow_end(c):
             f"{v_slow:.4f} (Ψ1 = {n.psi1[slow]:g}), e(0) = {H.unc(n.mean[slow], n.se[slow])} "
             f"(sd {H.num(n.sd[slow], 2)}, n = {n.n[slow]}). A slower normal impact is "
             f"{'not ' if n.mean[slow] <= n.mean[0] else ''}more elastic here.")
+    top = int(np.argmax(n.mean))
+    if 0 < top < slow and n.mean[top] > PAPER["e_normal"] > n.mean[slow]:
+        speeds = [c.v0_over_c_wall / math.sqrt(1 + p**2) for p in n.psi1]
+        k = next(k for k in range(top, slow) if n.mean[k + 1] < PAPER["e_normal"])
+        w = (n.mean[k] - PAPER["e_normal"]) / (n.mean[k] - n.mean[k + 1])
+        cross = math.exp((1 - w) * math.log(speeds[k]) + w * math.log(speeds[k + 1]))
+        text += (f" e(0) is not monotone in the speed: it peaks at "
+                 f"{H.unc(n.mean[top], n.se[top])} near v0/c_wall = {speeds[top]:.4f} and "
+                 f"falls through 0.95 again near v0/c_wall ≈ {cross:.4f} (interpolated), so "
+                 "the calibration has a second, slow root; §2 measures the claims there too "
+                 "(the paper profile).")
     rot, wall, span = c.control_rotation, c.control_wall, c.control_contact
     if len(rot.psi1) == len(n.psi1) and len(wall.psi1) == len(n.psi1) == len(span.psi1):
         text += (f" Where the energy goes: the disk leaves spinning with "

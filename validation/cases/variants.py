@@ -33,11 +33,13 @@ ROUGHNESS_SEEDS = 5
 
 @dataclass(frozen=True)
 class Variant:
-    """One reading of the seed: a name, the choice it changes, and the preset's keywords."""
+    """One reading of the seed: a name, the choice it changes, the preset's keywords, and
+    where its calibration starts (a factor on the seed's reading's calibrated speed)."""
 
     name: str
     choice: str
     options: tuple
+    start: float = 1.0
 
 
 def variants(angular_ratio: float) -> list[Variant]:
@@ -45,6 +47,9 @@ def variants(angular_ratio: float) -> list[Variant]:
     bent = ("angular_ratio", round(angular_ratio, 4))
     return [
         Variant("seed's reading", "none", ()),
+        # e(0) is not monotone in the speed: it peaks near v0/c_wall = 0.012 and falls at the
+        # slow end, so 0.95 is crossed twice; the seed's reading calibrates on the fast crossing
+        Variant("seed's reading, slow crossing", "calibration root", (), start=0.15),
         Variant("random surface", "surface", (("surface", "random"),)),
         Variant("λ/ℓ = 0.05", "contact range", (("contact_range", 0.05),)),
         Variant("λ/ℓ = 0.3", "contact range", (("contact_range", 0.3),)),
@@ -138,9 +143,10 @@ def bending_check(preset_name, ratio, seeds):
 def run(profile, store, workers, progress, ratio):
     """Calibrate each of the profile's variants, run its sweep, and analyse it."""
     chosen = [v for v in variants(ratio) if v.name in profile.variant_names]
-    start = REGIMES[profile.preset]["calibrated"].v0_over_c_wall
+    seed_start = REGIMES[profile.preset]["calibrated"].v0_over_c_wall
     cals, failed = {}, {}
     for v in chosen:
+        start = seed_start * v.start
         try:
             cals[v.name] = calibrate(profile.preset, PAPER["e_normal"],
                                      samples=profile.variant_cal_samples,
