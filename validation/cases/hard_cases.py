@@ -3,6 +3,8 @@ dt near and beyond the stability limit, and a small lattice."""
 
 from __future__ import annotations
 
+import math
+
 from latticeimpact import build_system, dt_limit, preset
 from latticeimpact.integrators import DEFAULT_INTEGRATOR
 from latticeimpact.sweep import Task
@@ -45,10 +47,18 @@ def analyse(named_rows):
             outcome = "stable" if row["separated"] else "stable, time cap reached"
         else:
             outcome = {"refused": "refused", "diverged": "divergence detected"}[row["status"]]
+        message = row.get("error")
+        cor, angle = row.get("cor"), row.get("task_angle_deg") or 0.0
+        if cor is not None and cor > 1.0 and angle >= 80.0:
+            share = (cor * math.cos(math.radians(angle))) ** 2
+            message = (f"e = {cor:.3g} is v_n'/v_n with v_n = v0 cos γ, tiny at grazing "
+                       f"incidence: the outgoing normal motion holds (e cos γ)² = {share:.2g} "
+                       "of the initial energy, taken from the tangential motion at the "
+                       f"surface's jags (energy error {row.get('energy_error'):.1g})")
         out.append({
             "case": name, "outcome": outcome, "dt": row.get("dt") or row["task_dt"],
-            "energy_error": row.get("energy_error"), "cor": row.get("cor"),
+            "energy_error": row.get("energy_error"), "cor": cor,
             "edge_margin": row.get("edge_margin"), "wall_time_s": row.get("wall_time_s"),
-            "message": row.get("error"),
+            "message": message,
         })
     return out
