@@ -114,11 +114,11 @@ def test_work_precision_case_runs_and_checks_the_default_fractions(tmp_path):
     prof = dataclasses.replace(profile("quick"), wp_preset="tiny", wp_chaos_samples=2,
                                wp_angles=(0.0,), wp_fractions=(0.9, 0.3))
     res = work_precision.analyse(prof, run_tasks(work_precision.tasks(prof), workers=1))
-    for name, d in res["integrators"].items():
+    for name, d in res.integrators.items():
         assert d["default_fraction"] == SCHEMES[name].dt_fraction
         assert d["default_within_tolerance"], d
         assert len(d["points"]) == 2 and all(p["status"] == "ok" for p in d["points"])
-    chaos = res["paper_speed"]
+    chaos = res.paper_speed
     assert chaos["reference"]["count"] == 2
     assert all(v["count"] == 2 and v["dt_mean"] > chaos["reference"]["dt"]
                for v in chaos["integrators"].values())

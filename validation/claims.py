@@ -95,31 +95,31 @@ def eq1(r):
 
 def nu(r):
     el = r["elastic"]
-    z = abs(el["nu_disk"] - PAPER["nu"]) / math.hypot(el["nu_disk_sd"], PAPER["nu_sd"])
+    z = abs(el.nu_disk - PAPER["nu"]) / math.hypot(el.nu_disk_sd, PAPER["nu_sd"])
     return ("reproduced" if z <= Z_MAX else "not reproduced",
-            f"ν2D = {unc(el['nu_disk'], el['nu_disk_sd'])} (sd, disk lattice), "
-            f"{el['nu_ratio_to_paper']:.1f} × the paper's (z = {z:.1f})",
-            {"z": z, "nu2D": el["nu_disk"], "sd": el["nu_disk_sd"]})
+            f"ν2D = {unc(el.nu_disk, el.nu_disk_sd)} (sd, disk lattice), "
+            f"{el.nu_ratio_to_paper:.1f} × the paper's (z = {z:.1f})",
+            {"z": z, "nu2D": el.nu_disk, "sd": el.nu_disk_sd})
 
 
 def tilt_sign(r):
     if not r["tilt_quasi_static"]:
         return "untestable", "the wall lattice is too coarse for the quasi-static contact", None
-    q = max(r["tilt_quasi_static"], key=lambda q: q["mu"])
-    z = q["lattice"] / q["lattice_se"]
+    q = max(r["tilt_quasi_static"], key=lambda q: q.mu)
+    z = q.lattice / q.lattice_se
     verdict = ("reproduced" if z > Z_MAX else "not reproduced" if z < -Z_MAX else "untestable")
-    return (verdict, f"quasi-static tilt at μ = {q['mu']:g}: lattice "
-                     f"{unc(q['lattice'], q['lattice_se'])} (se), FEM {q['fem_linear']:.3f}, "
-                     f"seed formula {q['seed_formula']:+.3f}",
-            {"z": z, **q})
+    return (verdict, f"quasi-static tilt at μ = {q.mu:g}: lattice "
+                     f"{unc(q.lattice, q.lattice_se)} (se), FEM {q.fem_linear:.3f}, "
+                     f"seed formula {q.seed_formula:+.3f}",
+            {"z": z, **q.to_dict()})
 
 
 def literal(r):
-    e0 = r["literal"]["e_normal"]
-    sd = next((a["cor_sd"] for a in r["literal"]["curve"] if a["psi1"] == 0.0), None)
+    e0 = r["literal"].e_normal
+    sd = next((a["cor_sd"] for a in r["literal"].curve if a["psi1"] == 0.0), None)
     return ("not reproduced" if e0 is None or abs(e0 - PAPER["e_normal"]) > 0.05 else
             "reproduced", f"e(0) = {unc(e0, sd)} (sd) at v0/c_wall = "
-                          f"{r['literal']['v0_over_c_wall']:.2f}", None)
+                          f"{r['literal'].v0_over_c_wall:.2f}", None)
 
 
 CLAIMS = [

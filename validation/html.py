@@ -54,12 +54,18 @@ class Col:
             return "–"
 
 
+def field(row, key):
+    """``row[key]`` of a dict row, or the attribute of a typed (dataclass) row; None if
+    absent."""
+    return row.get(key) if isinstance(row, dict) else getattr(row, key, None)
+
+
 def col(label, key, meaning, digits=3):
-    return Col(label, meaning, lambda r: num(r.get(key), digits))
+    return Col(label, meaning, lambda r: num(field(r, key), digits))
 
 
 def col_unc(label, key, err_key, meaning):
-    return Col(label, meaning, lambda r: unc(r.get(key), r.get(err_key)))
+    return Col(label, meaning, lambda r: unc(field(r, key), field(r, err_key)))
 
 
 def table(rows, cols, caption="") -> str:

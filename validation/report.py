@@ -304,7 +304,7 @@ def _normal_section(r):
                  f"{r['setup']['regime_samples']} lattices against v0/c_wall (circles), and "
                  "against k_wall/k_disk at v0 = 0.1 c (squares); the band marks the "
                  "calibrated speed and its 95 % interval. Right: e(0) against k_wall/k_disk."),
-        H.table(nr["points"], [
+        H.table(nr.points, [
             H.col("v0/c_wall", "v0_over_c_wall", "impact speed over the wall's sound speed"),
             H.col_unc("e(0)", "cor", "cor_se", "mean ± se over the valid lattices"),
             H.col("sd", "cor_sd", "sd over the lattices", 2),
@@ -355,17 +355,17 @@ def _slow_end(c):
 
 def _elastic_section(r):
     el, a = r["elastic"], r["aspect_scan"]
-    cross = [{"what": k, "at": a[k]["crossing"],
-              "interval": a[k].get("crossing_interval")} for k in ("disk", "wall", "fem")]
+    cross = [{"what": k, "at": getattr(a, k)["crossing"],
+              "interval": getattr(a, k).get("crossing_interval")} for k in ("disk", "wall", "fem")]
     return H.section(
         "elastic", "4. Elastic constants, and the paper's ν = 0.075",
         f"<p>The band test (clamped grips, aspect 4, gauge section) gives ν<sub>2D</sub> = "
-        f"{H.unc(el['nu_disk'], el['nu_disk_sd'])} (disk lattice, sd over seeds) and "
-        f"{H.unc(el['nu_wall'], el['nu_wall_sd'])} (wall), E<sub>2D</sub> = "
-        f"{el['E_over_ka']:.3f} k<sub>a</sub>: {el['nu_ratio_to_paper']:.1f} times the paper's "
+        f"{H.unc(el.nu_disk, el.nu_disk_sd)} (disk lattice, sd over seeds) and "
+        f"{H.unc(el.nu_wall, el.nu_wall_sd)} (wall), E<sub>2D</sub> = "
+        f"{el.E_over_ka:.3f} k<sub>a</sub>: {el.nu_ratio_to_paper:.1f} times the paper's "
         f"0.075. Central springs on a Delaunay lattice give B/G = "
-        f"{el['bulk_over_shear_measured']:.2f}; the paper's ν needs "
-        f"{el['bulk_over_shear_needed_for_paper_nu']:.2f}.</p>",
+        f"{el.bulk_over_shear_measured:.2f}; the paper's ν needs "
+        f"{el.bulk_over_shear_needed_for_paper_nu:.2f}.</p>",
         H.figure("nu_vs_aspect.png", "A hypothesis about the paper's band: the apparent ν of "
                  "a clamped strip (fit over its whole length) against its aspect ratio, for "
                  "both lattices (mean ± se over the seeds) and the FEM at the lattice's own ν. "
@@ -415,10 +415,10 @@ def _tilt_section(r):
 
 def _literal_section(r):
     lit = r["literal"]
-    rows = lit["curve"]
+    rows = lit.curve
     return H.section(
         "literal", "6. The literal reading: v0 = 0.1 c",
-        f"<p>Read literally, the seed's v0 = 0.1 c is v0/c_wall = {lit['v0_over_c_wall']:.2f}: "
+        f"<p>Read literally, the seed's v0 = 0.1 c is v0/c_wall = {lit.v0_over_c_wall:.2f}: "
         "sonic for the wall. The disk drives the wall's surface past its fixed bottom row, the "
         "contact lasts long enough for the disk to slide to the 8R wall's fixed sides, and one "
         "impact is chaotic (round-off alone changes it). That is not the paper's regime.</p>",
@@ -434,17 +434,16 @@ def _literal_section(r):
 
 
 def _numerics_section(r):
-    wp, ch = r["work_precision"], r["work_precision"]["paper_speed"]
-    rows = [{"integrator": k, **v} for k, v in wp["integrators"].items()]
+    wp, ch = r["work_precision"], r["work_precision"].paper_speed
+    rows = [{"integrator": k, **v} for k, v in wp.integrators.items()]
     hard = r["hard_cases"]
-    notes = "".join(f"<li><b>{q['case']}</b>: {q['message']}</li>" for q in hard
-                    if q.get("message"))
+    notes = "".join(f"<li><b>{q.case}</b>: {q.message}</li>" for q in hard if q.message)
     return H.section(
         "numerics", "7. Speed against error, hard cases and the contact law",
         H.figure("work_precision.png", "Cost (wall time per impact) against the COR error "
                  "(star: the default scheme at its default Δt) "
-                 f"|e − e_ref| at v0 = {wp['speed']:g} c, against PEFRL at "
-                 f"{wp['reference_fraction']:g} of its limit; and the seed's speed, mean e(0) "
+                 f"|e − e_ref| at v0 = {wp.speed:g} c, against PEFRL at "
+                 f"{wp.reference_fraction:g} of its limit; and the seed's speed, mean e(0) "
                  f"± se over {ch['samples']} lattices at each default Δt."),
         H.table(rows, [
             H.Col("integrator", "splitting scheme; the default is the cheapest per simulated "
@@ -453,7 +452,7 @@ def _numerics_section(r):
             H.col("cost", "cost_per_time", "force evaluations per unit of ω_max t at the "
                   "default Δt", 3),
             H.col("largest fraction", "largest_fraction_within_tolerance", "largest tested "
-                  f"fraction of the stability limit with |e − e_ref| < {wp['cor_tolerance']:g}"),
+                  f"fraction of the stability limit with |e − e_ref| < {wp.cor_tolerance:g}"),
             H.col("default", "default_fraction", "the default Δt's fraction of the limit"),
             H.col("max error at default", "max_cor_error_at_default", "largest |e − e_ref| "
                   "at the default", 2)]),
@@ -567,26 +566,26 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     stage(f"band tests: {prof.band_seeds} lattice seeds per body and aspect, and the FEM's")
     t = time.perf_counter()
     el = elastic.analyse(prof.preset, prof.band_seeds)
-    aspects = elastic.aspect_scan(prof.preset, prof.band_seeds, prof.aspects, el["nu_disk"])
+    aspects = elastic.aspect_scan(prof.preset, prof.band_seeds, prof.aspects, el.nu_disk)
     section_time["band tests"] = time.perf_counter() - t
     stage("FEM tilts: one solve per angle at the calibrated speed, and the quasi-static "
           "lattice against the FEM")
     t = time.perf_counter()
-    cal = calibrated.analyse(prof, rows(oblique), rows(control), el["nu_disk"], el["E_wall"],
+    cal = calibrated.analyse(prof, rows(oblique), rows(control), el.nu_disk, el.E_wall,
                              _fem_tilt)
-    quasi = tilt.quasi_static(prof.preset, el["E_wall"], el["nu_wall"], prof.band_seeds)
+    quasi = tilt.quasi_static(prof.preset, el.E_wall, el.nu_wall, prof.band_seeds)
     section_time["FEM tilts"] = time.perf_counter() - t
-    literal = seed_fig2.analyse({PAPER["speed"]: rows(sections["literal"])}, el["nu_disk"],
-                                "the lattice's own nu2D")[str(PAPER["speed"])]
-    regime = normal_regime.analyse(rows(normal_regime.tasks(prof)))
-    regime["stiffness"] = normal_regime.analyse_stiffness(rows(normal_regime.stiffness_tasks(prof)))
+    literal = seed_fig2.analyse(rows(sections["literal"]), PAPER["speed"], el.nu_disk,
+                                "the lattice's own nu2D")
+    regime = normal_regime.analyse(rows(normal_regime.tasks(prof)),
+                                   rows(normal_regime.stiffness_tasks(prof)))
     wp = work_precision.analyse(prof, rows(sections["work_precision"]))
 
     calibrated.figure_cor(cal, out / "fig2_calibrated.png")
     calibrated.figure_mu(cal, out / "fig4_calibrated.png")
     elastic.figure(el, out / "elastic.png")
     elastic.aspect_figure(aspects, out / "nu_vs_aspect.png")
-    normal_regime.figure(regime, out / "normal_regime.png", regime["stiffness"],
+    normal_regime.figure(regime, out / "normal_regime.png",
                          calibration=(cal.v0_over_c_wall, cal.ci))
     work_precision.figure(wp, out / "work_precision.png")
     pairings = rigid.analyse(paired, rows)
@@ -623,7 +622,8 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     }
     results["claims"] = C.judge(results)
     results["wall_time_s"] = time.perf_counter() - t0
-    rep = dict(results, calibrated=cal.to_dict(),
+    rep = dict(results, calibrated=cal.to_dict(), elastic=el.to_dict(),
+               normal_regime=regime.to_dict(), literal=literal.to_dict(),
                rigid=[dataclasses.asdict(p) for p in pairings],
                variants=[v.to_dict() for v in study])
     (out / "report.json").write_text(json.dumps(rep, indent=1, default=_json) + "\n")
@@ -634,6 +634,8 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
 
 
 def _json(x):
+    if dataclasses.is_dataclass(x):
+        return x.to_dict() if hasattr(x, "to_dict") else dataclasses.asdict(x)
     if isinstance(x, (np.floating, np.integer)):
         return x.item()
     if isinstance(x, float) and not math.isfinite(x):

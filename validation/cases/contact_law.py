@@ -8,6 +8,7 @@ preset's defaults (lambda = 0.1 l, rc = 1.5 l, A with a pair force of k_a l at r
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 
 from latticeimpact import preset
 from latticeimpact.scene import CONTACT_RULE, GAP
@@ -39,15 +40,29 @@ def tasks(profile):
             for name, ch in _variants(profile.preset)]
 
 
-def analyse(named_rows):
+@dataclass(frozen=True)
+class ContactVariant:
+    """One contact law of the scan: its COR, the change from the defaults, the contact."""
+
+    variant: str
+    status: str | None
+    cor: float | None
+    delta_cor: float | None
+    contact_duration: float | None
+    x_c_minus_x_a: float | None
+    energy_error: float | None
+    message: str | None
+
+
+def analyse(named_rows) -> list[ContactVariant]:
     base = next(r for n, r in named_rows if n == "defaults")
     out = []
     for name, r in named_rows:
         ok = r.get("status") == "ok" and r.get("separated")
-        out.append({"variant": name, "status": r.get("status"), "cor": r.get("cor"),
-                    "delta_cor": (r["cor"] - base["cor"]) if ok and base.get("cor") else None,
-                    "contact_duration": r.get("contact_duration"),
-                    "x_c_minus_x_a": (r["x_c"] - r["x_a"]) if ok and r.get("x_a") is not None
-                    else None,
-                    "energy_error": r.get("energy_error"), "message": r.get("error")})
+        out.append(ContactVariant(
+            name, r.get("status"), r.get("cor"),
+            (r["cor"] - base["cor"]) if ok and base.get("cor") else None,
+            r.get("contact_duration"),
+            (r["x_c"] - r["x_a"]) if ok and r.get("x_a") is not None else None,
+            r.get("energy_error"), r.get("error")))
     return out

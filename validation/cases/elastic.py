@@ -6,6 +6,8 @@ parameter that the seed leaves open (the RSA minimum distance).
 
 from __future__ import annotations
 
+from dataclasses import asdict, dataclass
+
 import numpy as np
 
 from fem_reference.band import band_fem
@@ -17,7 +19,32 @@ from .common import PAPER, style
 MIN_DISTANCES = (0.51, 0.6, 0.7, 0.75)
 
 
-def analyse(preset_name, seeds):
+@dataclass(frozen=True)
+class ElasticResult:
+    """The band tests: each lattice's constants (``lattice``: per body and grips, the mean
+    and sd over seeds), the FEM protocol's bias against the aspect, and the RSA scan."""
+
+    lattice: dict
+    fem_bias: list
+    min_distance_scan: list
+    nu_disk: float
+    nu_disk_sd: float
+    nu_wall: float
+    nu_wall_sd: float
+    E_disk: float
+    E_wall: float
+    E_over_ka: float
+    paper_nu: float
+    paper_nu_sd: float
+    nu_ratio_to_paper: float
+    bulk_over_shear_needed_for_paper_nu: float
+    bulk_over_shear_measured: float
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def analyse(preset_name, seeds) -> ElasticResult:
     scene = preset(preset_name)
     lattice = {f"{body}_{grips}": body_band(scene, body, seeds=seeds, grips=grips)
                for body in ("disk", "wall") for grips in ("clamped", "sliding")}
@@ -31,42 +58,38 @@ def analyse(preset_name, seeds):
              for s in range(max(3, seeds // 2))]
         scan.append({"min_distance": md, "nu_mean": float(np.mean(v)),
                      "nu_sd": float(np.std(v, ddof=1))})
-    d = lattice["disk_clamped"]
-    return {
-        "lattice": lattice, "fem_bias": fem, "min_distance_scan": scan,
-        "nu_disk": d["nu_mean"], "nu_disk_sd": d["nu_sd"],
-        "nu_wall": lattice["wall_clamped"]["nu_mean"],
-        "nu_wall_sd": lattice["wall_clamped"]["nu_sd"],
-        "E_disk": d["E_mean"], "E_wall": lattice["wall_clamped"]["E_mean"],
-        "E_over_ka": d["E_mean"] / d["ka"],
-        "paper_nu": PAPER["nu"], "paper_nu_sd": PAPER["nu_sd"],
-        "nu_ratio_to_paper": d["nu_mean"] / PAPER["nu"],
-        "bulk_over_shear_needed_for_paper_nu": (1 + PAPER["nu"]) / (1 - PAPER["nu"]),
-        "bulk_over_shear_measured": (1 + d["nu_mean"]) / (1 - d["nu_mean"]),
-    }
+    d, w = lattice["disk_clamped"], lattice["wall_clamped"]
+    return ElasticResult(
+        lattice=lattice, fem_bias=fem, min_distance_scan=scan,
+        nu_disk=d["nu_mean"], nu_disk_sd=d["nu_sd"], nu_wall=w["nu_mean"], nu_wall_sd=w["nu_sd"],
+        E_disk=d["E_mean"], E_wall=w["E_mean"], E_over_ka=d["E_mean"] / d["ka"],
+        paper_nu=PAPER["nu"], paper_nu_sd=PAPER["nu_sd"],
+        nu_ratio_to_paper=d["nu_mean"] / PAPER["nu"],
+        bulk_over_shear_needed_for_paper_nu=(1 + PAPER["nu"]) / (1 - PAPER["nu"]),
+        bulk_over_shear_measured=(1 + d["nu_mean"]) / (1 - d["nu_mean"]))
 
 
 def figure(res, path):
     plt = style()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     for grips, mk in (("clamped", "o-"), ("sliding", "s--")):
-        rows = [r for r in res["fem_bias"] if r["grips"] == grips]
+        rows = [r for r in res.fem_bias if r["grips"] == grips]
         a = [r["aspect"] for r in rows]
         axes[0].semilogx(a, [r["nu_gauge"] / r["nu"] for r in rows], mk, ms=4,
                          label=f"FEM {grips}, gauge")
         axes[0].semilogx(a, [r["nu_average"] / r["nu"] for r in rows], mk, ms=4, alpha=0.5,
                          label=f"FEM {grips}, full length")
-    lat = res["lattice"]["disk_clamped"]
+    lat = res.lattice["disk_clamped"]
     axes[0].errorbar([lat["aspect"]], [lat["nu_average_mean"] / lat["nu_mean"]],
                      yerr=[lat["nu_average_sd"] / lat["nu_mean"]], fmt="k*", ms=9,
                      label="lattice clamped, full length / gauge")
     axes[0].set_xlabel("aspect ratio L / w")
     axes[0].set_ylabel(r"apparent $\nu$ / true $\nu$")
     axes[0].legend()
-    s = res["min_distance_scan"]
+    s = res.min_distance_scan
     axes[1].errorbar([q["min_distance"] for q in s], [q["nu_mean"] for q in s],
                      yerr=[q["nu_sd"] for q in s], fmt="o-", ms=4, label="lattice (sliding grips)")
-    axes[1].axhline(res["paper_nu"], color="r", ls=":", label="paper: 0.075")
+    axes[1].axhline(res.paper_nu, color="r", ls=":", label="paper: 0.075")
     axes[1].axhline(1 / 3, color="gray", ls="--", lw=0.8, label="triangular lattice: 1/3")
     axes[1].set_xlabel("RSA minimum distance / mean spacing")
     axes[1].set_ylabel(r"$\nu_{2D}$")
@@ -76,7 +99,22 @@ def figure(res, path):
     plt.close(fig)
 
 
-def aspect_scan(preset_name, seeds, aspects, nu_true):
+@dataclass(frozen=True)
+class AspectScan:
+    """Apparent nu against the band's aspect: per lattice (``disk``, ``wall``: mean, se,
+    seeds, and the aspect where it crosses the paper's nu with an interval) and the FEM."""
+
+    aspects: list
+    paper_nu: float
+    disk: dict
+    wall: dict
+    fem: dict
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def aspect_scan(preset_name, seeds, aspects, nu_true) -> AspectScan:
     """Apparent nu (the whole strip's, clamped grips) against the band's aspect L / w, for
     both lattices over ``seeds`` seeds and for the FEM at the lattice's own ``nu_true``; and
     the aspect at which each falls to the paper's 0.075 (with an interval from mean +- se)."""
@@ -94,7 +132,7 @@ def aspect_scan(preset_name, seeds, aspects, nu_true):
                          _crossing(aspects, np.subtract(mean, se))) if c is not None)}
     fem = [band_fem(nu_true, "clamped", float(a)).nu_average for a in aspects]
     out["fem"] = {"nu": fem, "nu_true": nu_true, "crossing": _crossing(aspects, fem)}
-    return out
+    return AspectScan(**out)
 
 
 def _crossing(x, y, level=PAPER["nu"]):
@@ -109,13 +147,14 @@ def _crossing(x, y, level=PAPER["nu"]):
 def aspect_figure(scan, path):
     plt = style()
     fig, ax = plt.subplots()
-    a = scan["aspects"]
+    a = scan.aspects
     for body, mk in (("disk", "o-"), ("wall", "s-")):
-        ax.errorbar(a, scan[body]["nu"], yerr=scan[body]["se"], fmt=mk, ms=4,
-                    label=f"{body} lattice, mean ± se over {scan[body]['seeds']} seeds")
-    ax.plot(a, scan["fem"]["nu"], "k^--", ms=5, mfc="none",
-            label=fr"FEM at the lattice's $\nu$ = {scan['fem']['nu_true']:.3f}")
-    ax.axhline(scan["paper_nu"], color="r", ls=":", label="paper: 0.075")
+        b = getattr(scan, body)
+        ax.errorbar(a, b["nu"], yerr=b["se"], fmt=mk, ms=4,
+                    label=f"{body} lattice, mean ± se over {b['seeds']} seeds")
+    ax.plot(a, scan.fem["nu"], "k^--", ms=5, mfc="none",
+            label=fr"FEM at the lattice's $\nu$ = {scan.fem['nu_true']:.3f}")
+    ax.axhline(scan.paper_nu, color="r", ls=":", label="paper: 0.075")
     ax.set_xscale("log")
     ax.set_xticks(a, [f"{x:g}" for x in a], minor=False)
     ax.minorticks_off()

@@ -4,6 +4,7 @@ dt near and beyond the stability limit, and a small lattice."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from latticeimpact import build_system, dt_limit, preset
 from latticeimpact.integrators import DEFAULT_INTEGRATOR
@@ -40,7 +41,21 @@ def scenarios(base_preset=BASE):
     return out
 
 
-def analyse(named_rows):
+@dataclass(frozen=True)
+class HardCase:
+    """One hard case: what became of it, at which dt, and its energy error and COR."""
+
+    case: str
+    outcome: str
+    dt: float
+    energy_error: float | None
+    cor: float | None
+    edge_margin: float | None
+    wall_time_s: float | None
+    message: str | None
+
+
+def analyse(named_rows) -> list[HardCase]:
     out = []
     for name, row in named_rows:
         if row["status"] == "ok":
@@ -55,10 +70,7 @@ def analyse(named_rows):
                        f"incidence: the outgoing normal motion holds (e cos γ)² = {share:.2g} "
                        "of the initial energy, taken from the tangential motion at the "
                        f"surface's jags (energy error {row.get('energy_error'):.1g})")
-        out.append({
-            "case": name, "outcome": outcome, "dt": row.get("dt") or row["task_dt"],
-            "energy_error": row.get("energy_error"), "cor": cor,
-            "edge_margin": row.get("edge_margin"), "wall_time_s": row.get("wall_time_s"),
-            "message": message,
-        })
+        out.append(HardCase(name, outcome, row.get("dt") or row["task_dt"],
+                            row.get("energy_error"), cor, row.get("edge_margin"),
+                            row.get("wall_time_s"), message))
     return out

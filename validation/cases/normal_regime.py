@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import asdict, dataclass
+
 from latticeimpact.sweep import Task, aggregate, sample_seed
 
 from .common import PAPER, style
@@ -21,30 +23,41 @@ def stiffness_tasks(profile):
             for r in profile.wall_ratios for s in range(profile.regime_samples)]
 
 
-def analyse_stiffness(rows):
-    agg = aggregate(rows, ("cor", "v0_over_c_wall", "k_wall_over_k_disk", "penetration_max",
-                           "contact_duration"), by="k_wall_over_k_disk")
-    return {"points": agg}
+@dataclass(frozen=True)
+class NormalRegime:
+    """e(0) against the speed (``points``, one aggregate row per speed) and against
+    k_wall/k_disk at the paper's speed (``stiffness``).  The speed at e(0) = 0.95 is
+    :mod:`latticeimpact.calibrate`'s."""
+
+    points: list
+    stiffness: list
+
+    def to_dict(self):
+        return asdict(self)
 
 
-def analyse(rows):
-    agg = aggregate(rows, ("cor", "v0_over_c_wall", "k_wall_over_k_disk", "contact_duration",
-                           "penetration_max", "wall_time_s"), by="task_speed")
-    return {"points": agg}          # the speed at e(0) = 0.95 is latticeimpact.calibrate's
+def analyse(rows, stiffness_rows) -> NormalRegime:
+    return NormalRegime(
+        points=aggregate(rows, ("cor", "v0_over_c_wall", "k_wall_over_k_disk",
+                                "contact_duration", "penetration_max", "wall_time_s"),
+                         by="task_speed"),
+        stiffness=aggregate(stiffness_rows, ("cor", "v0_over_c_wall", "k_wall_over_k_disk",
+                                             "penetration_max", "contact_duration"),
+                            by="k_wall_over_k_disk"))
 
 
-def figure(res, path, stiffness=None, calibration=None):
+def figure(res: NormalRegime, path, calibration=None):
     """e(0) against v0/c_wall (and k_wall/k_disk); ``calibration = (v, (lo, hi))`` marks
     the calibrated speed and its interval."""
     plt = style()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     ax = axes[0]
-    p = [a for a in res["points"] if a["cor"] is not None]
+    p = [a for a in res.points if a["cor"] is not None]
     ax.errorbar([a["v0_over_c_wall"] for a in p], [a["cor"] for a in p],
                 yerr=[a["cor_sd"] or 0 for a in p], fmt="o-", ms=4,
                 label="lattice, $\\gamma$ = 0, speed varied")
-    if stiffness:
-        q = [a for a in stiffness["points"] if a["cor"] is not None]
+    if res.stiffness:
+        q = [a for a in res.stiffness if a["cor"] is not None]
         ax.errorbar([a["v0_over_c_wall"] for a in q], [a["cor"] for a in q],
                     yerr=[a["cor_sd"] or 0 for a in q], fmt="s--", ms=4,
                     label="lattice, $v_0$ = 0.1 c, $k_{wall}$ varied")

@@ -7,6 +7,8 @@ printed, and Johnson's sliding-cylinder tilt in plane stress (``beta = (1 - nu)/
 
 from __future__ import annotations
 
+from dataclasses import asdict, dataclass
+
 import numpy as np
 
 from fem_reference import theory as th
@@ -20,29 +22,39 @@ FIELDS = ("cor", "mu", "x_a", "x_c", "tan_alpha_lattice", "tan_alpha_chord",
           "normal_force_max", "wall_time_s")
 
 
-def analyse(rows_by_speed, nu, nu_source):
-    """Per speed: the aggregated curve and Eq. (1) with both tilts (the verdicts on the
+@dataclass(frozen=True)
+class SpeedCurve:
+    """One speed's e(Psi1): the aggregate rows (``curve``, with ``psi1`` and Eq. (1) under
+    both tilts), the normal-impact e(0), and the nu that Eq. (1) was given."""
+
+    speed: float
+    e_normal: float | None
+    curve: list
+    nu: float
+    nu_source: str
+    v0_over_c_wall: float | None
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def analyse(rows, speed, nu, nu_source) -> SpeedCurve:
+    """The aggregated curve at ``speed`` and Eq. (1) with both tilts (the verdicts on the
     curve are in :mod:`validation.stats`)."""
-    out = {}
-    for speed, rows in rows_by_speed.items():
-        agg = aggregate(rows, FIELDS)
-        for entry in agg:
-            entry["psi1"] = psi_of(entry["task_angle_deg"])
-        e0 = next((a["cor"] for a in agg if a["task_angle_deg"] == 0.0), None)
-        for entry in agg:
-            ok = e0 is not None and entry["mu"] is not None and entry["x_a"] is not None
-            for name, tilt in (("seed", th.tan_alpha_seed), ("johnson", _johnson)):
-                if ok:
-                    t = float(tilt(entry["x_a"], entry["x_c"], entry["mu"], nu))
-                    entry[f"tan_alpha_{name}"] = t
-                    entry[f"eq1_{name}"] = float(th.cor_seed(entry["psi1"], e0, entry["mu"], t))
-                else:
-                    entry[f"tan_alpha_{name}"] = entry[f"eq1_{name}"] = None
-        out[str(speed)] = {
-            "speed": speed, "e_normal": e0, "curve": agg, "nu": nu, "nu_source": nu_source,
-            "v0_over_c_wall": _mean_field(rows, "v0_over_c_wall"),
-        }
-    return out
+    agg = aggregate(rows, FIELDS)
+    for entry in agg:
+        entry["psi1"] = psi_of(entry["task_angle_deg"])
+    e0 = next((a["cor"] for a in agg if a["task_angle_deg"] == 0.0), None)
+    for entry in agg:
+        ok = e0 is not None and entry["mu"] is not None and entry["x_a"] is not None
+        for name, tilt in (("seed", th.tan_alpha_seed), ("johnson", _johnson)):
+            if ok:
+                t = float(tilt(entry["x_a"], entry["x_c"], entry["mu"], nu))
+                entry[f"tan_alpha_{name}"] = t
+                entry[f"eq1_{name}"] = float(th.cor_seed(entry["psi1"], e0, entry["mu"], t))
+            else:
+                entry[f"tan_alpha_{name}"] = entry[f"eq1_{name}"] = None
+    return SpeedCurve(speed, e0, agg, nu, nu_source, _mean_field(rows, "v0_over_c_wall"))
 
 
 def _johnson(x_a, x_c, mu, nu):

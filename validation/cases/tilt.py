@@ -8,6 +8,7 @@ Loads cross between the two by the wall lattice's 2D Young's modulus.
 from __future__ import annotations
 
 import logging
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -20,7 +21,35 @@ from latticeimpact.statics import lattice_tilt
 log = logging.getLogger(__name__)
 
 
-def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6), options=()):
+@dataclass(frozen=True)
+class QuasiStaticTilt:
+    """The quasi-static tilt at one mu: the lattice's (chord and least-squares fit, paired
+    with each lattice's own mu = 0 tilt, mean, sd and se over ``seeds``) against the FEM's,
+    Johnson's and the seed's formula at the same nu, E and load."""
+
+    mu: float
+    load_over_E_R: float
+    seeds: int
+    lattice: float
+    lattice_sd: float
+    lattice_se: float
+    lattice_fit: float
+    lattice_fit_se: float
+    fem_linear: float
+    fem_geometric: float
+    fem_fit: float
+    johnson: float
+    seed_formula: float
+    lattice_over_fem: float
+    lattice_contact_length: float
+    fem_contact_length: float
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6),
+                 options=()) -> list[QuasiStaticTilt]:
     """The wall lattice pressed by a sliding rigid circle, solved statically with the FEM's
     active-set method on the lattice's own stiffness, against the FEM (same nu2D, E2D, load)
     and the theory.  Each seed's tilt at mu > 0 is paired with its own tilt at mu = 0, which
@@ -49,17 +78,15 @@ def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6), optio
         fem = solve_tilt(nu, mu, load=load, block="seed")
         seeds_used = len(paired)
         mean, sd = float(np.mean(paired)), float(np.std(paired, ddof=1))
-        out.append({
-            "mu": mu, "load_over_E_R": load, "seeds": seeds_used,
-            "lattice": mean, "lattice_sd": sd, "lattice_se": sd / np.sqrt(seeds_used),
-            "lattice_fit": float(np.mean(paired_fit)),
-            "lattice_fit_se": float(np.std(paired_fit, ddof=1) / np.sqrt(seeds_used)),
-            "fem_linear": fem.tan_alpha_linear, "fem_geometric": fem.tan_alpha_geometric,
-            "fem_fit": fem.tan_alpha_fit_linear,
-            "johnson": fem.tan_alpha_johnson,
-            "seed_formula": float(th.tan_alpha_seed(fem.x_a, fem.x_c, mu, nu)),
-            "lattice_over_fem": mean / fem.tan_alpha_linear,
-            "lattice_contact_length": float(np.mean(lengths)),
-            "fem_contact_length": fem.contact_length,
-        })
+        out.append(QuasiStaticTilt(
+            mu=mu, load_over_E_R=load, seeds=seeds_used, lattice=mean, lattice_sd=sd,
+            lattice_se=float(sd / np.sqrt(seeds_used)),
+            lattice_fit=float(np.mean(paired_fit)),
+            lattice_fit_se=float(np.std(paired_fit, ddof=1) / np.sqrt(seeds_used)),
+            fem_linear=fem.tan_alpha_linear, fem_geometric=fem.tan_alpha_geometric,
+            fem_fit=fem.tan_alpha_fit_linear, johnson=fem.tan_alpha_johnson,
+            seed_formula=float(th.tan_alpha_seed(fem.x_a, fem.x_c, mu, nu)),
+            lattice_over_fem=mean / fem.tan_alpha_linear,
+            lattice_contact_length=float(np.mean(lengths)),
+            fem_contact_length=fem.contact_length))
     return out

@@ -16,6 +16,8 @@ Two measurements on the profile's preset:
 
 from __future__ import annotations
 
+from dataclasses import asdict, dataclass
+
 import numpy as np
 
 from latticeimpact import build_system, dt_limit, preset
@@ -98,18 +100,32 @@ def _chaos(profile, by_key):
     return out
 
 
-def analyse(profile, rows):
+@dataclass(frozen=True)
+class WorkPrecision:
+    """Speed against error: per integrator (``integrators``), its points at each fraction of
+    its limit and angle, against a PEFRL reference at ``reference_fraction`` of its limit;
+    and the seed's speed, where one impact is chaotic (``paper_speed``: means over lattices)."""
+
+    preset: str
+    speed: float
+    v0_over_c_wall: float | None
+    angles: list
+    fractions: list
+    reference_fraction: float
+    reference: dict
+    cor_tolerance: float
+    integrators: dict
+    paper_speed: dict
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def analyse(profile, rows) -> WorkPrecision:
     by_key = {r["key"]: r for r in rows}
     refs = {a: by_key[_task(profile, REFERENCE, a, profile.wp_reference_fraction).key]
             for a in profile.wp_angles}
-    out = {"preset": profile.wp_preset, "speed": profile.wp_speed,
-           "v0_over_c_wall": next(iter(refs.values())).get("v0_over_c_wall"),
-           "angles": list(profile.wp_angles), "fractions": list(profile.wp_fractions),
-           "reference_fraction": profile.wp_reference_fraction,
-           "reference": {str(a): {"integrator": REFERENCE, "dt": r.get("dt"), "cor": r.get("cor"),
-                                  "energy_error": r.get("energy_error")}
-                         for a, r in refs.items()},
-           "cor_tolerance": COR_TOLERANCE, "integrators": {}}
+    integrators = {}
     for name in INTEGRATORS:
         pts = []
         for a in profile.wp_angles:
@@ -137,7 +153,7 @@ def analyse(profile, rows):
                  if len(at0) >= 3 else None)
         largest = max(within) if within else None
         default = SCHEMES[name].dt_fraction
-        out["integrators"][name] = {
+        integrators[name] = {
             "default": name == DEFAULT_INTEGRATOR,
             "force_evaluations_per_step": SCHEMES[name].force_evaluations,
             "cost_per_time": cost_per_time(SCHEMES[name]),
@@ -147,16 +163,23 @@ def analyse(profile, rows):
             "max_cor_error_at_default": max((p["cor_error"] for p in pts
                                              if p["fraction"] == default and p.get("cor_error")
                                              is not None), default=None)}
-    out["paper_speed"] = _chaos(profile, by_key)
-    return out
+    return WorkPrecision(
+        preset=profile.wp_preset, speed=profile.wp_speed,
+        v0_over_c_wall=next(iter(refs.values())).get("v0_over_c_wall"),
+        angles=list(profile.wp_angles), fractions=list(profile.wp_fractions),
+        reference_fraction=profile.wp_reference_fraction,
+        reference={str(a): {"integrator": REFERENCE, "dt": r.get("dt"), "cor": r.get("cor"),
+                            "energy_error": r.get("energy_error")} for a, r in refs.items()},
+        cor_tolerance=COR_TOLERANCE, integrators=integrators,
+        paper_speed=_chaos(profile, by_key))
 
 
 def figure(res, path):
     plt = style()
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
     colours = dict(zip(INTEGRATORS, ("C0", "C1", "C2", "C3")))
-    for name, d in res["integrators"].items():
-        for k, a in enumerate(res["angles"]):
+    for name, d in res.integrators.items():
+        for k, a in enumerate(res.angles):
             ok = sorted((p for p in d["points"] if p["status"] == "ok" and p["angle_deg"] == a),
                         key=lambda p: p["wall_time_s"])
             t = [p["wall_time_s"] for p in ok]
@@ -173,7 +196,7 @@ def figure(res, path):
             axes[0].loglog([p["wall_time_s"] for p in at],
                            [max(p["cor_error"], 1e-16) for p in at], "*", ms=16, mfc="none",
                            color="k", label=f"the default: {name} at {d['default_fraction']:g}")
-    axes[0].axhline(res["cor_tolerance"], color="gray", ls=":", label="COR tolerance")
+    axes[0].axhline(res.cor_tolerance, color="gray", ls=":", label="COR tolerance")
     axes[0].set_ylabel("|e - e_ref|")
     axes[1].set_ylabel(r"max$|E - E_0|$ / KE$_0$")
     from matplotlib.ticker import NullFormatter
@@ -181,10 +204,10 @@ def figure(res, path):
         ax.xaxis.set_minor_formatter(NullFormatter())      # no crowded minor labels
         ax.set_xlabel("wall time per impact (s)")
         ax.legend(fontsize=7)
-    axes[0].set_title(f"v0 = {res['speed']:g} c (v0/c_wall = {res['v0_over_c_wall']:.2g}): "
-                      f"{', '.join(f'{f:g}' for f in res['fractions'])} of each limit",
+    axes[0].set_title(f"v0 = {res.speed:g} c (v0/c_wall = {res.v0_over_c_wall:.2g}): "
+                      f"{', '.join(f'{f:g}' for f in res.fractions)} of each limit",
                       fontsize=9)
-    ch = res["paper_speed"]
+    ch = res.paper_speed
     ref = ch["reference"]
     names = list(ch["integrators"])
     means = [ch["integrators"][n]["cor_mean"] for n in names]
@@ -200,6 +223,6 @@ def figure(res, path):
     axes[2].set_ylabel("mean e(0)")
     axes[2].set_title(f"v0 = {ch['speed']:g} c (chaotic): {ch['samples']} lattices", fontsize=9)
     axes[2].legend(fontsize=7)
-    fig.suptitle(f"work-precision, preset {res['preset']}", fontsize=10)
+    fig.suptitle(f"work-precision, preset {res.preset}", fontsize=10)
     fig.savefig(path)
     plt.close(fig)
