@@ -163,6 +163,41 @@ def _eq_tables(c):
                   "(paper: 0.0416)")], caption="Eq. (2) fitted to μ(Ψ1)")
 
 
+# the study's two tables (section 2): each variant's set-up, and the claims at its speed
+_VARIANT_NAME = H.col("variant", "name", "the one choice changed from the seed's reading")
+VARIANT_SETUP = [
+    _VARIANT_NAME, H.col("choice", "choice", "which of the seed's open choices it is"),
+    H.col("v0/c_wall", "v0_over_c_wall", "its own calibration on e(0) = 0.95 (a "
+          "calibration of the speed, nothing else), or, where 0.95 is out of its reach, "
+          "the speed of its largest e(0)", 3),
+    H.col("95 % interval", "ci_text", "of the calibrated v0/c_wall"),
+    H.col("ν2D disk", "nu_disk", "band test, gauge section", 2),
+    H.col("ν2D wall", "nu_wall", "band test, gauge section", 2),
+    H.col("rms (wall)", "wall_rms", "rms height of the wall's top surface over its "
+          "spacing (0 for a row)", 2),
+    H.col("contact (R/c)", "contact_time", "normal-impact contact time at the calibrated "
+          "speed", 3),
+    H.col("wall mode (R/c)", "wall_period", "period of the wall's lowest mode (fixed sides "
+          "and bottom)", 3),
+    H.col("wall share", "wall_share", "the wall's energy after a normal impact, of the "
+          "initial energy", 2)]
+VARIANT_RESULTS = [
+    _VARIANT_NAME,
+    H.col_unc("μ(2)", "mu_at_2", "mu2_se", "μ at Ψ1 = 2, mean ± se"),
+    H.col_unc("μ(5)", "mu_at_5", "mu5_se", "μ at Ψ1 = 5, mean ± se"),
+    H.col_unc("e(5)", "cor_at_5", "cor5_se", "e at Ψ1 = 5, mean ± se"),
+    H.col_unc("gain(5)", "gain5", "gain5_se", "e(5) − e of the same lattices hitting "
+              "normally at v0 cos γ, paired, mean ± se"),
+    H.col("max e", "cor_max", "the largest per-angle mean e", 4),
+    H.col("at Ψ1", "cor_max_psi1", "where it is"),
+    H.Col("peak [90 %]", "bootstrap interval of the Ψ1 of the maximum", lambda q: "–" if
+          not q["peak_interval"] else "–".join(f"{x:g}" for x in q["peak_interval"])),
+    H.Col("e > 1", "one-sided t test per angle, Holm 5 %",
+          lambda q: H.verdict(q["exceeds_one_verdict"])),
+    H.Col("peak near 5", "the 90 % interval excludes the last angle and holds Ψ1 = 5",
+          lambda q: H.verdict(q["peak_verdict"]))]
+
+
 def _variants_section(r):
     vs, bend = r["variants"], r["bending"]
     if not vs:
@@ -177,44 +212,30 @@ def _variants_section(r):
                                                   v.at("cor_se", 5.0))
         q["gain5"], q["gain5_se"] = v.at("gain", 5.0), v.at("gain_se", 5.0)
         rows.append(q)
-    name = H.col("variant", "name", "the one choice changed from the seed's reading")
-    setup = [
-        name, H.col("choice", "choice", "which of the seed's open choices it is"),
-        H.col("v0/c_wall", "v0_over_c_wall", "its own calibration on e(0) = 0.95 (a "
-              "calibration of the speed, nothing else), or, where 0.95 is out of its reach, "
-              "the speed of its largest e(0)", 3),
-        H.col("95 % interval", "ci_text", "of the calibrated v0/c_wall"),
-        H.col("ν2D disk", "nu_disk", "band test, gauge section", 2),
-        H.col("ν2D wall", "nu_wall", "band test, gauge section", 2),
-        H.col("rms (wall)", "wall_rms", "rms height of the wall's top surface over its "
-              "spacing (0 for a row)", 2),
-        H.col("contact (R/c)", "contact_time", "normal-impact contact time at the calibrated "
-              "speed", 3),
-        H.col("wall mode (R/c)", "wall_period", "period of the wall's lowest mode (fixed sides "
-              "and bottom)", 3),
-        H.col("wall share", "wall_share", "the wall's energy after a normal impact, of the "
-              "initial energy", 2)]
-    results = [
-        name,
-        H.col_unc("μ(2)", "mu_at_2", "mu2_se", "μ at Ψ1 = 2, mean ± se"),
-        H.col_unc("μ(5)", "mu_at_5", "mu5_se", "μ at Ψ1 = 5, mean ± se"),
-        H.col_unc("e(5)", "cor_at_5", "cor5_se", "e at Ψ1 = 5, mean ± se"),
-        H.col_unc("gain(5)", "gain5", "gain5_se", "e(5) − e of the same lattices hitting "
-                  "normally at v0 cos γ, paired, mean ± se"),
-        H.col("max e", "cor_max", "the largest per-angle mean e", 4),
-        H.col("at Ψ1", "cor_max_psi1", "where it is"),
-        H.Col("peak [90 %]", "bootstrap interval of the Ψ1 of the maximum", lambda q: "–" if
-              not q["peak_interval"] else "–".join(f"{x:g}" for x in q["peak_interval"])),
-        H.Col("e > 1", "one-sided t test per angle, Holm 5 %",
-              lambda q: H.verdict(q["exceeds_one_verdict"])),
-        H.Col("peak near 5", "the 90 % interval excludes the last angle and holds Ψ1 = 5",
-              lambda q: H.verdict(q["peak_verdict"]))]
     failures = "".join(f"<li><b>{v.name}</b> cannot reach e(0) = 0.95: {v.failure}.</li>"
                        for v in vs if v.failure)
     n = max((k for v in vs for k in v.n), default=0)
     psis = sorted({p for v in vs for p in v.psi1})
+    return H.section(
+        "variants", "2. What the seed's unstated choices do",
+        "<p>Each variant changes one choice that the seed leaves open, is calibrated again on "
+        "e(0) = 0.95 (each choice moves e(0)), and is then measured at its own speed against "
+        f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with up to {n} lattices per angle "
+        f"and {vs[0].calibration_samples} per calibration speed.</p>",
+        H.table(rows, VARIANT_SETUP, caption="Each variant's calibration and construction"),
+        f"<ul>{failures}</ul>" if failures else "",
+        H.table(rows, VARIANT_RESULTS, caption="At its calibrated speed: the paper's claims"),
+        H.figure("variants.png", "e (left) and μ (right) against Ψ1 for each variant at its "
+                 f"own calibrated speed: mean ± se over up to {n} lattices per angle."),
+        _what_it_would_take(vs), _bending(bend))
+
+
+def _bending(bend):
+    """The bending springs at nu2D = 0.075: their ratio, and their continuum check."""
+    if "disk" not in bend:
+        return ""
     check = bend.get("check") or {}
-    bend_text = (
+    text = (
         f"<p>Bending springs V = k<sub>θ</sub>(θ − θ<sub>0</sub>)²/2 on every Delaunay angle "
         f"reach ν<sub>2D</sub> = 0.075 at k<sub>θ</sub>/(k<sub>a</sub> ℓ²) = "
         f"{bend['disk']['ratio']:.3f} (disk) and {bend['wall']['ratio']:.3f} (wall); the "
@@ -222,28 +243,15 @@ def _variants_section(r):
         "at that ratio: the band's grip bias (full-length over gauge ν) is "
         + ", ".join(f"{check[b]['lattice_bias']:.2f} for the {b} lattice against "
                     f"{check[b]['fem_bias']:.2f} for the FEM at its ν" for b in ("disk", "wall")
-                    if b in check) + ".</p>") if "disk" in bend else ""
+                    if b in check) + ".</p>")
     tilt_rows = check.get("tilt") or []
-    return H.section(
-        "variants", "2. What the seed's unstated choices do",
-        "<p>Each variant changes one choice that the seed leaves open, is calibrated again on "
-        "e(0) = 0.95 (each choice moves e(0)), and is then measured at its own speed against "
-        f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with up to {n} lattices per angle "
-        f"and {vs[0].calibration_samples} per calibration speed.</p>",
-        H.table(rows, setup, caption="Each variant's calibration and construction"),
-        f"<ul>{failures}</ul>" if failures else "",
-        H.table(rows, results, caption="At its calibrated speed: the paper's claims"),
-        H.figure("variants.png", "e (left) and μ (right) against Ψ1 for each variant at its "
-                 f"own calibrated speed: mean ± se over up to {n} lattices per angle."),
-        _what_it_would_take(vs),
-        bend_text,
-        H.table(tilt_rows, [
-            H.col("μ", "mu", "imposed friction"),
-            H.col_unc("lattice chord", "lattice", "lattice_se", "bending lattice, paired with "
-                      "its own μ = 0 tilt, mean ± se"),
-            H.col("FEM chord", "fem_linear", "the FEM at the bending lattice's ν, E and load", 3),
-            H.col("seeds", "seeds", "wall lattices")],
-            caption="Quasi-static tilt of the bending wall lattice against the FEM")
+    return text + (H.table(tilt_rows, [
+        H.col("μ", "mu", "imposed friction"),
+        H.col_unc("lattice chord", "lattice", "lattice_se", "bending lattice, paired with "
+                  "its own μ = 0 tilt, mean ± se"),
+        H.col("FEM chord", "fem_linear", "the FEM at the bending lattice's ν, E and load", 3),
+        H.col("seeds", "seeds", "wall lattices")],
+        caption="Quasi-static tilt of the bending wall lattice against the FEM")
         if tilt_rows else "")
 
 
