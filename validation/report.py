@@ -589,26 +589,12 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
                                    rows(normal_regime.stiffness_tasks(prof)))
     wp = work_precision.analyse(prof, rows(sections["work_precision"]))
 
-    calibrated.figure_cor(cal, out / "fig2_calibrated.png")
-    calibrated.figure_mu(cal, out / "fig4_calibrated.png")
-    elastic.figure(el, out / "elastic.png")
-    elastic.aspect_figure(aspects, out / "nu_vs_aspect.png")
-    normal_regime.figure(regime, out / "normal_regime.png",
-                         calibration=(cal.v0_over_c_wall, cal.ci))
-    work_precision.figure(wp, out / "work_precision.png")
     pairings = rigid.analyse(paired, rows)
-    rigid.figure(pairings, out / "rigid.png")
-
+    _figures(out, cal, el, aspects, regime, wp, pairings)
     stage(f"the unstated choices: {len(prof.variant_names)} variants, each calibrated on "
           "e(0) = 0.95 and swept over Psi1")
     t = time.perf_counter()
-    bending, study = {}, []
-    if prof.variant_names:
-        bending = variants.bending_fit(prof.preset, prof.variant_band_seeds)
-        bending["check"] = variants.bending_check(prof.preset, bending["ratio"],
-                                                  prof.variant_band_seeds)
-        study = variants.run(prof, store, workers, progress, bending["ratio"])
-        variants.figure(study, out / "variants.png")
+    bending, study = _study(prof, store, workers, progress, out)
     section_time["variants"] = time.perf_counter() - t
 
     first = next(r for r in rows(oblique) if r.get("status") == "ok")
@@ -630,15 +616,36 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True):
     }
     results["claims"] = C.judge(results)
     results["wall_time_s"] = time.perf_counter() - t0
-    rep = dict(results, calibrated=cal.to_dict(), elastic=el.to_dict(),
-               normal_regime=regime.to_dict(), literal=literal.to_dict(),
-               rigid=[dataclasses.asdict(p) for p in pairings],
-               variants=[v.to_dict() for v in study])
-    (out / "report.json").write_text(json.dumps(rep, indent=1, default=_json) + "\n")
+    text = json.dumps(results, indent=1, default=_json)
+    (out / "report.json").write_text(text + "\n")
     (out / "index.html").write_text(H.page(
         "latticeimpact validation report", _header(results), _summary(results),
         [s(results) for s in SECTIONS]))
-    return rep
+    return json.loads(text)
+
+
+def _figures(out, cal, el, aspects, regime, wp, pairings):
+    calibrated.figure_cor(cal, out / "fig2_calibrated.png")
+    calibrated.figure_mu(cal, out / "fig4_calibrated.png")
+    elastic.figure(el, out / "elastic.png")
+    elastic.aspect_figure(aspects, out / "nu_vs_aspect.png")
+    normal_regime.figure(regime, out / "normal_regime.png",
+                         calibration=(cal.v0_over_c_wall, cal.ci))
+    work_precision.figure(wp, out / "work_precision.png")
+    rigid.figure(pairings, out / "rigid.png")
+
+
+def _study(prof, store, workers, progress, out):
+    """The unstated choices: the bending ratio for nu2D = 0.075 and its continuum check, then
+    each variant calibrated and swept (``({}, [])`` for a profile without the study)."""
+    if not prof.variant_names:
+        return {}, []
+    bending = variants.bending_fit(prof.preset, prof.variant_band_seeds)
+    bending["check"] = variants.bending_check(prof.preset, bending["ratio"],
+                                              prof.variant_band_seeds)
+    study = variants.run(prof, store, workers, progress, bending["ratio"])
+    variants.figure(study, out / "variants.png")
+    return bending, study
 
 
 def _json(x):
