@@ -59,7 +59,7 @@ ALL_VARIANTS = ("seed's reading", "seed's reading, slow crossing", "random surfa
                 "λ/ℓ = 0.05", "λ/ℓ = 0.3", "core × 10", "k_wall/k_disk = 0.02",
                 "bending springs, ν = 0.075", "wall 12R × 3R", "wall 16R × 4R",
                 "closest to the paper")
-QUICK_VARIANTS = ("seed's reading", "random surface", "core × 10")
+QUICK_VARIANTS = ("seed's reading", "bending springs, ν = 0.075")
 
 PROFILES = {
     "quick": Profile(
