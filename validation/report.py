@@ -271,8 +271,11 @@ def _what_it_would_take(vs):
                 continue
             se = math.hypot(sa or 0.0, sb or 0.0) or None
             z = (a - b) / se if se else None
+            # the paper has e > 1 and mu ~ 0.03-0.04 at Psi1 = 5: both above the seed's reading
+            where = ("" if z is None or abs(z) < 2 else
+                     ", toward the paper" if z > 0 else ", away from the paper")
             parts.append(f"{label} {'+' if a >= b else '−'}{H.unc(abs(a - b), se)}"
-                         + (f" (z = {z:.1f})" if z is not None else ""))
+                         + (f" (z = {z:.1f}{where})" if z is not None else ""))
         if parts:
             lines.append(f"<li><b>{v.name}</b>: {', '.join(parts)}</li>")
     unreachable = [v.name for v in vs if not v.calibrated]
