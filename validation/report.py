@@ -208,6 +208,8 @@ def _variants_section(r):
         q = v.to_dict()
         q["ci_text"] = (f"{v.ci[0]:.4f}–{v.ci[1]:.4f}" if v.calibrated else
                         "not reachable: at max e(0)")
+        if v.calibrated and not v.calibration_samples:
+            q["ci_text"] += " (stored regime, §1)"
         q["mu2_se"], q["mu5_se"], q["cor5_se"] = (v.at("mu_se", 2.0), v.at("mu_se", 5.0),
                                                   v.at("cor_se", 5.0))
         q["gain5"], q["gain5_se"] = v.at("gain", 5.0), v.at("gain_se", 5.0)
@@ -221,7 +223,8 @@ def _variants_section(r):
         "<p>Each variant changes one choice that the seed leaves open, is calibrated again on "
         "e(0) = 0.95 (each choice moves e(0)), and is then measured at its own speed against "
         f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with up to {n} lattices per angle "
-        f"and {vs[0].calibration_samples} per calibration speed.</p>",
+        f"and {max(v.calibration_samples for v in vs)} per calibration speed (the seed's "
+        "reading keeps the stored calibration of §1, and so §1's impacts).</p>",
         H.table(rows, VARIANT_SETUP, caption="Each variant's calibration and construction"),
         f"<ul>{failures}</ul>" if failures else "",
         H.table(rows, VARIANT_RESULTS, caption="At its calibrated speed: the paper's claims"),

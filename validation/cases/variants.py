@@ -16,9 +16,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import scipy.sparse.linalg as sla
 
-from latticeimpact.calibrate import Unreachable, calibrate
+from latticeimpact.calibrate import Calibration, Unreachable, calibrate
 from latticeimpact.lattice import disk_lattice, rect_lattice, roughness, triangle_angles
-from latticeimpact.scene import REGIMES, preset
+from latticeimpact.scene import REGIMES, preset, speed_for
 from latticeimpact.statics import angular_ratio_for_nu, body_band, stiffness_matrix
 from latticeimpact.sweep import Task, outcome, run_tasks, sample_seed
 
@@ -73,7 +73,7 @@ class VariantResult:
     v0_over_c_wall: float           # calibrated, or where e(0) came closest to 0.95
     ci: tuple
     calibrated: bool
-    calibration_samples: int
+    calibration_samples: int        # lattices per calibration speed; 0: the stored regime
     nu_disk: float
     nu_wall: float
     wall_rms: float            # roughness of the wall's top, in its spacing
@@ -147,6 +147,9 @@ def run(profile, store, workers, progress, ratio):
     cals, failed = {}, {}
     for v in chosen:
         start = seed_start * v.start
+        if not v.options and v.start == 1.0:    # the seed's reading: the stored calibration
+            cals[v.name] = _stored(profile.preset)  # (so its impacts are section 1's)
+            continue
         try:
             cals[v.name] = calibrate(profile.preset, PAPER["e_normal"],
                                      samples=profile.variant_cal_samples,
@@ -177,6 +180,15 @@ def run(profile, store, workers, progress, ratio):
                      nus[dict(v.options).get("angular_ratio", 0.0)], failed.get(v.name))
             for v in chosen]
 
+
+
+def _stored(preset_name) -> Calibration:
+    """The preset's stored calibrated regime as a :class:`Calibration` (no points)."""
+    regime = REGIMES[preset_name]["calibrated"]
+    return Calibration(preset=preset_name, target_cor=PAPER["e_normal"], samples=0, seed=-1,
+                       v0_over_c_wall=regime.v0_over_c_wall,
+                       v0_over_c_disk=speed_for(preset_name, regime="calibrated"),
+                       ci=tuple(regime.ci), slope_per_log_speed=float("nan"), points=())
 
 
 def _tasks(profile, variant, speed):
@@ -220,7 +232,7 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
         name=variant.name, choice=variant.choice, options=opts,
         v0_over_c_wall=cal.v0_over_c_wall if cal else failure[1].v0_over_c_wall,
         ci=tuple(cal.ci) if cal else (None, None), calibrated=cal is not None,
-        calibration_samples=profile.variant_cal_samples,
+        calibration_samples=cal.samples if cal else profile.variant_cal_samples,
         failure=failure[0] if failure else None,
         nu_disk=nu["disk"], nu_wall=nu["wall"], wall_rms=rough["wall"], disk_rms=rough["disk"],
         psi1=psis, cor=[c[0] for c in cols["cor"]], cor_se=[c[2] for c in cols["cor"]],
