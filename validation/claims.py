@@ -122,6 +122,28 @@ def literal(r):
                           f"{r['literal'].v0_over_c_wall:.2f}", None)
 
 
+SLOW_ROOT = "seed's reading, slow crossing"
+
+
+def slow_root(r):
+    """e > 1 and a peak near 5 at the other speed where e(0) = 0.95 (section 2's study)."""
+    v = next((v for v in r.get("variants") or [] if v.name == SLOW_ROOT), None)
+    if v is None:
+        return "untestable", "measured in the paper profile's study only (§2)", None
+    both = v.exceeds_one_verdict == v.peak_verdict == "reproduced"
+    if "untestable" in (v.exceeds_one_verdict, v.peak_verdict):
+        verdict = "untestable"
+    else:
+        verdict = "reproduced" if both else "not reproduced"
+    lo, hi = v.peak.get("interval") or (None, None)
+    return (verdict,
+            f"at v0/c_wall = {v.v0_over_c_wall:.4f} ({v.n[0] if v.n else 0} lattices per "
+            f"angle): largest mean e = {v.cor_max:.3f} at Ψ1 = {v.cor_max_psi1:g} (e > 1: "
+            f"{v.exceeds_one_verdict}, Holm 5 %); peak interval {lo:g}–{hi:g} (90 %)"
+            if v.cor_max is not None and lo is not None else "no valid impacts",
+            {"exceeds_one": v.exceeds_one, "peak": v.peak})
+
+
 CLAIMS = [
     ("normal-impact COR e(0) = 0.95", "0.95", "calibrated regime", calibration, "calibrated"),
     ("the COR grows with Ψ1 = tan γ", "grows up to Ψ1 ≈ 5", "calibrated regime", trend,
@@ -138,6 +160,8 @@ CLAIMS = [
     ("friction tilts the surface so that its normal turns toward the incoming disk",
      "tan α > 0 (the seed's formula)", "quasi-static contact", tilt_sign, "tilt"),
     ("e(0) = 0.95 at the literal v0 = 0.1 c", "0.95", "literal reading", literal, "literal"),
+    ("the COR exceeds 1 and peaks near Ψ1 = 5, at the slow speed where e(0) = 0.95 too",
+     "e > 1, peak at Ψ1 ≈ 5", "calibrated regime, slow root", slow_root, "variants"),
 ]
 """``(claim, paper, regime, judge, section)`` for each claim, in the report's order."""
 
