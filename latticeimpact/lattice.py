@@ -166,11 +166,9 @@ def _triangulate(points, peel=None, keep=None):
     simplices = np.where((cross < 0)[:, None], simplices[:, [0, 2, 1]], simplices)[~flat]
     if peel is not None:
         simplices = _peeled(points, simplices, peel, keep)
-    edges = np.concatenate([simplices[:, [0, 1]], simplices[:, [1, 2]], simplices[:, [0, 2]]])
-    edges = np.sort(edges, axis=1).astype(np.int64)
     n = len(points)
     # unique rows in lexicographic order, as unique keys i n + j (a 1D sort: ~10x faster)
-    keys = np.unique(edges[:, 0] * n + edges[:, 1])
+    keys = np.unique(_edge_keys(simplices.astype(np.int64), n))
     bonds = np.column_stack([keys // n, keys % n])
     if np.count_nonzero(np.bincount(bonds.ravel(), minlength=n)) != n:
         raise RuntimeError("Delaunay triangulation left a particle without bonds")

@@ -19,6 +19,18 @@ def _energy(system, pos):
     return e["springs_disk"] + e["springs_wall"] + e["contact"]
 
 
+def finite_difference_forces(system, pos):
+    """-dE/dx by central differences of step ``FD_STEP``, for every coordinate."""
+    fd = np.zeros_like(pos)
+    for i in range(system.n):
+        for a in range(2):
+            p, m = pos.copy(), pos.copy()
+            p[i, a] += FD_STEP
+            m[i, a] -= FD_STEP
+            fd[i, a] = -(_energy(system, p) - _energy(system, m)) / (2 * FD_STEP)
+    return fd
+
+
 def _pressed(system, depth, jitter, seed):
     """The disk lowered until its bottom is ``depth`` below the contact cutoff, plus noise."""
     return pressed_configuration(system, depth=depth, jitter=jitter, seed=seed)
@@ -29,13 +41,7 @@ def test_force_is_minus_the_gradient_of_the_energy(tiny, seed, depth, jitter):
     system = build_system(tiny.replaced(seed=seed % 5))
     pos = _pressed(system, depth, jitter, seed)
     frc, _ = evaluate(system, pos)
-    fd = np.zeros_like(pos)
-    for i in range(system.n):
-        for a in range(2):
-            p, m = pos.copy(), pos.copy()
-            p[i, a] += FD_STEP
-            m[i, a] -= FD_STEP
-            fd[i, a] = -(_energy(system, p) - _energy(system, m)) / (2 * FD_STEP)
+    fd = finite_difference_forces(system, pos)
     scale = np.abs(frc).max()
     np.testing.assert_allclose(frc, fd, atol=FD_RTOL * max(scale, 1e-3))
 

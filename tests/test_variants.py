@@ -11,15 +11,10 @@ from latticeimpact.reference import reference_bending, reference_forces
 from latticeimpact.statics import angular_ratio_for_nu, body_band
 
 from .strategies import jitters, press_depths, small_seeds
-from .tolerances import (FD_RTOL, FD_STEP, NEWTON_ATOL, NU_TARGET_ATOL, PIN_RTOL,
-                         TINY_ENERGY_ERROR)
+from .test_forces import finite_difference_forces
+from .tolerances import FD_RTOL, NEWTON_ATOL, NU_TARGET_ATOL, PIN_RTOL, TINY_ENERGY_ERROR
 
 BENT = dict(angular_ratio=0.3)
-
-
-def _energy(system, pos):
-    _, e = evaluate(system, pos)
-    return e["springs_disk"] + e["springs_wall"] + e["contact"]
 
 
 @given(seed=small_seeds, depth=press_depths, jitter=jitters,
@@ -29,13 +24,7 @@ def test_bending_force_is_minus_the_gradient_of_the_energy(seed, depth, jitter, 
     assert len(system.angles) > 0
     pos = pressed_configuration(system, depth=depth, jitter=max(jitter, 0.01), seed=seed)
     frc, _ = evaluate(system, pos)
-    fd = np.zeros_like(pos)
-    for i in range(system.n):
-        for a in range(2):
-            p, m = pos.copy(), pos.copy()
-            p[i, a] += FD_STEP
-            m[i, a] -= FD_STEP
-            fd[i, a] = -(_energy(system, p) - _energy(system, m)) / (2 * FD_STEP)
+    fd = finite_difference_forces(system, pos)
     np.testing.assert_allclose(frc, fd, atol=FD_RTOL * np.abs(frc).max())
 
 

@@ -649,7 +649,9 @@ def _study(prof, store, workers, progress, out):
     bending = variants.bending_fit(prof.preset, prof.variant_band_seeds)
     bending["check"] = variants.bending_check(prof.preset, bending["ratio"],
                                               prof.variant_band_seeds)
-    study = variants.run(prof, store, workers, progress, bending["ratio"])
+    check = bending["check"]
+    study = variants.run(prof, store, workers, progress, bending["ratio"],
+                         {bending["ratio"]: {b: check[b]["nu"] for b in ("disk", "wall")}})
     variants.figure(study, out / "variants.png")
     return bending, study
 

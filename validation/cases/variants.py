@@ -44,7 +44,7 @@ class Variant:
 
 def variants(angular_ratio: float) -> list[Variant]:
     """Every variant of the study; ``angular_ratio`` gives nu2D = 0.075 (bending springs)."""
-    bent = ("angular_ratio", round(angular_ratio, 4))
+    bent = ("angular_ratio", angular_ratio)
     return [
         Variant("seed's reading", "none", ()),
         # e(0) is not monotone in the speed: it peaks near v0/c_wall = 0.012 and falls at the
@@ -115,7 +115,7 @@ def bending_fit(preset_name, seeds):
     mean for both bodies."""
     fits = {b: angular_ratio_for_nu(preset_name, b, PAPER["nu"], seeds=seeds)
             for b in ("disk", "wall")}
-    return {"ratio": float(np.mean([f.ratio for f in fits.values()])),
+    return {"ratio": round(float(np.mean([f.ratio for f in fits.values()])), 4),
             **{b: asdict(f) for b, f in fits.items()}}
 
 
@@ -140,8 +140,10 @@ def bending_check(preset_name, ratio, seeds):
     return out
 
 
-def run(profile, store, workers, progress, ratio):
-    """Calibrate each of the profile's variants, run its sweep, and analyse it."""
+def run(profile, store, workers, progress, ratio, nus=None):
+    """Calibrate each of the profile's variants, run its sweep, and analyse it.  ``nus``:
+    ``{angular_ratio: {"disk": nu, "wall": nu}}`` already measured (band tests at
+    ``profile.variant_band_seeds`` seeds)."""
     chosen = [v for v in variants(ratio) if v.name in profile.variant_names]
     seed_start = REGIMES[profile.preset]["calibrated"].v0_over_c_wall
     cals, failed = {}, {}
@@ -168,7 +170,7 @@ def run(profile, store, workers, progress, ratio):
     rows = run_tasks([t for ob, ct in tasks.values() for t in ob + ct], store, workers=workers,
                      progress=progress, desc="variants")
     by_key = {r["key"]: r for r in rows}
-    nus = {}              # nu2D is a bulk property: it depends on the bending springs only
+    nus = dict(nus or {})  # nu2D is a bulk property: it depends on the bending springs only
     for v in chosen:
         r = dict(v.options).get("angular_ratio", 0.0)
         if r not in nus:
