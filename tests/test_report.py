@@ -93,7 +93,12 @@ def test_the_unstated_choices_study_is_in_the_json_and_on_the_page(report):
         assert (v["ci"][0] < v["v0_over_c_wall"] < v["ci"][1]) if v["calibrated"] \
             else "outside the range found" in v["failure"] and "largest e(0)" in v["failure"]
         assert v["cor"] and v["v0_over_c_wall"] > 0
+        # each angle grew from the first batch (5) until its se met the target or the cap (8)
+        for n, se, needed in zip(v["n"], v["cor_se"], v["needed"]):
+            assert n <= 8 and (n == 8 or se <= v["se_target"] or n < 5)
+            assert needed is None or (needed <= n) == (se <= v["se_target"])
     assert variants[0]["wall_rms"] == 0.0 and variants[1]["wall_rms"] > 0.1
     page = (out / "index.html").read_text()
     assert 'id="variants"' in page and "variants.png" in page
+    assert "until the standard error of its mean e is at most 0.005" in page
     assert "the unstated choices:" in rep["stderr"]

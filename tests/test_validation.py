@@ -2,6 +2,10 @@
 
 import math
 
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
 from latticeimpact.sweep import aggregate
 
 
@@ -124,3 +128,31 @@ def test_work_precision_case_runs_and_checks_the_default_fractions(tmp_path):
                for v in chaos["integrators"].values())
     work_precision.figure(res, tmp_path / "wp.png")
     assert (tmp_path / "wp.png").stat().st_size > 10_000
+
+
+@given(values=st.lists(st.floats(0.5, 1.5), min_size=0, max_size=40),
+       invalid=st.integers(0, 5), target=st.floats(1e-3, 0.1), cap=st.integers(1, 400))
+def test_the_adaptive_count_grows_until_its_se_target_or_its_cap(values, invalid, target, cap):
+    from validation.stats import mean_se, samples_for_se
+
+    tried = len(values) + invalid
+    nxt = samples_for_se(values, tried, target, cap)
+    se = mean_se(values)[2]
+    if tried >= cap or (se is not None and se <= target):
+        assert nxt == tried                      # done: no more lattices
+    else:
+        assert tried < nxt <= cap                # grows, by at least half, never past the cap
+        assert nxt == cap or nxt >= tried + tried / 2
+
+
+def test_the_adaptive_count_reaches_the_se_target_on_a_known_spread():
+    from validation.stats import mean_se, samples_for_se, samples_needed
+
+    rng = np.random.default_rng(0)
+    draw = rng.normal(1.0, 0.05, 10_000)         # sd 0.05, target 0.005: ~100 lattices
+    tried, rounds = 16, 0
+    while (nxt := samples_for_se(draw[:tried], tried, 0.005, 10_000)) > tried:
+        tried, rounds = nxt, rounds + 1
+    assert mean_se(draw[:tried])[2] <= 0.005 and 80 <= tried <= 160 and rounds <= 4
+    assert 90 <= samples_needed(draw, 0.005) <= 110        # (0.05 / 0.005)^2 = 100
+    assert samples_for_se(draw[:16], 16, 0.005, 40) == 40   # the cap binds

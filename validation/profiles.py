@@ -39,7 +39,9 @@ class Profile:
     aspects: tuple = (0.25, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0, 4.0)   # the FEM band: >= 0.25
     hard_preset: str = "small"
     variant_names: tuple = ()                # the unstated choices' study (cases/variants.py)
-    variant_samples: int = 16                # lattices per angle
+    variant_samples: int = 16                # lattices per angle, to start with ...
+    variant_se_target: float = 0.005         # ... grown until e's se at the angle is this
+    variant_max_samples: int = 0             # ... or it holds this many (0: no growth)
     variant_cal_samples: int = 20            # lattices per speed of each recalibration
     variant_psis: tuple = (0.0, 1.0, 2.0, 3.0, 5.0, 8.0)
     variant_band_seeds: int = 10
@@ -74,7 +76,7 @@ PROFILES = {
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),
         speeds=(0.1,), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
         regime_samples=10, wp_preset="kuninaka2004", wp_chaos_samples=16, band_seeds=50,
-        cal_samples=100, variant_names=ALL_VARIANTS),
+        cal_samples=100, variant_names=ALL_VARIANTS, variant_max_samples=100),
 }
 
 
@@ -84,7 +86,7 @@ PROFILES["smoke"] = Profile(
     wp_angles=(0.0,), wp_fractions=(0.9,), band_seeds=2, wall_ratios=(1e-2,),
     cal_psis=(0.0, 1.0, 2.0, 3.0), cal_samples=5, aspects=(0.5, 1.0, 4.0), hard_preset="tiny",
     variant_names=("seed's reading", "random surface"), variant_samples=5, variant_cal_samples=5,
-    variant_psis=(0.0, 2.0), variant_band_seeds=2)
+    variant_max_samples=8, variant_psis=(0.0, 2.0), variant_band_seeds=2)
 """A minute on the tiny preset: the whole report end to end, for the tests."""
 
 

@@ -195,7 +195,11 @@ VARIANT_RESULTS = [
     H.Col("e > 1", "one-sided t test per angle, Holm 5 %",
           lambda q: H.verdict(q["exceeds_one_verdict"])),
     H.Col("peak near 5", "the 90 % interval excludes the last angle and holds Ψ1 = 5",
-          lambda q: H.verdict(q["peak_verdict"]))]
+          lambda q: H.verdict(q["peak_verdict"])),
+    H.col("n", "n_text", "valid lattices per angle (fewest–most): each angle grows until "
+          "its se of e meets the target, or to the profile's cap"),
+    H.col("se target", "se_text", "angles whose se of e meets the target; where some do "
+          "not, the most lattices an angle would need at its sd")]
 
 
 def _variants_section(r):
@@ -213,6 +217,7 @@ def _variants_section(r):
         q["mu2_se"], q["mu5_se"], q["cor5_se"] = (v.at("mu_se", 2.0), v.at("mu_se", 5.0),
                                                   v.at("cor_se", 5.0))
         q["gain5"], q["gain5_se"] = v.at("gain", 5.0), v.at("gain_se", 5.0)
+        q["n_text"], q["se_text"] = _sample_text(v)
         rows.append(q)
     failures = "".join(f"<li><b>{v.name}</b> cannot reach e(0) = 0.95: {v.failure}.</li>"
                        for v in vs if v.failure)
@@ -222,15 +227,28 @@ def _variants_section(r):
         "variants", "2. What the seed's unstated choices do",
         "<p>Each variant changes one choice that the seed leaves open, is calibrated again on "
         "e(0) = 0.95 (each choice moves e(0)), and is then measured at its own speed against "
-        f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with up to {n} lattices per angle "
-        f"and {max(v.calibration_samples for v in vs)} per calibration speed (the seed's "
-        "reading keeps the stored calibration of §1, and so §1's impacts).</p>",
+        f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with "
+        f"{max(v.calibration_samples for v in vs)} lattices per calibration speed (the seed's "
+        "reading keeps the stored calibration of §1, and so §1's impacts). Each angle starts "
+        "with a first batch of lattices and gets more, in rounds sized from its sd, until the "
+        f"standard error of its mean e is at most {vs[0].se_target:g} or it holds "
+        f"{vs[0].max_samples} lattices; the table says which angles met the target, and what "
+        "the others would need.</p>",
         H.table(rows, VARIANT_SETUP, caption="Each variant's calibration and construction"),
         f"<ul>{failures}</ul>" if failures else "",
         H.table(rows, VARIANT_RESULTS, caption="At its calibrated speed: the paper's claims"),
         H.figure("variants.png", "e (left) and μ (right) against Ψ1 for each variant at its "
                  f"own calibrated speed: mean ± se over up to {n} lattices per angle."),
         _what_it_would_take(vs), _bending(bend))
+
+
+def _sample_text(v):
+    """A variant's lattices per angle, and how many of its angles meet the se target."""
+    n = f"{min(v.n)}–{max(v.n)}" if min(v.n) != max(v.n) else f"{v.n[0]}"
+    met = sum(se is not None and se <= v.se_target for se in v.cor_se)
+    short = [k for k, se in zip(v.needed, v.cor_se) if k and (se is None or se > v.se_target)]
+    text = f"{met}/{len(v.cor_se)} at ≤ {v.se_target:g}"
+    return n, text + (f"; needs up to {max(short)}" if short else "")
 
 
 def _bending(bend):

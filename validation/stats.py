@@ -49,6 +49,31 @@ def mean_se(values):
     return float(v.mean()), sd, sd / math.sqrt(len(v)), len(v)
 
 
+def samples_for_se(values, tried, target, cap):
+    """How many lattices to try at one angle for a standard error of at most ``target``.
+
+    ``values`` are the valid samples among the ``tried`` so far.  From their sd, the count
+    is (sd / target)^2 valid samples, scaled by the share that came out valid, grown by at
+    least half of ``tried`` per round (a small pilot underestimates sd as often as not), and
+    never above ``cap``.  Returns ``tried`` once the target is met or the cap reached: the
+    sequential design stops on its own se, as a batch-means estimate does.
+    """
+    _, sd, se, n = mean_se(values)
+    if tried >= cap or (se is not None and se <= target):
+        return tried
+    if sd is None or n == 0:        # nothing to estimate sd from yet: double
+        return min(cap, 2 * max(tried, 1))
+    wanted = math.ceil((sd / target) ** 2 * tried / n)
+    return min(cap, max(wanted, tried + math.ceil(tried / 2)))
+
+
+def samples_needed(values, target):
+    """Valid lattices for a standard error of ``target`` at the sd of ``values`` (None
+    below two samples)."""
+    sd = mean_se(values)[1]
+    return None if sd is None else math.ceil((sd / target) ** 2)
+
+
 def trend(groups, upto=5.0) -> Test:
     """Does e grow with Psi1 up to ``upto``?  Least-squares slope of e on Psi1 over the
     individual impacts of the angles with at least ``MIN_PER_ANGLE`` lattices, one-sided t

@@ -86,6 +86,9 @@ class VariantResult:
     gain: list
     gain_se: list
     n: list
+    se_target: float                # the sweep grows each angle toward this se of e ...
+    max_samples: int                # ... up to this many lattices
+    needed: list                    # valid lattices for se = se_target at each angle's sd
     cor_max: float | None
     cor_max_psi1: float | None
     peak: dict
@@ -166,10 +169,7 @@ def run(profile, store, workers, progress, ratio, nus=None):
                               f"{best.v0_over_c_wall:.3g}", best)
     speed = {v.name: cals[v.name].v0_over_c_disk if v.name in cals else failed[v.name][1].speed
              for v in chosen}
-    tasks = {v.name: _tasks(profile, v, speed[v.name]) for v in chosen}
-    rows = run_tasks([t for ob, ct in tasks.values() for t in ob + ct], store, workers=workers,
-                     progress=progress, desc="variants")
-    by_key = {r["key"]: r for r in rows}
+    tasks, by_key = _sweep(profile, chosen, speed, store, workers, progress)
     nus = dict(nus or {})  # nu2D is a bulk property: it depends on the bending springs only
     for v in chosen:
         r = dict(v.options).get("angular_ratio", 0.0)
@@ -193,11 +193,40 @@ def _stored(preset_name) -> Calibration:
                        ci=tuple(regime.ci), slope_per_log_speed=float("nan"), points=())
 
 
-def _tasks(profile, variant, speed):
+def _sweep(profile, chosen, speed, store, workers, progress):
+    """Each variant's impacts, in rounds.  Every angle starts with ``profile.variant_samples``
+    lattices and grows (:func:`stats.samples_for_se`) until its e has a standard error of at
+    most ``profile.variant_se_target`` or it holds ``profile.variant_max_samples``.  Returns
+    each variant's (oblique, control) tasks and the rows by key."""
+    angles = angles_for_psi(profile.variant_psis)
+    cap = max(profile.variant_max_samples, profile.variant_samples)
+    counts = {v.name: dict.fromkeys(angles, profile.variant_samples) for v in chosen}
+    by_key, grown, rounds = {}, True, 0
+    while grown:
+        rounds += 1
+        tasks = {v.name: _tasks(profile, v, speed[v.name], counts[v.name]) for v in chosen}
+        todo = [t for ob, ct in tasks.values() for t in ob + ct if t.key not in by_key]
+        rows = run_tasks(todo, store, workers=workers, progress=progress,
+                         desc="variants" if rounds == 1 else f"variants, round {rounds}")
+        by_key.update((r["key"], r) for r in rows)
+        grown = False
+        for v in chosen:
+            for a in angles:
+                cors = [by_key[t.key]["cor"] for t in tasks[v.name][0]
+                        if t.angle_deg == a and outcome(by_key[t.key]) == "valid"]
+                n = stats.samples_for_se(cors, counts[v.name][a], profile.variant_se_target,
+                                         cap)
+                grown |= n > counts[v.name][a]
+                counts[v.name][a] = n
+    return tasks, by_key
+
+
+def _tasks(profile, variant, speed, counts):
+    """The oblique impacts (``counts[angle]`` lattices at each angle) and their normal
+    controls at ``speed cos(gamma)``."""
     oblique = [Task(preset=profile.preset, seed=sample_seed(profile.sweep_seed, a, s),
                     angle_deg=a, speed=speed, sample=s, changes=variant.options)
-               for a in angles_for_psi(profile.variant_psis)
-               for s in range(profile.variant_samples)]
+               for a, n in counts.items() for s in range(n)]
     control = [Task(preset=t.preset, seed=t.seed, angle_deg=0.0, sample=t.sample,
                     speed=speed * math.cos(math.radians(t.angle_deg)), changes=t.changes)
                for t in oblique if t.angle_deg > 0]
@@ -240,7 +269,10 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
         psi1=psis, cor=[c[0] for c in cols["cor"]], cor_se=[c[2] for c in cols["cor"]],
         mu=[c[0] for c in cols["mu"]], mu_se=[c[2] for c in cols["mu"]],
         gain=[c[0] for c in cols["gain"]], gain_se=[c[2] for c in cols["gain"]],
-        n=[c[3] for c in cols["cor"]],
+        n=[c[3] for c in cols["cor"]], se_target=profile.variant_se_target,
+        max_samples=max(profile.variant_max_samples, profile.variant_samples),
+        needed=[stats.samples_needed(groups["cor"][p], profile.variant_se_target)
+                for p in psis],
         cor_max=None if best is None else float(np.mean(testable[best])), cor_max_psi1=best,
         peak=peak.to_dict(), exceeds_one=above.to_dict(), peak_verdict=_peak_verdict(peak),
         exceeds_one_verdict=_above_verdict(above),
