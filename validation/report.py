@@ -28,6 +28,7 @@ from latticeimpact.scene import EDGE_MARGIN_MIN
 from latticeimpact.sweep import Store, run_tasks
 
 from . import claims as C
+from . import stats
 from . import html as H
 from .cases import (calibrated, contact_law, elastic, hard_cases, normal_regime, rigid,
                     seed_fig2, tilt, variants, work_precision)
@@ -239,7 +240,52 @@ def _variants_section(r):
         H.table(rows, VARIANT_RESULTS, caption="At its calibrated speed: the paper's claims"),
         H.figure("variants.png", "e (left) and μ (right) against Ψ1 for each variant at its "
                  f"own calibrated speed: mean ± se over up to {n} lattices per angle."),
-        _what_it_would_take(vs), _bending(bend))
+        _what_it_would_take(vs), _bounce(vs), _bending(bend))
+
+
+BOUNCE = [
+    _VARIANT_NAME, H.col("Ψ1", "psi1", "tan γ"), H.col("n", "n", "valid lattices"),
+    H.col("R²", "r2", "of the fit e = a + b J_t/J_n over the lattices at this angle", 3),
+    H.col_unc("slope b", "slope", "slope_se", "fitted, ± se"),
+    H.col("bounce's b", "slope_bounce", "−(1 + a) Ψ1: a frictionless bounce off a plane "
+          "tilted by tan α = −J_t/J_n", 3),
+    H.col_unc("a = e_α", "intercept", "intercept_se", "the fit's intercept: e at no tilt"),
+    H.col_unc("⟨J_t/J_n⟩", "tau", "tau_se", "mean signed impulse ratio (negative: against "
+              "the incoming motion)"),
+    H.col("tilt's part of e", "tilt_share", "b ⟨J_t/J_n⟩: mean e = a + this", 3)]
+
+
+def _bounce(vs):
+    """The oblique e as a bounce off a tilted plane: each variant's fit at Psi1 = 2 and 5,
+    the collapse figure, and a sentence on how well the tilt explains e."""
+    rows = [dict(b, name=v.name) for v in vs for b in v.bounce
+            if b.get("testable") and b["psi1"] in (2.0, 5.0)]
+    if not rows:
+        return ""
+    fits = [b for v in vs for b in v.bounce if b.get("testable")]
+    ratio = np.array([b["slope"] / b["slope_bounce"] for b in fits])
+    r2 = np.array([b["r2"] for b in fits])
+    follows = np.median(r2) >= 0.9 and abs(np.median(ratio) - 1) <= 0.2
+    verdict = (
+        "e follows the bounce: μ = |J_t|/|J_n| is then the tilt of the contact plane, not "
+        "sliding friction, and a mean e above e_α is a mean tilt against the incoming motion, "
+        "which is the seed's explanation of e > 1." if follows else
+        "e does not follow the bounce closely enough (median R² < 0.9, or a slope off by more "
+        "than 20 %) to call the tilt the whole story.")
+    return "".join((
+        "<p>Where the spread of e over the lattices, and e > 1, come from. A frictionless "
+        "bounce off a plane tilted by tan α = −J_t/J_n, with a normal COR e_α along its "
+        "normal, gives e ≈ e_α − (1 + e_α) Ψ1 J_t/J_n (the seed's Eq. (1) with no friction in "
+        "the tilted frame). Fitting e = a + b J_t/J_n over the lattices at each angle, over "
+        f"the {len(fits)} variant-angle fits with at least {stats.MIN_PER_ANGLE} lattices, "
+        f"the fitted slope over the bounce's −(1 + a) Ψ1 is {np.median(ratio):.2f} in the "
+        f"median ({ratio.min():.2f}–{ratio.max():.2f}), and R² is {np.median(r2):.3f} in the "
+        f"median ({r2.min():.3f}–{r2.max():.3f}). {verdict}</p>",
+        H.table(rows, BOUNCE, caption="e against the impulse's tilt, at Ψ1 = 2 and 5"),
+        H.figure("variants_bounce.png", "Every oblique impact of the study, collapsed: "
+                 "(e − e_α)/(1 + e_α) against −Ψ1 J_t/J_n, with e_α each angle's fitted "
+                 "intercept. The diagonal (slope 1, not fitted) is a frictionless bounce off "
+                 "a tilted plane.")))
 
 
 def _sample_text(v):
@@ -671,6 +717,7 @@ def _study(prof, store, workers, progress, out):
     study = variants.run(prof, store, workers, progress, bending["ratio"],
                          {bending["ratio"]: {b: check[b]["nu"] for b in ("disk", "wall")}})
     variants.figure(study, out / "variants.png")
+    variants.bounce_figure(study, out / "variants_bounce.png")
     return bending, study
 
 

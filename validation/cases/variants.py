@@ -11,10 +11,11 @@ measured against Psi1 with its normal controls at ``v0 cos(gamma)``.  Nothing el
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 import scipy.sparse.linalg as sla
+from scipy import stats as sps
 
 from latticeimpact.calibrate import Calibration, Unreachable, calibrate
 from latticeimpact.lattice import disk_lattice, rect_lattice, roughness, triangle_angles
@@ -89,6 +90,7 @@ class VariantResult:
     se_target: float                # the sweep grows each angle toward this se of e ...
     max_samples: int                # ... up to this many lattices
     needed: list                    # valid lattices for se = se_target at each angle's sd
+    bounce: list                    # per Psi1 > 0: e against J_t/J_n (:func:`tilted_bounce`)
     cor_max: float | None
     cor_max_psi1: float | None
     peak: dict
@@ -99,6 +101,8 @@ class VariantResult:
     wall_share: float | None        # normal impact: the wall's energy after, of the initial
     wall_period: float              # the wall's lowest mode, R/c
     failure: str | None = None      # why the variant could not be calibrated, and instead
+    impacts: dict = field(default_factory=dict, repr=False)   # Psi1 -> (e, J_t/J_n) lists,
+    #                                   for the figure (the store has them; not in the JSON)
 
     def at(self, field, psi1):
         values = getattr(self, field)
@@ -106,6 +110,7 @@ class VariantResult:
 
     def to_dict(self):
         d = asdict(self)
+        del d["impacts"]
         d["ci"] = list(self.ci)
         for p in (2.0, 5.0):
             d[f"mu_at_{p:g}"], d[f"cor_at_{p:g}"] = self.at("mu", p), self.at("cor", p)
@@ -238,7 +243,7 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
     of reach."""
     opts = dict(variant.options)
     by_seed = {(r["task_seed"], r["task_sample"]): r for r in control if outcome(r) == "valid"}
-    groups = {k: {} for k in ("cor", "mu", "gain", "time", "wall")}
+    groups = {k: {} for k in ("cor", "mu", "gain", "time", "wall", "tau")}
     for r in oblique:
         if outcome(r) != "valid":
             continue
@@ -248,6 +253,7 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
                             ("gain", None if c is None or p == 0 else r["cor"] - c["cor"])):
             if value is not None:
                 groups[name].setdefault(p, []).append(value)
+        groups["tau"].setdefault(p, []).append(r["J_t"] / r["J_n"])
         if p == 0:
             groups["time"].setdefault(p, []).append(r["contact_duration"])
             groups["wall"].setdefault(p, []).append(r["budget_e_wall"])
@@ -273,12 +279,36 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
         max_samples=max(profile.variant_max_samples, profile.variant_samples),
         needed=[stats.samples_needed(groups["cor"][p], profile.variant_se_target)
                 for p in psis],
+        bounce=[tilted_bounce(p, groups["cor"][p], groups["tau"][p]) for p in psis if p > 0],
         cor_max=None if best is None else float(np.mean(testable[best])), cor_max_psi1=best,
         peak=peak.to_dict(), exceeds_one=above.to_dict(), peak_verdict=_peak_verdict(peak),
         exceeds_one_verdict=_above_verdict(above),
         contact_time=stats.mean_se(groups["time"].get(0.0, []))[0],
         wall_share=stats.mean_se(groups["wall"].get(0.0, []))[0],
-        wall_period=wall_period(scene))
+        wall_period=wall_period(scene),
+        impacts={p: (groups["cor"][p], groups["tau"][p]) for p in psis if p > 0})
+
+
+def tilted_bounce(psi1, cor, tau):
+    """How far an oblique impact is a frictionless bounce off a plane tilted by alpha.
+
+    With the impulse along the tilted normal, tan(alpha) = -J_t/J_n = -tau, and a normal COR
+    e_alpha along it, e = (1 + e_alpha)(1 - Psi1 tau)/(1 + tau^2) - 1, which is
+    e ~ e_alpha - (1 + e_alpha) Psi1 tau for a small tilt: the seed's Eq. (1) with no friction
+    in the tilted frame.  Over the lattices at one angle, the fit e = a + b tau has, if so,
+    b = -(1 + a) Psi1, and the tilt carries b <tau> of the mean e, a + b <tau>.  Returns the
+    fit (a, b and their se, R^2), that prediction of b, and the tilt's share b <tau>
+    (untestable below ``stats.MIN_PER_ANGLE`` lattices)."""
+    e, t = np.asarray(cor, float), np.asarray(tau, float)
+    if len(e) < stats.MIN_PER_ANGLE or np.ptp(t) == 0:
+        return {"psi1": psi1, "n": len(e), "testable": False}
+    fit = sps.linregress(t, e)
+    return {"psi1": psi1, "n": len(e), "testable": True, "intercept": float(fit.intercept),
+            "intercept_se": float(fit.intercept_stderr), "slope": float(fit.slope),
+            "slope_se": float(fit.stderr), "slope_bounce": -(1 + fit.intercept) * psi1,
+            "r2": float(fit.rvalue ** 2), "tau": float(t.mean()),
+            "tau_se": float(t.std(ddof=1) / math.sqrt(len(t))),
+            "tilt_share": float(fit.slope * t.mean())}
 
 
 def _peak_verdict(t):
@@ -351,5 +381,30 @@ def figure(results, path):
     axes[1].set_xlabel(r"$\Psi_1 = \tan\gamma$")
     axes[1].set_ylabel(r"$\mu = |J_t|/|J_n|$, mean ± se")
     axes[0].legend(loc="upper center", bbox_to_anchor=(1.1, -0.14), ncol=4)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def bounce_figure(results, path):
+    """Each oblique impact's e against the tilt of its impulse, collapsed over the angles:
+    (e - a)/(1 + a) against -Psi1 J_t/J_n, with ``a`` the angle's fitted intercept.  A
+    frictionless bounce off a tilted plane lies on the diagonal (slope 1 is not fitted)."""
+    plt = style()
+    fig, ax = plt.subplots(figsize=(6.4, 5.0))
+    for r in results:
+        fits = {b["psi1"]: b for b in r.bounce if b.get("testable")}
+        xs, ys = [], []
+        for p, (cor, tau) in r.impacts.items():
+            if p in fits:
+                a = fits[p]["intercept"]
+                xs += [-p * t for t in tau]
+                ys += [(e - a) / (1 + a) for e in cor]
+        if xs:
+            ax.plot(xs, ys, "o", ms=2.5, alpha=0.6, label=r.name)
+    lim = ax.get_xlim()
+    ax.plot(lim, lim, "k-", lw=0.8, label="bounce off a tilted plane")
+    ax.set_xlabel(r"$-\Psi_1 J_t/J_n$  (the impulse's tilt, times $\Psi_1$)")
+    ax.set_ylabel(r"$(e - e_\alpha)/(1 + e_\alpha)$")
+    ax.legend(fontsize=7, loc="upper left")
     fig.savefig(path)
     plt.close(fig)
