@@ -102,3 +102,12 @@ def test_the_unstated_choices_study_is_in_the_json_and_on_the_page(report):
     assert 'id="variants"' in page and "variants.png" in page
     assert "until the standard error of its mean e is at most 0.005" in page
     assert "the unstated choices:" in rep["stderr"]
+
+
+def test_a_bad_study_cap_is_refused_in_one_line(capsys, tmp_path):
+    from validation.report import main
+
+    assert main(["--profile", "smoke", "--out", str(tmp_path), "--variant-max-samples", "2"]) == 2
+    err = capsys.readouterr().err
+    assert "--variant-max-samples must be at least the profile's first batch, 5" in err
+    assert not (tmp_path / "report.json").exists()

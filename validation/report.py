@@ -623,9 +623,17 @@ def _tasks(prof):
             }, (oblique, control, hard, contact_scan, paired)
 
 
-def build(profile_name="quick", out_dir="report", workers=None, progress=True):
+def build(profile_name="quick", out_dir="report", workers=None, progress=True,
+          variant_max_samples=None):
+    """Write the report of profile ``profile_name`` to ``out_dir``; ``variant_max_samples``
+    overrides the profile's cap on the study's lattices per angle."""
     t0 = time.perf_counter()
     prof = get_profile(profile_name)
+    if variant_max_samples is not None:
+        if variant_max_samples < prof.variant_samples:
+            raise ValueError(f"--variant-max-samples must be at least the profile's first "
+                             f"batch, {prof.variant_samples}; got {variant_max_samples}")
+        prof = dataclasses.replace(prof, variant_max_samples=variant_max_samples)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     store = Store(out / "store")
@@ -738,9 +746,13 @@ def main(argv=None):
     p.add_argument("--profile", default="quick", help="quick (default) or paper")
     p.add_argument("--out", default="report", help="output directory (default ./report)")
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--variant-max-samples", type=int, default=None, metavar="N",
+                   help="the study's cap on lattices per angle (default: the profile's; "
+                        "each angle stops earlier once its se of e is 0.005)")
     args = p.parse_args(argv)
     try:
-        rep = build(args.profile, args.out, args.workers, progress=True)
+        rep = build(args.profile, args.out, args.workers, progress=True,
+                    variant_max_samples=args.variant_max_samples)
     except ValueError as exc:
         sys.stderr.write(f"python -m validation.report: error: {exc}\n")
         return 2
