@@ -255,6 +255,10 @@ BOUNCE = [
     H.col("tilt's part of e", "tilt_share", "b ⟨J_t/J_n⟩: mean e = a + this", 3)]
 
 
+BOUNCE_R2 = 0.9          # a variant's impacts are bounces off a tilted plane if, in the median
+BOUNCE_SLOPE = 0.2       # over its angles, R^2 >= this and the slope is within this of it
+
+
 def _bounce(vs):
     """The oblique e as a bounce off a tilted plane: each variant's fit at Psi1 = 2 and 5,
     the collapse figure, and a sentence on how well the tilt explains e."""
@@ -262,25 +266,27 @@ def _bounce(vs):
             if b.get("testable") and b["psi1"] in (2.0, 5.0)]
     if not rows:
         return ""
-    fits = [b for v in vs for b in v.bounce if b.get("testable")]
-    ratio = np.array([b["slope"] / b["slope_bounce"] for b in fits])
-    r2 = np.array([b["r2"] for b in fits])
-    follows = np.median(r2) >= 0.9 and abs(np.median(ratio) - 1) <= 0.2
-    verdict = (
-        "e follows the bounce: μ = |J_t|/|J_n| is then the tilt of the contact plane, not "
-        "sliding friction, and a mean e above e_α is a mean tilt against the incoming motion, "
-        "which is the seed's explanation of e > 1." if follows else
-        "e does not follow the bounce closely enough (median R² < 0.9, or a slope off by more "
-        "than 20 %) to call the tilt the whole story.")
+    follows, strays = [], []
+    for v in vs:
+        fits = [b for b in v.bounce if b.get("testable")]
+        if not fits:
+            continue
+        r2 = float(np.median([b["r2"] for b in fits]))
+        ratio = float(np.median([b["slope"] / b["slope_bounce"] for b in fits]))
+        text = f"{v.name} (R² {r2:.2f}, slope {ratio:.2f} of the bounce's)"
+        (follows if r2 >= BOUNCE_R2 and abs(ratio - 1) <= BOUNCE_SLOPE else strays).append(text)
     return "".join((
         "<p>Where the spread of e over the lattices, and e > 1, come from. A frictionless "
         "bounce off a plane tilted by tan α = −J_t/J_n, with a normal COR e_α along its "
         "normal, gives e ≈ e_α − (1 + e_α) Ψ1 J_t/J_n (the seed's Eq. (1) with no friction in "
-        "the tilted frame). Fitting e = a + b J_t/J_n over the lattices at each angle, over "
-        f"the {len(fits)} variant-angle fits with at least {stats.MIN_PER_ANGLE} lattices, "
-        f"the fitted slope over the bounce's −(1 + a) Ψ1 is {np.median(ratio):.2f} in the "
-        f"median ({ratio.min():.2f}–{ratio.max():.2f}), and R² is {np.median(r2):.3f} in the "
-        f"median ({r2.min():.3f}–{r2.max():.3f}). {verdict}</p>",
+        "the tilted frame). The fit e = a + b J_t/J_n over the lattices at each angle (at "
+        f"least {stats.MIN_PER_ANGLE}) tests it: a variant follows the bounce if, over its "
+        f"angles, the median R² is at least {BOUNCE_R2:g} and the median b is within "
+        f"{BOUNCE_SLOPE:.0%} of −(1 + a) Ψ1. There, μ = |J_t|/|J_n| is the tilt of the "
+        "contact plane, not sliding friction, and a mean e above e_α is a mean tilt against "
+        "the incoming motion (⟨J_t/J_n⟩ < 0), the seed's explanation of e > 1. "
+        f"<b>Follow the bounce:</b> {', '.join(follows) or 'none'}. <b>Do not</b>, so e there "
+        f"is not the tilt alone: {', '.join(strays) or 'none'}.</p>",
         H.table(rows, BOUNCE, caption="e against the impulse's tilt, at Ψ1 = 2 and 5"),
         H.figure("variants_bounce.png", "Every oblique impact of the study, collapsed: "
                  "(e − e_α)/(1 + e_α) against −Ψ1 J_t/J_n, with e_α each angle's fitted "

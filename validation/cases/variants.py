@@ -367,13 +367,13 @@ def closest(results):
 def figure(results, path):
     plt = style()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for r in results:
-        mk = "o-"
-        axes[0].errorbar(r.psi1, r.cor, yerr=[s or 0 for s in r.cor_se], fmt=mk, ms=3,
-                         lw=0.8, label=r.name)
+    for r, color in zip(results, _colors(plt, len(results))):
+        axes[0].errorbar(r.psi1, r.cor, yerr=[s or 0 for s in r.cor_se], fmt="o-", ms=3,
+                         lw=0.8, label=r.name, color=color)
         keep = [i for i, p in enumerate(r.psi1) if p > 0]
         axes[1].errorbar([r.psi1[i] for i in keep], [r.mu[i] for i in keep],
-                         yerr=[r.mu_se[i] or 0 for i in keep], fmt=mk, ms=3, lw=0.8)
+                         yerr=[r.mu_se[i] or 0 for i in keep], fmt="o-", ms=3, lw=0.8,
+                         color=color)
     axes[0].axhline(1.0, color="k", lw=0.6)
     axes[0].axvline(PAPER["psi_peak"], color="gray", lw=0.6, ls=":")
     axes[0].set_xlabel(r"$\Psi_1 = \tan\gamma$")
@@ -390,8 +390,8 @@ def bounce_figure(results, path):
     (e - a)/(1 + a) against -Psi1 J_t/J_n, with ``a`` the angle's fitted intercept.  A
     frictionless bounce off a tilted plane lies on the diagonal (slope 1 is not fitted)."""
     plt = style()
-    fig, ax = plt.subplots(figsize=(6.4, 5.0))
-    for r in results:
+    fig, ax = plt.subplots(figsize=(6.4, 6.2))
+    for r, color in zip(results, _colors(plt, len(results))):
         fits = {b["psi1"]: b for b in r.bounce if b.get("testable")}
         xs, ys = [], []
         for p, (cor, tau) in r.impacts.items():
@@ -400,11 +400,17 @@ def bounce_figure(results, path):
                 xs += [-p * t for t in tau]
                 ys += [(e - a) / (1 + a) for e in cor]
         if xs:
-            ax.plot(xs, ys, "o", ms=2.5, alpha=0.6, label=r.name)
+            ax.plot(xs, ys, "o", ms=2.5, alpha=0.6, label=r.name, color=color)
     lim = ax.get_xlim()
     ax.plot(lim, lim, "k-", lw=0.8, label="bounce off a tilted plane")
     ax.set_xlabel(r"$-\Psi_1 J_t/J_n$  (the impulse's tilt, times $\Psi_1$)")
     ax.set_ylabel(r"$(e - e_\alpha)/(1 + e_\alpha)$")
-    ax.legend(fontsize=7, loc="upper left")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3)
     fig.savefig(path)
     plt.close(fig)
+
+
+def _colors(plt, n):
+    """``n`` distinct colours: tab10's, then tab20's lighter shades."""
+    tab = plt.get_cmap("tab20")
+    return [tab((2 * i) % 20 + (2 * i) // 20) for i in range(n)]
