@@ -156,3 +156,20 @@ def test_the_adaptive_count_reaches_the_se_target_on_a_known_spread():
     assert mean_se(draw[:tried])[2] <= 0.005 and 80 <= tried <= 160 and rounds <= 4
     assert 90 <= samples_needed(draw, 0.005) <= 110        # (0.05 / 0.005)^2 = 100
     assert samples_for_se(draw[:16], 16, 0.005, 40) == 40   # the cap binds
+
+
+def test_the_closest_variant_is_at_the_papers_regime_before_it_is_the_highest():
+    from types import SimpleNamespace
+
+    from validation.cases.variants import closest
+
+    def variant(name, calibrated, above, peak, at, top):
+        return SimpleNamespace(name=name, calibrated=calibrated, exceeds_one_verdict=above,
+                               peak_verdict=peak, cor_max_psi1=at, cor_max=top)
+
+    loud = variant("big wall", False, "reproduced", "not reproduced", 8.0, 1.31)
+    slow = variant("slow root", True, "reproduced", "not reproduced", 2.0, 1.09)
+    flat = variant("seed", True, "not reproduced", "not reproduced", 3.0, 0.998)
+    assert closest([loud, flat, slow]).name == "slow root"
+    assert closest([loud, flat]).name == "seed"
+    assert closest([loud]).name == "big wall" and closest([]) is None

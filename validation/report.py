@@ -363,16 +363,19 @@ def _what_it_would_take(vs):
                      f"mode: {', '.join(resonant)}. Near 1, the contact lasts one period of "
                      "the whole wall: the wall rings as a resonator and hands energy back, "
                      "rather than carrying it away as a half-space would.</li>")
-    both = [v.name for v in vs if v.exceeds_one_verdict == v.peak_verdict == "reproduced"]
+    both = [v.name for v in vs if v.calibrated
+            and v.exceeds_one_verdict == v.peak_verdict == "reproduced"]
     best = variants.closest(vs)
     if both:
         end = (f"<p><b>{', '.join(both)}</b> reproduce{'s' if len(both) == 1 else ''} both e > 1 "
                "and a peak near Ψ1 = 5 at e(0) = 0.95.</p>")
     elif best is not None:
         end = ("<p><b>No variant reproduces e > 1 with a peak near Ψ1 = 5 at e(0) = 0.95.</b> "
-               f"The closest is <b>{best.name}</b>: its largest mean e is "
-               f"{H.num(best.cor_max, 4)} at Ψ1 = {best.cor_max_psi1:g} (e > 1: "
-               f"{best.exceeds_one_verdict}; peak near 5: {best.peak_verdict}).</p>")
+               f"The closest is <b>{best.name}</b> ("
+               + ("calibrated on e(0) = 0.95" if best.calibrated else "e(0) = 0.95 out of "
+                  "reach") + f"): its largest mean e is {H.num(best.cor_max, 4)} at Ψ1 = "
+               f"{best.cor_max_psi1:g} (e > 1: {best.exceeds_one_verdict}; peak near 5: "
+               f"{best.peak_verdict}).</p>")
     else:
         end = ""
     return ("<p>What each choice does, against the seed's reading at Ψ1 = 5 (difference ± "

@@ -358,10 +358,14 @@ def wall_period(scene, seed=0) -> float:
 
 
 def closest(results):
-    """The variant nearest the paper's Fig. 2: the largest max e, then the peak nearest 5."""
-    ok = [r for r in results if r.cor_max is not None]
-    return max(ok, key=lambda r: (r.cor_max, -abs((r.cor_max_psi1 or 0) - PAPER["psi_peak"])),
-               default=None)
+    """The variant nearest the paper's claims at its regime: first one calibrated on
+    e(0) = 0.95, then one with e > 1, then one with a peak near 5, then the maximum's Psi1
+    nearest 5, then the largest max e."""
+    def rank(r):
+        return (r.calibrated, r.exceeds_one_verdict == "reproduced",
+                r.peak_verdict == "reproduced",
+                -abs((r.cor_max_psi1 or 0.0) - PAPER["psi_peak"]), r.cor_max)
+    return max((r for r in results if r.cor_max is not None), key=rank, default=None)
 
 
 def figure(results, path):
