@@ -172,3 +172,15 @@ def test_a_bounce_off_a_tilted_plane_has_the_slope_its_tilt_predicts(e_alpha, ps
     other = tilted_bounce(psi1, np.random.default_rng(seed + 1).permutation(cor), tau)
     assert other["r2"] < 0.5
     assert tilted_bounce(psi1, cor[:4], tau[:4]) == {"psi1": psi1, "n": 4, "testable": False}
+
+
+def test_a_variant_follows_the_bounce_by_the_median_of_its_angles():
+    from validation.cases.variants import bounce_verdict
+
+    def fit(r2, ratio):
+        return {"testable": True, "r2": r2, "slope": -ratio, "slope_bounce": -1.0}
+
+    assert bounce_verdict([fit(0.99, 1.0), fit(0.95, 0.9), fit(0.5, 0.5)])["follows"]
+    assert not bounce_verdict([fit(0.99, 1.0), fit(0.5, 0.5), fit(0.6, 0.7)])["follows"]
+    assert not bounce_verdict([fit(0.99, 1.3), fit(0.99, 1.25)])["follows"]   # slope off
+    assert bounce_verdict([{"testable": False}]) == {}

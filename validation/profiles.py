@@ -49,6 +49,11 @@ class Profile:
     sweep_seed: int = 2004
 
     @property
+    def variant_cap(self):
+        """The study's most lattices per angle (its first batch where it does not grow)."""
+        return max(self.variant_max_samples, self.variant_samples)
+
+    @property
     def angles(self):
         return angles_for_psi(self.psis)
 

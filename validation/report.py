@@ -255,10 +255,6 @@ BOUNCE = [
     H.col("tilt's part of e", "tilt_share", "b ⟨J_t/J_n⟩: mean e = a + this", 3)]
 
 
-BOUNCE_R2 = 0.9          # a variant's impacts are bounces off a tilted plane if, in the median
-BOUNCE_SLOPE = 0.2       # over its angles, R^2 >= this and the slope is within this of it
-
-
 def _bounce(vs):
     """The oblique e as a bounce off a tilted plane: each variant's fit at Psi1 = 2 and 5,
     the collapse figure, and a sentence on how well the tilt explains e."""
@@ -268,23 +264,20 @@ def _bounce(vs):
         return ""
     follows, strays = [], []
     for v in vs:
-        fits = [b for b in v.bounce if b.get("testable")]
-        if not fits:
-            continue
-        r2 = float(np.median([b["r2"] for b in fits]))
-        ratio = float(np.median([b["slope"] / b["slope_bounce"] for b in fits]))
-        text = f"{v.name} (R² {r2:.2f}, slope {ratio:.2f} of the bounce's)"
-        (follows if r2 >= BOUNCE_R2 and abs(ratio - 1) <= BOUNCE_SLOPE else strays).append(text)
+        b = v.bounce_verdict
+        if b:
+            (follows if b["follows"] else strays).append(
+                f"{v.name} (R² {b['r2']:.2f}, slope {b['slope_ratio']:.2f} of the bounce's)")
     return "".join((
         "<p>Where the spread of e over the lattices, and e > 1, come from. A frictionless "
         "bounce off a plane tilted by tan α = −J_t/J_n, with a normal COR e_α along its "
         "normal, gives e ≈ e_α − (1 + e_α) Ψ1 J_t/J_n (the seed's Eq. (1) with no friction in "
         "the tilted frame). The fit e = a + b J_t/J_n over the lattices at each angle (at "
         f"least {stats.MIN_PER_ANGLE}) tests it: a variant follows the bounce if, over its "
-        f"angles, the median R² is at least {BOUNCE_R2:g} and the median b is within "
-        f"{BOUNCE_SLOPE:.0%} of −(1 + a) Ψ1. There, μ = |J_t|/|J_n| is the tilt of the "
-        "contact plane, not sliding friction, and a mean e above e_α is a mean tilt against "
-        "the incoming motion (⟨J_t/J_n⟩ < 0), the seed's explanation of e > 1. "
+        f"angles, the median R² is at least {variants.BOUNCE_R2:g} and the median b is "
+        f"within {variants.BOUNCE_SLOPE:.0%} of −(1 + a) Ψ1. There, μ = |J_t|/|J_n| is the "
+        "tilt of the contact plane, not sliding friction, and a mean e above e_α is a mean "
+        "tilt against the incoming motion (⟨J_t/J_n⟩ < 0), the seed's explanation of e > 1. "
         f"<b>Follow the bounce:</b> {', '.join(follows) or 'none'}. <b>Do not</b>, so e there "
         f"is not the tilt alone: {', '.join(strays) or 'none'}.</p>",
         H.table(rows, BOUNCE, caption="e against the impulse's tilt, at Ψ1 = 2 and 5"),

@@ -91,6 +91,7 @@ class VariantResult:
     max_samples: int                # ... up to this many lattices
     needed: list                    # valid lattices for se = se_target at each angle's sd
     bounce: list                    # per Psi1 > 0: e against J_t/J_n (:func:`tilted_bounce`)
+    bounce_verdict: dict            # over the angles (:func:`bounce_verdict`)
     cor_max: float | None
     cor_max_psi1: float | None
     peak: dict
@@ -204,7 +205,6 @@ def _sweep(profile, chosen, speed, store, workers, progress):
     most ``profile.variant_se_target`` or it holds ``profile.variant_max_samples``.  Returns
     each variant's (oblique, control) tasks and the rows by key."""
     angles = angles_for_psi(profile.variant_psis)
-    cap = max(profile.variant_max_samples, profile.variant_samples)
     counts = {v.name: dict.fromkeys(angles, profile.variant_samples) for v in chosen}
     by_key, grown, rounds = {}, True, 0
     while grown:
@@ -220,7 +220,7 @@ def _sweep(profile, chosen, speed, store, workers, progress):
                 cors = [by_key[t.key]["cor"] for t in tasks[v.name][0]
                         if t.angle_deg == a and outcome(by_key[t.key]) == "valid"]
                 n = stats.samples_for_se(cors, counts[v.name][a], profile.variant_se_target,
-                                         cap)
+                                         profile.variant_cap)
                 grown |= n > counts[v.name][a]
                 counts[v.name][a] = n
     return tasks, by_key
@@ -265,6 +265,7 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
     best = max(testable, key=lambda p: np.mean(testable[p])) if testable else None
     scene = preset(profile.preset, **opts)
     rough = _roughness(scene)
+    bounce = [tilted_bounce(p, groups["cor"][p], groups["tau"][p]) for p in psis if p > 0]
     return VariantResult(
         name=variant.name, choice=variant.choice, options=opts,
         v0_over_c_wall=cal.v0_over_c_wall if cal else failure[1].v0_over_c_wall,
@@ -276,10 +277,10 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
         mu=[c[0] for c in cols["mu"]], mu_se=[c[2] for c in cols["mu"]],
         gain=[c[0] for c in cols["gain"]], gain_se=[c[2] for c in cols["gain"]],
         n=[c[3] for c in cols["cor"]], se_target=profile.variant_se_target,
-        max_samples=max(profile.variant_max_samples, profile.variant_samples),
+        max_samples=profile.variant_cap,
         needed=[stats.samples_needed(groups["cor"][p], profile.variant_se_target)
                 for p in psis],
-        bounce=[tilted_bounce(p, groups["cor"][p], groups["tau"][p]) for p in psis if p > 0],
+        bounce=bounce, bounce_verdict=bounce_verdict(bounce),
         cor_max=None if best is None else float(np.mean(testable[best])), cor_max_psi1=best,
         peak=peak.to_dict(), exceeds_one=above.to_dict(), peak_verdict=_peak_verdict(peak),
         exceeds_one_verdict=_above_verdict(above),
@@ -309,6 +310,23 @@ def tilted_bounce(psi1, cor, tau):
             "r2": float(fit.rvalue ** 2), "tau": float(t.mean()),
             "tau_se": float(t.std(ddof=1) / math.sqrt(len(t))),
             "tilt_share": float(fit.slope * t.mean())}
+
+
+BOUNCE_R2 = 0.9          # a variant's impacts are bounces off a tilted plane if, in the median
+BOUNCE_SLOPE = 0.2       # over its angles, R^2 >= this and the slope is within this of it
+
+
+def bounce_verdict(fits):
+    """Whether a variant's impacts are bounces off a tilted plane: over its testable angles,
+    the median R^2 and the median fitted slope over the bounce's, against ``BOUNCE_R2`` and
+    ``BOUNCE_SLOPE`` (``{}`` without a testable angle)."""
+    fits = [b for b in fits if b.get("testable")]
+    if not fits:
+        return {}
+    r2 = float(np.median([b["r2"] for b in fits]))
+    ratio = float(np.median([b["slope"] / b["slope_bounce"] for b in fits]))
+    return {"r2": r2, "slope_ratio": ratio,
+            "follows": r2 >= BOUNCE_R2 and abs(ratio - 1) <= BOUNCE_SLOPE}
 
 
 def _peak_verdict(t):
