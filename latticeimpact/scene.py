@@ -179,6 +179,12 @@ class Contact:
         check_positive("contact rc", self.rc)
 
 
+TEMPERATURE_MAX = 1.0
+"""The hottest start accepted, m c^2 per particle: thermal speeds of the order of the sound
+speed.  Far beyond it the bonds stretch by many spacings in one step, the quartic springs
+outgrow the time step's stability estimate, and the run diverges."""
+
+
 @dataclass(frozen=True)
 class Impact:
     """Initial conditions.
@@ -193,7 +199,7 @@ class Impact:
     contact_x : abscissa where the disk would first touch the wall in free flight, R
     temperature : initial internal kinetic temperature (m c^2 per particle, k_B = 1) of the
         mobile particles, drawn from Maxwell-Boltzmann with the net momentum and the disk's
-        angular momentum removed; 0 by default
+        angular momentum removed; 0 by default, at most :data:`TEMPERATURE_MAX`
     """
 
     angle_deg: float = 0.0
@@ -210,6 +216,10 @@ class Impact:
         check_positive("gap", self.gap)
         _finite("contact_x", self.contact_x)
         check_nonnegative("temperature", self.temperature)
+        if self.temperature > TEMPERATURE_MAX:
+            raise ValueError(f"temperature must be at most {TEMPERATURE_MAX:g} m c^2 per "
+                             f"particle (thermal speeds up to the sound speed c), got "
+                             f"{self.temperature}")
 
     @property
     def velocity(self) -> np.ndarray:
@@ -320,12 +330,23 @@ REGIMES = {"kuninaka2004": {"calibrated": Regime(
                "--preset kuninaka2004 --target-cor 0.95 --samples 40 --seed 2004 (6 speeds, "
                "3.1 min on 2 cores; 95 % interval from the se and the local slope "
                "de(0)/dln v0 = -0.032)")},
+           "small": {"calibrated": Regime(
+    v0_over_c_wall=0.04214599276748191, ci=(0.038332487344639475, 0.04633888457032356),
+    provenance="a calibration, not a fit: the speed at which the mean normal-impact COR over "
+               "20 lattices equals the paper's e(0) = 0.95; python -m latticeimpact calibrate "
+               "--preset small --target-cor 0.95 --samples 20 --seed 2004 (5 speeds, 27 s on "
+               "1 core; 95 % interval from the se and the local slope de(0)/dln v0 = -0.048)")},
            "tiny": {"calibrated": Regime(
     v0_over_c_wall=0.05463929941738887, ci=(0.04992860219383356, 0.05979444465985451),
     provenance="a calibration, for the tests' smoke report: python -m latticeimpact calibrate "
                "--preset tiny --target-cor 0.95 --samples 20 --seed 2004")}}
 """``{preset: {name: Regime}}``; see :func:`speed_for`.  ``calibrated`` is the one speed
-calibrated on the paper's normal COR; nothing else in the scene is adjusted."""
+calibrated on the paper's normal COR; nothing else in the scene is adjusted.  Every preset
+has one, and it is the commands' default speed (:data:`DEFAULT_REGIME`)."""
+
+DEFAULT_REGIME = "calibrated"
+"""The regime of the commands (``impact``, ``sweep``, ``export``) when no speed is given.
+(:func:`preset` itself keeps the paper's literal ``|v(0)| = 0.1 c``: ``Impact.speed``.)"""
 
 
 def speed_for(name: str, v0_over_c_wall: float | None = None, regime: str | None = None,
