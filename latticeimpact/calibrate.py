@@ -26,7 +26,7 @@ import math
 from dataclasses import asdict, dataclass
 
 from .scene import preset
-from .sweep import Store, Task, aggregate, check_writable, run_tasks, sample_seed
+from .sweep import MAX_SWEEP, Store, Task, aggregate, check_writable, run_tasks, sample_seed
 
 log = logging.getLogger(__name__)
 
@@ -112,7 +112,11 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
     if not (isinstance(samples, int) and samples >= 2):
         raise ValueError(f"samples must be an integer >= 2 (a standard error needs two), "
                          f"got {samples!r}")
-    if not (speed_range[0] <= start <= speed_range[1]):
+    if samples * max_points > MAX_SWEEP:
+        raise ValueError(f"samples x the {max_points} speeds it may try = "
+                         f"{samples * max_points} impacts exceeds the limit of {MAX_SWEEP}; "
+                         f"use at most {MAX_SWEEP // max_points} samples")
+    if not (math.isfinite(start) and speed_range[0] <= start <= speed_range[1]):
         raise ValueError(f"start must be a v0/c_wall in {tuple(speed_range)}, got {start}")
     options = tuple(sorted(dict(options).items()))
     scene = preset(preset_name, **dict(options)).replaced(disk_model=disk)   # checks them

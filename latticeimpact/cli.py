@@ -15,9 +15,9 @@ import sys
 
 from .integrators import DEFAULT_INTEGRATOR, SCHEMES
 from .lattice import SURFACES
-from .scene import (DISK_MODELS, EDGE_MARGIN_MIN, PRESET_SIZES, WALL_TO_DISK_STIFFNESS, preset,
-                    speed_for)
-from .simulate import DivergenceError, Numerics, run_impact
+from .scene import (DEFAULT_REGIME, DISK_MODELS, EDGE_MARGIN_MIN, PRESET_SIZES, REGIMES,
+                    WALL_TO_DISK_STIFFNESS, preset, speed_for)
+from .simulate import STEP_BUDGET, DivergenceError, Numerics, run_impact
 from .sweep import ClusterError
 
 EXIT_BAD_INPUT = 2
@@ -86,17 +86,37 @@ def lattice_options(args) -> dict:
 
 def scene_changes(args) -> dict:
     """The scene options shared by ``impact`` and ``sweep`` as :func:`preset` keywords:
-    ``--speed``, ``--v0-over-c-wall`` or ``--regime``, ``--wall-ratio``, ``--disk``,
-    ``--surface`` and ``--angular-ratio``."""
+    ``--speed``, ``--v0-over-c-wall`` or ``--regime`` (none of them: the preset's
+    :data:`~latticeimpact.scene.DEFAULT_REGIME`), ``--wall-ratio``, ``--disk``, ``--surface``
+    and ``--angular-ratio``."""
     changes = {"wall_ratio": args.wall_ratio, **lattice_options(args)}
     if args.disk != "elastic":
         changes["disk_model"] = args.disk
-    if args.v0_over_c_wall is not None or args.regime is not None:
-        changes["speed"] = speed_for(args.preset, args.v0_over_c_wall, args.regime,
-                                     args.wall_ratio, **lattice_options(args))
-    elif args.speed is not None:
+    if args.speed is not None:
         changes["speed"] = args.speed
+    else:
+        regime = None if args.v0_over_c_wall is not None else args.regime or DEFAULT_REGIME
+        changes["speed"] = speed_for(args.preset, args.v0_over_c_wall, regime,
+                                     args.wall_ratio, **lattice_options(args))
     return changes
+
+
+def speed_source(args) -> dict:
+    """Where the impact speed of the scene options came from, for the result JSON:
+    ``speed_from`` (``default``, ``--regime``, ``--v0-over-c-wall`` or ``--speed``), the
+    ``regime`` used (or None) and its provenance (it says that it is a calibration)."""
+    if args.speed is not None or args.v0_over_c_wall is not None:
+        flag = "--speed" if args.speed is not None else "--v0-over-c-wall"
+        return {"speed_from": flag, "regime": None, "regime_provenance": None}
+    name = args.regime or DEFAULT_REGIME
+    return {"speed_from": "--regime" if args.regime else "default", "regime": name,
+            "regime_provenance": REGIMES[args.preset][name].provenance}
+
+
+def numerics_from_args(args, t_max=None) -> Numerics:
+    """``--integrator``, ``--dt``, ``--force-dt`` and ``--max-steps`` as :class:`Numerics`."""
+    return Numerics(integrator=args.integrator, dt=args.dt, t_max=t_max,
+                    allow_unstable=args.force_dt, step_budget=args.max_steps)
 
 
 def scene_from_args(args):
@@ -121,8 +141,7 @@ def _impact(args) -> int:
     if args.save:
         from .sweep import check_writable
         check_writable(args.save, "save")
-    numerics = Numerics(integrator=args.integrator, dt=args.dt, t_max=args.t_max,
-                        allow_unstable=args.force_dt)
+    numerics = numerics_from_args(args, t_max=args.t_max)
     progress = sys.stderr.isatty()
     if progress:
         sys.stderr.write("impact: building the scene (the numba kernels compile on the first "
@@ -132,12 +151,18 @@ def _impact(args) -> int:
     if args.save:
         from .io import save_run
         save_run(result, scene, args.save)
+    source = speed_source(args)
     if args.json:
-        sys.stdout.write(json.dumps(result.to_dict()) + "\n")
+        sys.stdout.write(json.dumps({**result.to_dict(), **source}) + "\n")
     else:
         print(_summary(result))
+        if source["regime"]:
+            print(f"speed   the {source['regime']} regime"
+                  f"{' (the default)' if source['speed_from'] == 'default' else ''}: "
+                  f"{source['regime_provenance'].split(';')[0]}")
         if args.save:
-            print(f"saved   {args.save}/trajectory.pvd, history.csv, result.json")
+            from pathlib import Path
+            print(f"saved   {Path(args.save) / 'trajectory.pvd'}, history.csv, result.json")
     return 0
 
 
@@ -156,6 +181,7 @@ def _band(args) -> int:
               f"{r['nu_average_mean']:.4f} +- {r['nu_average_sd']:.4f} (full length)")
         print(f"        E2D  = {r['E_mean']:.5g} +- {r['E_sd']:.3g} m c^2/R^2 "
               f"= {r['E_mean'] / r['ka']:.4f} k_a")
+        print(f"        (mean +- sd over the {r['seeds']} seeds)")
     return 0
 
 
@@ -181,9 +207,9 @@ def _export(args) -> int:
         raise ValueError(f"format must be lammps, got {args.format!r}")
     check_writable(args.out, "out")
     scene = scene_from_args(args)
-    info = export(scene, Numerics(integrator=args.integrator, dt=args.dt), args.out)
+    info = export(scene, numerics_from_args(args), args.out)
     if args.json:
-        sys.stdout.write(json.dumps(info) + "\n")
+        sys.stdout.write(json.dumps({**info, **speed_source(args)}) + "\n")
     else:
         print(f"export  {', '.join(info['files'])} in {info['directory']}: {info['atoms']} "
               f"atoms, {info['bonds']} bonds, velocity Verlet at dt = {info['dt']:.6g} R/c, "
@@ -212,13 +238,15 @@ def _scene_options(p, angles=True):
                        help="the same as Psi1 = tan(angle) >= 0")
     v = p.add_mutually_exclusive_group()
     v.add_argument("--speed", type=float, metavar="V",
-                   help="impact speed |v0| in c, the disk lattice's sound speed (default 0.1, "
-                        "the seed's)")
+                   help="impact speed |v0| in c, the disk lattice's sound speed (0.1 is the "
+                        "paper's literal reading, sonic for the wall; default: the preset's "
+                        f"{DEFAULT_REGIME} regime)")
     v.add_argument("--v0-over-c-wall", type=float, metavar="X",
                    help="impact speed over the wall's nominal sound speed")
     v.add_argument("--regime", metavar="NAME",
-                   help="a named speed of the preset: 'calibrated' (kuninaka2004: the speed "
-                        "calibrated on the paper's e(0) = 0.95)")
+                   help=f"a named speed of the preset (default {DEFAULT_REGIME}: the speed "
+                        "calibrated on the paper's e(0) = 0.95, a calibration of the speed "
+                        "alone; every preset has one)")
     p.add_argument("--wall-ratio", type=float, default=WALL_TO_DISK_STIFFNESS, metavar="R",
                    help=f"k_wall / k_disk (default {WALL_TO_DISK_STIFFNESS:g}, the seed's)")
     p.add_argument("--disk", choices=DISK_MODELS, default="elastic",
@@ -226,6 +254,17 @@ def _scene_options(p, angles=True):
                         "with the same contact law (valid where the disk stores no energy; "
                         "see the report)")
     _lattice_options(p)
+
+
+def _run_options(p, force=True):
+    """``--force-dt`` and ``--max-steps``: the checks made before a run starts."""
+    if force:
+        p.add_argument("--force-dt", action="store_true",
+                       help="run even if dt exceeds the estimated stability limit")
+    p.add_argument("--max-steps", type=int, default=STEP_BUDGET, metavar="N",
+                   help="the step budget: a run whose step cap (the time to contact plus the "
+                        "contact time, or --t-max, over dt) exceeds N is refused before it "
+                        f"starts (default {STEP_BUDGET:.0e})")
 
 
 def _lattice_options(p):
@@ -253,8 +292,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
     p.add_argument("--t-max", type=float, metavar="T",
                    help="time cap, R/c (default: the free flight + 400 R/c)")
-    p.add_argument("--force-dt", action="store_true",
-                   help="run even if dt exceeds the estimated stability limit")
+    _run_options(p)
     p.add_argument("--json", action="store_true", help="print exactly one JSON object")
     p.add_argument("--save", metavar="PATH",
                    help="write a ParaView series, the histories and the JSON into PATH")
@@ -300,6 +338,10 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--dt", type=float, metavar="DT", help=DT_HELP)
     w.add_argument("--integrator", default=DEFAULT_INTEGRATOR, metavar="NAME",
                    help=f"{' | '.join(SCHEMES)} (default {DEFAULT_INTEGRATOR})")
+    _run_options(w)
+    w.add_argument("--merge", action="store_true",
+                   help="add to a store made with other parameters (preset, speed, scene "
+                        "options, numerics or seed); without it such a store is refused")
     w.set_defaults(func=_sweep)
     x = sub.add_parser("export", help="write a scene as a LAMMPS data file and input script "
                                       "that run the impact as here")
@@ -311,6 +353,7 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("--dt", type=float, metavar="DT", help="time step (default: Verlet's)")
     x.add_argument("--integrator", default="verlet", metavar="NAME",
                    help="verlet (LAMMPS's fix nve; the only one it runs)")
+    _run_options(x)
     x.add_argument("--json", action="store_true", help="print exactly one JSON object")
     x.set_defaults(func=_export)
     k = sub.add_parser("calibrate", help="find the speed at which the mean normal-impact COR "

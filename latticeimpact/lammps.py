@@ -176,8 +176,7 @@ mu=$(v_mu:%.17g) contact_duration=$(v_duration:%.17g)"
 def export(scene, numerics, out, lean=False) -> dict:
     """Write ``data.impact``, ``contact.table`` and ``in.impact`` into ``out``; return what
     was written and the numbers the run uses (``lean``: see :func:`input_script`)."""
-    from .simulate import Numerics, dt_limit
-    from .system import build_system
+    from .simulate import Numerics, plan
 
     if scene.disk.rigid:
         raise ValueError("the rigid disk cannot be exported to LAMMPS (only the elastic disk "
@@ -190,14 +189,11 @@ def export(scene, numerics, out, lean=False) -> dict:
     if numerics.integrator != "verlet":
         raise ValueError(f"LAMMPS runs velocity Verlet only (fix nve); got integrator "
                          f"{numerics.integrator!r}: use --integrator verlet")
-    system = build_system(scene)
-    numerics = numerics.resolved(system)
-    if numerics.dt > dt_limit(system, "verlet") and not numerics.allow_unstable:
-        raise ValueError(f"dt = {numerics.dt:g} exceeds Verlet's stability limit "
-                         f"{dt_limit(system, 'verlet'):.4g}")
+    p = plan(scene, numerics)            # refuses an unstable dt and a run past its budget
+    system, numerics = p.system, p.numerics
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    every, max_steps = numerics.record_every, numerics.max_steps(scene)
+    every, max_steps = numerics.record_every, p.max_steps
     write_data(system, out / "data.impact")
     r_lo = write_table(system, out / "contact.table")
     (out / "in.impact").write_text(input_script(system, numerics, every, max_steps,

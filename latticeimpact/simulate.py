@@ -81,6 +81,9 @@ class Numerics:
         (PEFRL), where that state is found on the record clock only
     energy_bound : a relative energy error |E - E0| / KE0 above this stops the run as diverged
     skin : neighbour-list skin, R; ``None`` = 0.3 rc
+    step_budget : the most steps a run may be planned for (its step cap, from ``t_max`` or
+        the free flight); a run planned past it is refused before it starts (default
+        :data:`STEP_BUDGET`).  It bounds the run's time and memory; it changes no result
     """
 
     integrator: str = DEFAULT_INTEGRATOR
@@ -91,9 +94,14 @@ class Numerics:
     energy_bound: float = 0.05
     skin: float | None = None
     allow_unstable: bool = False
+    step_budget: int = 10_000_000
 
     def __post_init__(self):
         get_scheme(self.integrator)
+        if isinstance(self.step_budget, bool) or not isinstance(self.step_budget, int) \
+                or self.step_budget < 1:
+            raise ValueError(f"max_steps (the step budget) must be an integer >= 1, "
+                             f"got {self.step_budget!r}")
         if self.dt is not None:
             check_positive("dt", self.dt)
         if self.t_max is not None:
@@ -114,18 +122,89 @@ class Numerics:
             record_dt = 0.5 if get_scheme(self.integrator).ends_in_kick else 0.05
         return max(1, int(round(record_dt / self.dt)))
 
-    def max_steps(self, scene: Scene) -> int:
-        """The step cap: ``t_max``, or the free flight to the wall + ``contact_time_cap``
-        (needs a resolved ``dt``)."""
-        t_max = self.t_max or scene.impact.gap / -scene.impact.velocity[1] + \
+    def time_cap(self, scene: Scene) -> float:
+        """The simulated time cap, R/c: ``t_max``, or the free flight to the wall +
+        ``contact_time_cap``."""
+        return self.t_max or scene.impact.gap / -scene.impact.velocity[1] + \
             self.contact_time_cap
-        return int(math.ceil(t_max / self.dt))
+
+    def max_steps(self, scene: Scene) -> int:
+        """The step cap: :meth:`time_cap` over ``dt`` (needs a resolved ``dt``)."""
+        return math.ceil(self.time_cap(scene) / self.dt)
 
     def resolved(self, system: System) -> "Numerics":
         """These numerics with ``dt`` fixed: the default one for ``system`` if ``dt`` is None."""
         if self.dt is not None:
             return self
         return replace(self, dt=default_dt(system, self.integrator))
+
+
+STEP_BUDGET = Numerics.step_budget
+"""The default step budget: 10^7 steps, about 10 min of a kuninaka2004 impact here."""
+MEMORY_BUDGET = 4 << 30
+"""The most memory (bytes) a run's records and frames may be planned to take."""
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """A run checked before it starts: the ``system``, the resolved ``numerics``, the
+    stability ``limit`` of its ``dt``, the step cap ``max_steps``, and the memory its records
+    and frames would take at that cap (``memory``, bytes)."""
+
+    system: System
+    numerics: Numerics
+    limit: float
+    max_steps: int
+    memory: int
+
+
+def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None = None,
+         system: System | None = None) -> Plan:
+    """Check a run of ``scene`` before it starts, and size it.
+
+    Raises ``ValueError`` (one line, naming what to change) if ``dt`` exceeds the stability
+    limit (unless ``numerics.allow_unstable``), if the step cap (the time to contact plus the
+    contact time, or ``t_max``, over ``dt``) exceeds ``numerics.step_budget``, or if its
+    records and frames would take more than :data:`MEMORY_BUDGET`.
+    """
+    numerics = numerics or Numerics()
+    if frame_dt is not None:
+        check_positive("frame_dt", frame_dt)
+    system = system or build_system(scene)
+    numerics = numerics.resolved(system)
+    sch = get_scheme(numerics.integrator)
+    limit = dt_limit(system, numerics.integrator)
+    if numerics.dt > limit and not numerics.allow_unstable:
+        raise ValueError(
+            f"dt = {numerics.dt:g} R/c exceeds the stability limit {limit:.4g} R/c of "
+            f"{sch.name} (omega_max dt <= {sch.stability_limit:.3f}, omega_max = "
+            f"{system.omega_max:.4g} c/R); lower dt, or override the check explicitly "
+            "(Numerics(allow_unstable=True); --force-dt on the command line)")
+    if not math.isfinite(system.kinetic_energy0):
+        raise ValueError(f"speed = {scene.impact.speed:g} c is too large: the initial kinetic "
+                         "energy overflows")
+    t_cap = numerics.time_cap(scene)
+    steps = math.ceil(t_cap / numerics.dt)
+    if steps > numerics.step_budget:
+        why = ("t_max" if numerics.t_max else
+               f"the free flight to the wall at v_n = {-scene.impact.velocity[1]:.3g} c "
+               f"+ {numerics.contact_time_cap:g} R/c of contact")
+        raise ValueError(
+            f"the run would take up to {steps:.3g} steps of dt = {numerics.dt:.3g} R/c "
+            f"({t_cap:.3g} R/c: {why}), more than the step budget {numerics.step_budget:.3g}; "
+            "raise the speed or lower the angle or t_max, or raise the budget "
+            "(--max-steps on the command line)")
+    records = steps // numerics.record_every + 2
+    memory = records * RECORD.itemsize
+    if frame_dt is not None:
+        chunk = max(numerics.record_every, round(frame_dt / numerics.dt))
+        memory += (steps // chunk + 2) * system.pos0.nbytes * 2
+    if memory > MEMORY_BUDGET:
+        raise ValueError(
+            f"the run's records and frames would take up to {memory / 2**30:.3g} GiB "
+            f"({steps:.3g} steps), more than {MEMORY_BUDGET / 2**30:g} GiB; "
+            "raise frame_dt, or lower t_max")
+    return Plan(system, numerics, limit, steps, memory)
 
 
 def dt_limit(system: System, integrator: str) -> float:
@@ -275,7 +354,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     tally = new_tally()
     nlist = system.neighbour_list()
     contact = system.contact_set(numerics.skin)
-    log = D.new_log(max_steps // every + 2, system.n)
+    log = D.new_log(min(max_steps // every + 2, LOG_CHUNK), system.n)
     scheme = D.Scheme(*sch.arrays)
 
     compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally)
@@ -298,6 +377,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     try:
         while step < max_steps and status == D.RUNNING:
             clock = D.Clock(numerics.dt, step, min(chunk, max_steps - step), every)
+            log = _room(log, clock.nsteps // every + 1)
             status, done = D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
                                      scheme, clock, log, rule)
             step += done
@@ -314,6 +394,20 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     return Trajectory(state.pos, state.vel, records, log.contact_steps, step,
                       status == D.SEPARATED, frames, status == D.SLID_OFF,
                       status == D.PUNCHED_THROUGH, _peak_row(system, contact, log))
+
+
+LOG_CHUNK = 4096
+"""Records allocated at the start of a run; the log doubles when a chunk could fill it, so
+its memory follows the run's length, not its cap."""
+
+
+def _room(log, more):
+    """``log``, or a copy with twice the records, so that ``more`` records fit."""
+    if log.count[0] + more <= len(log.rec):
+        return log
+    rec = np.zeros(max(2 * len(log.rec), log.count[0] + more), dtype=log.rec.dtype)
+    rec[: log.count[0]] = log.rec[: log.count[0]]
+    return log._replace(rec=rec)
 
 
 def _peak_row(system, contact, log):
@@ -347,26 +441,14 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
 
     Raises
     ------
-    ValueError : bad input, or a ``dt`` beyond the stability limit
+    ValueError : bad input, a ``dt`` beyond the stability limit, or a run past its step or
+        memory budget (:func:`plan`)
     DivergenceError : the run diverged anyway (non-finite values or energy error past the bound)
     """
-    numerics = numerics or Numerics()
     t_start = time.perf_counter()
-    system = build_system(scene)
-    numerics = numerics.resolved(system)
-    sch = get_scheme(numerics.integrator)
-    limit = dt_limit(system, numerics.integrator)
-    if numerics.dt > limit and not numerics.allow_unstable:
-        raise ValueError(
-            f"dt = {numerics.dt:g} R/c exceeds the stability limit {limit:.4g} R/c of "
-            f"{sch.name} (omega_max dt <= {sch.stability_limit:.3f}, omega_max = "
-            f"{system.omega_max:.4g} c/R); lower dt, or override the check explicitly "
-            "(Numerics(allow_unstable=True); --force-dt on the command line)")
-    if frame_dt is not None:
-        check_positive("frame_dt", frame_dt)
-    traj = integrate(system, numerics, numerics.max_steps(scene), progress=progress,
-                     frame_dt=frame_dt)
-    return _observe(system, numerics, traj, limit, time.perf_counter() - t_start)
+    p = plan(scene, numerics, frame_dt)
+    traj = integrate(p.system, p.numerics, p.max_steps, progress=progress, frame_dt=frame_dt)
+    return _observe(p.system, p.numerics, traj, p.limit, time.perf_counter() - t_start)
 
 
 def _raise_divergence(status, step, numerics, system, row, e0, ke0):
@@ -421,8 +503,8 @@ def _observe(system, numerics, traj, limit, wall_time):
             normal_force_max=float(row[col["fy"]]),
             tangential_force_at_max=float(row[col["fx"]]),
             time_of_max_force=float(row[col["t"]]))
-    if touched:
-        on = records[:, col["pairs"]] > 0
+    on = records[:, col["pairs"]] > 0
+    if touched and on.any():             # a disk that passes through between records has none
         lab_a = (records[on, col["x_a"]] + records[on, col["cx"]])
         lab_c = (records[on, col["x_c"]] + records[on, col["cx"]])
         depth = scene.wall.height - (records[:, col["cy"]] - radius)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
+import math
 import os
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -48,10 +49,14 @@ class Task:
     sample: int = 0
     changes: tuple = field(default=())      # further scene changes, as sorted (name, value)
     allow_unstable: bool = False
+    step_budget: int = field(default=10_000_000, compare=False)   # bounds the run, not its result
 
     @property
     def key(self) -> str:
-        text = json.dumps(asdict(self), sort_keys=True, default=list)
+        """A hash of every field that can change the result (not ``step_budget``)."""
+        fields = asdict(self)
+        del fields["step_budget"]
+        text = json.dumps(fields, sort_keys=True, default=list)
         return hashlib.sha1(text.encode()).hexdigest()[:16]
 
     def scene(self):
@@ -64,7 +69,7 @@ class Task:
     def numerics(self):
         from .simulate import Numerics
         return Numerics(integrator=self.integrator, dt=self.dt,
-                        allow_unstable=self.allow_unstable)
+                        allow_unstable=self.allow_unstable, step_budget=self.step_budget)
 
 
 def run_task(task: Task) -> dict:
@@ -75,7 +80,8 @@ def run_task(task: Task) -> dict:
     """
     from .simulate import DivergenceError, run_impact
 
-    row = {"key": task.key, **{f"task_{k}": v for k, v in asdict(task).items()}}
+    row = {"key": task.key, **{f"task_{k}": v for k, v in asdict(task).items()
+                               if k != "step_budget"}}
     row["task_changes"] = json.dumps(list(task.changes))
     try:
         result = run_impact(task.scene(), task.numerics())
@@ -87,6 +93,28 @@ def run_task(task: Task) -> dict:
     budget = d.pop("energy_budget")
     d.update({f"budget_{k}": v for k, v in budget.items()})
     return {**row, "status": "ok", **d}
+
+
+def csv_line(values) -> str:
+    """One CSV line: None as an empty field, numbers (NumPy's too) as plain decimal numbers,
+    the rest as text, quoted where needed."""
+    import csv
+    import io
+
+    def cell(v):
+        if v is None:
+            return ""
+        if isinstance(v, (bool, np.bool_)):
+            return str(bool(v))
+        if isinstance(v, (int, np.integer)):
+            return int(v)
+        if isinstance(v, (float, np.floating)):
+            return repr(float(v))
+        return v
+
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow([cell(v) for v in values])
+    return buf.getvalue()
 
 
 class Store:
@@ -107,20 +135,18 @@ class Store:
             self._sync_csv()
 
     def _csv_line(self, row):
-        import csv
-        import io
-        buf = io.StringIO()
-        csv.writer(buf, lineterminator="\n").writerow(
-            ["" if row.get(c) is None else row.get(c) for c in self.csv_columns])
-        return buf.getvalue()
+        return csv_line([row.get(c) for c in self.csv_columns])
 
     def _sync_csv(self):
+        """Rewrite the CSV from the JSON lines unless it holds its header and one line per
+        stored row: so it has its header from the first row on, and no torn line."""
         rows = list(self.load().values())
-        lines = 0
+        lines = -1
         if self.csv_path.exists():
             with open(self.csv_path, encoding="utf-8") as fh:
                 text = fh.read()
-            lines = text.count("\n") - 1 if text.endswith("\n") else -1
+            if text.startswith(",".join(self.csv_columns) + "\n") and text.endswith("\n"):
+                lines = text.count("\n") - 1
         if lines != len(rows):
             self.write_csv(self.csv_path, rows)
 
@@ -128,7 +154,7 @@ class Store:
         """Write ``rows`` as CSV atomically (temporary file, then rename)."""
         tmp = Path(str(path) + ".tmp")
         with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(",".join(self.csv_columns) + "\n")
+            fh.write(csv_line(self.csv_columns))
             for row in rows:
                 fh.write(self._csv_line(row))
         os.replace(tmp, path)
@@ -178,22 +204,36 @@ class ClusterError(RuntimeError):
 CONNECT_TIMEOUT_S = 10
 
 
+def require_distributed():
+    """``ClusterError`` unless dask.distributed can be imported (the 'dist' extra)."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError as exc:
+        raise ClusterError("--scheduler needs dask.distributed: install the 'dist' extra "
+                           "(pip install 'latticeimpact[dist]')") from exc
+
+
+def connect(address):
+    """A ``distributed.Client`` of the scheduler at ``address``; ``ClusterError`` (one line)
+    if the extra is missing or the scheduler cannot be reached within
+    :data:`CONNECT_TIMEOUT_S`."""
+    require_distributed()
+    from distributed import Client
+    try:
+        return Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
+    except (OSError, TimeoutError) as exc:
+        text = " ".join(str(exc).split())
+        raise ClusterError(f"cannot reach the Dask scheduler at {address}: {text}") from exc
+
+
 def _finished(todo, workers, scheduler):
     """Yield the row of every task in ``todo`` as it finishes."""
     if scheduler is not None:
-        try:
-            from distributed import Client, as_completed as dask_completed
-        except ImportError as exc:
-            raise ClusterError("--scheduler needs dask.distributed: install the 'dist' extra "
-                               "(pip install 'latticeimpact[dist]')") from exc
+        require_distributed()
+        from distributed import Client, as_completed as dask_completed
         hint = ("latticeimpact (with its 'dist' extra) must be installed on the scheduler and "
                 "on every worker")
-        try:
-            client = (scheduler if isinstance(scheduler, Client)
-                      else Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s"))
-        except (OSError, TimeoutError) as exc:
-            text = " ".join(str(exc).split())
-            raise ClusterError(f"cannot reach the Dask scheduler at {scheduler}: {text}") from exc
+        client = scheduler if isinstance(scheduler, Client) else connect(scheduler)
         try:
             futures = client.map(run_task, todo, pure=False)
             for fut in dask_completed(futures):
@@ -261,7 +301,7 @@ def _result_columns():
                                                                         "energy_budget")]
     budget = [f"budget_{k}" for k in ("e_trans", "e_rot", "e_disk_internal", "e_wall",
                                       "e_contact", "e_total")]
-    task = [f"task_{f.name}" for f in dc_fields(Task)]
+    task = [f"task_{f.name}" for f in dc_fields(Task) if f.name != "step_budget"]
     return ["key", "status"] + task + names + budget + ["error"]
 
 
@@ -372,24 +412,51 @@ def aggregate(rows, fields=SUMMARY_FIELDS, by="task_angle_deg") -> list[dict]:
             v = np.array([r[f] for r in ok if r.get(f) is not None], dtype=float)
             entry[f] = float(v.mean()) if len(v) else None
             entry[f + "_sd"] = float(v.std(ddof=1)) if len(v) > 1 else None
-            entry[f + "_se"] = entry[f + "_sd"] / np.sqrt(len(v)) if len(v) > 1 else None
+            entry[f + "_se"] = entry[f + "_sd"] / math.sqrt(len(v)) if len(v) > 1 else None
         out.append(entry)
     return out
 
 
+SWEEP_PARAMETERS = ("preset", "speed", "integrator", "dt", "changes", "allow_unstable")
+"""The task fields that make one sweep's impacts one population: a summary line pools the
+valid impacts of one angle that agree on all of them."""
+
+
+def psi1_of(angle_deg: float) -> float:
+    """``tan(angle)``, to the 10 significant digits that a stored angle (rounded to 1e-9
+    degrees) determines."""
+    return float(f"{math.tan(math.radians(angle_deg)):.10g}")
+
+
 def summarise(rows) -> list[dict]:
-    """:func:`aggregate` per angle, with ``psi1 = tan(angle)``."""
+    """:func:`aggregate` per population (:data:`SWEEP_PARAMETERS`) and angle, with
+    ``psi1 = tan(angle)``; each line starts with its population's parameters."""
+    groups = {}
+    for row in rows:
+        key = tuple(json.dumps(row.get(f"task_{f}")) for f in SWEEP_PARAMETERS)
+        groups.setdefault(key, []).append(row)
     out = []
-    for e in aggregate(rows):
-        angle = e.pop("task_angle_deg")
-        out.append({"angle_deg": angle, "psi1": float(np.tan(np.radians(angle))), **e})
+    for key in sorted(groups):
+        first = groups[key][0]
+        head = {f: first.get(f"task_{f}") for f in SWEEP_PARAMETERS}
+        for e in aggregate(groups[key]):
+            angle = e.pop("task_angle_deg")
+            out.append({**head, "angle_deg": angle, "psi1": psi1_of(angle), **e})
     return out
 
 
+def _write_atomic(path: Path, text: str):
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+
+
 def write_outputs(store: Store, rows, directory) -> dict:
-    """Sorted results (CSV, and Parquet when pyarrow is installed) and the per-angle summary."""
+    """Sorted results (CSV, and Parquet when pyarrow is installed) and the summary
+    (:func:`summarise`) of ``rows``, one row per impact."""
     directory = Path(directory)
-    rows = sorted(rows, key=lambda r: (r["task_angle_deg"], r["task_sample"]))
+    rows = sorted({r["key"]: r for r in rows}.values(),
+                  key=lambda r: (r["task_angle_deg"], r["task_sample"], r["key"]))
     store.write_csv(directory / "results.csv", rows)
     written = {"csv": str(directory / "results.csv")}
     try:
@@ -403,26 +470,60 @@ def write_outputs(store: Store, rows, directory) -> dict:
     except ImportError:
         pass
     summary = summarise(rows)
-    cols = list(summary[0]) if summary else ["angle_deg"]
-    tmp = directory / "summary.csv.tmp"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(",".join(cols) + "\n")
-        for e in summary:
-            fh.write(",".join("" if e[c] is None else repr(e[c]) for c in cols) + "\n")
-    os.replace(tmp, directory / "summary.csv")
+    cols = list(summary[0]) if summary else list(SWEEP_PARAMETERS) + ["angle_deg", "psi1"]
+    _write_atomic(directory / "summary.csv",
+                  csv_line(cols) + "".join(csv_line([e[c] for c in cols]) for e in summary))
     written["summary"] = str(directory / "summary.csv")
     return {"files": written, "summary": summary}
+
+
+PARAMETERS_FILE = "sweep.json"
+"""A sweep store's record of the parameters of every sweep that wrote into it."""
+
+
+def sweep_parameters(tasks, seed) -> dict:
+    """The parameters that make a sweep's tasks one population, and its sweep seed (angles
+    and samples only extend a sweep)."""
+    t = asdict(tasks[0])
+    return {**{f: (list(map(list, t[f])) if f == "changes" else t[f])
+               for f in SWEEP_PARAMETERS}, "seed": seed}
+
+
+def check_parameters(directory, parameters: dict, merge: bool) -> None:
+    """Refuse (``ValueError``) a sweep whose parameters differ from those recorded in
+    ``directory/sweep.json``, unless ``merge``; record them (with ``merge``, beside the
+    others).  A store made before the record existed is read from its first row."""
+    path = Path(directory) / PARAMETERS_FILE
+    known = json.loads(path.read_text())["sweeps"] if path.exists() else []
+    if not known:
+        rows = Store(directory).load()
+        if rows:
+            first = next(iter(rows.values()))
+            old = {f: first.get(f"task_{f}") for f in SWEEP_PARAMETERS}
+            old["changes"] = json.loads(old["changes"]) if old["changes"] else []
+            known = [{**old, "seed": parameters["seed"]}]     # its seed is not stored
+    if parameters in known:
+        return
+    if known and not merge:
+        differ = [f"{k} {known[-1].get(k)!r} -> {v!r}" for k, v in parameters.items()
+                  if known[-1].get(k) != v]
+        raise ValueError(f"{directory} holds a sweep with other parameters "
+                         f"({'; '.join(differ)}); use another --out, or --merge to add these "
+                         "impacts to it (the summary then has a line per parameter set)")
+    _write_atomic(path, json.dumps({"sweeps": known + [parameters]}, indent=1) + "\n")
 
 
 def main(args) -> int:
     from .integrators import scheme
     from .scene import WALL_TO_DISK_STIFFNESS, preset as get_preset
+    from .simulate import plan
 
     from .cli import scene_changes
 
     get_preset(args.preset)                       # validates the name
     scheme(args.integrator)
     angles = parse_angles(args.angles) if args.angles is not None else parse_psi1(args.psi1)
+    angles = list(dict.fromkeys(angles))          # a repeated angle is one angle
     for name in ("samples", "workers"):
         v = getattr(args, name)
         if v is not None and v < 1:
@@ -431,12 +532,12 @@ def main(args) -> int:
         raise ValueError(f"seed must be >= 0, got {args.seed}")
     if args.dt is not None and not (np.isfinite(args.dt) and args.dt > 0):
         raise ValueError(f"dt must be > 0, got {args.dt}")
-    numerics = dict(dt=args.dt, integrator=args.integrator)
+    numerics = dict(dt=args.dt, integrator=args.integrator, allow_unstable=args.force_dt,
+                    step_budget=args.max_steps)
     changes = scene_changes(args)
-    if "speed" in changes:
-        if not (np.isfinite(changes["speed"]) and changes["speed"] > 0):
-            raise ValueError(f"speed must be > 0, got {changes['speed']}")
-        numerics["speed"] = changes.pop("speed")
+    if not (np.isfinite(changes["speed"]) and changes["speed"] > 0):
+        raise ValueError(f"speed must be > 0, got {changes['speed']}")
+    numerics["speed"] = changes.pop("speed")
     if changes["wall_ratio"] == WALL_TO_DISK_STIFFNESS:
         del changes["wall_ratio"]                 # the default: keep the tasks' keys as before
     if changes:
@@ -445,28 +546,42 @@ def main(args) -> int:
         raise ValueError(f"a sweep of {len(angles)} angles x {args.samples} samples = "
                          f"{len(angles) * args.samples} impacts exceeds the limit of {MAX_SWEEP}; "
                          "split it into several sweeps")
-    check_writable(args.out, "out")
+    if args.scheduler is not None:
+        require_distributed()                     # before any work or progress bar
     tasks = sweep_tasks(args.preset, angles, args.samples, args.seed, **numerics)
+    worst = max(tasks, key=lambda t: t.angle_deg)   # the longest free flight
+    plan(worst.scene(), worst.numerics())           # refuses an unstable dt or a huge run
+    check_writable(args.out, "out")
+    check_parameters(args.out, sweep_parameters(tasks, args.seed), args.merge)
     store = Store(args.out, csv_columns=ROW_COLUMNS)
     have = len(set(store.load()) & {t.key for t in tasks})
+    client = connect(args.scheduler) if args.scheduler is not None else None
     print(f"sweep   {len(tasks)} impacts of {args.preset} ({len(angles)} angles x "
           f"{args.samples} samples): {have} already in {args.out}, {len(tasks) - have} to run",
           flush=True)
     try:
-        rows = run_tasks(tasks, store, workers=args.workers, progress=True,
-                         desc=f"sweep {args.preset}", scheduler=args.scheduler)
+        run_tasks(tasks, store, workers=args.workers, progress=True,
+                  desc=f"sweep {args.preset}", scheduler=client)
     except KeyboardInterrupt:
         saved = len(set(store.load()) & {t.key for t in tasks})
         print(f"interrupted: {saved} of {len(tasks)} impacts are saved in {args.out}; resume "
               f"with: python -m latticeimpact {' '.join(sys.argv[1:])}", file=sys.stderr)
         return 130
-    out = write_outputs(store, rows, args.out)
+    finally:
+        if client is not None:
+            client.close()
+    stored = list(store.load().values())
+    out = write_outputs(store, stored, args.out)
     print(f"sweep   {len(tasks)} impacts ({len(tasks) - have} run now, {have} reused) in "
-          f"{args.out}")
+          f"{args.out}" + (f"; the summary covers all {len(stored)} stored"
+                            if len(stored) > len(tasks) else ""))
+    several = len({tuple(map(json.dumps, (e[f] for f in SWEEP_PARAMETERS)))
+                   for e in out["summary"]}) > 1
     for e in out["summary"]:
         m, se = e["cor"], e["cor_se"]
         others = ", ".join(f"{e[k]} {k.replace('_', ' ')}" for k in OUTCOMES[1:] if e[k])
-        print(f"  angle {e['angle_deg']:7.3f}  Psi1 {e['psi1']:7.3f}  n={e['count']:4d}  "
+        label = f"  {e['preset']} v0={e['speed']:.4g} c" if several else ""
+        print(f"{label}  angle {e['angle_deg']:7.3f}  Psi1 {e['psi1']:7.3f}  n={e['count']:4d}  "
               f"e = {'n/a' if m is None else f'{m:.4f}'} +- "
               f"{'n/a' if se is None else f'{se:.4f}'} (se)"
               + (f"  [left out: {others}]" if others else ""))

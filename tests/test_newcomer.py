@@ -100,3 +100,47 @@ def test_ctrl_c_on_a_sweep_prints_one_line_and_the_sweep_resumes(tmp_path):
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0
     assert len(jsonl.read_text().splitlines()) == 6
+
+
+@pytest.mark.slow
+def test_with_no_speed_given_an_impact_runs_at_the_calibrated_regime():
+    p = _run("impact", "--preset", "kuninaka2004", "--disk", "rigid", "--json")
+    assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout)
+    assert r["speed_from"] == "default" and r["regime"] == "calibrated"
+    assert "calibration" in r["regime_provenance"]
+    assert r["v0_over_c_wall"] == pytest.approx(0.0262, abs=1e-4)   # this lattice's own c_wall
+
+
+def test_every_preset_has_a_calibrated_regime_and_speed_0_1_is_the_literal_reading():
+    from latticeimpact.scene import PRESET_SIZES, REGIMES
+    for name in PRESET_SIZES:
+        regime = REGIMES[name]["calibrated"]
+        assert regime.ci[0] < regime.v0_over_c_wall < regime.ci[1]
+        assert "calibrate --preset " + name in regime.provenance
+    p = _run("impact", "--preset", "tiny", "--speed", "0.1", "--json")
+    r = json.loads(p.stdout)
+    assert r["speed"] == 0.1 and r["speed_from"] == "--speed" and r["regime"] is None
+    p = _run("impact", "--preset", "small", "--psi1", "1", "--json")
+    r = json.loads(p.stdout)
+    assert r["regime"] == "calibrated" and r["v0_over_c_wall"] == pytest.approx(0.0421, rel=0.02)
+
+
+def test_the_help_says_the_default_speed():
+    p = _run("impact", "--help")
+    assert "default: the preset's calibrated regime" in " ".join(p.stdout.split())
+
+
+def test_saved_paths_and_band_output_read_cleanly(tmp_path):
+    p = _run("impact", "--preset", "tiny", "--save", str(tmp_path / "run") + "/",
+             "--frame-dt", "100")
+    assert p.returncode == 0, p.stderr
+    assert f"{tmp_path / 'run'}/trajectory.pvd" in p.stdout and "//" not in p.stdout
+    p = _run("band", "--body", "disk", "--preset", "tiny", "--seeds", "2")
+    assert p.returncode == 0 and "mean +- sd over the 2 seeds" in p.stdout
+
+
+def test_the_console_script_runs():
+    script = os.path.join(os.path.dirname(sys.executable), "latticeimpact")
+    p = subprocess.run([script, "--help"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and "impact" in p.stdout
