@@ -23,9 +23,22 @@ def report(tmp_path_factory):
 
 def test_every_long_stage_says_what_it_is_doing(report):
     _, rep = report
-    for words in ("impacts (reused from", "compile on the first run only", "band tests:",
-                  "FEM tilts:"):
+    for words in ("impacts in the sections", "reused from", "compile on the first run only",
+                  "band tests:", "FEM tilts:"):
         assert words in rep["stderr"], words
+
+
+def test_the_announced_count_is_the_progress_bars(report):
+    """The first line's impacts add up (repeats, distinct, reused, to run), and its count to
+    run is the total of the progress bar that follows it."""
+    _, rep = report
+    m = re.search(r"report \(smoke\): (\d+) impacts in the sections, (\d+) of them repeats "
+                  r".*?: (\d+) distinct, (\d+) reused from .*?, (\d+) to run", rep["stderr"])
+    assert m, rep["stderr"][:300]
+    total, repeats, distinct, reused, to_run = map(int, m.groups())
+    assert total - repeats == distinct == reused + to_run and repeats > 0
+    bar = re.search(r"report \(smoke\):\s+\d+%\|[^|]*\|\s*\d+/(\d+)", rep["stderr"])
+    assert bar and int(bar.group(1)) == to_run
 
 
 def test_report_json_carries_the_calibrated_regime_and_every_test(report):

@@ -625,6 +625,19 @@ def _tasks(prof):
             }, (oblique, control, hard, contact_scan, paired)
 
 
+def _announce(name, everything, store):
+    """The run's first line: the impacts the sections ask for, how many of them are the same
+    impact asked for twice (run once), how many the store already holds, and how many are left
+    to run: the count the progress bar then shows, as run_tasks counts it."""
+    distinct = {t.key for t in everything}
+    stored = distinct & set(store.load())
+    shared = len(everything) - len(distinct)
+    return (f"report ({name}): {len(everything)} impacts in the sections, {shared} of them "
+            f"repeats (the same impact asked for twice, run once): {len(distinct)} distinct, "
+            f"{len(stored)} reused from {store.directory}, {len(distinct) - len(stored)} to run "
+            "(the numba kernels compile on the first run only)")
+
+
 def build(profile_name="quick", out_dir="report", workers=None, progress=True,
           variant_max_samples=None):
     """Write the report of profile ``profile_name`` to ``out_dir``; ``variant_max_samples``
@@ -642,8 +655,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     stage = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else log.info
     sections, (oblique, control, hard, contact_scan, paired) = _tasks(prof)
     everything = [t for ts in sections.values() for t in ts]
-    stage(f"report ({prof.name}): {len(everything)} impacts (reused from {store.directory} "
-          "where already run; the numba kernels compile on the first run only)")
+    stage(_announce(prof.name, everything, store))
     by_key = {r["key"]: r for r in run_tasks(everything, store, workers=workers,
                                              progress=progress, desc=f"report ({prof.name})")}
     rows = lambda ts: [by_key[t.key] for t in ts]  # noqa: E731
