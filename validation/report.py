@@ -123,12 +123,13 @@ def _calibrated_section(r):
     return H.section(
         "calibrated", "1. The paper at its calibration point",
         H.figure("fig2_calibrated.png", f"<b>Fig. 2 at the calibrated speed.</b> Circles: mean "
-                 f"e over n ≥ {n} lattices per angle, bars ± sd, band ± se. Squares: the same "
-                 "lattices at normal incidence and the normal speed v0 cos γ, ± se. Line: the "
+                 f"e over n ≥ {n} lattices per angle. Squares: the same lattices at normal "
+                 "incidence and the normal speed v0 cos γ. Every bar is ± se of the mean (the "
+                 "table gives the sd over the lattices). Line: the "
                  "seed's Eq. (1) with e<sup>α</sup> = 0.95 and the seed's tilt formula at the "
                  "measured μ, x<sub>a</sub>, x<sub>c</sub> and the lattice's ν."),
         H.figure("fig4_calibrated.png", "<b>Fig. 4 at the calibrated speed.</b> Circles: mean "
-                 "μ ± sd for Ψ1 &gt; 0 (at Ψ1 = 0, where nothing drives the disk sideways, μ = "
+                 "μ ± se for Ψ1 &gt; 0 (at Ψ1 = 0, where nothing drives the disk sideways, μ = "
                  f"{H.unc(c.mu.mean[0], c.mu.se[0])} is the noise floor). Solid: Eq. (2) with "
                  "the paper's constants, in the paper's units (c<sub>paper</sub> = v0 / 0.1), "
                  "at the measured e(Ψ1). Dashed: Eq. (2) fitted."),
@@ -380,7 +381,7 @@ def _normal_section(r):
     c = r["calibrated"]
     return H.section(
         "normal", "3. Normal impacts: e(0) against the impact speed",
-        H.figure("normal_regime.png", "Left: mean e(0) ± sd over "
+        H.figure("normal_regime.png", "Left: mean e(0) ± se over "
                  f"{r['setup']['regime_samples']} lattices against v0/c_wall (circles), and "
                  "against k_wall/k_disk at v0 = 0.1 c (squares); the band marks the "
                  "calibrated speed and its 95 % interval. Right: e(0) against k_wall/k_disk."),
@@ -456,8 +457,9 @@ def _elastic_section(r):
                         H.Col("interval", "from the mean ± se curves", lambda q: "–" if not
                               q["interval"] else "–".join(f"{x:.3g}" for x in q["interval"]))]),
         H.figure("elastic.png", "Left: the FEM band test's bias (apparent ν over true ν) "
-                 "against the aspect ratio for both grips. Right: ν<sub>2D</sub> against the "
-                 "RSA minimum distance (mean ± sd)."))
+                 "against the aspect ratio for both grips, and the lattice's (star, mean ± se over "
+                 "the seeds). Right: ν<sub>2D</sub> against the RSA minimum distance (mean ± se "
+                 "over the seeds)."))
 
 
 def _tilt_section(r):

@@ -193,10 +193,9 @@ def figure_cor(res: CalibratedResult, path):
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     c, n = res.cor, res.normal_control
     psi, mean = np.array(c.psi1), np.array(c.mean, float)
-    sd = np.array([s or 0.0 for s in c.sd])
     se = np.array([s or 0.0 for s in c.se])
-    ax.fill_between(psi, mean - se, mean + se, color="C0", alpha=0.25, lw=0, label="± se")
-    ax.errorbar(psi, mean, yerr=sd, fmt="o", ms=4, color="C0", label="oblique, mean ± sd")
+    # one kind of bar in the figure: the se of each mean, the text's comparisons being of means
+    ax.errorbar(psi, mean, yerr=se, fmt="o", ms=4, color="C0", label="oblique, mean ± se")
     ax.errorbar(n.psi1, n.mean, yerr=[s or 0 for s in n.se], fmt="s", ms=3, color="C2",
                 mfc="none", label=r"normal control at $v_0\cos\gamma$, mean ± se")
     x = np.linspace(0, max(psi), 200)
@@ -223,8 +222,8 @@ def figure_mu(res: CalibratedResult, path):
     m = res.mu
     keep = [k for k, p in enumerate(m.psi1) if p > 0]        # mu at Psi1 = 0 is noise
     psi = np.array([m.psi1[k] for k in keep])
-    ax.errorbar(psi, [m.mean[k] for k in keep], yerr=[m.sd[k] or 0 for k in keep], fmt="o",
-                ms=4, label="lattice, mean ± sd")
+    ax.errorbar(psi, [m.mean[k] for k in keep], yerr=[m.se[k] or 0 for k in keep], fmt="o",
+                ms=4, label="lattice, mean ± se")
     x = np.linspace(1e-3, max(psi), 200)
     cor = np.interp(x, res.cor.psi1, res.cor.mean)
     c_paper = res.speed / PAPER_C

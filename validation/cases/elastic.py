@@ -57,7 +57,7 @@ def analyse(preset_name, seeds) -> ElasticResult:
         v = [band_test(density, 1.0, s, min_distance=md, grips="sliding").nu_gauge
              for s in range(max(3, seeds // 2))]
         scan.append({"min_distance": md, "nu_mean": float(np.mean(v)),
-                     "nu_sd": float(np.std(v, ddof=1))})
+                     "nu_sd": float(np.std(v, ddof=1)), "seeds": len(v)})
     d, w = lattice["disk_clamped"], lattice["wall_clamped"]
     return ElasticResult(
         lattice=lattice, fem_bias=fem, min_distance_scan=scan,
@@ -80,15 +80,18 @@ def figure(res, path):
         axes[0].semilogx(a, [r["nu_average"] / r["nu"] for r in rows], mk, ms=4, alpha=0.5,
                          label=f"FEM {grips}, full length")
     lat = res.lattice["disk_clamped"]
+    # every bar of the figure is the se of a mean over the seeds
     axes[0].errorbar([lat["aspect"]], [lat["nu_average_mean"] / lat["nu_mean"]],
-                     yerr=[lat["nu_average_sd"] / lat["nu_mean"]], fmt="k*", ms=9,
-                     label="lattice clamped, full length / gauge")
+                     yerr=[lat["nu_average_sd"] / lat["nu_mean"] / np.sqrt(lat["seeds"])],
+                     fmt="k*", ms=9, label=f"lattice clamped, full length / gauge, mean ± se "
+                                           f"over {lat['seeds']} seeds")
     axes[0].set_xlabel("aspect ratio L / w")
     axes[0].set_ylabel(r"apparent $\nu$ / true $\nu$")
     axes[0].legend()
     s = res.min_distance_scan
     axes[1].errorbar([q["min_distance"] for q in s], [q["nu_mean"] for q in s],
-                     yerr=[q["nu_sd"] for q in s], fmt="o-", ms=4, label="lattice (sliding grips)")
+                     yerr=[q["nu_sd"] / np.sqrt(q["seeds"]) for q in s], fmt="o-", ms=4,
+                     label=f"lattice (sliding grips), mean ± se over {s[0]['seeds']} seeds")
     axes[1].axhline(res.paper_nu, color="r", ls=":", label="paper: 0.075")
     axes[1].axhline(1 / 3, color="gray", ls="--", lw=0.8, label="triangular lattice: 1/3")
     axes[1].set_xlabel("RSA minimum distance / mean spacing")

@@ -54,16 +54,16 @@ def figure(res: NormalRegime, path, calibration=None):
     ax = axes[0]
     p = [a for a in res.points if a["cor"] is not None]
     ax.errorbar([a["v0_over_c_wall"] for a in p], [a["cor"] for a in p],
-                yerr=[a["cor_sd"] or 0 for a in p], fmt="o-", ms=4,
-                label="lattice, $\\gamma$ = 0, speed varied")
+                yerr=[a["cor_se"] or 0 for a in p], fmt="o-", ms=4,
+                label="lattice, $\\gamma$ = 0, speed varied, mean ± se")
     if res.stiffness:
         q = [a for a in res.stiffness if a["cor"] is not None]
         ax.errorbar([a["v0_over_c_wall"] for a in q], [a["cor"] for a in q],
-                    yerr=[a["cor_sd"] or 0 for a in q], fmt="s--", ms=4,
-                    label="lattice, $v_0$ = 0.1 c, $k_{wall}$ varied")
+                    yerr=[a["cor_se"] or 0 for a in q], fmt="s--", ms=4,
+                    label="lattice, $v_0$ = 0.1 c, $k_{wall}$ varied, mean ± se")
         axes[1].errorbar([a["k_wall_over_k_disk"] for a in q], [a["cor"] for a in q],
-                         yerr=[a["cor_sd"] or 0 for a in q], fmt="s-", ms=4,
-                         label="lattice, $\\gamma$ = 0, $v_0$ = 0.1 c")
+                         yerr=[a["cor_se"] or 0 for a in q], fmt="s-", ms=4,
+                         label="lattice, $\\gamma$ = 0, $v_0$ = 0.1 c, mean ± se")
     axes[1].axhline(PAPER["e_normal"], color="gray", ls=":", label="paper's $e^\\alpha$ = 0.95")
     axes[1].axvline(1e-2, color="gray", lw=0.6, ls="--", label="seed's ratio")
     axes[1].set_xscale("log")
