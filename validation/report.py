@@ -522,11 +522,13 @@ def _numerics_section(r):
     notes = "".join(f"<li><b>{q.case}</b>: {q.message}</li>" for q in hard if q.message)
     return H.section(
         "numerics", "7. Speed against error, hard cases and the contact law",
-        H.figure("work_precision.png", "Cost (wall time per impact) against the COR error "
-                 "(star: the default scheme at its default Δt) "
-                 f"|e − e_ref| at v0 = {wp.speed:g} c, against PEFRL at "
-                 f"{wp.reference_fraction:g} of its limit; and the seed's speed, mean e(0) "
-                 f"± se over {ch['samples']} lattices at each default Δt."),
+        H.figure("work_precision.png", "(a) Cost (wall time per impact) against the COR "
+                 f"error |e − e_ref| at v0 = {wp.speed:g} c, against PEFRL at "
+                 f"{wp.reference_fraction:g} of its limit (star: the default scheme at its "
+                 f"default Δt; dotted: the tolerance {wp.cor_tolerance:g}); (b) the same runs' "
+                 "energy error; (c) the seed's speed, mean e(0) ± se over "
+                 f"{ch['samples']} lattices at each default Δt. The legend (bottom right) is "
+                 "the three panels'."),
         H.table(rows, [
             H.Col("integrator", "splitting scheme; the default is the cheapest per simulated "
                   "time among those within the COR tolerance at their default Δt",

@@ -16,6 +16,7 @@ Two measurements on the profile's preset:
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -174,55 +175,90 @@ def analyse(profile, rows) -> WorkPrecision:
         paper_speed=_chaos(profile, by_key))
 
 
+FONT = 10
+"""The figure's font size (pt): it is drawn at most as wide as the page's column, so this is
+the size a reader sees."""
+
+
 def figure(res, path):
+    """(a) COR error and (b) energy error against the cost, (c) the seed's speed; the legend,
+    shared by the three, fills the fourth quadrant, clear of every point and line."""
     plt = style()
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    with plt.rc_context({"font.size": FONT, "axes.titlesize": FONT, "axes.labelsize": FONT,
+                         "xtick.labelsize": FONT, "ytick.labelsize": FONT,
+                         "legend.fontsize": FONT}):
+        fig, grid = plt.subplots(2, 2, figsize=(8.8, 7.6))
+        _draw(res, grid[0, 0], grid[0, 1], grid[1, 0], grid[1, 1])
+        fig.suptitle(f"work-precision, preset {res.preset}: each scheme at "
+                     f"{', '.join(f'{f:g}' for f in res.fractions)} of its stability limit")
+        fig.tight_layout()
+        fig.savefig(path)
+    plt.close(fig)
+
+
+def _draw(res, ax_cor, ax_energy, ax_chaos, ax_legend):
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    from matplotlib.ticker import NullFormatter
+
     colours = dict(zip(INTEGRATORS, ("C0", "C1", "C2", "C3")))
+    styles = (("o", "-"), ("s", "--"), ("^", ":"))
+    handles = []
     for name, d in res.integrators.items():
         for k, a in enumerate(res.angles):
             ok = sorted((p for p in d["points"] if p["status"] == "ok" and p["angle_deg"] == a),
                         key=lambda p: p["wall_time_s"])
             t = [p["wall_time_s"] for p in ok]
-            ls = "o-" if k == 0 else "s--"
-            lab = f"{name}, {a:.3g}°" + (f" (slope {d['energy_order']:.2f})"
-                                         if k == 0 and d["energy_order"] else "")
-            axes[0].loglog(t, [max(p["cor_error"], 1e-16) for p in ok], ls, ms=4,
-                           color=colours[name], label=f"{name}, {a:.3g}°")
-            axes[1].loglog(t, [max(p["energy_error"], 1e-16) for p in ok], ls, ms=4,
-                           color=colours[name], label=lab)
+            mk, ls = styles[k % len(styles)]
+            ax_cor.loglog(t, [max(p["cor_error"], 1e-16) for p in ok], mk + ls, ms=4,
+                          color=colours[name])
+            ax_energy.loglog(t, [max(p["energy_error"], 1e-16) for p in ok], mk + ls, ms=4,
+                             color=colours[name])
+        slope = (fr": energy error $\propto \Delta t^{{{d['energy_order']:.2f}}}$ at γ = 0"
+                 if d["energy_order"] else "")
+        handles.append(Line2D([], [], color=colours[name], lw=2, label=name + slope))
+    for k, a in enumerate(res.angles):
+        mk, ls = styles[k % len(styles)]
+        handles.append(Line2D([], [], color="gray", marker=mk, ls=ls, ms=4,
+                              label=f"γ = {a:.3g}° (Ψ1 = {math.tan(math.radians(a)):.3g})"))
+    for name, d in res.integrators.items():
         at = [p for p in d["points"] if p["status"] == "ok" and p["fraction"] == d[
             "default_fraction"] and p.get("cor_error") is not None]
         if d["default"] and at:
-            axes[0].loglog([p["wall_time_s"] for p in at],
-                           [max(p["cor_error"], 1e-16) for p in at], "*", ms=16, mfc="none",
-                           color="k", label=f"the default: {name} at {d['default_fraction']:g}")
-    axes[0].axhline(res.cor_tolerance, color="gray", ls=":", label="COR tolerance")
-    axes[0].set_ylabel("|e - e_ref|")
-    axes[1].set_ylabel(r"max$|E - E_0|$ / KE$_0$")
-    from matplotlib.ticker import NullFormatter
-    for ax in axes[:2]:
+            ax_cor.loglog([p["wall_time_s"] for p in at],
+                          [max(p["cor_error"], 1e-16) for p in at], "*", ms=16, mfc="none",
+                          color="k")
+            handles.append(Line2D([], [], marker="*", ms=12, mfc="none", color="k", ls="",
+                                  label=f"(a) the default: {name} at {d['default_fraction']:g} "
+                                        "of its limit"))
+    ax_cor.axhline(res.cor_tolerance, color="gray", ls=":")
+    handles.append(Line2D([], [], color="gray", ls=":",
+                          label=f"(a) COR tolerance {res.cor_tolerance:g}"))
+    ax_cor.set_ylabel(r"$|e - e_{ref}|$")
+    ax_energy.set_ylabel(r"max$|E - E_0|$ / KE$_0$")
+    for ax in (ax_cor, ax_energy):
         ax.xaxis.set_minor_formatter(NullFormatter())      # no crowded minor labels
         ax.set_xlabel("wall time per impact (s)")
-        ax.legend(fontsize=7)
-    axes[0].set_title(f"v0 = {res.speed:g} c (v0/c_wall = {res.v0_over_c_wall:.2g}): "
-                      f"{', '.join(f'{f:g}' for f in res.fractions)} of each limit",
-                      fontsize=9)
+    vc = f" ($v_0/c_{{wall}}$ = {res.v0_over_c_wall:.2g})" if res.v0_over_c_wall else ""
+    ax_cor.set_title(f"(a) COR error, $v_0$ = {res.speed:g} c{vc}")
+    ax_energy.set_title("(b) energy error, the same runs")
     ch = res.paper_speed
     ref = ch["reference"]
     names = list(ch["integrators"])
     means = [ch["integrators"][n]["cor_mean"] for n in names]
     ses = [ch["integrators"][n]["cor_se"] or 0.0 for n in names]
     x = np.arange(len(names))
-    axes[2].errorbar(x, [m if m is not None else np.nan for m in means], yerr=ses, fmt="o",
-                     capsize=3, label="default dt")
+    ax_chaos.errorbar(x, [m if m is not None else np.nan for m in means], yerr=ses, fmt="o",
+                      capsize=3, color="k")
+    handles.append(Line2D([], [], marker="o", color="k", ls="",
+                          label="(c) each scheme at its default Δt, mean ± se"))
     if ref["cor_mean"] is not None:
         se = ref["cor_se"] or 0.0
-        axes[2].axhspan(ref["cor_mean"] - se, ref["cor_mean"] + se, color="gray", alpha=0.3,
-                        label=f"forest-ruth, dt = {ref['dt']:g} (±1 se)")
-    axes[2].set_xticks(x, names)
-    axes[2].set_ylabel("mean e(0)")
-    axes[2].set_title(f"v0 = {ch['speed']:g} c (chaotic): {ch['samples']} lattices", fontsize=9)
-    axes[2].legend(fontsize=7)
-    fig.suptitle(f"work-precision, preset {res.preset}", fontsize=10)
-    fig.savefig(path)
-    plt.close(fig)
+        ax_chaos.axhspan(ref["cor_mean"] - se, ref["cor_mean"] + se, color="gray", alpha=0.3)
+        handles.append(Patch(color="gray", alpha=0.3, label=f"(c) forest-ruth at Δt = "
+                                                            f"{ref['dt']:g}, mean ± se"))
+    ax_chaos.set_xticks(x, names)
+    ax_chaos.set_ylabel("mean e(0)")
+    ax_chaos.set_title(f"(c) $v_0$ = {ch['speed']:g} c (chaotic): {ch['samples']} lattices")
+    ax_legend.axis("off")
+    ax_legend.legend(handles=handles, loc="center", frameon=False, handlelength=2.4)
