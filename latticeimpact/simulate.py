@@ -183,8 +183,9 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
     if not math.isfinite(system.kinetic_energy0):
         raise ValueError(f"speed = {scene.impact.speed:g} c is too large: the initial kinetic "
                          "energy overflows")
-    t_cap = numerics.time_cap(scene)
-    steps = math.ceil(t_cap / numerics.dt)
+    with np.errstate(over="ignore", divide="ignore"):
+        t_cap = numerics.time_cap(scene)
+    steps = t_cap / numerics.dt                  # inf for a speed that overflows the flight
     if steps > numerics.step_budget:
         why = ("t_max" if numerics.t_max else
                f"the free flight to the wall at v_n = {-scene.impact.velocity[1]:.3g} c "
@@ -194,6 +195,7 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
             f"({t_cap:.3g} R/c: {why}), more than the step budget {numerics.step_budget:.3g}; "
             "raise the speed or lower the angle or t_max, or raise the budget "
             "(--max-steps on the command line)")
+    steps = math.ceil(steps)
     records = steps // numerics.record_every + 2
     memory = records * RECORD.itemsize
     if frame_dt is not None:
