@@ -173,3 +173,72 @@ def test_the_closest_variant_is_at_the_papers_regime_before_it_is_the_highest():
     assert closest([loud, flat, slow]).name == "slow root"
     assert closest([loud, flat]).name == "seed"
     assert closest([loud]).name == "big wall" and closest([]) is None
+
+
+def _meeting_rows(found, base, slope=0.0):
+    """Synthetic rows for every cell of ``found``: e(0) = base(lattice) + slope ln(speed)."""
+    def rows_of(tasks):
+        return [{"status": "ok", "separated": True, "edge_margin": 3.0,
+                 "v0_over_c_wall": 10 * t.speed,
+                 "cor": base(t.seed) + slope * math.log(t.speed)} for t in tasks]
+    return rows_of
+
+
+def test_the_meetings_cross_the_tables_lattices_with_the_nearest_controls():
+    """Section 3's speeds inside the controls' range meet the control nearest in log speed,
+    never Psi1 = 0's (their lattices are the table's); each cross-run keeps its lattice and
+    takes the other set's speed."""
+    from validation.cases import calibrated, normal_regime
+    from validation.profiles import profile
+
+    prof = profile("quick")
+    oblique, control = calibrated.tasks(prof)
+    found = normal_regime.meetings(prof, oblique, control)
+    assert [(m["psi1"], m["speeds"]["table"]) for m in found] == [(2.5, 0.001), (1.0, 0.002)]
+    for m in found:
+        cells = m["cells"]
+        for lat, other in (("table", "control"), ("control", "table")):
+            own, cross = cells[(lat, lat)], cells[(lat, other)]
+            assert [t.seed for t in own] == [t.seed for t in cross]
+            assert {t.speed for t in cross} == {m["speeds"][other]}
+            assert {t.speed for t in own} == {m["speeds"][lat]}
+        assert not {t.seed for t in cells[("table", "table")]} & {
+            t.seed for t in cells[("control", "control")]}
+    assert len(normal_regime.meeting_tasks(found)) == 2 * (prof.regime_samples + prof.cal_samples)
+
+
+def test_a_meeting_splits_a_difference_into_the_speeds_part_and_the_lattices_part():
+    """Lattices 0.025 apart and a speed that barely matters: the page says it is the lattices;
+    the same lattices and a speed that matters: it says the sets agree."""
+    from types import SimpleNamespace
+
+    from validation.cases import calibrated, normal_regime
+    from validation.profiles import profile
+    from validation.report import _meetings
+
+    prof = profile("quick")
+    oblique, control = calibrated.tasks(prof)
+    found = normal_regime.meetings(prof, oblique, control)[:1]
+    table = {t.seed for t in found[0]["cells"][("table", "table")]}
+    c = SimpleNamespace(normal_control=SimpleNamespace(sd=[0.003]))
+
+    def spread(seed):                       # a fixed, lattice-to-lattice spread of sd ~0.01
+        return 0.01 * ((seed % 7) - 3) / 2
+
+    res = normal_regime.analyse_meetings(found, _meeting_rows(
+        found, lambda s: (0.978 if s in table else 0.953) + spread(s), slope=1e-3))
+    (m,) = res
+    t, k = m["sets"]
+    speed = 1e-3 * math.log(found[0]["speeds"]["table"] / found[0]["speeds"]["control"])
+    assert math.isclose(t["speed_part"], speed) and math.isclose(k["speed_part"], speed)
+    assert t["speed_part_se"] < 1e-12                   # paired: the lattice spread cancels
+    for at in ("table", "control"):
+        d = m["lattice_part"][at]
+        assert math.isclose(d["difference"], t[f"cor_at_{at}"] - k[f"cor_at_{at}"])
+        assert d["se"] == math.hypot(t[f"se_at_{at}"], k[f"se_at_{at}"])
+    page = _meetings(SimpleNamespace(meetings=res), c)
+    assert "They differ by their lattices, not by their speeds." in page
+    same = normal_regime.analyse_meetings(found, _meeting_rows(
+        found, lambda s: 0.965 + spread(s), slope=0.01))
+    page = _meetings(SimpleNamespace(meetings=same), c)
+    assert "agree within their se" in page and "differ by their lattices" not in page

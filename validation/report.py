@@ -381,10 +381,14 @@ def _normal_section(r):
     c = r["calibrated"]
     return H.section(
         "normal", "3. Normal impacts: e(0) against the impact speed",
-        H.figure("normal_regime.png", "Left: mean e(0) ± se over "
+        H.figure("normal_regime.png", "Top left: mean e(0) ± se over "
                  f"{r['setup']['regime_samples']} lattices against v0/c_wall (circles), and "
                  "against k_wall/k_disk at v0 = 0.1 c (squares); the band marks the "
-                 "calibrated speed and its 95 % interval. Right: e(0) against k_wall/k_disk."),
+                 "calibrated speed and its 95 % interval. Top right: e(0) against "
+                 "k_wall/k_disk. Bottom: the slow end, this section's lattices (blue circles, "
+                 "the table) against §1's normal controls (green squares, each speed its own "
+                 "angle's lattices); open marks: each set of lattices at the other's speed, "
+                 "where they meet. Every bar is ± se of the mean."),
         H.table(nr.points, [
             H.col("v0/c_wall", "v0_over_c_wall", "impact speed over the wall's sound speed"),
             H.col_unc("e(0)", "cor", "cor_se", "mean ± se over the valid lattices"),
@@ -392,12 +396,108 @@ def _normal_section(r):
             H.col("n", "count", "valid lattices"),
             H.col("penetration (R)", "penetration_max", "deepest point of the disk below the "
                   "undeformed wall top, from its centre of mass (negative: never reached)", 3),
-            H.col("contact (R/c)", "contact_duration", "contact duration")]),
-        _slow_end(c))
+            H.col("contact (R/c)", "contact_duration", "contact duration")],
+            caption=_lattices_caption(nr)),
+        _slow_end(c, nr), _meetings(nr, c))
 
 
-def _slow_end(c):
-    """What the normal controls of section 1 say about slow normal impacts."""
+def _lattices_caption(nr):
+    n = max((q["total"] for q in nr.points), default=0)
+    shared = ("" if not nr.shared_with_psi0 else " (§1's lattices at Ψ1 = 0)"
+              if nr.shared_with_psi0 == n else f", {nr.shared_with_psi0} of them §1's "
+              "lattices at Ψ1 = 0")
+    return f"e(0) against the speed: the same {n} lattices at every speed{shared}"
+
+
+def _signed(x, se):
+    return "–" if x is None else f"{'+' if x >= 0 else '−'}{H.unc(abs(x), se)}"
+
+
+MEETING = [
+    H.col("lattices", "what", "which set of lattices"),
+    H.col("n", "n", "valid lattices (at this section's speed / at the controls')"),
+    H.col_unc("e(0) at this section's speed", "at_table", "at_table_se", "mean ± se; for "
+              "the difference, this section's lattices − the controls', ± combined se"),
+    H.col_unc("e(0) at the controls' speed", "at_control", "at_control_se", "likewise"),
+    H.Col("speed's part", "e at this section's speed − e at the controls', paired by "
+          "lattice, mean ± se", lambda q: _signed(q.get("speed"), q.get("speed_se"))
+          if q.get("speed") is not None else "–")]
+
+
+def _meetings(nr, c):
+    """Where the table meets section 1's controls in speed: the cross-runs, a table, and
+    what splits a difference between the two (the speed, or the lattices)."""
+    if not nr.meetings:
+        return ""
+    rows, says = [], []
+    for m in nr.meetings:
+        v, (t, k) = m["v0_over_c_wall"], m["sets"]
+        head = f"v0/c_wall {v['table']:.4f}; the controls' {v['control']:.4f}"
+        for q, what in ((t, "this section's"), (k, f"§1's controls of Ψ1 = {m['psi1']:g}")):
+            rows.append({"what": f"{what} ({head})" if q is t else what,
+                         "n": f"{q['n_at_table']} / {q['n_at_control']}",
+                         "at_table": q["cor_at_table"], "at_table_se": q["se_at_table"],
+                         "at_control": q["cor_at_control"],
+                         "at_control_se": q["se_at_control"],
+                         "speed": q["speed_part"], "speed_se": q["speed_part_se"]})
+        lp = m["lattice_part"]
+        rows.append({"what": "difference: this section's − the controls'", "n": "",
+                     "at_table": lp["table"]["difference"], "at_table_se": lp["table"]["se"],
+                     "at_control": lp["control"]["difference"],
+                     "at_control_se": lp["control"]["se"]})
+        z_lat = [abs(d["difference"] / d["se"]) for d in lp.values()
+                 if d["difference"] is not None and d["se"]]
+        z_speed = [abs(q["speed_part"] / q["speed_part_se"]) for q in (t, k)
+                   if q["speed_part"] is not None and q["speed_part_se"]]
+        lat = max((abs(d["difference"]) for d in lp.values() if d["difference"] is not None),
+                  default=None)
+        spd = max((abs(q["speed_part"]) for q in (t, k) if q["speed_part"] is not None),
+                  default=None)
+        text = (f"At v0/c_wall = {v['table']:.4f} the table gives e(0) = "
+                f"{H.unc(t['cor_at_table'], t['se_at_table'])} (n = {t['n_at_table']}); the "
+                f"controls of Ψ1 = {m['psi1']:g}, at {v['control']:.4f}, give "
+                f"{H.unc(k['cor_at_control'], k['se_at_control'])} (n = {k['n_at_control']}). "
+                "Run at each other's speed, the table's lattices give "
+                f"{H.unc(t['cor_at_control'], t['se_at_control'])} and the controls' "
+                f"{H.unc(k['cor_at_table'], k['se_at_table'])}: the speed moves e(0) by "
+                f"{_signed(t['speed_part'], t['speed_part_se'])} on the table's lattices and "
+                f"{_signed(k['speed_part'], k['speed_part_se'])} on the controls' (paired), "
+                f"while at one speed the two sets differ by "
+                f"{_signed(lp['table']['difference'], lp['table']['se'])} and "
+                f"{_signed(lp['control']['difference'], lp['control']['se'])}.")
+        moves = bool(z_speed) and max(z_speed) >= 2
+        if z_lat and max(z_lat) >= 2 and spd is not None and lat > 2 * spd:
+            text += " <b>They differ by their lattices, not by their speeds.</b>"
+        elif z_lat and max(z_lat) < 2:
+            text += (" The two sets agree within their se" + (
+                f"; the speed's part, at most {H.num(spd, 2)}, is what separates the two "
+                "speeds." if moves else "."))
+        elif z_lat:
+            text += " Both the speed and the lattices move e(0) here."
+        says.append(text)
+    sds = [q[f"sd_at_{at}"] for m in nr.meetings for q in m["sets"] for at in ("table",
+                                                                               "control")
+           if q[f"sd_at_{at}"] is not None]
+    n = c.normal_control
+    spread = (f" At these speeds e(0) varies from lattice to lattice with sd "
+              f"{H.num(min(sds), 2)}–{H.num(max(sds), 2)} ({H.num(n.sd[0], 2)} at the "
+              "calibrated speed): the controls' e(0) against the speed carries that spread "
+              "from one angle's lattices to the next, the table's does not."
+              if sds and n.sd and n.sd[0] else "")
+    return (
+        "<p><b>Where the table meets §1's controls.</b> Both measure e(0) at normal incidence "
+        "on the same preset, but on different lattices: the table runs the same lattices at "
+        "every speed, while each control runs its own angle's lattices at v0 cos γ, so along "
+        "the controls the lattices change with the speed. Where a speed of the table lies "
+        "among the controls', both sets of lattices also ran at the other's speed, which "
+        "splits their difference into the speed's part and the lattices' part. "
+        + " ".join(says) + spread + "</p>"
+        + H.table(rows, MEETING, caption="Each set of lattices at both speeds"))
+
+
+def _slow_end(c, nr=None):
+    """What the normal controls of section 1 say about slow normal impacts (and, with the
+    section's ``nr``, whether its fixed lattices put the controls' peak elsewhere)."""
     n = c.normal_control
     if len(n.psi1) < 2:
         return ""
@@ -420,6 +520,17 @@ def _slow_end(c):
                  f"falls through 0.95 again near v0/c_wall ≈ {cross:.4f} (interpolated), so "
                  "the calibration has a second, slow root; §2 measures the claims there too "
                  "(the paper profile).")
+        later = [m for m in (nr.meetings if nr is not None else [])
+                 if m["v0_over_c_wall"]["table"] < speeds[top]
+                 and (m["sets"][0]["cor_at_table"] or 0) > n.mean[top]]
+        if later:
+            m = min(later, key=lambda m: m["v0_over_c_wall"]["table"])
+            t = m["sets"][0]
+            text += (f" On the table's fixed lattices, though, e(0) is still "
+                     f"{H.unc(t['cor_at_table'], t['se_at_table'])} at v0/c_wall = "
+                     f"{m['v0_over_c_wall']['table']:.4f}, slower than that peak and above it: "
+                     "where the controls' e(0) peaks, and where it crosses 0.95, depend on "
+                     "which lattices sit at which speed (below).")
     rot, wall, span = c.control_rotation, c.control_wall, c.control_contact
     if len(rot.psi1) == len(n.psi1) and len(wall.psi1) == len(n.psi1) == len(span.psi1):
         text += (f" Where the energy goes: the disk leaves spinning with "
@@ -620,13 +731,15 @@ def _tasks(prof):
     hard, contact_scan = hard_cases.scenarios(prof.hard_preset), contact_law.tasks(prof)
     literal = [t for v in prof.speeds for t in angle_tasks(prof, v)]
     paired = rigid.elastic_tasks(prof, oblique, literal)
+    meet = normal_regime.meetings(prof, oblique, control)
     return {"calibrated": oblique + control, "literal": literal,
             "rigid disk": [t for ts in paired.values() for t in ts] + [
                 rigid.rigid_twin(t) for ts in paired.values() for t in ts],
-            "normal_regime": normal_regime.tasks(prof) + normal_regime.stiffness_tasks(prof),
+            "normal_regime": normal_regime.tasks(prof) + normal_regime.stiffness_tasks(prof)
+            + normal_regime.meeting_tasks(meet),
             "work_precision": work_precision.tasks(prof),
             "hard_cases": [t for _, t in hard], "contact_law": [t for _, t in contact_scan]
-            }, (oblique, control, hard, contact_scan, paired)
+            }, (oblique, control, hard, contact_scan, paired, meet)
 
 
 def _announce(name, everything, store):
@@ -657,7 +770,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     out.mkdir(parents=True, exist_ok=True)
     store = Store(out / "store")
     stage = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else log.info
-    sections, (oblique, control, hard, contact_scan, paired) = _tasks(prof)
+    sections, (oblique, control, hard, contact_scan, paired, meet) = _tasks(prof)
     everything = [t for ts in sections.values() for t in ts]
     stage(_announce(prof.name, everything, store))
     by_key = {r["key"]: r for r in run_tasks(everything, store, workers=workers,
@@ -682,7 +795,11 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     literal = seed_fig2.analyse(rows(sections["literal"]), PAPER["speed"], el.nu_disk,
                                 "the lattice's own nu2D")
     regime = normal_regime.analyse(rows(normal_regime.tasks(prof)),
-                                   rows(normal_regime.stiffness_tasks(prof)))
+                                   rows(normal_regime.stiffness_tasks(prof)),
+                                   normal_regime.analyse_meetings(meet, rows),
+                                   shared_with_psi0=len(
+                                       {t.seed for t in normal_regime.tasks(prof)}
+                                       & {t.seed for t in oblique if t.angle_deg == 0.0}))
     wp = work_precision.analyse(prof, rows(sections["work_precision"]))
 
     pairings = rigid.analyse(paired, rows)
@@ -726,9 +843,17 @@ def _figures(out, cal, el, aspects, regime, wp, pairings):
     elastic.figure(el, out / "elastic.png")
     elastic.aspect_figure(aspects, out / "nu_vs_aspect.png")
     normal_regime.figure(regime, out / "normal_regime.png",
-                         calibration=(cal.v0_over_c_wall, cal.ci))
+                         calibration=(cal.v0_over_c_wall, cal.ci), controls=_controls(cal))
     work_precision.figure(wp, out / "work_precision.png")
     rigid.figure(pairings, out / "rigid.png")
+
+
+def _controls(c):
+    """Section 1's normal controls as e(0) against the speed: per Psi1, v0/c_wall (the
+    calibrated one times cos gamma), mean, se and n."""
+    n = c.normal_control
+    return [{"psi1": p, "v0_over_c_wall": c.v0_over_c_wall / math.sqrt(1 + p**2), "cor": m,
+             "cor_se": se, "n": k} for p, m, se, k in zip(n.psi1, n.mean, n.se, n.n)]
 
 
 def _study(prof, store, workers, progress, out):
