@@ -165,6 +165,9 @@ def figure(res: NormalRegime, path, calibration=None, controls=None):
                       label="γ = 0, $v_0$ = 0.1 c, mean ± se")
     ax_k.axhline(PAPER["e_normal"], color="gray", ls=":", label="paper's $e^\\alpha$ = 0.95")
     ax_k.axvline(1e-2, color="gray", lw=0.6, ls="--", label="seed's ratio")
+    ratios = {a["k_wall_over_k_disk"] for a in res.stiffness if a["cor"] is not None} | {1e-2}
+    if len(ratios) == 1:                   # one ratio (the smoke profile): a decade around it
+        ax_k.set_xlim(min(ratios) / 3, min(ratios) * 3)
     ax_k.set_xscale("log")
     ax_k.set_xlabel(r"$k_{wall} / k_{disk}$")
     for a_ in (ax, ax_k):
