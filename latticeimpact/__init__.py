@@ -9,15 +9,18 @@ arXiv:cond-mat/0310094 (Phys. Rev. Lett. 93, 154301 (2004)), under the conventio
 >>> result.cor  # doctest: +SKIP
 """
 
-from .integrators import DEFAULT_INTEGRATOR, SCHEMES, Scheme
-from .scene import Contact, Disk, Impact, Material, Scene, Seeds, Wall, preset, PRESET_SIZES
-from .simulate import (DivergenceError, ImpactResult, Numerics, Trajectory, default_dt, dt_limit,
-                       evaluate, integrate, run_impact)
-from .system import build_system
+from .impl_numba import DEFAULT_INTEGRATOR, SCHEMES, Scheme
+from .model.numerics import Numerics, default_dt, dt_limit, plan
+from .model.scene import (PRESET_SIZES, Contact, Disk, Impact, Material, Scene, Seeds, Wall,
+                          preset, speed_for)
+from .model.system import build_system
+from .runs.simulate import (DivergenceError, ImpactResult, Trajectory, evaluate, integrate,
+                            run_impact)
 
 __all__ = [
     "DEFAULT_INTEGRATOR", "Contact", "Disk", "DivergenceError", "Impact", "ImpactResult",
     "Material", "Numerics",
     "PRESET_SIZES", "SCHEMES", "Scene", "Scheme", "Seeds", "Wall", "build_system", "default_dt",
-    "dt_limit", "evaluate", "integrate", "preset", "run_impact", "Trajectory",
+    "dt_limit", "evaluate", "integrate", "plan", "preset", "run_impact", "speed_for",
+    "Trajectory",
 ]

@@ -1,9 +1,10 @@
 """The physics layer: every interaction formula, the contact law's rule and the units, once.
 
-Kernels, the straightforward reference kernels, the frequency estimate, the presets and the
-validation cases all call these; changing a formula here changes it everywhere.  The pair
-formulas are jit-compiled scalar functions; ``f.py_func`` is the same formula in plain Python
-(it also takes NumPy arrays, for the vectorised reference).
+The bottom layer of the package: plain Python and NumPy, no numba.  The numba layer compiles
+the pair formulas into its kernels (:mod:`latticeimpact.impl_numba.formulae`, as PySDM's
+backend compiles its ``physics`` formulae); the straightforward reference kernels, the
+frequency estimate, the presets and the validation cases call them as they are (they also
+take NumPy arrays).  Changing a formula here changes it everywhere.
 
 Units (docs/conventions.md): lengths in R, masses in m, velocities in c, the one-dimensional
 sound speed of the disk lattice, times in R/c and energies in m c^2.
@@ -17,23 +18,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._jit import kernel
 
-
-@kernel
 def spring_energy(s, ka, kb):
     """Bond energy ``V(s) = ka s^2/2 + kb s^4/4`` at stretch ``s`` (seed, Sec. 2)."""
     s2 = s * s
     return 0.5 * ka * s2 + 0.25 * kb * s2 * s2
 
 
-@kernel
 def spring_tension(s, ka, kb):
     """``dV/ds = (ka + kb s^2) s``: the bond's tension (> 0 pulls its ends together)."""
     return (ka + kb * s * s) * s
 
 
-@kernel
 def bend_angle(ux, uy, vx, vy):
     """The angle from ``u`` to ``v``, counter-clockwise, in (-pi, pi]: the angle at a
     triangle's vertex between its edges ``u`` and ``v`` (positive for a counter-clockwise
@@ -41,7 +37,6 @@ def bend_angle(ux, uy, vx, vy):
     return np.arctan2(ux * vy - uy * vx, ux * vx + uy * vy)
 
 
-@kernel
 def bend_energy(d, kt):
     """Bond-bending energy ``V = kt (theta - theta0)^2 / 2`` at ``d = theta - theta0``; its
     derivative ``dV/dtheta = kt d``.  With ``dtheta/du = (u_y, -u_x)/|u|^2`` and
@@ -61,7 +56,6 @@ def exp_contact(A, lam, rc) -> ExpContact:
     return ExpContact(A, lam, rc, A * math.exp(-rc / lam), A / lam * math.exp(-rc / lam))
 
 
-@kernel
 def contact_pair(r, law):
     """Shifted-force contact at distance ``r < law.rc``: ``(U_s(r), -dU_s/dr)``.
 
@@ -82,7 +76,7 @@ def contact_curvature(r, law):
 def closest_approach(energy, law):
     """The smallest pair distance that ``energy`` can reach: ``U_s(r) = energy`` (0 if
     ``U_s(0) <= energy``), by bisection."""
-    u_s = contact_pair.py_func
+    u_s = contact_pair
     if u_s(0.0, law)[0] <= energy:
         return 0.0
     lo, hi = 0.0, law.rc

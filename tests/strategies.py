@@ -6,7 +6,7 @@ import math
 from hypothesis import strategies as st
 
 from latticeimpact import Numerics, preset
-from latticeimpact.scene import Disk, Material, Wall
+from latticeimpact.model.scene import Disk, Material, Wall
 
 lattice_seeds = st.integers(0, 2**32 - 1)
 small_seeds = st.integers(0, 10_000)

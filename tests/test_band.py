@@ -5,7 +5,7 @@ import pytest
 
 from fem_reference.band import band_fem
 from latticeimpact import preset
-from latticeimpact.statics import band_test, body_band
+from latticeimpact.runs.statics import band_test, body_band
 
 from .tolerances import BAND_BIAS_ATOL
 
@@ -52,8 +52,8 @@ def test_quasi_static_lattice_tilt_agrees_with_the_fem_tilt():
     """The wall lattice pressed by a sliding rigid circle (same active-set solver on the
     lattice's stiffness) tilts like the continuum with the lattice's own nu2D and E2D."""
     from fem_reference.contact import solve_tilt
-    from latticeimpact.statics import lattice_tilt
-    from latticeimpact.lattice import rect_lattice
+    from latticeimpact.runs.statics import lattice_tilt
+    from latticeimpact.model.lattice import rect_lattice
 
     from .tolerances import LATTICE_TILT_SE
 

@@ -1,6 +1,6 @@
 """The bench command runs (its numbers are measurements, not asserted), on the tiny preset."""
 
-from latticeimpact.bench import impact_costs, run_bench, summary
+from latticeimpact.runs.bench import impact_costs, run_bench, summary
 
 
 def test_bench_measures_the_kernels_and_the_steps():

@@ -7,8 +7,8 @@ import sys
 
 import pytest
 
-from latticeimpact.calibrate import calibrate
-from latticeimpact.scene import REGIMES
+from latticeimpact.runs.calibrate import calibrate
+from latticeimpact.model.scene import REGIMES
 
 
 def test_targets_outside_0_1_are_refused_at_once():
@@ -41,14 +41,14 @@ def test_calibration_brackets_the_target_and_reports_every_point(tmp_path):
 
 
 def test_an_unreachable_target_names_the_range_found(tmp_path):
-    from latticeimpact.sweep import Store
+    from latticeimpact.runs.sweep import Store
     with pytest.raises(ValueError, match=r"outside the range found: e\(0\) = .* over v0/c_wall"):
         calibrate("tiny", 0.999, samples=2, store=Store(tmp_path))
 
 
 @pytest.mark.slow
 def test_the_stored_calibrated_regime_lies_inside_a_fresh_small_calibration(tmp_path):
-    from latticeimpact.sweep import Store
+    from latticeimpact.runs.sweep import Store
     stored = REGIMES["kuninaka2004"]["calibrated"]
     fresh = calibrate("kuninaka2004", 0.95, samples=6, seed=7, store=Store(tmp_path))
     assert fresh.ci[0] <= stored.v0_over_c_wall <= fresh.ci[1]
@@ -57,7 +57,7 @@ def test_the_stored_calibrated_regime_lies_inside_a_fresh_small_calibration(tmp_
 
 
 def test_the_rigid_disk_calibrates_on_its_own_impacts(tmp_path):
-    from latticeimpact.sweep import Store
+    from latticeimpact.runs.sweep import Store
     store = Store(tmp_path)
     cal = calibrate("tiny", 0.9, samples=3, store=store, disk="rigid")
     assert cal.disk == "rigid" and cal.ci[0] < cal.v0_over_c_wall < cal.ci[1]

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given
 
 from latticeimpact import build_system, evaluate
-from latticeimpact.bench import pressed_configuration
-from latticeimpact.scene import Material
+from latticeimpact.runs.bench import pressed_configuration
+from latticeimpact.model.scene import Material
 
 from .strategies import jitters, press_depths, small_seeds
 from .tolerances import FD_RTOL, FD_STEP, NEWTON_ATOL

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from latticeimpact import (DivergenceError, Numerics, build_system, preset, run_impact)
-from latticeimpact.scene import Contact, Disk, Impact, Material, Seeds, Wall
-from latticeimpact.system import disk_centre
+from latticeimpact.model.scene import Contact, Disk, Impact, Material, Seeds, Wall
+from latticeimpact.model.system import disk_centre
 
 from .tolerances import TINY_ENERGY_ERROR
 
@@ -174,7 +174,7 @@ def test_wall_ratio_sets_the_stiffness_ratio_and_is_checked():
 
 
 def test_beyond_the_wall_needs_the_whole_disk_past_an_end_by_rc():
-    from latticeimpact.observables import beyond_the_wall
+    from latticeimpact.impl_numba import beyond_the_wall
     pos = np.array([[4.2, 1.0], [5.0, 1.0],             # disk surface
                     [-4.0, 0.0], [0.0, 0.0], [4.0, 0.0]])   # wall contact surface
     disk, wall = np.array([0, 1]), np.array([2, 3, 4])

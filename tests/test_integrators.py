@@ -7,8 +7,8 @@ import pytest
 
 from latticeimpact import (DivergenceError, Numerics, build_system, default_dt, dt_limit,
                            integrate, preset, run_impact)
-from latticeimpact.integrators import SCHEMES, scheme
-from latticeimpact.observables import C
+from latticeimpact.impl_numba import SCHEMES, scheme
+from latticeimpact.impl_numba import C
 
 from .tolerances import (DEFAULT_DT_COR_ATOL, DETERMINISTIC_SPEED, MOMENTUM_ATOL, ORDER_SLOPE_TOL,
                          STABILITY_LIMITS, STABILITY_RTOL)
@@ -123,7 +123,7 @@ def test_default_dt_keeps_the_cor_error_below_the_criterion(deterministic_refere
 
 
 def test_the_default_is_the_cheapest_scheme_per_simulated_time():
-    from latticeimpact.integrators import DEFAULT_INTEGRATOR, cost_per_time
+    from latticeimpact.impl_numba import DEFAULT_INTEGRATOR, cost_per_time
     costs = {name: cost_per_time(s) for name, s in SCHEMES.items()}
     assert DEFAULT_INTEGRATOR == min(costs, key=costs.get) == "verlet"
     assert costs["pefrl"] > 2.5 * costs["verlet"]
@@ -135,7 +135,7 @@ def test_the_refused_dt_is_within_5_percent_of_the_dt_that_diverges(regime):
     """A blow-up scan: Verlet runs the whole impact at the estimated limit and diverges at
     1.05 of it.  (The old estimate, sqrt(omega_springs^2 + 2 k_c / m), refused dt 26 % below
     the divergence on kuninaka2004; the Hessian with the contact pair in it is within 2 %.)"""
-    from latticeimpact.scene import speed_for
+    from latticeimpact.model.scene import speed_for
     speed = regime.get("speed") or speed_for("tiny", regime=regime["regime"])
     scene = preset("tiny", speed=speed, angular_ratio=regime.get("angular_ratio", 0.0))
     limit = dt_limit(build_system(scene), "verlet")
@@ -149,7 +149,7 @@ def test_the_rigid_disks_limit_is_safe():
     """For a rigid disk the contact sets the limit, estimated with one pair holding the whole
     energy: a bound, not a sharp estimate.  The run is stable at it (measured: it diverges at
     1.2x on the tiny preset and 1.5x on kuninaka2004, where the wall's springs take over)."""
-    from latticeimpact.scene import speed_for
+    from latticeimpact.model.scene import speed_for
     scene = preset("tiny", speed=speed_for("tiny", regime="calibrated")).replaced(
         disk_model="rigid")
     limit = dt_limit(build_system(scene), "verlet")

@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given, strategies as st
 
 from latticeimpact import Numerics, build_system, evaluate, preset, run_impact
-from latticeimpact.bench import pressed_configuration
-from latticeimpact.reference import numpy_forces, reference_forces
+from latticeimpact.runs.bench import pressed_configuration
+from latticeimpact.impl_numba import numpy_forces, reference_forces
 
 from .strategies import small_seeds
 from .tolerances import PIN_RTOL
@@ -54,13 +54,13 @@ PINNED = {"cor": 0.3673777150429414, "contact_duration": 183.148, "steps": 45878
 
 def test_numba_cache_is_dropped_when_any_source_changes(tmp_path):
     """numba re-checks only a kernel's own file; the package drops its cache on any change."""
-    from latticeimpact._jit import _drop_stale_cache
+    from latticeimpact.impl_numba import drop_stale_cache
     (tmp_path / "a.py").write_text("x = 1\n")
     cache = tmp_path / "__pycache__"
-    _drop_stale_cache(tmp_path)
+    drop_stale_cache(tmp_path)
     (cache / "a.f-1.py311.nbi").write_text("index")
-    _drop_stale_cache(tmp_path)                       # unchanged sources: the cache stays
+    drop_stale_cache(tmp_path)                       # unchanged sources: the cache stays
     assert (cache / "a.f-1.py311.nbi").exists()
     (tmp_path / "b.py").write_text("y = 2\n")         # another file changed
-    _drop_stale_cache(tmp_path)
+    drop_stale_cache(tmp_path)
     assert not (cache / "a.f-1.py311.nbi").exists()

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from latticeimpact import Numerics, build_system, preset
-from latticeimpact.lammps import TABLE_POINTS, atom_types, export
-from latticeimpact.scene import speed_for
+from latticeimpact.interop.lammps import TABLE_POINTS, atom_types, export
+from latticeimpact.model.scene import speed_for
 
 
 def _cli(*args):
@@ -48,7 +48,7 @@ def test_only_the_elastic_disk_central_springs_and_verlet_are_exported(tmp_path)
 
 
 def _lammps():
-    from validation.lammps import lammps_module
+    from latticeimpact.interop.lammps import lammps_module
     return lammps_module()
 
 

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, strategies as st
 from scipy.spatial import cKDTree
 
-from latticeimpact.lattice import disk_lattice, nominal_spacing, rect_lattice
+from latticeimpact.model.lattice import disk_lattice, nominal_spacing, rect_lattice
 
 build_disk = disk_lattice.__wrapped__      # bypass the cache: every call really builds
 build_rect = rect_lattice.__wrapped__

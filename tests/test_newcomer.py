@@ -12,7 +12,7 @@ import time
 import pytest
 
 from latticeimpact import Numerics, run_impact
-from latticeimpact.scene import speed_for
+from latticeimpact.model.scene import speed_for
 
 
 def _run(*args, timeout=600):
@@ -85,7 +85,8 @@ def test_a_huge_sweep_is_refused_at_once(tmp_path):
 def test_ctrl_c_on_a_sweep_prints_one_line_and_the_sweep_resumes(tmp_path):
     out = tmp_path / "s"
     cmd = [sys.executable, "-m", "latticeimpact", "sweep", "--preset", "tiny", "--angles",
-           "0,25,50", "--samples", "2", "--out", str(out), "--dt", "4e-3", "--workers", "2"]
+           "0,25,50", "--samples", "2", "--out", str(out), "--dt", "4e-3", "--workers", "2",
+           "--speed", "0.1"]      # the paper's literal speed: impacts long enough to interrupt
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     jsonl = out / "results.jsonl"
     deadline = time.time() + 300
@@ -113,7 +114,7 @@ def test_with_no_speed_given_an_impact_runs_at_the_calibrated_regime():
 
 
 def test_every_preset_has_a_calibrated_regime_and_speed_0_1_is_the_literal_reading():
-    from latticeimpact.scene import PRESET_SIZES, REGIMES
+    from latticeimpact.model.scene import PRESET_SIZES, REGIMES
     for name in PRESET_SIZES:
         regime = REGIMES[name]["calibrated"]
         assert regime.ci[0] < regime.v0_over_c_wall < regime.ci[1]

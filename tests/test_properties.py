@@ -8,8 +8,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from latticeimpact import Numerics, build_system, integrate, preset, run_impact
-from latticeimpact.observables import C
-from latticeimpact.simulate import DivergenceError
+from latticeimpact.impl_numba import C
+from latticeimpact.runs.simulate import DivergenceError
 
 from .strategies import BAD_SCENE_CHANGES, numerics, small_scenes
 

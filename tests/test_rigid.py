@@ -8,9 +8,9 @@ import pytest
 from hypothesis import given, strategies as st
 
 from latticeimpact import Numerics, build_system, integrate, preset, run_impact
-from latticeimpact.observables import C
-from latticeimpact.scene import Material, speed_for
-from latticeimpact.simulate import dt_limit
+from latticeimpact.impl_numba import C
+from latticeimpact.model.scene import Material, speed_for
+from latticeimpact.model.numerics import dt_limit
 
 from .tolerances import (MOMENTUM_ATOL, RIGID_APPROACH_FACTOR, RIGID_DISTANCE_ATOL,
                          RIGID_ENERGY_ERROR)

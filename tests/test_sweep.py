@@ -2,7 +2,7 @@
 
 import json
 
-from latticeimpact.sweep import Store, Task, run_tasks, sample_seed
+from latticeimpact.runs.sweep import Store, Task, run_tasks, sample_seed
 
 
 def test_sample_seeds_are_deterministic_and_distinct():
@@ -57,12 +57,13 @@ def test_refused_and_diverged_runs_are_rows_too(tmp_path):
 def _sweep_cmd(out, workers=1):
     import sys
     return [sys.executable, "-m", "latticeimpact", "sweep", "--preset", "tiny", "--angles",
-            "0,25,50", "--samples", "2", "--out", str(out), "--dt", "4e-3", "--workers",
+            "0,25,50", "--samples", "2", "--out", str(out), "--dt", "4e-3", "--speed", "0.1",
+            "--workers",
             str(workers)]
 
 
 def _rows(directory):
-    from latticeimpact.sweep import Store
+    from latticeimpact.runs.sweep import Store
     rows = Store(directory).load()
     return {k: {f: v for f, v in r.items() if f != "wall_time_s"} for k, r in rows.items()}
 
@@ -111,7 +112,7 @@ def test_dask_cluster_gives_the_local_pool_results(tmp_path):
 
 def test_parse_angles_and_bad_sweep_input():
     import pytest
-    from latticeimpact.sweep import parse_angles
+    from latticeimpact.runs.sweep import parse_angles
     assert parse_angles("0:60:4") == [0.0, 20.0, 40.0, 60.0]
     assert parse_angles("0,45.5") == [0.0, 45.5]
     for bad in ("", "a,b", "0:90:3", "0:10:0", "nan"):

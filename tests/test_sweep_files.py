@@ -14,7 +14,7 @@ import time
 import pytest
 
 from latticeimpact.cli import main
-from latticeimpact.sweep import ROW_COLUMNS, Store, Task, run_tasks
+from latticeimpact.runs.sweep import ROW_COLUMNS, Store, Task, run_tasks
 
 pa_csv = pytest.importorskip("pyarrow.csv")
 
@@ -66,7 +66,9 @@ def test_a_partial_results_csv_has_its_header_during_and_after_an_interruption(t
     assert row["status"] == "ok"
 
     cut = tmp_path / "cut"
-    proc = subprocess.Popen([sys.executable, "-m", "latticeimpact", *SWEEP, "--psi1", "0:4:5",
+    slow = [a if a != "--v0-over-c-wall" else "--speed" for a in SWEEP]
+    slow[slow.index("--speed") + 1] = "0.1"      # the literal speed: long enough to interrupt
+    proc = subprocess.Popen([sys.executable, "-m", "latticeimpact", *slow, "--psi1", "0:4:5",
                              "--out", str(cut)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     jsonl = cut / "results.jsonl"

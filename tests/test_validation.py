@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from latticeimpact.sweep import aggregate
+from latticeimpact.runs.sweep import aggregate
 
 
 def _row(angle, cor, mu=0.1, edge=3.0, separated=True, speed=0.1):
@@ -93,12 +93,12 @@ def test_the_oblique_gain_is_paired_by_lattice():
 
 def test_contact_scan_keeps_the_core_force_when_lambda_changes():
     from latticeimpact import preset
-    from validation.cases.contact_law import _variants
+    from validation.cases.contact_law import law_variants
 
     base = preset("tiny")
     ell = base.contact.lam / 0.1
     core = base.disk.material.ka * ell           # the preset's pair force at r = l/2
-    for name, ch in _variants("tiny"):
+    for name, ch in law_variants("tiny"):
         if "lam" in ch:
             force = ch["A"] / ch["lam"] * math.exp(-0.5 * ell / ch["lam"])
             assert math.isclose(force, core, rel_tol=1e-12), name
@@ -110,8 +110,8 @@ def test_work_precision_case_runs_and_checks_the_default_fractions(tmp_path):
     """The report's work-precision case end to end on the tiny preset (seconds)."""
     import dataclasses
 
-    from latticeimpact.integrators import SCHEMES
-    from latticeimpact.sweep import run_tasks
+    from latticeimpact.impl_numba import SCHEMES
+    from latticeimpact.runs.sweep import run_tasks
     from validation.cases import work_precision
     from validation.profiles import profile
 

@@ -5,10 +5,10 @@ import pytest
 from hypothesis import given, strategies as st
 
 from latticeimpact import Numerics, build_system, evaluate, preset, run_impact
-from latticeimpact.bench import pressed_configuration
-from latticeimpact.lattice import SURFACES, disk_lattice, rect_lattice, roughness
-from latticeimpact.reference import reference_bending, reference_forces
-from latticeimpact.statics import angular_ratio_for_nu, body_band
+from latticeimpact.runs.bench import pressed_configuration
+from latticeimpact.model.lattice import SURFACES, disk_lattice, rect_lattice, roughness
+from latticeimpact.impl_numba import reference_bending, reference_forces
+from latticeimpact.runs.statics import angular_ratio_for_nu, body_band
 
 from .strategies import jitters, press_depths, small_seeds
 from .test_forces import finite_difference_forces

@@ -1,7 +1,8 @@
 """``python -m validation.lammps``: one impact here and in LAMMPS, from the same export.
 
-It exports the scene (:mod:`latticeimpact.lammps`), runs the export through LAMMPS's Python
-module (the optional extra: ``pip install -e '.[lammps]'``), runs the same impact here with
+It exports the scene and runs the export through LAMMPS's Python module
+(:mod:`latticeimpact.interop.lammps`; the optional extra: ``pip install -e '.[lammps]'``),
+runs the same impact here with
 velocity Verlet at the same dt, and prints both codes' COR, mu, steps and contact duration
 and their differences.  Below v0/c_wall = 0.3 one impact is a smooth function of its initial
 state, so the two must agree to ``TOLERANCE``; it exits 1 if they do not, 2 on bad input or
@@ -11,15 +12,15 @@ t ~ 40 R/c): there it prints the differences and exits 0.
 
 from __future__ import annotations
 
-import ctypes
 import dataclasses
 import json
-import os
-import re
 import sys
 import tempfile
-import time
-from pathlib import Path
+
+from latticeimpact.cli.options import OneLineParser, add_scene_options, scene_from_args
+from latticeimpact.interop.lammps import export, run_lammps
+from latticeimpact.model.numerics import Numerics
+from latticeimpact.runs.simulate import run_impact
 
 TOLERANCE = 1e-10
 """|e_LAMMPS - e_here| and |mu_LAMMPS - mu_here| in the deterministic regime: the same step
@@ -27,49 +28,8 @@ in another summation order, and the contact from a spline table (measured ~1e-13
 DETERMINISTIC = 0.3     # v0/c_wall below which one impact is not chaotic
 
 
-def lammps_module():
-    """LAMMPS's Python module, or None.  The PyPI wheel links MPICH, which its ``mpi`` extra
-    installs into the environment's ``lib``; it is loaded first so that the module finds it."""
-    lib = Path(sys.prefix) / "lib" / "libmpi.so.12"
-    if lib.exists():
-        ctypes.CDLL(str(lib), mode=ctypes.RTLD_GLOBAL)
-    try:
-        import lammps
-    except (ImportError, OSError):
-        return None
-    return lammps
-
-
-def run_lammps(directory) -> dict:
-    """Run ``in.impact`` in ``directory``; return its result line as a dict, and the time."""
-    lammps = lammps_module()
-    if lammps is None:
-        raise RuntimeError("LAMMPS's Python module is not importable: pip install -e "
-                           "'.[lammps]'")
-    log = Path(directory) / "log.lammps"
-    cwd = os.getcwd()
-    try:
-        os.chdir(directory)
-        lmp = lammps.lammps(cmdargs=["-log", str(log), "-screen", "none", "-nocite"])
-        t = time.perf_counter()
-        lmp.file("in.impact")
-        elapsed = time.perf_counter() - t
-        lmp.close()
-    finally:
-        os.chdir(cwd)
-    line = [x for x in log.read_text().splitlines() if x.startswith("latticeimpact:")][-1]
-    out = dict(re.findall(r"(\w+)=(\S+)", line))
-    status = {0: "capped", 1: "separated", 2: "slid_off", 3: "punched_through", 4: "diverged"}
-    return {"status": status[int(float(out["status"]))], "steps": int(out["steps"]),
-            "cor": float(out["cor"]), "mu": float(out["mu"]),
-            "contact_duration": float(out["contact_duration"]), "time_s": elapsed}
-
-
 def compare(scene, numerics=None, directory=None) -> dict:
     """Both codes on ``scene`` (velocity Verlet at the default or given dt)."""
-    from latticeimpact.lammps import export
-    from latticeimpact.simulate import Numerics, run_impact
-
     numerics = numerics or Numerics(integrator="verlet")
     with tempfile.TemporaryDirectory() as tmp:
         info = export(scene, numerics, directory or tmp)
@@ -91,12 +51,9 @@ def compare(scene, numerics=None, directory=None) -> dict:
 
 
 def main(argv=None) -> int:
-    from latticeimpact.cli import OneLineParser, _scene_options, scene_from_args
-    from latticeimpact.simulate import Numerics
-
     p = OneLineParser(prog="python -m validation.lammps",
                       description="One impact here and in LAMMPS, from the same export.")
-    _scene_options(p)
+    add_scene_options(p)
     p.add_argument("--seed", type=int, default=0, metavar="N", help="lattice seed (default 0)")
     p.add_argument("--dt", type=float, metavar="DT", help="time step (default Verlet's)")
     p.add_argument("--json", action="store_true", help="print exactly one JSON object")

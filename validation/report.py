@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from fem_reference.contact import solve_tilt
-from latticeimpact.scene import EDGE_MARGIN_MIN
-from latticeimpact.sweep import Store, run_tasks
+from latticeimpact.model.scene import EDGE_MARGIN_MIN
+from latticeimpact.runs.sweep import Store, run_tasks
 
 from . import claims as C
 from . import stats

@@ -1,4 +1,5 @@
-"""The one place that holds the numba options of every kernel.
+"""The one place that holds the numba options of every kernel (PySDM's
+``backends/impl_numba/conf.py``).
 
 Kernels are compiled with ``cache=True`` so that a second process (a test worker, a sweep
 worker) loads machine code from ``__pycache__`` instead of compiling again.  ``fastmath`` stays
@@ -6,8 +7,9 @@ off: the kernels must give the same bits as the straightforward reference and ac
 
 numba invalidates a cached kernel only when its own file changes, not when a kernel it calls
 (in another file) does; a stale caller then runs old code on new data layouts.  So on import
-the package's numba cache is dropped whenever any of its source files differs from the ones it
-was compiled from (a hash kept in ``__pycache__/numba-sources``).  This covers the in-tree
+the package's numba cache (every ``__pycache__`` under it) is dropped whenever any of its
+source files differs from the ones it was compiled from (a hash kept in the top
+``__pycache__/numba-sources``).  This covers the in-tree
 cache; a cache under a user's ``NUMBA_CACHE_DIR`` is left alone.
 
 Thread count: this project parallelises across impacts (processes), never inside one, so the
@@ -25,24 +27,31 @@ from numba import njit  # noqa: E402  (the environment must be set first)
 JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True, error_model="numpy")
 
 
-def _drop_stale_cache(package=Path(__file__).parent):
+PACKAGE = Path(__file__).resolve().parent.parent
+"""The ``latticeimpact`` package, whose sources the cache depends on."""
+
+
+def drop_stale_cache(package=PACKAGE):
+    """Drop every numba cache file under ``package`` unless its ``*.py`` files (in every
+    subfolder) are the ones the cache was compiled from."""
     digest = hashlib.sha1()
-    for src in sorted(package.glob("*.py")):
-        digest.update(src.name.encode() + src.read_bytes())
+    for src in sorted(package.rglob("*.py")):
+        digest.update(src.relative_to(package).as_posix().encode() + src.read_bytes())
     cache = package / "__pycache__"
     stamp = cache / "numba-sources"
     try:
         if stamp.exists() and stamp.read_text() == digest.hexdigest():
             return
-        for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
-            f.unlink(missing_ok=True)
+        for pattern in ("*.nbi", "*.nbc"):
+            for f in list(package.rglob(f"__pycache__/{pattern}")):
+                f.unlink(missing_ok=True)
         cache.mkdir(exist_ok=True)
         stamp.write_text(digest.hexdigest())
     except OSError:         # a read-only install: numba then caches elsewhere, per file
         pass
 
 
-_drop_stale_cache()
+drop_stale_cache()
 
 
 def kernel(fn):

@@ -19,7 +19,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._jit import kernel
+from .conf import kernel
 from .kernels import compute_forces
 from .observables import RECORD, beyond_the_wall, measure
 
@@ -30,7 +30,7 @@ offsets ``body`` (nd, 2) from its centre of mass at ``theta = 0``, and ``inertia
 State = namedtuple("State", "pos vel frc rb")
 """Particle positions, velocities and forces (n, 2); ``rb`` = (X, Y, theta, V_x, V_y, omega),
 the rigid disk's coordinates and velocities (unused for an elastic disk)."""
-Scheme = namedtuple("Scheme", "drift kick")
+Coefficients = namedtuple("Coefficients", "drift kick")
 Clock = namedtuple("Clock", "dt step0 nsteps record_every")
 StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation floor")
 """Stop when the energy error passes ``energy_bound * ke0``, when the collision has ended (if

@@ -18,7 +18,7 @@ once:
   rebuilt when a surface particle has moved ``skin / 2`` since;
 - ``tally``: a (1,) array of :data:`TALLY` that :func:`compute_forces` fills.
 
-The pair formulas are :mod:`latticeimpact.physics`'s.
+The pair formulas are :mod:`latticeimpact.physics`'s, compiled (:mod:`.formulae`).
 """
 
 from __future__ import annotations
@@ -27,8 +27,8 @@ from collections import namedtuple
 
 import numpy as np
 
-from ._jit import kernel
-from .physics import bend_angle, bend_energy, contact_pair, spring_energy, spring_tension
+from .conf import kernel
+from .formulae import bend_angle, bend_energy, contact_pair, spring_energy, spring_tension
 
 Bonds = namedtuple("Bonds", "bi bj rest ka_disk kb_disk ka_wall kb_wall quartic n_disk "
                    "ai aj ak theta0 kt_disk kt_wall nt_disk")

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._jit import kernel
+from .conf import kernel
 
 COLUMNS = ("t", "vx", "vy", "omega", "fx", "fy", "pairs", "x_a", "x_c", "slope", "chord",
            "e_trans", "e_rot", "e_disk_internal", "e_wall", "e_contact", "e_total", "cx", "cy")

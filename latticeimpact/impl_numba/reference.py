@@ -3,16 +3,17 @@
 ``reference_forces`` is the plain numba loop: every bond with its own stiffness and energy,
 and the contact by brute force over every (disk surface, wall contact surface) pair, no
 neighbour list.  ``numpy_forces`` is the same physics vectorised with NumPy.  Tests require
-the production kernel (:func:`latticeimpact.kernels.compute_forces`) to give the same forces
-and energies to round-off.
+the production kernel (:func:`.kernels.compute_forces`) to give the same forces and energies
+to round-off.  ``repeat_*`` run either ``n`` times in one kernel, for the benchmark.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._jit import kernel
-from .physics import bend_angle, bend_energy, contact_pair, spring_energy, spring_tension
+from .conf import kernel
+from .formulae import bend_angle, bend_energy, contact_pair, spring_energy, spring_tension
+from .kernels import compute_forces
 
 
 @kernel
@@ -109,3 +110,17 @@ def reference_bending(pos, frc, angles, theta0, kt):
         frc[j] -= kt[a] * d * dv
         frc[k] += kt[a] * d * (du + dv)
     return e
+
+
+@kernel
+def repeat_forces(pos, frc, bonds, contact, nlist, tally, n):
+    """``n`` production force evaluations (:func:`.kernels.compute_forces`), for timing."""
+    for _ in range(n):
+        compute_forces(pos, frc, bonds, contact, nlist, tally, False)
+
+
+@kernel
+def repeat_reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, law, out, n):
+    """``n`` evaluations of :func:`reference_forces`, for timing."""
+    for _ in range(n):
+        reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, law, out)

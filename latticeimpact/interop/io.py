@@ -1,4 +1,6 @@
-"""Writing runs to disk: a ParaView time series through meshio, histories as CSV, the JSON.
+"""Files: a run as a ParaView time series through meshio, histories as CSV and the JSON; and
+the file handling the rest of the package shares (the check that a directory is writable,
+atomic writes, one CSV line of numbers).
 
 ``save_run(result, directory)`` writes
 
@@ -11,27 +13,67 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import os
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-import meshio
 import numpy as np
 
-from .observables import COLUMNS
-from .simulate import ImpactResult
-from .system import build_system
+from latticeimpact.impl_numba import COLUMNS
+from latticeimpact.model.system import build_system
 
 
-def _atomic_write_text(path: Path, text: str):
+def write_atomic(path, text: str):
+    """Write ``text`` to ``path`` through a temporary file and a rename, so that a reader
+    never sees half a file."""
+    path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
+    tmp.write_text(text, encoding="utf-8")
     os.replace(tmp, path)
 
 
-def save_run(result: ImpactResult, scene, directory) -> Path:
-    """Write ``result`` of ``scene`` into ``directory`` (created); return the directory."""
+def check_writable(path, name="path"):
+    """Create directory ``path`` if needed and check that files can be written there;
+    ``ValueError`` naming the path and the reason otherwise (before any work starts)."""
+    directory = Path(path)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        probe = directory / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise ValueError(f"{name} {str(path)!r} is not a writable directory: "
+                         f"{exc.strerror or exc}") from None
+
+
+def csv_line(values) -> str:
+    """One CSV line: None as an empty field, numbers (NumPy's too) as plain decimal numbers,
+    the rest as text, quoted where needed."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow([_cell(v) for v in values])
+    return buf.getvalue()
+
+
+def _cell(v):
+    if v is None:
+        return ""
+    if isinstance(v, (bool, np.bool_)):
+        return str(bool(v))
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    return v
+
+
+def save_run(result, scene, directory) -> Path:
+    """Write ``result`` (an :class:`~latticeimpact.runs.simulate.ImpactResult` with its
+    frames) of ``scene`` into ``directory`` (created); return the directory."""
+    import meshio            # start-up: loaded only when a run is saved (~55 ms)
+
     out = Path(directory)
     (out / "frames").mkdir(parents=True, exist_ok=True)
     system = build_system(scene)
@@ -53,9 +95,9 @@ def save_run(result: ImpactResult, scene, directory) -> Path:
         entries.append(f'    <DataSet timestep="{t:.6g}" part="0" file={quoteattr(name)}/>')
     pvd = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
            + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
-    _atomic_write_text(out / "trajectory.pvd", pvd)
+    write_atomic(out / "trajectory.pvd", pvd)
     hist = np.column_stack([result.history[c] for c in COLUMNS])
     np.savetxt(out / "history.csv", hist, delimiter=",", header=",".join(COLUMNS),
                comments="", fmt="%.10g")
-    _atomic_write_text(out / "result.json", json.dumps(result.to_dict(), indent=2) + "\n")
+    write_atomic(out / "result.json", json.dumps(result.to_dict(), indent=2) + "\n")
     return out

@@ -1,4 +1,5 @@
-"""``python -m latticeimpact export --format lammps``: a scene as a LAMMPS data file and input.
+"""LAMMPS: a scene as a LAMMPS data file and input (``python -m latticeimpact export
+--format lammps``), and running that input through LAMMPS's Python module.
 
 The export runs the impact as this project does, with velocity Verlet (LAMMPS's ``fix nve``
 is the same kick-drift-kick step):
@@ -26,11 +27,17 @@ contact_duration=...``, with this project's definitions.  The rigid disk is not 
 
 from __future__ import annotations
 
+import ctypes
+import os
+import re
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
-from .physics import closest_approach, contact_pair, exp_contact
+from latticeimpact.model.numerics import Numerics, plan
+from latticeimpact.physics import closest_approach, contact_pair, exp_contact
 
 TABLE_POINTS = 20000
 """Points of the contact table (a spline in LAMMPS).  The COR agrees with this project's to
@@ -90,7 +97,7 @@ def write_table(system, path, points=TABLE_POINTS):
     law = exp_contact(c.A, c.lam, c.rc)
     r_lo = 0.5 * closest_approach(system.kinetic_energy0, law) or 0.05 * c.lam
     r = np.linspace(r_lo, c.rc, points)
-    u, f = contact_pair.py_func(r, law)
+    u, f = contact_pair(r, law)
     u[-1] = f[-1] = 0.0                  # exactly 0 at the cutoff
     rows = "\n".join(f"{k + 1} {_g(r[k])} {_g(u[k])} {_g(f[k])}" for k in range(points))
     Path(path).write_text(f"# latticeimpact contact: shifted-force A exp(-r/lam), A = "
@@ -176,7 +183,6 @@ mu=$(v_mu:%.17g) contact_duration=$(v_duration:%.17g)"
 def export(scene, numerics, out, lean=False) -> dict:
     """Write ``data.impact``, ``contact.table`` and ``in.impact`` into ``out``; return what
     was written and the numbers the run uses (``lean``: see :func:`input_script`)."""
-    from .simulate import Numerics, plan
 
     if scene.disk.rigid:
         raise ValueError("the rigid disk cannot be exported to LAMMPS (only the elastic disk "
@@ -202,3 +208,41 @@ def export(scene, numerics, out, lean=False) -> dict:
             "dt": numerics.dt, "check_every": every, "max_steps": max_steps,
             "table_points": TABLE_POINTS, "table_r_min": r_lo, "atoms": system.n,
             "bonds": len(system.bi)}
+
+
+def lammps_module():
+    """LAMMPS's Python module, or None.  The PyPI wheel links MPICH, which its ``mpi`` extra
+    installs into the environment's ``lib``; it is loaded first so that the module finds it."""
+    lib = Path(sys.prefix) / "lib" / "libmpi.so.12"
+    if lib.exists():
+        ctypes.CDLL(str(lib), mode=ctypes.RTLD_GLOBAL)
+    try:
+        import lammps                 # the optional 'lammps' extra
+    except (ImportError, OSError):
+        return None
+    return lammps
+
+
+def run_lammps(directory) -> dict:
+    """Run ``in.impact`` in ``directory``; return its result line as a dict, and the time."""
+    lammps = lammps_module()
+    if lammps is None:
+        raise RuntimeError("LAMMPS's Python module is not importable: pip install -e "
+                           "'.[lammps]'")
+    log = Path(directory) / "log.lammps"
+    cwd = os.getcwd()
+    try:
+        os.chdir(directory)
+        lmp = lammps.lammps(cmdargs=["-log", str(log), "-screen", "none", "-nocite"])
+        t = time.perf_counter()
+        lmp.file("in.impact")
+        elapsed = time.perf_counter() - t
+        lmp.close()
+    finally:
+        os.chdir(cwd)
+    line = [x for x in log.read_text().splitlines() if x.startswith("latticeimpact:")][-1]
+    out = dict(re.findall(r"(\w+)=(\S+)", line))
+    status = {0: "capped", 1: "separated", 2: "slid_off", 3: "punched_through", 4: "diverged"}
+    return {"status": status[int(float(out["status"]))], "steps": int(out["steps"]),
+            "cor": float(out["cor"]), "mu": float(out["mu"]),
+            "contact_duration": float(out["contact_duration"]), "time_s": elapsed}

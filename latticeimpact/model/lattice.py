@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import Delaunay
 
-from ._jit import kernel
+from latticeimpact.impl_numba import rsa_accept
 
 TAG_TOP, TAG_BOTTOM, TAG_LEFT, TAG_RIGHT, TAG_CIRCLE = 1, 2, 4, 8, 16
 TAG_NAMES = {"top": TAG_TOP, "bottom": TAG_BOTTOM, "left": TAG_LEFT, "right": TAG_RIGHT,
@@ -94,43 +94,6 @@ def nominal_spacing(area: float, n: int) -> float:
     return float(np.sqrt(2.0 * area / (np.sqrt(3.0) * n)))
 
 
-@kernel
-def _rsa_accept(points, count, target, candidates, d_min, grid, cell, x0, y0):
-    """Accept candidates in order while they keep ``d_min`` from every particle.
-
-    ``grid`` is a (gx, gy) int64 array of particle indices (-1 = empty) with cells of size
-    ``cell <= d_min / sqrt(2)``, so each cell holds at most one particle.  Returns the new count.
-    """
-    gx, gy = grid.shape
-    reach = int(np.ceil(d_min / cell))
-    d2 = d_min * d_min
-    for k in range(candidates.shape[0]):
-        if count >= target:
-            break
-        x = candidates[k, 0]
-        y = candidates[k, 1]
-        ci = int((x - x0) / cell)
-        cj = int((y - y0) / cell)
-        ok = True
-        for i in range(max(ci - reach, 0), min(ci + reach + 1, gx)):
-            for j in range(max(cj - reach, 0), min(cj + reach + 1, gy)):
-                p = grid[i, j]
-                if p >= 0:
-                    dx = points[p, 0] - x
-                    dy = points[p, 1] - y
-                    if dx * dx + dy * dy < d2:
-                        ok = False
-                        break
-            if not ok:
-                break
-        if ok:
-            points[count, 0] = x
-            points[count, 1] = y
-            grid[ci, cj] = count
-            count += 1
-    return count
-
-
 def _fill(boundary, n, d_min, bbox, sample, rng):
     """RSA-fill up to ``n`` particles around the fixed ``boundary`` points."""
     x0, y0, x1, y1 = bbox
@@ -145,7 +108,7 @@ def _fill(boundary, n, d_min, bbox, sample, rng):
     for _ in range(_MAX_BATCHES):
         if count >= n:
             return points
-        count = _rsa_accept(points, count, n, sample(rng, _BATCH), d_min, grid, cell, x0, y0)
+        count = rsa_accept(points, count, n, sample(rng, _BATCH), d_min, grid, cell, x0, y0)
     raise ValueError(
         f"min_distance too large: random sequential addition placed {count} of {n} particles; "
         "use a smaller min_distance (RSA jams near 0.77)")

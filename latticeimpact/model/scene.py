@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .lattice import SURFACES, disk_lattice, rect_lattice
-from .physics import ContactRule, Units
+from latticeimpact.physics import ContactRule, Units
 
 # ---------------------------------------------------------------------------------------------
 # checks

@@ -16,12 +16,13 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import eigsh
 
-from .driver import Bodies
-from .kernels import Bonds, ContactSet, NeighbourList
+from latticeimpact.impl_numba import Bodies, Bonds, ContactSet, NeighbourList
+from latticeimpact.physics import (bend_angle, closest_approach, contact_curvature, exp_contact,
+                                   kinetic_energy)
+
 from .lattice import Lattice, disk_lattice, rect_lattice, triangle_angles
-from .physics import (bend_angle, closest_approach, contact_curvature, exp_contact,
-                      kinetic_energy)
 from .scene import Scene
+from .stiffness import stiffness_matrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -179,8 +180,6 @@ def hessian_omega(system: System, contact_stiffness: float) -> float:
     are the mobile degrees of freedom, with a rigid disk's particles replaced by its
     ``(X, Y, theta)`` (masses M, M, I).  Largest eigenvalue by Lanczos (``eigsh``).
     """
-    from .statics import stiffness_matrix
-
     n, nd = system.n, system.nd
     bonds = np.column_stack([system.bi, system.bj])
     k = stiffness_matrix(system.pos0, bonds, system.ka, system.angles, system.kt)
@@ -282,7 +281,7 @@ def build_system(scene: Scene, with_wall: bool = True) -> System:
             vel[:nd] = scene.impact.velocity      # a rigid disk has no internal motion
     angles = np.ascontiguousarray(np.concatenate(angles))
     u, v = pos[angles[:, 0]] - pos[angles[:, 2]], pos[angles[:, 1]] - pos[angles[:, 2]]
-    theta0 = bend_angle.py_func(u[:, 0], u[:, 1], v[:, 0], v[:, 1])
+    theta0 = bend_angle(u[:, 0], u[:, 1], v[:, 0], v[:, 1])
     surf_d = dl.surface.astype(np.int64)
     surf_w = wall_index[wl.on("top")] if wl is not None else np.zeros(0, np.int64)
     system = System(

@@ -15,37 +15,28 @@ with its COR error against a fine reference of the same model.
 
 from __future__ import annotations
 
-import json
 import math
 import os
+import re
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
-from . import driver as D
-from ._jit import kernel
-from .integrators import SCHEMES
-from .kernels import compute_forces, new_tally
-from .reference import numpy_forces, reference_forces
-from .scene import REGIMES, preset, speed_for
-from .simulate import Numerics, dt_limit, integrate, run_impact
-from .system import build_system
+from latticeimpact import impl_numba as D
+from latticeimpact.impl_numba import (SCHEMES, compute_forces, new_tally, numpy_forces,
+                                      repeat_forces, repeat_reference_forces)
+from latticeimpact.interop.lammps import export, lammps_module, run_lammps
+from latticeimpact.model.lattice import disk_lattice, rect_lattice
+from latticeimpact.model.numerics import Numerics, dt_limit
+from latticeimpact.model.scene import REGIMES, preset, speed_for
+from latticeimpact.model.system import build_system
 
-
-@kernel
-def _loop_production(pos, frc, bonds, contact, nlist, tally, n):
-    for _ in range(n):
-        compute_forces(pos, frc, bonds, contact, nlist, tally, False)
-
-
-@kernel
-def _loop_reference(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, law, out, n):
-    for _ in range(n):
-        reference_forces(pos, frc, bi, bj, rest, ka, kb, surf_d, surf_w, law, out)
+from .simulate import integrate, run_impact
 
 
 def pressed_configuration(system, depth=0.3, jitter=1e-3, seed=0):
@@ -89,7 +80,6 @@ def _old_default_dt(system) -> float:
 
 def _fresh_impact(scene, numerics):
     """One impact with nothing cached: lattices, assembly and frequency estimate included."""
-    from .lattice import disk_lattice, rect_lattice
     for f in (build_system, disk_lattice, rect_lattice):
         f.cache_clear()
     t = time.perf_counter()
@@ -150,14 +140,6 @@ def against_lammps(preset_name="kuninaka2004", v0_over_c_wall=0.1, seed=0, repea
     reading the export, set-up and run; here: lattices, assembly, frequency estimate and
     loop), fastest of ``repeats``, and each code's
     COR error against this project's PEFRL at ``reference_fraction`` of its limit."""
-    import re
-    import tempfile
-    from pathlib import Path
-
-    from validation.lammps import lammps_module, run_lammps
-
-    from .lammps import export
-
     if lammps_module() is None:
         raise ValueError("LAMMPS's Python module is not importable: pip install -e '.[lammps]'")
     scene = preset(preset_name, seed=seed, speed=speed_for(preset_name, v0_over_c_wall))
@@ -207,8 +189,8 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
     out = np.zeros(5)
     args_ref = (system.bi, system.bj, system.rest, system.ka, system.kb, system.surf_d,
                 system.surf_w, contact.law, out)
-    _loop_production(pos, frc, system.bonds, contact, nlist, tally, 2)
-    _loop_reference(pos, frc, *args_ref, 2)
+    repeat_forces(pos, frc, system.bonds, contact, nlist, tally, 2)
+    repeat_reference_forces(pos, frc, *args_ref, 2)
     n_prod, n_ref, n_np = 4000, 2000, 50
     prod, ref, npy = [], [], []
     steps = {name: [] for name in SCHEMES}
@@ -217,9 +199,9 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
     log = D.new_log(n_steps + 2, system.n)
     free_run = D.StopRule(0.0, 1.0, 1e300, False, -np.inf)
     for _ in range(repeats):
-        prod.append(_time(lambda n: _loop_production(pos, frc, system.bonds, contact, nlist,
+        prod.append(_time(lambda n: repeat_forces(pos, frc, system.bonds, contact, nlist,
                                                      tally, n), n_prod))
-        ref.append(_time(lambda n: _loop_reference(pos, frc, *args_ref, n), n_ref))
+        ref.append(_time(lambda n: repeat_reference_forces(pos, frc, *args_ref, n), n_ref))
         npy.append(_time(lambda n: [numpy_forces(pos, *args_ref[:-1]) for _ in range(n)], n_np))
         for name, (drift, kick) in drift_kick.items():
             state = D.State(pos.copy(), system.vel0.copy(), np.zeros_like(pos),
@@ -228,7 +210,7 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
             log.count[0] = 0
             t = time.perf_counter()
             D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
-                      D.Scheme(drift, kick), D.Clock(num.dt, 0, n_steps, 10), log, free_run)
+                      D.Coefficients(drift, kick), D.Clock(num.dt, 0, n_steps, 10), log, free_run)
             steps[name].append((time.perf_counter() - t) / n_steps * 1e6)
     med = statistics.median
     result = {
@@ -296,19 +278,3 @@ def against_summary(r) -> str:
                  f"{r['total_ratio']:.2f}; LAMMPS's largest stable dt from a scan of "
                  f"{len(a['scan'])} runs")
     return "\n".join(lines)
-
-
-def main(args) -> int:
-    if getattr(args, "against", None):
-        if args.against != "lammps":
-            raise ValueError(f"--against must be lammps, got {args.against!r}")
-        r = against_lammps(args.preset, repeats=args.repeats)
-        print(json.dumps(r) if args.json else against_summary(r))
-        return 0
-    r = run_bench(args.preset, args.repeats, impact=not args.no_impact,
-                  compile_times=not args.no_compile)
-    if args.json:
-        sys.stdout.write(json.dumps(r) + "\n")
-    else:
-        print(summary(r))
-    return 0

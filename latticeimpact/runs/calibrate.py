@@ -25,8 +25,9 @@ import logging
 import math
 from dataclasses import asdict, dataclass
 
-from .scene import preset
-from .sweep import MAX_SWEEP, Store, Task, aggregate, check_writable, run_tasks, sample_seed
+from latticeimpact.model.scene import preset
+
+from .sweep import MAX_SWEEP, Store, Task, aggregate, run_tasks, sample_seed
 
 log = logging.getLogger(__name__)
 
@@ -191,32 +192,3 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
         v0_over_c_wall=x_star, v0_over_c_disk=x_star * c_wall,
         ci=(math.exp(u_star - half), math.exp(u_star + half)), slope_per_log_speed=slope,
         points=tuple(points), disk=disk, options=options)
-
-
-def main(args) -> int:
-    """``python -m latticeimpact calibrate``: see :func:`calibrate`."""
-    import json
-    import sys
-
-    from .cli import lattice_options
-
-    check_writable(args.out, "out")
-    store = Store(args.out)
-    cal = calibrate(args.preset, args.target_cor, samples=args.samples, seed=args.seed,
-                    store=store, workers=args.workers, progress=sys.stderr.isatty(),
-                    start=args.start, disk=args.disk, options=lattice_options(args))
-    out = cal.to_dict()
-    (store.directory / "calibration.json").write_text(json.dumps(out, indent=1) + "\n")
-    if args.json:
-        sys.stdout.write(json.dumps(out) + "\n")
-        return 0
-    print(f"calibrate  {cal.preset} ({cal.disk} disk): mean e(0) over {cal.samples} lattices = "
-          f"{cal.target_cor} (a calibration of the impact speed, nothing else)")
-    print(f"  v0/c_wall = {cal.v0_over_c_wall:.4g}  (95 % interval {cal.ci[0]:.4g} to "
-          f"{cal.ci[1]:.4g}),  v0/c_disk = {cal.v0_over_c_disk:.4g}")
-    print(f"  slope de(0)/dln(v0) = {cal.slope_per_log_speed:.4g}")
-    for p in cal.points:
-        print(f"  v0/c_wall = {p.v0_over_c_wall:8.4g}  e(0) = {p.cor:.4f} +- {p.se:.4f} (se, "
-              f"n = {p.n} of {p.total})")
-    print(f"  stored in {store.directory}/ (rerun the same command to resume)")
-    return 0

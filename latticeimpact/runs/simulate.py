@@ -35,19 +35,19 @@ with ``punched_through: true``.  None of these, nor a run that reaches ``t_max``
 from __future__ import annotations
 
 import logging
-import math
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
+from tqdm import tqdm
 
-from . import driver as D
-from .kernels import build_pairs, compute_forces, new_tally
-from .observables import COLUMNS, RECORD, C, as_table, measure
-from .integrators import DEFAULT_INTEGRATOR, scheme as get_scheme
-from .physics import kinetic_energy, sound_speed
-from .scene import EDGE_MARGIN_MIN, Scene, check_positive
-from .system import System, build_system
+from latticeimpact import impl_numba as D
+from latticeimpact.impl_numba import COLUMNS, RECORD, C, as_table, build_pairs, compute_forces, \
+    measure, new_tally, scheme as get_scheme
+from latticeimpact.model.numerics import Numerics, dt_limit, plan
+from latticeimpact.model.scene import EDGE_MARGIN_MIN, Scene
+from latticeimpact.model.system import System
+from latticeimpact.physics import kinetic_energy, sound_speed
 
 log = logging.getLogger(__name__)
 
@@ -59,164 +59,6 @@ class DivergenceError(RuntimeError):
         super().__init__(message)
         self.step = step
         self.time = time_
-
-
-@dataclass(frozen=True)
-class Numerics:
-    """How to integrate.
-
-    Parameters
-    ----------
-    integrator : ``verlet`` (the default, :data:`~latticeimpact.integrators.DEFAULT_INTEGRATOR`),
-        ``forest-ruth``, ``pefrl`` or ``yoshida6``
-    dt : time step, R/c; ``None`` (default) = the scheme's ``dt_fraction`` of its stability
-        limit at the scene's estimated ``omega_max`` (see :mod:`latticeimpact.integrators`).
-        A given dt is refused beyond that limit unless ``allow_unstable``
-    t_max : time cap, R/c; ``None`` = free flight to the wall + ``contact_time_cap``
-    contact_time_cap : R/c allowed after the free flight (default 400)
-    record_dt : interval of the recorded histories, R/c (rounded to whole steps, at least one):
-        the energies, the stop tests and the contact range are taken on this clock.  ``None``
-        (default): 0.5 for a scheme that ends in a kick, whose state of maximum normal force
-        (x_a, x_c, the tilts) is found at every step regardless; 0.05 for one that does not
-        (PEFRL), where that state is found on the record clock only
-    energy_bound : a relative energy error |E - E0| / KE0 above this stops the run as diverged
-    skin : neighbour-list skin, R; ``None`` = 0.3 rc
-    step_budget : the most steps a run may be planned for (its step cap, from ``t_max`` or
-        the free flight); a run planned past it is refused before it starts (default
-        :data:`STEP_BUDGET`).  It bounds the run's time and memory; it changes no result
-    """
-
-    integrator: str = DEFAULT_INTEGRATOR
-    dt: float | None = None
-    t_max: float | None = None
-    contact_time_cap: float = 400.0
-    record_dt: float | None = None
-    energy_bound: float = 0.05
-    skin: float | None = None
-    allow_unstable: bool = False
-    step_budget: int = 10_000_000
-
-    def __post_init__(self):
-        get_scheme(self.integrator)
-        if isinstance(self.step_budget, bool) or not isinstance(self.step_budget, int) \
-                or self.step_budget < 1:
-            raise ValueError(f"max_steps (the step budget) must be an integer >= 1, "
-                             f"got {self.step_budget!r}")
-        if self.dt is not None:
-            check_positive("dt", self.dt)
-        if self.t_max is not None:
-            check_positive("t_max", self.t_max)
-        check_positive("contact_time_cap", self.contact_time_cap)
-        if self.record_dt is not None:
-            check_positive("record_dt", self.record_dt)
-        check_positive("energy_bound", self.energy_bound)
-        if self.skin is not None:
-            check_positive("skin", self.skin)
-
-    @property
-    def record_every(self) -> int:
-        """Steps between records: ``record_dt`` rounded to whole steps, at least one (needs a
-        resolved ``dt``)."""
-        record_dt = self.record_dt
-        if record_dt is None:
-            record_dt = 0.5 if get_scheme(self.integrator).ends_in_kick else 0.05
-        return max(1, int(round(record_dt / self.dt)))
-
-    def time_cap(self, scene: Scene) -> float:
-        """The simulated time cap, R/c: ``t_max``, or the free flight to the wall +
-        ``contact_time_cap``."""
-        return self.t_max or scene.impact.gap / -scene.impact.velocity[1] + \
-            self.contact_time_cap
-
-    def max_steps(self, scene: Scene) -> int:
-        """The step cap: :meth:`time_cap` over ``dt`` (needs a resolved ``dt``)."""
-        return math.ceil(self.time_cap(scene) / self.dt)
-
-    def resolved(self, system: System) -> "Numerics":
-        """These numerics with ``dt`` fixed: the default one for ``system`` if ``dt`` is None."""
-        if self.dt is not None:
-            return self
-        return replace(self, dt=default_dt(system, self.integrator))
-
-
-STEP_BUDGET = Numerics.step_budget
-"""The default step budget: 10^7 steps, about 10 min of a kuninaka2004 impact here."""
-MEMORY_BUDGET = 4 << 30
-"""The most memory (bytes) a run's records and frames may be planned to take."""
-
-
-@dataclass(frozen=True, eq=False)
-class Plan:
-    """A run checked before it starts: the ``system``, the resolved ``numerics``, the
-    stability ``limit`` of its ``dt``, the step cap ``max_steps``, and the memory its records
-    and frames would take at that cap (``memory``, bytes)."""
-
-    system: System
-    numerics: Numerics
-    limit: float
-    max_steps: int
-    memory: int
-
-
-def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None = None,
-         system: System | None = None) -> Plan:
-    """Check a run of ``scene`` before it starts, and size it.
-
-    Raises ``ValueError`` (one line, naming what to change) if ``dt`` exceeds the stability
-    limit (unless ``numerics.allow_unstable``), if the step cap (the time to contact plus the
-    contact time, or ``t_max``, over ``dt``) exceeds ``numerics.step_budget``, or if its
-    records and frames would take more than :data:`MEMORY_BUDGET`.
-    """
-    numerics = numerics or Numerics()
-    if frame_dt is not None:
-        check_positive("frame_dt", frame_dt)
-    system = system or build_system(scene)
-    numerics = numerics.resolved(system)
-    sch = get_scheme(numerics.integrator)
-    limit = dt_limit(system, numerics.integrator)
-    if numerics.dt > limit and not numerics.allow_unstable:
-        raise ValueError(
-            f"dt = {numerics.dt:g} R/c exceeds the stability limit {limit:.4g} R/c of "
-            f"{sch.name} (omega_max dt <= {sch.stability_limit:.3f}, omega_max = "
-            f"{system.omega_max:.4g} c/R); lower dt, or override the check explicitly "
-            "(Numerics(allow_unstable=True); --force-dt on the command line)")
-    if not math.isfinite(system.kinetic_energy0):
-        raise ValueError(f"speed = {scene.impact.speed:g} c is too large: the initial kinetic "
-                         "energy overflows")
-    with np.errstate(over="ignore", divide="ignore"):
-        t_cap = numerics.time_cap(scene)
-    steps = t_cap / numerics.dt                  # inf for a speed that overflows the flight
-    if steps > numerics.step_budget:
-        why = ("t_max" if numerics.t_max else
-               f"the free flight to the wall at v_n = {-scene.impact.velocity[1]:.3g} c "
-               f"+ {numerics.contact_time_cap:g} R/c of contact")
-        raise ValueError(
-            f"the run would take up to {steps:.3g} steps of dt = {numerics.dt:.3g} R/c "
-            f"({t_cap:.3g} R/c: {why}), more than the step budget {numerics.step_budget:.3g}; "
-            "raise the speed or lower the angle or t_max, or raise the budget "
-            "(--max-steps on the command line)")
-    steps = math.ceil(steps)
-    records = steps // numerics.record_every + 2
-    memory = records * RECORD.itemsize
-    if frame_dt is not None:
-        chunk = max(numerics.record_every, round(frame_dt / numerics.dt))
-        memory += (steps // chunk + 2) * system.pos0.nbytes * 2
-    if memory > MEMORY_BUDGET:
-        raise ValueError(
-            f"the run's records and frames would take up to {memory / 2**30:.3g} GiB "
-            f"({steps:.3g} steps), more than {MEMORY_BUDGET / 2**30:g} GiB; "
-            "raise frame_dt, or lower t_max")
-    return Plan(system, numerics, limit, steps, memory)
-
-
-def dt_limit(system: System, integrator: str) -> float:
-    """Largest stable time step of ``integrator`` at the system's ``omega_max``."""
-    return get_scheme(integrator).stability_limit / system.omega_max
-
-
-def default_dt(system: System, integrator: str) -> float:
-    """The time step used when none is given: the scheme's ``dt_fraction`` of its limit."""
-    return get_scheme(integrator).dt_fraction * dt_limit(system, integrator)
 
 
 @dataclass(frozen=True)
@@ -357,7 +199,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     nlist = system.neighbour_list()
     contact = system.contact_set(numerics.skin)
     log = D.new_log(min(max_steps // every + 2, LOG_CHUNK), system.n)
-    scheme = D.Scheme(*sch.arrays)
+    scheme = D.Coefficients(*sch.arrays)
 
     compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally)
     measure(0.0, state.pos, state.vel, system.mass, system.nd, system.surf_w, nlist.pairs,
@@ -368,11 +210,10 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     floor = -scene.disk.radius if system.wall is not None else -np.inf   # wall bottom: y = 0
     rule = D.StopRule(e0, ke0, numerics.energy_bound, stop_on_separation, float(floor))
     frames = [(0.0, state.pos.copy(), state.vel.copy())] if frame_dt is not None else []
-    chunk = max(every, int(round((frame_dt or 1.0) / numerics.dt)))
+    chunk = numerics.steps_per_chunk(frame_dt, max_steps)
 
     bar = None
     if progress:
-        from tqdm import tqdm
         bar = tqdm(total=round(max_steps * numerics.dt, 3), unit="R/c", leave=False,
                    desc=f"{scene.name} {scene.impact.angle_deg:g} deg")
     step, status = 0, D.RUNNING

@@ -1,4 +1,5 @@
-"""Statics of a lattice: its harmonic stiffness, the band test and a quasi-static contact.
+"""Statics of a lattice: the band test and a quasi-static contact, on its harmonic stiffness
+(:func:`latticeimpact.model.stiffness.stiffness_matrix`).
 
 Band test (docs/conventions.md): a strip ``[0, L] x [-w/2, w/2]`` of the random lattice, built by
 this package's own generator with a body's density, spring constant and minimum distance, is
@@ -16,54 +17,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
+from scipy.optimize import brentq
 from scipy.sparse.linalg import spsolve
 
 from fem_reference.active_set import influence, solve_active_set
 from fem_reference.protocol import GRIPS, STRAIN, gauge_mask, strain_fit
 
-from .lattice import rect_lattice, triangle_angles
-
-def stiffness_matrix(points, bonds, ka, angles=None, kt=None) -> sp.csr_matrix:
-    """Harmonic stiffness ``K = sum_bonds ka e e^T`` (2n x 2n, DOF ``2i + axis``) at rest,
-    plus ``sum_angles kt g g^T`` (``g = grad theta``) for bond-bending springs ``angles``
-    ((na, 3) rows (i, j, vertex), :func:`latticeimpact.lattice.triangle_angles`)."""
-    k = _central(points, bonds, ka)
-    if angles is not None and len(angles):
-        k = k + _bending(points, np.asarray(angles), np.broadcast_to(kt, (len(angles),)))
-    return k
-
-
-def _bending(points, angles, kt):
-    i, j, v = angles.T
-    u, w = points[i] - points[v], points[j] - points[v]
-    gu = np.column_stack([u[:, 1], -u[:, 0]]) / (u**2).sum(axis=1)[:, None]
-    gw = np.column_stack([-w[:, 1], w[:, 0]]) / (w**2).sum(axis=1)[:, None]
-    grad = np.concatenate([gu, gw, -gu - gw], axis=1)                   # (na, 6)
-    dof = np.column_stack([2 * i, 2 * i + 1, 2 * j, 2 * j + 1, 2 * v, 2 * v + 1])
-    vals = kt[:, None, None] * grad[:, :, None] * grad[:, None, :]
-    rows = np.broadcast_to(dof[:, :, None], vals.shape)
-    cols = np.broadcast_to(dof[:, None, :], vals.shape)
-    return sp.csr_matrix((vals.ravel(), (rows.ravel(), cols.ravel())),
-                         shape=(2 * len(points), 2 * len(points)))
-
-
-def _central(points, bonds, ka):
-    n = len(points)
-    bi, bj = bonds[:, 0], bonds[:, 1]
-    d = points[bj] - points[bi]
-    e = d / np.hypot(d[:, 0], d[:, 1])[:, None]
-    ka = np.broadcast_to(ka, (len(bonds),))
-    rows, cols, vals = [], [], []
-    for a in range(2):
-        for b in range(2):
-            kab = ka * e[:, a] * e[:, b]
-            for p, q, sign in ((bi, bi, 1), (bj, bj, 1), (bi, bj, -1), (bj, bi, -1)):
-                rows.append(2 * p + a)
-                cols.append(2 * q + b)
-                vals.append(sign * kab)
-    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(2 * n, 2 * n))
+from latticeimpact.model.lattice import rect_lattice, triangle_angles
+from latticeimpact.model.scene import preset
+from latticeimpact.model.stiffness import stiffness_matrix
 
 
 @dataclass(frozen=True)
@@ -170,9 +132,6 @@ def angular_ratio_for_nu(preset_name, body, target, seeds=10, xtol=1e-3) -> Angu
     """Solve ``nu2D(ratio) = target`` for a preset's ``disk`` or ``wall`` by Brent's method
     on :data:`ANGULAR_RATIO_RANGE`, with the same ``seeds`` lattices at every ratio (so the
     mean is a smooth, decreasing function of the ratio: bending stiffens only shear)."""
-    from scipy.optimize import brentq
-
-    from .scene import preset
 
     def nu(ratio):
         return body_band(preset(preset_name, angular_ratio=ratio), body, seeds=seeds)

@@ -17,15 +17,21 @@ import json
 import logging
 import math
 import os
-import sys
+import signal
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields as dc_fields
 from pathlib import Path
 
 import numpy as np
 
-from .integrators import DEFAULT_INTEGRATOR
-from .scene import EDGE_MARGIN_MIN
+from tqdm import tqdm
+
+from latticeimpact.impl_numba import DEFAULT_INTEGRATOR
+from latticeimpact.interop.io import csv_line, write_atomic
+from latticeimpact.model.numerics import Numerics, plan
+from latticeimpact.model.scene import EDGE_MARGIN_MIN, preset
+
+from .simulate import DivergenceError, ImpactResult, run_impact
 
 log = logging.getLogger(__name__)
 
@@ -60,14 +66,12 @@ class Task:
         return hashlib.sha1(text.encode()).hexdigest()[:16]
 
     def scene(self):
-        from .scene import preset
         changes = dict(self.changes, angle_deg=self.angle_deg)
         if self.speed is not None:
             changes["speed"] = self.speed
         return preset(self.preset, seed=self.seed, **changes)
 
     def numerics(self):
-        from .simulate import Numerics
         return Numerics(integrator=self.integrator, dt=self.dt,
                         allow_unstable=self.allow_unstable, step_budget=self.step_budget)
 
@@ -78,8 +82,6 @@ def run_task(task: Task) -> dict:
     A refused or diverged run is a result too: its row has ``status`` ``refused`` or
     ``diverged`` and the message, and no observables.
     """
-    from .simulate import DivergenceError, run_impact
-
     row = {"key": task.key, **{f"task_{k}": v for k, v in asdict(task).items()
                                if k != "step_budget"}}
     row["task_changes"] = json.dumps(list(task.changes))
@@ -93,28 +95,6 @@ def run_task(task: Task) -> dict:
     budget = d.pop("energy_budget")
     d.update({f"budget_{k}": v for k, v in budget.items()})
     return {**row, "status": "ok", **d}
-
-
-def csv_line(values) -> str:
-    """One CSV line: None as an empty field, numbers (NumPy's too) as plain decimal numbers,
-    the rest as text, quoted where needed."""
-    import csv
-    import io
-
-    def cell(v):
-        if v is None:
-            return ""
-        if isinstance(v, (bool, np.bool_)):
-            return str(bool(v))
-        if isinstance(v, (int, np.integer)):
-            return int(v)
-        if isinstance(v, (float, np.floating)):
-            return repr(float(v))
-        return v
-
-    buf = io.StringIO()
-    csv.writer(buf, lineterminator="\n").writerow([cell(v) for v in values])
-    return buf.getvalue()
 
 
 class Store:
@@ -191,8 +171,6 @@ class Store:
 
 def _initialise_worker():
     """Workers run serial kernels and leave Ctrl-C to the parent, which stops the sweep."""
-    import signal
-
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
@@ -207,7 +185,7 @@ CONNECT_TIMEOUT_S = 10
 def require_distributed():
     """``ClusterError`` unless dask.distributed can be imported (the 'dist' extra)."""
     try:
-        import distributed  # noqa: F401
+        import distributed  # noqa: F401  (an optional extra: imported only when asked for)
     except ImportError as exc:
         raise ClusterError("--scheduler needs dask.distributed: install the 'dist' extra "
                            "(pip install 'latticeimpact[dist]')") from exc
@@ -218,7 +196,7 @@ def connect(address):
     if the extra is missing or the scheduler cannot be reached within
     :data:`CONNECT_TIMEOUT_S`."""
     require_distributed()
-    from distributed import Client
+    from distributed import Client       # the optional 'dist' extra, checked above
     try:
         return Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
     except (OSError, TimeoutError) as exc:
@@ -230,7 +208,7 @@ def _finished(todo, workers, scheduler):
     """Yield the row of every task in ``todo`` as it finishes."""
     if scheduler is not None:
         require_distributed()
-        from distributed import Client, as_completed as dask_completed
+        from distributed import Client, as_completed as dask_completed   # the 'dist' extra
         hint = ("latticeimpact (with its 'dist' extra) must be installed on the scheduler and "
                 "on every worker")
         client = scheduler if isinstance(scheduler, Client) else connect(scheduler)
@@ -274,7 +252,6 @@ def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
     workers = workers or os.cpu_count() or 1
     bar = None
     if progress and todo:
-        from tqdm import tqdm
         bar = tqdm(total=len(todo), desc=desc, unit="impact")
     try:
         for row in _finished(todo, workers, scheduler):
@@ -293,10 +270,6 @@ def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
 # the sweep command
 
 def _result_columns():
-    from dataclasses import fields as dc_fields
-
-    from .simulate import ImpactResult
-
     names = [f.name for f in dc_fields(ImpactResult) if f.name not in ("history", "frames",
                                                                         "energy_budget")]
     budget = [f"budget_{k}" for k in ("e_trans", "e_rot", "e_disk_internal", "e_wall",
@@ -331,20 +304,6 @@ def _parse_values(text: str, name: str, example: str) -> list[float]:
 
 MAX_SWEEP = 10_000_000
 """The most impacts one sweep command takes (its task list is built in memory)."""
-
-
-def check_writable(path, name="path"):
-    """Create directory ``path`` if needed and check that files can be written there;
-    ``ValueError`` naming the path and the reason otherwise (before any work starts)."""
-    directory = Path(path)
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        probe = directory / ".write-test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as exc:
-        raise ValueError(f"{name} {str(path)!r} is not a writable directory: "
-                         f"{exc.strerror or exc}") from None
 
 
 def parse_angles(text: str) -> list[float]:
@@ -445,12 +404,6 @@ def summarise(rows) -> list[dict]:
     return out
 
 
-def _write_atomic(path: Path, text: str):
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-
-
 def write_outputs(store: Store, rows, directory) -> dict:
     """Sorted results (CSV, and Parquet when pyarrow is installed) and the summary
     (:func:`summarise`) of ``rows``, one row per impact."""
@@ -460,7 +413,7 @@ def write_outputs(store: Store, rows, directory) -> dict:
     store.write_csv(directory / "results.csv", rows)
     written = {"csv": str(directory / "results.csv")}
     try:
-        import pyarrow as pa
+        import pyarrow as pa                   # the optional 'dist' extra
         import pyarrow.parquet as pq
         table = pa.table({c: [r.get(c) for r in rows] for c in ROW_COLUMNS})
         tmp = directory / "results.parquet.tmp"
@@ -471,7 +424,7 @@ def write_outputs(store: Store, rows, directory) -> dict:
         pass
     summary = summarise(rows)
     cols = list(summary[0]) if summary else list(SWEEP_PARAMETERS) + ["angle_deg", "psi1"]
-    _write_atomic(directory / "summary.csv",
+    write_atomic(directory / "summary.csv",
                   csv_line(cols) + "".join(csv_line([e[c] for c in cols]) for e in summary))
     written["summary"] = str(directory / "summary.csv")
     return {"files": written, "summary": summary}
@@ -510,82 +463,12 @@ def check_parameters(directory, parameters: dict, merge: bool) -> None:
         raise ValueError(f"{directory} holds a sweep with other parameters "
                          f"({'; '.join(differ)}); use another --out, or --merge to add these "
                          "impacts to it (the summary then has a line per parameter set)")
-    _write_atomic(path, json.dumps({"sweeps": known + [parameters]}, indent=1) + "\n")
+    write_atomic(path, json.dumps({"sweeps": known + [parameters]}, indent=1) + "\n")
 
 
-def main(args) -> int:
-    from .integrators import scheme
-    from .scene import WALL_TO_DISK_STIFFNESS, preset as get_preset
-    from .simulate import plan
-
-    from .cli import scene_changes
-
-    get_preset(args.preset)                       # validates the name
-    scheme(args.integrator)
-    angles = parse_angles(args.angles) if args.angles is not None else parse_psi1(args.psi1)
-    angles = list(dict.fromkeys(angles))          # a repeated angle is one angle
-    for name in ("samples", "workers"):
-        v = getattr(args, name)
-        if v is not None and v < 1:
-            raise ValueError(f"{name} must be >= 1, got {v}")
-    if args.seed < 0:
-        raise ValueError(f"seed must be >= 0, got {args.seed}")
-    if args.dt is not None and not (np.isfinite(args.dt) and args.dt > 0):
-        raise ValueError(f"dt must be > 0, got {args.dt}")
-    numerics = dict(dt=args.dt, integrator=args.integrator, allow_unstable=args.force_dt,
-                    step_budget=args.max_steps)
-    changes = scene_changes(args)
-    if not (np.isfinite(changes["speed"]) and changes["speed"] > 0):
-        raise ValueError(f"speed must be > 0, got {changes['speed']}")
-    numerics["speed"] = changes.pop("speed")
-    if changes["wall_ratio"] == WALL_TO_DISK_STIFFNESS:
-        del changes["wall_ratio"]                 # the default: keep the tasks' keys as before
-    if changes:
-        numerics["changes"] = tuple(sorted(changes.items()))
-    if len(angles) * args.samples > MAX_SWEEP:
-        raise ValueError(f"a sweep of {len(angles)} angles x {args.samples} samples = "
-                         f"{len(angles) * args.samples} impacts exceeds the limit of {MAX_SWEEP}; "
-                         "split it into several sweeps")
-    if args.scheduler is not None:
-        require_distributed()                     # before any work or progress bar
-    tasks = sweep_tasks(args.preset, angles, args.samples, args.seed, **numerics)
-    worst = max(tasks, key=lambda t: t.angle_deg)   # the longest free flight
-    plan(worst.scene(), worst.numerics())           # refuses an unstable dt or a huge run
-    check_writable(args.out, "out")
-    check_parameters(args.out, sweep_parameters(tasks, args.seed), args.merge)
-    store = Store(args.out, csv_columns=ROW_COLUMNS)
-    have = len(set(store.load()) & {t.key for t in tasks})
-    client = connect(args.scheduler) if args.scheduler is not None else None
-    print(f"sweep   {len(tasks)} impacts of {args.preset} ({len(angles)} angles x "
-          f"{args.samples} samples): {have} already in {args.out}, {len(tasks) - have} to run",
-          flush=True)
-    try:
-        run_tasks(tasks, store, workers=args.workers, progress=True,
-                  desc=f"sweep {args.preset}", scheduler=client)
-    except KeyboardInterrupt:
-        saved = len(set(store.load()) & {t.key for t in tasks})
-        print(f"interrupted: {saved} of {len(tasks)} impacts are saved in {args.out}; resume "
-              f"with: python -m latticeimpact {' '.join(sys.argv[1:])}", file=sys.stderr)
-        return 130
-    finally:
-        if client is not None:
-            client.close()
-    stored = list(store.load().values())
-    out = write_outputs(store, stored, args.out)
-    print(f"sweep   {len(tasks)} impacts ({len(tasks) - have} run now, {have} reused) in "
-          f"{args.out}" + (f"; the summary covers all {len(stored)} stored"
-                            if len(stored) > len(tasks) else ""))
-    several = len({tuple(map(json.dumps, (e[f] for f in SWEEP_PARAMETERS)))
-                   for e in out["summary"]}) > 1
-    for e in out["summary"]:
-        m, se = e["cor"], e["cor_se"]
-        others = ", ".join(f"{e[k]} {k.replace('_', ' ')}" for k in OUTCOMES[1:] if e[k])
-        label = f"  {e['preset']} v0={e['speed']:.4g} c" if several else ""
-        print(f"{label}  angle {e['angle_deg']:7.3f}  Psi1 {e['psi1']:7.3f}  n={e['count']:4d}  "
-              f"e = {'n/a' if m is None else f'{m:.4f}'} +- "
-              f"{'n/a' if se is None else f'{se:.4f}'} (se)"
-              + (f"  [left out: {others}]" if others else ""))
-    if any(e["edge_limited"] for e in out["summary"]):
-        print(f"note: edge-limited impacts came within {EDGE_MARGIN_MIN:g} R of the wall's fixed "
-              "sides (the wall is too narrow for them) and are left out of the means")
-    return 0
+def check_tasks(tasks) -> None:
+    """Plan the task with the longest free flight (the largest angle) as
+    :func:`latticeimpact.model.numerics.plan` does, so that a sweep refuses at once (an
+    unstable dt, a run past its step budget) what each of its impacts would refuse."""
+    worst = max(tasks, key=lambda t: t.angle_deg)
+    plan(worst.scene(), worst.numerics())

@@ -15,8 +15,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from fem_reference import theory as th
-from latticeimpact.scene import REGIMES, speed_for
-from latticeimpact.sweep import Task, outcome
+from latticeimpact.model.scene import REGIMES, speed_for
+from latticeimpact.runs.sweep import Task, outcome
 
 from .. import stats
 from .common import PAPER, angle_tasks, psi_of, style

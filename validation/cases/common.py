@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 
-from latticeimpact.sweep import Task, sample_seed
+from latticeimpact.runs.sweep import Task, sample_seed
 
 PAPER = {
     "nu": 0.075, "nu_sd": 0.0011, "e_normal": 0.95, "zeta": 0.317, "eta_rho": 0.0416,

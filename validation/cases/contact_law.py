@@ -11,14 +11,14 @@ import dataclasses
 from dataclasses import dataclass
 
 from latticeimpact import preset
-from latticeimpact.scene import CONTACT_RULE, GAP
-from latticeimpact.sweep import Task
+from latticeimpact.model.scene import CONTACT_RULE, GAP
+from latticeimpact.runs.sweep import Task
 
 SPEED = 0.01
 DT = None                  # each scheme's default: COR error < 1e-6 here (work-precision)
 
 
-def _variants(preset_name):
+def law_variants(preset_name):
     base = preset(preset_name)
     c = base.contact
     ell, ka = base.units.spacing_disk, base.disk.material.ka
@@ -37,7 +37,7 @@ def _variants(preset_name):
 def tasks(profile):
     return [(name, Task(preset=profile.preset, seed=0, angle_deg=0.0, speed=SPEED, dt=DT,
                         changes=tuple(sorted(ch.items()))))
-            for name, ch in _variants(profile.preset)]
+            for name, ch in law_variants(profile.preset)]
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ import numpy as np
 
 from fem_reference.band import band_fem
 from latticeimpact import preset
-from latticeimpact.statics import band_test, body_band
+from latticeimpact.runs.statics import band_test, body_band
 
 from .common import PAPER, style
 

@@ -7,8 +7,8 @@ import math
 from dataclasses import dataclass
 
 from latticeimpact import build_system, dt_limit, preset
-from latticeimpact.integrators import DEFAULT_INTEGRATOR
-from latticeimpact.sweep import Task
+from latticeimpact.impl_numba import DEFAULT_INTEGRATOR
+from latticeimpact.runs.sweep import Task
 
 BASE = "small"
 

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from latticeimpact.sweep import Task, aggregate, outcome, sample_seed
+from latticeimpact.runs.sweep import Task, aggregate, outcome, sample_seed
 
 from .. import stats
 from .common import PAPER, psi_of, style

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from latticeimpact.scene import speed_for
-from latticeimpact.sweep import outcome
+from latticeimpact.model.scene import speed_for
+from latticeimpact.runs.sweep import outcome
 
 from .. import stats
 from .common import angle_tasks, psi_of, style

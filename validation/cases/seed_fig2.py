@@ -13,7 +13,7 @@ import numpy as np
 
 from fem_reference import theory as th
 
-from latticeimpact.sweep import aggregate
+from latticeimpact.runs.sweep import aggregate
 
 from .common import psi_of
 

@@ -15,8 +15,8 @@ import numpy as np
 from fem_reference import theory as th
 from fem_reference.contact import solve_tilt
 from latticeimpact import preset
-from latticeimpact.lattice import rect_lattice
-from latticeimpact.statics import lattice_tilt
+from latticeimpact.model.lattice import rect_lattice
+from latticeimpact.runs.statics import lattice_tilt
 
 log = logging.getLogger(__name__)
 

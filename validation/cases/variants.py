@@ -17,11 +17,12 @@ import numpy as np
 import scipy.sparse.linalg as sla
 from scipy import stats as sps
 
-from latticeimpact.calibrate import Calibration, Unreachable, calibrate
-from latticeimpact.lattice import disk_lattice, rect_lattice, roughness, triangle_angles
-from latticeimpact.scene import REGIMES, preset, speed_for
-from latticeimpact.statics import angular_ratio_for_nu, body_band, stiffness_matrix
-from latticeimpact.sweep import Task, outcome, run_tasks, sample_seed
+from latticeimpact.runs.calibrate import Calibration, Unreachable, calibrate
+from latticeimpact.model.lattice import disk_lattice, rect_lattice, roughness, triangle_angles
+from latticeimpact.model.scene import REGIMES, preset, speed_for
+from latticeimpact.model.stiffness import stiffness_matrix
+from latticeimpact.runs.statics import angular_ratio_for_nu, body_band
+from latticeimpact.runs.sweep import Task, outcome, run_tasks, sample_seed
 
 from .. import stats
 from ..profiles import angles_for_psi

@@ -22,8 +22,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from latticeimpact import build_system, dt_limit, preset
-from latticeimpact.integrators import DEFAULT_INTEGRATOR, SCHEMES, cost_per_time
-from latticeimpact.sweep import Task
+from latticeimpact.impl_numba import DEFAULT_INTEGRATOR, SCHEMES, cost_per_time
+from latticeimpact.runs.sweep import Task
 
 from .common import PAPER, style
 
