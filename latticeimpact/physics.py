@@ -47,7 +47,7 @@ def bend_energy(d, kt):
 ExpContact = namedtuple("ExpContact", "A lam rc u_cut f_cut")
 """The exponential contact law ``U(r) = A e^{-r/lam}`` cut at ``rc``, with ``U(rc)`` and
 ``-U'(rc)`` precomputed for the shift (the kernels' form of a
-:class:`latticeimpact.scene.Contact`)."""
+:class:`latticeimpact.model.scene.Contact`)."""
 
 
 def exp_contact(A, lam, rc) -> ExpContact:

@@ -1,4 +1,4 @@
-"""The integrator driver: any splitting scheme of :mod:`latticeimpact.integrators`, advanced
+"""The integrator driver: any splitting scheme of :mod:`latticeimpact.impl_numba.integrators`, advanced
 in three parts, stepping (:func:`step`), recording (:func:`record`) and stop tests
 (:func:`stop_status`), which :func:`advance` strings together.
 
@@ -9,8 +9,8 @@ particles.  In 2D the free rigid body's flow is exact (theta grows linearly), so
 scheme stays symplectic and time-reversible with it.  The disk particles' positions and
 velocities are kept equal to the body's (``x_i = X + R(theta) b_i``,
 ``v_i = V + omega z x (x_i - X)``), so that the forces and the records see them as usual.
-The forces come from :func:`latticeimpact.kernels.compute_forces`.  Layout: see
-:mod:`latticeimpact.kernels`.
+The forces come from :func:`latticeimpact.impl_numba.kernels.compute_forces`.  Layout: see
+:mod:`latticeimpact.impl_numba.kernels`.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation floor")
 ``on_separation``), or when the disk's centre of mass falls below ``floor`` (it punched
 through the wall)."""
 Log = namedtuple("Log", "rec count contact_steps peak peak_pos")
-"""Records (a :data:`latticeimpact.observables.RECORD` array), how many are filled (1,),
+"""Records (a :data:`latticeimpact.impl_numba.observables.RECORD` array), how many are filled (1,),
 ``contact_steps = [first, last]``, the global steps with an active contact pair (-1 before),
 and the state of maximum normal contact force: ``peak = [t, fx, fy]`` (fy = -inf before) and
 the positions then, ``peak_pos`` (n, 2).  The peak is checked at every step whose final
@@ -153,7 +153,7 @@ def record(t, state, bodies, bonds, contact, nlist, tally, log, fresh):
 def stop_status(row, state, contact, tally, log, rule):
     """``NONFINITE`` or ``ENERGY_DRIFT`` (the run diverged: the state is garbage),
     ``SEPARATED`` (no pair inside rc and the disk moves away), ``SLID_OFF`` (the disk left
-    the wall sideways, see :func:`~latticeimpact.observables.beyond_the_wall`),
+    the wall sideways, see :func:`~latticeimpact.impl_numba.observables.beyond_the_wall`),
     ``PUNCHED_THROUGH`` (the whole disk passed below the wall's bottom), or ``RUNNING``."""
     e = row["e_total"]
     if not np.isfinite(e):

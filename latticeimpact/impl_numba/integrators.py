@@ -2,7 +2,7 @@
 
 A scheme is the alternating sequence ``drift(a_0) kick(b_0) drift(a_1) ... kick(b_{s-1})
 drift(a_s)``, where ``drift(a)``: ``x += a dt v`` and ``kick(b)``: ``v += b dt F(x) / m``.  One
-driver kernel (:func:`latticeimpact.kernels.advance`) runs any row of this table; a force is
+driver kernel (:func:`latticeimpact.impl_numba.driver.advance`) runs any row of this table; a force is
 reused when the positions have not moved since it was computed (first-same-as-last).
 
 References
@@ -19,7 +19,7 @@ for ``x'' = -omega^2 x`` one step is a 2x2 map ``M(z)``, ``z = omega dt``, and t
 stable while ``|tr M| < 2``.  This gives 2 for Verlet, 1.573 for Forest-Ruth, 2.99 for PEFRL.
 
 Default time step: ``dt_fraction`` of that limit at the scene's estimated ``omega_max``
-(:func:`latticeimpact.simulate.dt_limit`).  It is the largest fraction tested by the
+(:func:`latticeimpact.model.numerics.dt_limit`).  It is the largest fraction tested by the
 work-precision measurement (``validation/cases/work_precision.py``; numbers in the README)
 that keeps the COR error below 1e-4 against a reference run at 0.03 of PEFRL's limit, and
 runs the preset's sonic impact without divergence.

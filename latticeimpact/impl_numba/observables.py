@@ -1,5 +1,5 @@
 """Observables of the state, as numba kernels: one record row, and the test for a disk that
-has left the wall sideways.  Their meaning is in :mod:`latticeimpact.simulate`.
+has left the wall sideways.  Their meaning is in :mod:`latticeimpact.runs.simulate`.
 
 A record is one row of :data:`RECORD`, a structured dtype of float64 fields named by
 :data:`COLUMNS`; a record array viewed as ``(nrec, NCOL)`` floats is indexed by ``C[name]``.

@@ -7,7 +7,7 @@ atomic writes, one CSV line of numbers).
 - ``trajectory.pvd``: a ParaView collection of ``frames/frame_NNNNN.vtu`` (one per kept frame),
   each with the particles as points (z = 0), every bond as a line cell, and point data
   ``velocity`` (3-vectors), ``body`` (0 disk, 1 wall) and ``fixed`` (1 if not integrated);
-- ``history.csv``: the recorded time histories (columns of ``latticeimpact.observables.COLUMNS``);
+- ``history.csv``: the recorded time histories (columns of ``latticeimpact.impl_numba.observables.COLUMNS``);
 - ``result.json``: the same object as ``python -m latticeimpact impact --json``.
 """
 

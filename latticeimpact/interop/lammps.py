@@ -14,7 +14,7 @@ is the same kick-drift-kick step):
   ``TABLE_POINTS`` points from half the closest approach that the initial energy allows up
   to r_c;
 - fixed particles in no integrated group;
-- the stop rule of :mod:`latticeimpact.driver` on the same clock, every ``record_every``
+- the stop rule of :mod:`latticeimpact.impl_numba.driver` on the same clock, every ``record_every``
   steps: the run stops when no pair is inside r_c after a contact and the disk moves away
   (``separated``), when the disk has left the wall sideways (``slid_off``), when its centre
   of mass falls a radius below the wall's bottom (``punched_through``), or when the energy

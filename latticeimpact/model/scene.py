@@ -7,7 +7,7 @@ the mean natural bond length of the disk.  Times are in R/c, energies in m c^2.
 A :class:`Scene` holds the bodies, materials, the contact law, the initial conditions and the
 random seeds.  Every value is checked on construction, and a bad one raises ``ValueError`` with
 a message that names the parameter and its allowed range.  How to integrate (scheme, time step)
-is not part of the scene: see :class:`latticeimpact.simulate.Numerics`.
+is not part of the scene: see :class:`latticeimpact.model.numerics.Numerics`.
 """
 
 from __future__ import annotations
@@ -96,7 +96,7 @@ class Disk:
     keeps the same particles (and so the same surface) moving as one body, with the mass and
     moment of inertia of its particles and no springs (``material.mass`` still sets the
     particle mass).  The contact law is the scene's in both cases.  ``surface`` is how the
-    lattice builds its edge (:data:`latticeimpact.lattice.SURFACES`).
+    lattice builds its edge (:data:`latticeimpact.model.lattice.SURFACES`).
     """
 
     n: int
@@ -126,7 +126,7 @@ class Wall:
 
     ``fixed`` names the boundary pieces whose particles do not move (the seed: sides and
     bottom).  The top is the contact surface, built as ``surface`` says
-    (:data:`latticeimpact.lattice.SURFACES`).
+    (:data:`latticeimpact.model.lattice.SURFACES`).
     """
 
     n: int
@@ -398,7 +398,7 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
     - ``wall_ratio``: ``k_a,wall / k_a,disk`` (the seed: 1e-2);
     - ``angular_ratio``: bond-bending springs on both bodies with
       ``k_theta = angular_ratio * k_a * l^2`` (``l`` each body's reference spacing; 0: none);
-    - ``surface``: ``"row"`` or ``"random"`` for both bodies (:mod:`latticeimpact.lattice`);
+    - ``surface``: ``"row"`` or ``"random"`` for both bodies (:mod:`latticeimpact.model.lattice`);
     - ``contact_range``: ``lam / l_ref`` (default 0.1), with ``rc = (0.5 + 10 lam / l_ref)
       l_ref`` so that the cut force stays ``e^{-10}`` of the core force;
     - ``contact_core``: the core stiffness in units of ``k_a,wall`` (the pair force at

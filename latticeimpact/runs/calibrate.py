@@ -100,7 +100,7 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
               speed_range: tuple = SPEED_RANGE) -> Calibration:
     """Find the v0/c_wall at which the mean e(0) over ``samples`` lattices is ``target_cor``.
 
-    ``options`` are the preset's choices (:func:`latticeimpact.scene.preset` keywords, as
+    ``options`` are the preset's choices (:func:`latticeimpact.model.scene.preset` keywords, as
     (name, value) pairs or a dict): a variant of the scene is calibrated on its own impacts.
     ``speed_range`` bounds the v0/c_wall searched (default :data:`SPEED_RANGE`).
 

@@ -143,7 +143,7 @@ class Trajectory:
     ``records`` is (nrec, len(COLUMNS)); ``contact_steps`` = [first, last] step with a contact
     pair (-1 if none); ``frames`` is a list of ``(t, pos, vel)``; ``peak`` is the record row
     (len(COLUMNS),) of the state of maximum normal force, checked at every step (see
-    :data:`latticeimpact.driver.Log`; only its time, force and geometry are filled), or
+    :data:`latticeimpact.impl_numba.driver.Log`; only its time, force and geometry are filled), or
     None if the disk never touched.
     """
 
@@ -280,7 +280,7 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     numerics : how to integrate; defaults to ``Numerics()`` (Verlet at its default dt)
     progress : show a progress bar (tqdm, on stderr)
     frame_dt : also keep snapshots ``(t, pos, vel)`` of every particle each ``frame_dt`` R/c,
-        for :func:`latticeimpact.io.save_run`
+        for :func:`latticeimpact.interop.io.save_run`
 
     Raises
     ------

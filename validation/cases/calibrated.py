@@ -2,7 +2,7 @@
 statistics that decide its claims.
 
 The speed is the one calibrated on the paper's normal COR e(0) = 0.95
-(``latticeimpact.scene.REGIMES``); nothing else is adjusted.  Each angle's lattices also hit
+(``latticeimpact.model.scene.REGIMES``); nothing else is adjusted.  Each angle's lattices also hit
 the wall normally at the oblique impact's normal speed ``v0 cos(gamma)``: e(Psi1) minus that
 control, paired by lattice, is the oblique effect itself, apart from the slower normal impact.
 """

@@ -115,7 +115,7 @@ class NormalRegime:
     """e(0) against the speed (``points``, one aggregate row per speed) and against
     k_wall/k_disk at the paper's speed (``stiffness``); where the speeds meet section 1's
     normal controls, the cross-runs (``meetings``, :func:`analyse_meetings`).  The speed at
-    e(0) = 0.95 is :mod:`latticeimpact.calibrate`'s."""
+    e(0) = 0.95 is :mod:`latticeimpact.runs.calibrate`'s."""
 
     points: list
     stiffness: list
