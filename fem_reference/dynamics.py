@@ -1,0 +1,637 @@
+"""The impact in elastodynamics: a rigid disk strikes the plane-stress wall (the lattice's twin).
+
+Set-up (docs/continuum.md).  The wall is the rectangle ``[-W/2, W/2] x [0, H]`` of a linear
+elastic plane-stress continuum with the 2D modulus ``E`` (force per length), the 2D Poisson
+ratio ``nu`` and the areal density ``rho`` (mass per area); its bottom is fixed, and so are
+its sides unless ``sides="free"``.  A rigid disk of radius ``R``, mass ``M`` and moment of
+inertia ``I`` starts touching the undeformed top at ``x0`` with the velocity
+``v (sin gamma, -cos gamma)``, ``tan gamma = Psi1``, and no spin.  Nothing here knows the
+lattice: every input is a plain number.
+
+Discretisation.  Vector P1 triangles on a tensor-product mesh that is uniform (size ``h``) on
+the top strip ``|x - x0| <= reach``, ``y >= H - fine_depth`` and grows geometrically (ratio
+``growth``, capped at ``coarsest h``) away from it; each cell is cut along the diagonal that
+points away from ``x0``, so the mesh is the mirror image of itself about ``x = x0`` when the
+wall is.  The mass matrix is lumped by rows (each vertex carries ``rho`` times a third of the
+area of its triangles, the row sums of the consistent P1 mass matrix).
+
+Time integration.  Central differences (leapfrog, the velocity-Verlet family) on the wall and
+the disk: ``v_{n+1/2} = v_{n-1/2} + dt M^{-1} (f_n + G_n^T lambda_n)``,
+``u_{n+1} = u_n + dt v_{n+1/2}``; the disk's free flight is exact.  The stability limit is
+``dt < 2 / omega_max``, with ``omega_max^2`` the largest eigenvalue of ``M^{-1} K`` (scipy's
+``eigsh``); the contact adds no stiffness (below) and so leaves the limit unchanged.
+
+Contact.  The forward-increment Lagrange multiplier method of N. J. Carpenter, R. L. Taylor
+and M. G. Katona, "Lagrange constraints for transient finite element surface contact",
+IJNME 32 (1991) 103-128: the contact forces ``lambda_n`` at ``t_n`` are the ones that put the
+wall's top nodes exactly on or outside the disk's circle at ``t_{n+1}``, with ``lambda_n >= 0``
+and complementarity, node by node (node-to-rigid-surface).  With Coulomb friction ``mu`` a
+node in contact either sticks to the disk's surface over the step (no tangential increment
+relative to it) or slides with ``|lambda_t| = mu lambda_n`` against its slip (Carpenter et al.,
+section 4).  The disk couples all the nodes; its correction ``c = (dX, dY, dtheta)`` is the
+one unknown of a 3-dimensional piecewise-linear equation, solved exactly by a semismooth
+Newton iteration (:func:`contact_forces`).  The gap is the exact circle's, evaluated at the
+predicted positions and linearised once per step.
+
+Error of the method.  Enforcing the gap exactly makes each node's arrival on the circle a
+perfectly inelastic collision of that node with the disk: it loses the kinetic energy of its
+normal velocity relative to the circle, and its tangential one when it sticks.  That is a
+loss of order ``rho h^2 w^2`` per arriving node, ``w`` its relative velocity at arrival: it
+vanishes with ``h`` (measured in docs/continuum.md), and it is the whole frictionless energy
+error apart from the central-difference error ``O(dt^2)``.  Unlike a penalty, the method has
+no stiffness to choose and needs no smaller step.
+
+Observables (as on the lattice, latticeimpact.simulate): ``e = -V_n(after) / V_n(before)``
+of the disk's centre, ``J_n = M dV_n``, ``J_t = M dV_t``, ``mu = |J_t| / |J_n|``, the spin
+after, the contact duration (first to last step with a node in contact, ``lambda_n > 0``),
+and at the step of maximum normal force the contact ends ``x_a``, ``x_c``: the x-range of the
+wall's top nodes in contact, from the disk centre's abscissa.  The collision ends when no
+node is in contact and the disk's centre moves away from the wall.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from scipy.sparse.linalg import eigsh
+from skfem import Basis, ElementTriP1, ElementVector, MeshTri, asm
+from skfem.models.elasticity import linear_elasticity
+
+from .active_set import MIN_CONTACT_NODES
+from .elasticity import check_nu, lame_plane_stress
+
+log = logging.getLogger(__name__)
+
+DISK_MODELS = ("rigid",)
+"""Disk models this module integrates; the elastic FEM disk is not implemented yet."""
+SIDES = ("fixed", "free")
+H_MAX_FRACTION = 0.1
+"""The finest element may be at most this fraction of R: a coarser mesh puts too few nodes
+in the contact for the contact to be resolved (and is refused)."""
+EDGE_MARGIN = 1.0
+"""A contact that comes within this many R of a fixed side is ``edge_limited`` (the
+lattice's ``EDGE_MARGIN_MIN``)."""
+NEWTON_MAX_ITER = 50
+
+
+def _positive(name, value):
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a finite number > 0, got {value}")
+
+
+@dataclass(frozen=True)
+class WallSpec:
+    """The wall ``[-width/2, width/2] x [0, height]``: plane stress, bottom fixed, the sides
+    fixed or free."""
+
+    E: float
+    nu: float
+    rho: float
+    width: float = 8.0
+    height: float = 2.0
+    sides: str = "fixed"
+
+    def __post_init__(self):
+        _positive("E", self.E)
+        check_nu(self.nu)
+        _positive("rho", self.rho)
+        _positive("width", self.width)
+        _positive("height", self.height)
+        if self.sides not in SIDES:
+            raise ValueError(f"sides must be one of {', '.join(SIDES)}, got {self.sides!r}")
+
+    @property
+    def c_longitudinal(self):
+        """P-wave speed of plane stress, ``sqrt(E / (rho (1 - nu^2)))``."""
+        return math.sqrt(self.E / (self.rho * (1.0 - self.nu**2)))
+
+
+@dataclass(frozen=True)
+class DiskSpec:
+    """The disk: ``model="rigid"`` with its mass, moment of inertia and radius."""
+
+    mass: float
+    inertia: float
+    radius: float = 1.0
+    model: str = "rigid"
+
+    def __post_init__(self):
+        if self.model not in DISK_MODELS:
+            raise ValueError(f"disk model must be one of {', '.join(DISK_MODELS)}, "
+                             f"got {self.model!r}")
+        _positive("disk mass", self.mass)
+        _positive("disk inertia", self.inertia)
+        _positive("radius", self.radius)
+
+
+@dataclass(frozen=True)
+class ShotSpec:
+    """The impact: speed ``v``, ``Psi1 = tan gamma`` (gamma from the wall's normal, > 0: the
+    disk moves in +x), the impact point ``x0`` and the Coulomb coefficient ``friction``."""
+
+    speed: float
+    psi1: float = 0.0
+    x0: float = 0.0
+    friction: float = 0.0
+
+    def __post_init__(self):
+        _positive("speed", self.speed)
+        if not (isinstance(self.psi1, (int, float)) and math.isfinite(self.psi1)):
+            raise ValueError(f"psi1 must be finite, got {self.psi1}")
+        if not (isinstance(self.x0, (int, float)) and math.isfinite(self.x0)):
+            raise ValueError(f"x0 must be finite, got {self.x0}")
+        if not (isinstance(self.friction, (int, float)) and math.isfinite(self.friction)
+                and self.friction >= 0):
+            raise ValueError(f"friction must be a finite number >= 0, got {self.friction}")
+
+    @property
+    def angle_deg(self):
+        return math.degrees(math.atan(self.psi1))
+
+    @property
+    def velocity(self):
+        """``(v sin gamma, -v cos gamma)``."""
+        g = math.atan(self.psi1)
+        return np.array([self.speed * math.sin(g), -self.speed * math.cos(g)])
+
+
+@dataclass(frozen=True)
+class FemNumerics:
+    """Mesh and step.  ``h``: finest element size (at the contact), in the units of R.
+    ``reach``: half-width of the uniform top strip about x0; ``fine_depth``: its depth.
+    ``dt``: the step, default ``dt_fraction`` of the limit ``2 / omega_max``.  ``t_max``: the
+    time cap, default 20 times the larger of ``pi sqrt(M / E)`` and ``2 H / c_L``."""
+
+    h: float = 0.01
+    dt: float | None = None
+    dt_fraction: float = 0.9
+    reach: float = 1.0
+    fine_depth: float = 0.3
+    growth: float = 1.15
+    coarsest: float = 4.0
+    t_max: float | None = None
+
+    def __post_init__(self):
+        if not (isinstance(self.h, (int, float)) and math.isfinite(self.h) and self.h > 0):
+            raise ValueError(f"h must be a finite mesh size > 0, got {self.h}")
+        if self.dt is not None and not (math.isfinite(self.dt) and self.dt > 0):
+            raise ValueError(f"dt must be a finite step > 0, got {self.dt}")
+        if not 0 < self.dt_fraction < 1:
+            raise ValueError(f"dt_fraction must be in (0, 1), got {self.dt_fraction}")
+        _positive("reach", self.reach)
+        _positive("fine_depth", self.fine_depth)
+        if not 1.0 <= self.growth <= 2.0:
+            raise ValueError(f"growth must be in [1, 2], got {self.growth}")
+        if not self.coarsest >= 1:
+            raise ValueError(f"coarsest must be >= 1 (in units of h), got {self.coarsest}")
+        if self.t_max is not None:
+            _positive("t_max", self.t_max)
+
+
+# --------------------------------------------------------------------------------- the mesh
+def graded_offsets(length, h, reach, growth, hmax):
+    """Offsets ``0 = s_0 < s_1 < ... = length`` from a point: spacing ``h`` up to ``reach``,
+    then growing by ``growth`` per element up to ``hmax``; the last step ends on ``length``."""
+    n = math.floor(min(reach, length) / h + 1e-9)
+    s = list(np.arange(n + 1) * h)
+    step = h
+    while length - s[-1] > 1e-12 * length:
+        step = min(step * growth, hmax)
+        rest = length - s[-1]
+        if rest <= 1.5 * step:
+            s.append(length)
+            break
+        s.append(s[-1] + step)
+    s[-1] = length
+    return np.array(s)
+
+
+def mirrored_triangles(nx, ny, xs, x0):
+    """P1 connectivity ``(3, 2 (nx-1) (ny-1))`` of the tensor grid (node ``i + nx j``); cells
+    left of ``x0`` are cut along ``/``, the others along ``\\``, so the mesh is its own
+    mirror image about ``x0`` when the node rows are."""
+    i, j = np.meshgrid(np.arange(nx - 1), np.arange(ny - 1), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+    bl, br = i + nx * j, i + 1 + nx * j
+    tl, tr = bl + nx, br + nx
+    left = 0.5 * (xs[i] + xs[i + 1]) < x0
+    t1 = np.where(left, [bl, br, tr], [bl, br, tl])
+    t2 = np.where(left, [bl, tr, tl], [br, tr, tl])
+    return np.concatenate([t1, t2], axis=1)
+
+
+@dataclass(frozen=True, eq=False)
+class WallModel:
+    """The assembled wall on its free DOFs.
+
+    Arrays: ``K`` (nfree, nfree) CSR stiffness; ``mass`` (nfree,) lumped mass per DOF;
+    ``top`` (ntop,) mesh nodes of the top surface, sorted by x; ``top_dofs`` (ntop, 2) their
+    x and y positions in the free-DOF vector; ``xy`` (nnodes, 2) node coordinates.
+    """
+
+    spec: WallSpec
+    mesh: MeshTri
+    K: object
+    mass: np.ndarray
+    free: np.ndarray
+    top: np.ndarray
+    top_dofs: np.ndarray
+    xy: np.ndarray
+    h: float
+    fine_x: tuple
+
+    @property
+    def ndofs(self):
+        return len(self.free)
+
+
+def wall_model(wall: WallSpec, numerics: FemNumerics, x0=0.0) -> WallModel:
+    """Mesh the wall graded toward the top strip about ``x0``, assemble K and the lumped M."""
+    h, W, H = numerics.h, wall.width, wall.height
+    if not -W / 2 < x0 < W / 2:
+        raise ValueError(f"x0 must lie on the wall's top, |x0| < {W / 2:g}, got {x0}")
+    hmax = numerics.coarsest * h
+    right = graded_offsets(W / 2 - x0, h, numerics.reach, numerics.growth, hmax)
+    left = graded_offsets(W / 2 + x0, h, numerics.reach, numerics.growth, hmax)
+    xs = np.concatenate([x0 - left[:0:-1], [x0], x0 + right[1:]])
+    xs[0], xs[-1] = -W / 2, W / 2
+    ys = H - graded_offsets(H, h, numerics.fine_depth, numerics.growth, hmax)[::-1]
+    ys[0] = 0.0
+    nx, ny = len(xs), len(ys)
+    X, Y = np.meshgrid(xs, ys, indexing="xy")
+    p = np.vstack([X.ravel(), Y.ravel()])
+    mesh = MeshTri(p, mirrored_triangles(nx, ny, xs, x0))
+    lam, mu = lame_plane_stress(wall.E, wall.nu)
+    basis = Basis(mesh, ElementVector(ElementTriP1()))
+    K = asm(linear_elasticity(lam, mu), basis).tocsr()
+    t = mesh.t
+    x, y = mesh.p[0, t], mesh.p[1, t]
+    area = 0.5 * np.abs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]))
+    node_mass = wall.rho * _lumped(t, area, mesh.nvertices)
+    tol = 1e-9 * max(W, H)
+    bottom = mesh.p[1] < tol
+    sides = np.abs(np.abs(mesh.p[0]) - W / 2) < tol
+    fixed_nodes = bottom | sides if wall.sides == "fixed" else bottom
+    nodal = basis.nodal_dofs                       # (2, nnodes)
+    fixed = nodal[:, fixed_nodes].ravel()
+    free = np.setdiff1d(np.arange(basis.N), fixed)
+    pos = -np.ones(basis.N, dtype=np.int64)
+    pos[free] = np.arange(len(free))
+    top = np.flatnonzero((np.abs(mesh.p[1] - H) < tol) & ~(fixed_nodes))
+    top = top[np.argsort(mesh.p[0, top])]
+    mass = _dof_mass(nodal, node_mass)[free]
+    return WallModel(
+        spec=wall, mesh=mesh, K=K[free][:, free].tocsr(), mass=mass, free=free, top=top,
+        top_dofs=np.column_stack([pos[nodal[0, top]], pos[nodal[1, top]]]),
+        xy=mesh.p.T.copy(), h=h,
+        fine_x=(max(x0 - numerics.reach, -W / 2), min(x0 + numerics.reach, W / 2)))
+
+
+def _lumped(t, area, n):
+    """Row-sum lumped P1 mass per unit density: a third of each triangle's area per vertex."""
+    return np.bincount(t.ravel(), weights=np.tile(area / 3.0, 3), minlength=n)
+
+
+def _dof_mass(nodal, node_mass):
+    m = np.empty(nodal.size)
+    m[nodal[0]] = node_mass
+    m[nodal[1]] = node_mass
+    return m
+
+
+def omega_max(model: WallModel, tol=1e-4):
+    """Largest eigenfrequency of the wall: ``sqrt(lambda_max(M^{-1} K))`` by ``eigsh`` on the
+    symmetric ``M^{-1/2} K M^{-1/2}``."""
+    s = 1.0 / np.sqrt(model.mass)
+    A = model.K.multiply(s[:, None]).multiply(s[None, :]).tocsr()
+    lam = eigsh(A, k=1, which="LA", tol=tol, return_eigenvectors=False)[0] * (1.0 + tol)
+    return math.sqrt(lam)
+
+
+# ------------------------------------------------------------------------------ the contact
+def contact_forces(gap, slip, n, t, m, dt2, disk_mass, disk_inertia, radius, friction):
+    """Forward-increment Lagrange multipliers (Carpenter, Taylor & Katona 1991) for a rigid
+    circle against nodes of lumped masses ``m`` (k,).
+
+    ``gap`` (k,): each node's predicted gap to the circle at ``t_{n+1}`` (< 0: inside);
+    ``slip`` (k,): its predicted tangential increment over the step relative to the disk's
+    surface point; ``n``, ``t`` (k, 2): the outward normal of the circle at the node and the
+    tangent ``t = z x n``; ``dt2`` = the step's position factor (``dt^2``).
+
+    A node's force ``F = lambda_n n + lambda_t t`` moves it by ``dt2 F / m``; the disk moves
+    by ``c = (dX, dY, dtheta) = -dt2 (sum F / M, R sum lambda_t / I)``.  Given ``c`` each node
+    solves its own constraint:
+
+        lambda_n = (m / dt2) max(0, n . dX - gap),
+        lambda_t = clip((m / dt2) (t . dX + R dtheta - slip), -mu lambda_n, mu lambda_n),
+
+    (stick inside the Coulomb cone, slip on its edge), so ``c`` is the root of a piecewise
+    linear map in 3 dimensions, found by semismooth Newton from ``c = 0``.
+
+    Returns ``(lambda_n, lambda_t, c, iterations)``.
+    """
+    k = m / dt2
+    w = np.array([1.0 / disk_mass, 1.0 / disk_mass, 1.0 / disk_inertia])
+    c = np.zeros(3)
+    for it in range(1, NEWTON_MAX_ITER + 1):
+        ln_trial = k * (n @ c[:2] - gap)
+        on = ln_trial > 0
+        ln = np.where(on, ln_trial, 0.0)
+        lt_trial = k * (t @ c[:2] + radius * c[2] - slip)
+        cone = friction * ln
+        stick = on & (np.abs(lt_trial) <= cone)
+        lt = np.where(stick, lt_trial, np.sign(lt_trial) * cone)
+        F = ln[:, None] * n + lt[:, None] * t
+        r = c + dt2 * w * np.array([F[:, 0].sum(), F[:, 1].sum(), radius * lt.sum()])
+        # Jacobian d(sum F, R sum lt)/dc, node by node
+        dln = np.where(on, k, 0.0)[:, None] * np.column_stack([n, np.zeros(len(k))])
+        slide = on & ~stick
+        dlt = (np.where(stick, k, 0.0)[:, None] * np.column_stack([t, np.full(len(k), radius)])
+               + (np.sign(lt_trial) * friction * slide)[:, None] * dln)
+        dF = n[:, :, None] * dln[:, None, :] + t[:, :, None] * dlt[:, None, :]
+        J = np.eye(3) + dt2 * w[:, None] * np.vstack([dF[:, 0].sum(0), dF[:, 1].sum(0),
+                                                      radius * dlt.sum(0)])
+        scale = dt2 * (np.abs(F).sum() * w[0] + radius * np.abs(lt).sum() * w[2]) + 1e-300
+        if np.abs(r).max() <= 1e-13 * scale:
+            return ln, lt, c, it
+        c = c - np.linalg.solve(J, r)
+    raise RuntimeError(f"the contact's Newton iteration did not converge in "
+                       f"{NEWTON_MAX_ITER} iterations")
+
+
+# -------------------------------------------------------------------------------- the result
+PEAK_WINDOW = 0.01
+"""The normal force's peak is searched on its moving average over this fraction of the
+contact duration: each node's arrival on the circle is an impulse (the method's inelastic
+node collisions), so the step-by-step force carries spikes that grow as ``1/dt``."""
+
+HISTORY = ("t", "fx", "fy", "vx", "vy", "omega", "energy", "dissipated", "x_a", "x_c",
+           "nodes")
+"""Per-step records: time t_n, contact force on the disk at t_n, the disk's velocity and spin
+at t_n, the total energy (kinetic + elastic) and the friction's dissipated work up to t_n, the
+contact ends from the disk centre's abscissa and the number of nodes in contact."""
+
+
+@dataclass(frozen=True)
+class FemImpact:
+    """One continuum impact.  Lengths in the units of R, times in those of the inputs."""
+
+    E: float
+    nu: float
+    rho: float
+    width: float
+    height: float
+    sides: str
+    disk_model: str
+    disk_mass: float
+    disk_inertia: float
+    radius: float
+    speed: float
+    psi1: float
+    angle_deg: float
+    x0: float
+    friction: float
+    h: float
+    dt: float
+    dt_limit: float
+    omega_max: float
+    dofs: int
+    steps: int
+    separated: bool
+    cor: float | None
+    mu: float | None
+    J_n: float | None
+    J_t: float | None
+    spin_after: float | None
+    contact_duration: float | None
+    x_a: float | None
+    x_c: float | None
+    normal_force_max: float | None
+    tangential_force_at_max: float | None
+    time_of_max_force: float | None
+    contact_nodes_at_max: int
+    indentation_max: float | None
+    contact_x_min: float | None
+    contact_x_max: float | None
+    edge_margin: float | None
+    edge_limited: bool
+    left_fine_zone: bool
+    wall_share: float
+    dissipated: float
+    energy_error: float
+    wall_time_s: float
+    cpu_time_s: float
+    history: dict = field(repr=False, compare=False, default_factory=dict)
+
+    @property
+    def warnings(self) -> list[str]:
+        """``edge_limited`` (contact within ``EDGE_MARGIN`` R of a fixed side),
+        ``coarse_contact`` (contact outside the uniform strip), ``under_resolved`` (fewer than
+        ``MIN_CONTACT_NODES`` nodes in contact at the peak) and ``time_cap`` (no COR)."""
+        out = []
+        if self.edge_limited:
+            out.append("edge_limited")
+        if self.left_fine_zone:
+            out.append("coarse_contact")
+        if self.indentation_max is not None and self.contact_nodes_at_max < MIN_CONTACT_NODES:
+            out.append("under_resolved")
+        if not self.separated:
+            out.append("time_cap")
+        return out
+
+    def to_dict(self) -> dict:
+        """JSON-ready fields (no history) and the ``warnings`` list."""
+        d = asdict(self)
+        d.pop("history")
+        d["warnings"] = self.warnings
+        return d
+
+
+def _peak(hist, first, last):
+    """Step of the maximum of the normal force averaged over ``PEAK_WINDOW`` of the contact
+    (steps ``first`` to ``last``), and that maximum."""
+    fy = hist["fy"][first:last + 1]
+    k = min(max(1, round(PEAK_WINDOW * (last - first))), len(fy))
+    smooth = np.convolve(fy, np.ones(k) / k, mode="same")
+    i = int(np.argmax(smooth))
+    return first + i, float(smooth[i])
+
+
+# -------------------------------------------------------------------------------- the driver
+def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
+             numerics: FemNumerics = FemNumerics(), model: WallModel | None = None) -> FemImpact:
+    """Integrate one impact until the disk leaves the wall (or ``t_max``) and measure it.
+
+    ``model`` reuses an assembled wall (from :func:`wall_model` with the same ``wall``,
+    ``numerics`` and ``shot.x0``).  Raises ``ValueError`` for a mesh too coarse for the
+    contact (``h > H_MAX_FRACTION R`` or more than a quarter of the wall's height) or a step
+    beyond the stability limit ``2 / omega_max``.
+
+    The step (see the module docstring): the wall's internal forces at ``t_n`` give the
+    predicted ``v_{n+1/2}``, hence predicted top-node and disk positions at ``t_{n+1}``;
+    :func:`contact_forces` gives the forces at ``t_n`` that keep the nodes out of the circle
+    at ``t_{n+1}``, with the circle's normal at ``t_n`` as their direction; both bodies are
+    kicked by them and drift.
+    """
+    t_start, cpu_start = time.perf_counter(), time.process_time()
+    R = disk.radius
+    if numerics.h > H_MAX_FRACTION * R:
+        raise ValueError(f"h = {numerics.h:g} is too coarse for the contact: it must be at "
+                         f"most {H_MAX_FRACTION:g} R = {H_MAX_FRACTION * R:g}")
+    if numerics.h > wall.height / 4:
+        raise ValueError(f"h = {numerics.h:g} is too coarse for the wall of height "
+                         f"{wall.height:g}: it must be at most a quarter of it")
+    model = model if model is not None else wall_model(wall, numerics, shot.x0)
+    w_max = omega_max(model)
+    limit = 2.0 / w_max
+    if numerics.dt is not None and numerics.dt > limit:
+        raise ValueError(f"dt = {numerics.dt:g} exceeds the stability limit 2/omega_max = "
+                         f"{limit:.6g}")
+    dt = numerics.dt if numerics.dt is not None else numerics.dt_fraction * limit
+    t_max = numerics.t_max
+    if t_max is None:
+        t_max = 20.0 * max(math.pi * math.sqrt(disk.mass / wall.E),
+                           2.0 * wall.height / wall.c_longitudinal)
+    n_max = math.ceil(t_max / dt)
+
+    K, m = model.K, model.mass
+    tx, ty = model.top_dofs[:, 0], model.top_dofs[:, 1]
+    x_ref = model.xy[model.top]                     # (ntop, 2) undeformed top nodes
+    m_top = m[ty]
+    M, I, mu_f = disk.mass, disk.inertia, shot.friction
+    dt2 = dt * dt
+    u = np.zeros(model.ndofs)
+    v = np.zeros(model.ndofs)                       # v_{n-1/2}
+    X = np.array([shot.x0, wall.height + R])
+    V0 = shot.velocity
+    V = V0.copy()
+    omega = 0.0
+    ke0 = 0.5 * M * V0 @ V0
+    hist = {key: np.full(n_max, np.nan) for key in HISTORY}
+    dissipated = 0.0
+    first = last = None
+    lab_lo, lab_hi = np.inf, -np.inf
+    depth_max = -np.inf
+    separated = False
+    step = 0
+    for step in range(n_max):
+        f = -(K @ u)
+        elastic = -0.5 * (u @ f)                    # at t_n
+        v_new = v + dt * f / m                      # predicted v_{n+1/2}
+        x_now = x_ref + np.column_stack([u[tx], u[ty]])
+        x_pred = x_now + dt * np.column_stack([v_new[tx], v_new[ty]])
+        X_pred = X + dt * V
+        d = x_pred - X_pred
+        r = np.hypot(d[:, 0], d[:, 1])
+        near = np.flatnonzero(r < R + 4.0 * model.h)
+        F_disk = np.zeros(2)
+        torque = 0.0
+        on = near[:0]
+        if len(near):
+            d_now = x_now[near] - X                 # the circle's normal at t_n
+            nvec = d_now / np.hypot(d_now[:, 0], d_now[:, 1])[:, None]
+            tvec = np.column_stack([-nvec[:, 1], nvec[:, 0]])
+            gap = r[near] - R
+            rel = (x_pred[near] - x_now[near]) - (X_pred - X)
+            slip = (rel * tvec).sum(1) - R * dt * omega
+            mk = m_top[near]
+            ln, lt, c, _ = contact_forces(gap, slip, nvec, tvec, mk, dt2, M, I, R, mu_f)
+            active = ln > 0
+            if active.any():
+                F = ln[:, None] * nvec + lt[:, None] * tvec
+                v_new[tx[near]] += dt * F[:, 0] / mk
+                v_new[ty[near]] += dt * F[:, 1] / mk
+                F_disk = -F.sum(0)
+                torque = -R * lt.sum()
+                if mu_f > 0:                        # the friction's work on the final slip
+                    s_final = slip + dt2 * lt / mk - (tvec @ c[:2] + R * c[2])
+                    dissipated -= float(lt @ s_final)
+                on = near[active]
+        V_new = V + dt * F_disk / M
+        omega_new = omega + dt * torque / I
+        vn, Vn, wn = 0.5 * (v + v_new), 0.5 * (V + V_new), 0.5 * (omega + omega_new)
+        row = hist
+        row["t"][step] = step * dt
+        row["fx"][step], row["fy"][step] = F_disk
+        row["vx"][step], row["vy"][step] = Vn
+        row["omega"][step] = wn
+        row["energy"][step] = 0.5 * (vn * vn) @ m + elastic + 0.5 * M * Vn @ Vn \
+            + 0.5 * I * wn * wn
+        row["dissipated"][step] = dissipated
+        u += dt * v_new
+        v = v_new
+        X = X + dt * V_new
+        V, omega = V_new, omega_new
+        depth_max = max(depth_max, wall.height + R - X[1])
+        row["nodes"][step] = len(on)
+        if len(on):
+            first = step if first is None else first
+            last = step
+            xc = x_ref[on, 0] + u[tx[on]]          # at t_{n+1}, where the nodes touch
+            row["x_a"][step], row["x_c"][step] = xc.min() - X[0], xc.max() - X[0]
+            lab_lo, lab_hi = min(lab_lo, xc.min()), max(lab_hi, xc.max())
+        elif first is not None and V[1] > 0:
+            separated = True
+            break
+    steps = step + 1
+    hist = {key: a[:steps] for key, a in hist.items()}
+    f = -(K @ u)
+    wall_energy = 0.5 * (v * v) @ m - 0.5 * (u @ f)
+    touched = first is not None
+    after, peak = {}, {}
+    if separated:
+        j_n, j_t = M * (V[1] - V0[1]), M * (V[0] - V0[0])
+        after = {"cor": float(-V[1] / V0[1]), "J_n": float(j_n), "J_t": float(j_t),
+                 "mu": float(abs(j_t) / abs(j_n)), "spin_after": float(omega),
+                 "contact_duration": float((last - first) * dt)}
+    else:
+        log.info("time cap t_max = %g reached before the disk left the wall", t_max)
+    if touched:
+        i, fmax = _peak(hist, first, last)
+        if not hist["nodes"][i] > 0:                # a gap in the contact: take the nearest
+            on_steps = np.flatnonzero(hist["nodes"] > 0)
+            i = int(on_steps[np.argmin(np.abs(on_steps - i))])
+        peak = {"x_a": float(hist["x_a"][i]), "x_c": float(hist["x_c"][i]), "fy": fmax,
+                "fx": float(hist["fx"][i]), "t": float(hist["t"][i]),
+                "nodes": int(hist["nodes"][i])}
+    balance = hist["energy"] + hist["dissipated"]
+    W = wall.width
+    margin = float(W / 2 - max(abs(lab_lo), abs(lab_hi))) if touched else None
+    lo, hi = model.fine_x
+    return FemImpact(
+        E=wall.E, nu=wall.nu, rho=wall.rho, width=W, height=wall.height, sides=wall.sides,
+        disk_model=disk.model, disk_mass=M, disk_inertia=I, radius=R, speed=shot.speed,
+        psi1=shot.psi1, angle_deg=shot.angle_deg, x0=shot.x0, friction=mu_f, h=numerics.h,
+        dt=dt, dt_limit=limit, omega_max=w_max, dofs=model.ndofs, steps=steps,
+        separated=separated, cor=after.get("cor"), mu=after.get("mu"), J_n=after.get("J_n"),
+        J_t=after.get("J_t"), spin_after=after.get("spin_after"),
+        contact_duration=after.get("contact_duration"),
+        x_a=peak.get("x_a"), x_c=peak.get("x_c"), normal_force_max=peak.get("fy"),
+        tangential_force_at_max=peak.get("fx"), time_of_max_force=peak.get("t"),
+        contact_nodes_at_max=int(peak.get("nodes", 0)),
+        indentation_max=float(depth_max) if touched else None,
+        contact_x_min=float(lab_lo) if touched else None,
+        contact_x_max=float(lab_hi) if touched else None, edge_margin=margin,
+        edge_limited=bool(wall.sides == "fixed" and margin is not None
+                          and margin < EDGE_MARGIN * R),
+        left_fine_zone=bool(touched and (lab_lo < lo - 1e-12 or lab_hi > hi + 1e-12)),
+        wall_share=float(wall_energy / ke0), dissipated=float(dissipated / ke0),
+        energy_error=float(np.max(np.abs(balance - ke0)) / ke0),
+        wall_time_s=time.perf_counter() - t_start,
+        cpu_time_s=time.process_time() - cpu_start, history=hist)
+
+
+def impact(E, nu, rho, disk_mass, disk_inertia, speed, psi1=0.0, *, friction=0.0,
+           disk="rigid", radius=1.0, x0=0.0, width=8.0, height=2.0, sides="fixed",
+           **numerics) -> FemImpact:
+    """One impact from plain numbers: :func:`simulate` on ``WallSpec(E, nu, rho, width,
+    height, sides)``, ``DiskSpec(disk_mass, disk_inertia, radius, disk)``,
+    ``ShotSpec(speed, psi1, x0, friction)`` and ``FemNumerics(**numerics)`` (``h``, ``dt``,
+    ``dt_fraction``, ``reach``, ``fine_depth``, ``growth``, ``coarsest``, ``t_max``)."""
+    return simulate(WallSpec(E, nu, rho, width, height, sides),
+                    DiskSpec(disk_mass, disk_inertia, radius, disk),
+                    ShotSpec(speed, psi1, x0, friction), FemNumerics(**numerics))
