@@ -71,7 +71,7 @@ def add_disk_option(p, what="elastic (default): springs; rigid: the same particl
 
 
 def add_lattice_options(p):
-    """``--surface`` and ``--angular-ratio``: how the lattices are built."""
+    """``--surface``, ``--angular-ratio`` and ``--refine``: how the lattices are built."""
     p.add_argument("--surface", choices=SURFACES, default="row",
                    help="row (default): a regular row of particles on each contact surface; "
                         "random: the random lattice up to the edge, its outer layer the surface")
@@ -79,6 +79,9 @@ def add_lattice_options(p):
                    help="bond-bending springs k_theta (theta - theta0)^2/2 on every Delaunay "
                         "angle, k_theta = X k_a l^2 (default 0: central springs only, the "
                         "paper's; about 0.1 gives nu2D = 0.075)")
+    p.add_argument("--refine", type=int, default=1, metavar="K",
+                   help="refine both lattices at fixed geometry: K^2 times the particles, the "
+                        "spacing and the contact law 1/K of the preset's (default 1)")
 
 
 def add_numerics_options(p, integrator_help=None):
@@ -104,9 +107,9 @@ def add_run_options(p):
 
 def scene_keywords(args) -> dict:
     """The :func:`~latticeimpact.model.scene.preset` keywords of the scene options in
-    ``args``: ``--wall-ratio``, ``--surface``, ``--angular-ratio`` and ``--disk`` where they
-    differ from the paper's reading (so that a sweep's task keys stay as they were), the
-    speed where the command takes one (``--speed``, ``--v0-over-c-wall`` or ``--regime``;
+    ``args``: ``--wall-ratio``, ``--surface``, ``--angular-ratio``, ``--refine`` and ``--disk``
+    where they differ from the paper's reading (so that a sweep's task keys stay as they
+    were), the speed where the command takes one (``--speed``, ``--v0-over-c-wall`` or ``--regime``;
     none of them: the preset's :data:`~latticeimpact.model.scene.DEFAULT_REGIME`), the angle
     (``--angle`` or ``--psi1``) and ``--temperature`` where given."""
     kw = {}
@@ -116,6 +119,8 @@ def scene_keywords(args) -> dict:
         kw["surface"] = args.surface
     if getattr(args, "angular_ratio", 0.0):
         kw["angular_ratio"] = args.angular_ratio
+    if getattr(args, "refine", 1) != 1:
+        kw["refine"] = args.refine
     if getattr(args, "disk", "elastic") != "elastic":
         kw["disk_model"] = args.disk
     if hasattr(args, "speed"):

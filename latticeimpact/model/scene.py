@@ -376,7 +376,8 @@ def reference_units(disk: Disk, wall: Wall) -> Units:
 
 def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
            angular_ratio: float = 0.0, surface: str = "row", contact_range: float | None = None,
-           contact_core: float | None = None, wall_scale: float = 1.0, **changes) -> Scene:
+           contact_core: float | None = None, wall_scale: float = 1.0, refine: int = 1,
+           **changes) -> Scene:
     """A named scene.
 
     ``kuninaka2004`` is the seed paper's scene: a 400-particle disk of radius R = 1 on a
@@ -405,11 +406,19 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
       ``l_ref / 2`` is ``contact_core k_a,wall l_ref``); default ``k_a,disk / k_a,wall``;
     - ``wall_scale``: the wall's width and height times this, at the same particle density.
 
+    ``refine = K`` refines both lattices at fixed geometry: ``K^2`` times the particles per
+    body (kuninaka2004 at K = 2: 1600 + 8000), so the spacing is ``1/K`` of the preset's.
+    Everything else follows the spacing as above: ``k_a = m c^2 / l_ref^2`` (the same
+    definition of the units, so the lattices' sound speeds stay the same and the areal density
+    and the 2D modulus both grow as ``K^2``), the same stiffness ratios, and the contact law of
+    the same ``CONTACT_RULE`` at the new ``l_ref``.
+
     ``changes`` go to :meth:`Scene.replaced`.
     """
     if name not in PRESET_SIZES:
         raise ValueError(f"unknown preset {name!r}; choose one of {', '.join(PRESET_SIZES)}")
-    n_disk, n_wall = PRESET_SIZES[name]
+    _count("refine", refine, 1)
+    n_disk, n_wall = (n * refine**2 for n in PRESET_SIZES[name])
     check_positive("wall_ratio", wall_ratio)
     check_nonnegative("angular_ratio", angular_ratio)
     check_positive("wall_scale", wall_scale)
