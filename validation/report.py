@@ -470,8 +470,8 @@ def _meetings(nr, c):
             text += " <b>They differ by their lattices, not by their speeds.</b>"
         elif z_lat and max(z_lat) < 2:
             text += (" The two sets agree within their se" + (
-                f"; the speed's part, at most {H.num(spd, 2)}, is what separates the two "
-                "speeds." if moves else "."))
+                f"; the speed moves e(0) by at most {H.num(spd, 2)} between the two speeds."
+                if moves else "."))
         elif z_lat:
             text += " Both the speed and the lattices move e(0) here."
         says.append(text)

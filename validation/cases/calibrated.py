@@ -240,6 +240,6 @@ def figure_mu(res: CalibratedResult, path):
     ax.set_xlabel(r"$\Psi_1 = \tan\gamma$")
     ax.set_ylabel(r"$\mu = |J_t| / |J_n|$")
     ax.set_ylim(bottom=0)
-    ax.legend(loc="upper right")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14))     # below: Eq. (2) peaks mid-axes
     fig.savefig(path)
     plt.close(fig)

@@ -69,6 +69,10 @@ def analyse(preset_name, seeds) -> ElasticResult:
         bulk_over_shear_measured=(1 + d["nu_mean"]) / (1 - d["nu_mean"]))
 
 
+BELOW = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.15)}
+"""A legend below its panel: the lines run through every corner of these."""
+
+
 def figure(res, path):
     plt = style()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
@@ -87,7 +91,7 @@ def figure(res, path):
                                            f"over {lat['seeds']} seeds")
     axes[0].set_xlabel("aspect ratio L / w")
     axes[0].set_ylabel(r"apparent $\nu$ / true $\nu$")
-    axes[0].legend()
+    axes[0].legend(**BELOW)
     s = res.min_distance_scan
     axes[1].errorbar([q["min_distance"] for q in s], [q["nu_mean"] for q in s],
                      yerr=[q["nu_sd"] / np.sqrt(q["seeds"]) for q in s], fmt="o-", ms=4,
@@ -97,7 +101,7 @@ def figure(res, path):
     axes[1].set_xlabel("RSA minimum distance / mean spacing")
     axes[1].set_ylabel(r"$\nu_{2D}$")
     axes[1].set_ylim(0, 0.4)
-    axes[1].legend()
+    axes[1].legend(**BELOW)
     fig.savefig(path)
     plt.close(fig)
 
