@@ -1,4 +1,4 @@
-"""``python -m fem_reference tilt|band``: the continuum reference from the command line.
+"""``python -m fem_reference tilt|band|impact``: the continuum reference from the command line.
 
 Bad input exits with code 2 and one line naming the parameter.
 """
@@ -7,10 +7,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from .band import band_fem
 from .contact import BLOCKS, solve_tilt
+from .dynamics import DISK_MODELS, SIDES, FemNumerics, impact
 
 EXIT_BAD_INPUT = 2
 
@@ -56,6 +58,42 @@ def _band(args):
     return 0
 
 
+def _impact(args):
+    if args.angle is not None:
+        if not (math.isfinite(args.angle) and -90.0 < args.angle < 90.0):
+            raise ValueError(f"angle must be in (-90, 90) degrees, got {args.angle}")
+        psi1 = math.tan(math.radians(args.angle))
+    else:
+        psi1 = args.psi1
+    r = impact(args.E, args.nu, args.rho, args.disk_mass, args.disk_inertia, args.speed, psi1,
+               friction=args.friction, disk=args.disk, radius=args.radius, x0=args.x0,
+               width=args.width, height=args.height, sides=args.sides, h=args.h, dt=args.dt,
+               t_max=args.t_max)
+    d = r.to_dict()
+    if args.json:
+        print(json.dumps(d, default=float))
+        return 0
+    print(f"impact  {r.disk_model} disk M={r.disk_mass:g} I={r.disk_inertia:g} R={r.radius:g} on a "
+          f"{r.width:g} x {r.height:g} wall (E={r.E:g} nu={r.nu:g} rho={r.rho:g}, sides {r.sides})")
+    print(f"        v={r.speed:g} Psi1={r.psi1:g} ({r.angle_deg:.4g} deg) x0={r.x0:g} "
+          f"friction={r.friction:g}")
+    print(f"mesh    h={r.h:g} R, {r.dofs} dofs; dt={r.dt:.4g} (limit {r.dt_limit:.4g}), "
+          f"{r.steps} steps, {r.wall_time_s:.2f} s")
+    if r.separated:
+        print(f"result  e={r.cor:.6f}  mu={r.mu:.4g}  J_n={r.J_n:.5g}  J_t={r.J_t:.4g}  "
+              f"spin={r.spin_after:.4g}  contact {r.contact_duration:.5g}")
+    else:
+        print(f"result  no COR: the time cap came first ({r.steps} steps)")
+    if r.x_a is not None:
+        print(f"peak    F_n={r.normal_force_max:.5g} at t={r.time_of_max_force:.5g}: "
+              f"x_a={r.x_a:.4g} x_c={r.x_c:.4g} ({r.contact_nodes_at_max} nodes)")
+    print(f"energy  wall share {r.wall_share:.5g}, friction {r.dissipated:.4g}, "
+          f"balance error {r.energy_error:.3g} (of the initial kinetic energy)")
+    if d["warnings"]:
+        print(f"warning {', '.join(d['warnings'])}")
+    return 0
+
+
 def build_parser():
     parser = OneLineParser(prog="python -m fem_reference",
                      description="Continuum (plane-stress FEM) reference for latticeimpact.")
@@ -78,6 +116,29 @@ def build_parser():
     b.add_argument("--aspect", type=float, default=4.0, help="length / width (default 4)")
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=_band)
+    i = sub.add_parser("impact", help="the impact in elastodynamics: a disk on the wall")
+    i.add_argument("--E", type=float, required=True, help="the wall's 2D Young's modulus")
+    i.add_argument("--nu", type=float, required=True, help="the wall's 2D Poisson ratio")
+    i.add_argument("--rho", type=float, required=True, help="the wall's areal density")
+    i.add_argument("--disk-mass", type=float, required=True, help="the disk's mass M")
+    i.add_argument("--disk-inertia", type=float, required=True, help="its moment of inertia I")
+    i.add_argument("--speed", type=float, required=True, help="impact speed v > 0")
+    a = i.add_mutually_exclusive_group()
+    a.add_argument("--psi1", type=float, default=0.0, help="tan(gamma) (default 0)")
+    a.add_argument("--angle", type=float, help="gamma in degrees, from the wall's normal")
+    i.add_argument("--friction", type=float, default=0.0, help="Coulomb mu >= 0 (default 0)")
+    i.add_argument("--disk", default="rigid", help=f"{' | '.join(DISK_MODELS)} (default rigid)")
+    i.add_argument("--radius", type=float, default=1.0, help="disk radius R (default 1)")
+    i.add_argument("--x0", type=float, default=0.0, help="impact point (default 0)")
+    i.add_argument("--width", type=float, default=8.0, help="wall width (default 8)")
+    i.add_argument("--height", type=float, default=2.0, help="wall height (default 2)")
+    i.add_argument("--sides", default="fixed", help=f"{' | '.join(SIDES)} (default fixed)")
+    i.add_argument("--h", type=float, default=FemNumerics.h,
+                   help=f"finest element size, at the contact (default {FemNumerics.h:g})")
+    i.add_argument("--dt", type=float, help="time step (default 0.9 of 2/omega_max)")
+    i.add_argument("--t-max", type=float, help="time cap (default 20 pi sqrt(M/E) or more)")
+    i.add_argument("--json", action="store_true")
+    i.set_defaults(func=_impact)
     return parser
 
 
