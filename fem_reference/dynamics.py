@@ -67,7 +67,8 @@ from .elasticity import check_nu, lame_plane_stress
 log = logging.getLogger(__name__)
 
 DISK_MODELS = ("rigid",)
-"""Disk models this module integrates; the elastic FEM disk is not implemented yet."""
+"""Disk models this module integrates.  The elastic FEM disk (``"elastic"``, a P1 disk with its
+own E, nu, rho) is not implemented yet and is refused by name."""
 SIDES = ("fixed", "free")
 H_MAX_FRACTION = 0.1
 """The finest element may be at most this fraction of R: a coarser mesh puts too few nodes
@@ -120,6 +121,9 @@ class DiskSpec:
     model: str = "rigid"
 
     def __post_init__(self):
+        if self.model == "elastic":
+            raise ValueError("the elastic FEM disk (disk model 'elastic') is not implemented "
+                             "yet; use 'rigid'")
         if self.model not in DISK_MODELS:
             raise ValueError(f"disk model must be one of {', '.join(DISK_MODELS)}, "
                              f"got {self.model!r}")
@@ -305,10 +309,14 @@ def _dof_mass(nodal, node_mass):
 
 def omega_max(model: WallModel, tol=1e-4):
     """Largest eigenfrequency of the wall: ``sqrt(lambda_max(M^{-1} K))`` by ``eigsh`` on the
-    symmetric ``M^{-1/2} K M^{-1/2}``."""
+    symmetric ``M^{-1/2} K M^{-1/2}``, from a fixed start vector (so that a mesh always gets
+    the same step).  ARPACK stops at a Ritz value within ``tol`` of an eigenvalue, so the value
+    is raised by ``tol`` to stay above ``lambda_max``."""
     s = 1.0 / np.sqrt(model.mass)
     A = model.K.multiply(s[:, None]).multiply(s[None, :]).tocsr()
-    lam = eigsh(A, k=1, which="LA", tol=tol, return_eigenvectors=False)[0] * (1.0 + tol)
+    start = np.random.default_rng(0).standard_normal(A.shape[0])
+    lam = eigsh(A, k=1, which="LA", tol=tol, v0=start, return_eigenvectors=False)[0]
+    lam *= 1.0 + tol
     return math.sqrt(lam)
 
 
