@@ -214,7 +214,7 @@ def test_a_meeting_splits_a_difference_into_the_speeds_part_and_the_lattices_par
 
     from validation.cases import calibrated, normal_regime
     from validation.profiles import profile
-    from validation.report import _meetings
+    from validation.cases.normal_regime import meeting_table
 
     prof = profile("quick")
     oblique, control = calibrated.tasks(prof)
@@ -236,9 +236,9 @@ def test_a_meeting_splits_a_difference_into_the_speeds_part_and_the_lattices_par
         d = m["lattice_part"][at]
         assert math.isclose(d["difference"], t[f"cor_at_{at}"] - k[f"cor_at_{at}"])
         assert d["se"] == math.hypot(t[f"se_at_{at}"], k[f"se_at_{at}"])
-    page = _meetings(SimpleNamespace(meetings=res), c)
+    page = meeting_table(SimpleNamespace(meetings=res), c)
     assert "They differ by their lattices, not by their speeds." in page
     same = normal_regime.analyse_meetings(found, _meeting_rows(
         found, lambda s: 0.965 + spread(s), slope=0.01))
-    page = _meetings(SimpleNamespace(meetings=same), c)
+    page = meeting_table(SimpleNamespace(meetings=same), c)
     assert "agree within their se" in page and "differ by their lattices" not in page

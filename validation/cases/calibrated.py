@@ -18,6 +18,7 @@ from fem_reference import theory as th
 from latticeimpact.model.scene import REGIMES, speed_for
 from latticeimpact.runs.sweep import Task, outcome
 
+from .. import html as H
 from .. import stats
 from .common import PAPER, angle_tasks, psi_of, style
 
@@ -243,3 +244,82 @@ def figure_mu(res: CalibratedResult, path):
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14))     # below: Eq. (2) peaks mid-axes
     fig.savefig(path)
     plt.close(fig)
+
+
+def controls(c):
+    """Section 1's normal controls as e(0) against the speed: per Psi1, v0/c_wall (the
+    calibrated one times cos gamma), mean, se and n."""
+    n = c.normal_control
+    return [{"psi1": p, "v0_over_c_wall": c.v0_over_c_wall / math.sqrt(1 + p**2), "cor": m,
+             "cor_se": se, "n": k} for p, m, se, k in zip(n.psi1, n.mean, n.se, n.n)]
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's section
+
+
+def section(r):
+    c = r["calibrated"]
+    n = min(c.cor.n) if c.cor.n else 0
+    rows = [{"psi1": p, "e": e, "e_se": se, "e_sd": sd, "n": k} for p, e, sd, se, k in
+            zip(c.cor.psi1, c.cor.mean, c.cor.sd, c.cor.se, c.cor.n)]
+    for row, key in ((c.normal_control, "ctrl"), (c.gain, "gain"), (c.mu, "mu")):
+        vals = dict(zip(row.psi1, zip(row.mean, row.se)))
+        for q in rows:
+            q[key], q[key + "_se"] = vals.get(q["psi1"], (None, None))
+    left = {p: ", ".join(f"{k}: {v[p]}" for k, v in c.left_out.items() if p in v)
+            for p in c.cor.psi1}
+    table = H.table(rows, [
+        H.col("Ψ1", "psi1", "tan γ, the incident angle's tangent"),
+        H.col_unc("e", "e", "e_se", "mean COR over the valid lattices ± its standard error"),
+        H.col("sd", "e_sd", "sample standard deviation of e over the lattices", 2),
+        H.col("n", "n", "valid lattices (contact ≥ 1 R from the wall's fixed sides)"),
+        H.col_unc("e normal at v0 cos γ", "ctrl", "ctrl_se", "the same lattices hitting "
+                  "normally at the oblique impact's normal speed, mean ± se"),
+        H.col_unc("oblique gain", "gain", "gain_se", "e − e normal at v0 cos γ, paired by "
+                  "lattice, mean ± se"),
+        H.col_unc("μ", "mu", "mu_se", "|J_t| / |J_n|, mean ± se"),
+        H.Col("left out", "impacts not in the means, by outcome", lambda q: left[q["psi1"]])])
+    return H.section(
+        "calibrated", "1. The paper at its calibration point",
+        H.figure("fig2_calibrated.png", f"<b>Fig. 2 at the calibrated speed.</b> Circles: mean "
+                 f"e over n ≥ {n} lattices per angle. Squares: the same lattices at normal "
+                 "incidence and the normal speed v0 cos γ. Every bar is ± se of the mean (the "
+                 "table gives the sd over the lattices). Line: the "
+                 "seed's Eq. (1) with e<sup>α</sup> = 0.95 and the seed's tilt formula at the "
+                 "measured μ, x<sub>a</sub>, x<sub>c</sub> and the lattice's ν."),
+        H.figure("fig4_calibrated.png", "<b>Fig. 4 at the calibrated speed.</b> Circles: mean "
+                 "μ ± se for Ψ1 &gt; 0 (at Ψ1 = 0, where nothing drives the disk sideways, μ = "
+                 f"{H.unc(c.mu.mean[0], c.mu.se[0])} is the noise floor). Solid: Eq. (2) with "
+                 "the paper's constants, in the paper's units (c<sub>paper</sub> = v0 / 0.1), "
+                 "at the measured e(Ψ1). Dashed: Eq. (2) fitted."),
+        table, _tests_table(c), _eq_tables(c))
+
+
+def _tests_table(c):
+    rows = [dict(t.to_dict(), key=k) for k, t in c.tests.items()]
+    return H.table(rows, [
+        H.col("test", "name", "what was computed"),
+        H.col("statistic", "statistic", "the quantity the test is about"),
+        H.col("value", "value", "its measured value", 4),
+        H.Col("p or interval", "one-sided p-value, or the bootstrap interval",
+              lambda t: H.num(t["p_value"], 2) if t["interval"] is None else
+              f"{t['interval'][0]:g}–{t['interval'][1]:g}"),
+        H.col("n", "n", "impacts the test used"),
+        H.col("testable", "testable", "enough samples for the test")],
+        caption="The tests behind the verdicts")
+
+
+def _eq_tables(c):
+    e1 = [{"way": k, **v} for k, v in c.eq1.items()]
+    out = H.table(e1, [
+        H.col("tilt used in Eq. (1)", "way", "where tan α comes from"),
+        H.col("rms residual", "rms_residual", "root mean square of e − Eq. (1) over Ψ1 > 0"),
+        H.col("χ²/n", "reduced_chi2", "mean of ((e − Eq. (1)) / se)²; ≈ 1 if Eq. (1) follows "
+              "the data within its noise", 3)], caption="Eq. (1), three readings of its tilt")
+    fits = [{"units": k, **v} for k, v in c.eq2.items() if isinstance(v, dict) and "zeta" in v]
+    return out + H.table(fits, [
+        H.col("units", "units", "lattice: c; paper: c_paper = v0 / 0.1"),
+        H.col_unc("ζ", "zeta", "zeta_err", "fitted ζ ± 1σ (paper: 0.317)"),
+        H.col_unc("ηρ", "eta_rho", "eta_rho_err", "fitted ηρ ± 1σ, in c/R of the units "
+                  "(paper: 0.0416)")], caption="Eq. (2) fitted to μ(Ψ1)")

@@ -27,7 +27,9 @@ def psi_of(angle_deg):
 
 
 def style():
-    """Matplotlib settings for paper-like figures."""
+    """Matplotlib settings for paper-like figures, on the Agg backend."""
+    # imported here: the backend must be chosen before pyplot is first imported, and the
+    # cases that never draw (tests, python -m validation.continuum) never load matplotlib
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

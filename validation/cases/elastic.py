@@ -14,6 +14,7 @@ from fem_reference.band import band_fem
 from latticeimpact import preset
 from latticeimpact.runs.statics import band_test, body_band
 
+from .. import html as H
 from .common import PAPER, style
 
 MIN_DISTANCES = (0.51, 0.6, 0.7, 0.75)
@@ -171,3 +172,35 @@ def aspect_figure(scan, path):
     ax.legend()
     fig.savefig(path)
     plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's section
+
+
+def section(r):
+    el, a = r["elastic"], r["aspect_scan"]
+    cross = [{"what": k, "at": getattr(a, k)["crossing"],
+              "interval": getattr(a, k).get("crossing_interval")} for k in ("disk", "wall", "fem")]
+    return H.section(
+        "elastic", "4. Elastic constants, and the paper's ν = 0.075",
+        f"<p>The band test (clamped grips, aspect 4, gauge section) gives ν<sub>2D</sub> = "
+        f"{H.unc(el.nu_disk, el.nu_disk_sd)} (disk lattice, sd over seeds) and "
+        f"{H.unc(el.nu_wall, el.nu_wall_sd)} (wall), E<sub>2D</sub> = "
+        f"{el.E_over_ka:.3f} k<sub>a</sub>: {el.nu_ratio_to_paper:.1f} times the paper's "
+        f"0.075. Central springs on a Delaunay lattice give B/G = "
+        f"{el.bulk_over_shear_measured:.2f}; the paper's ν needs "
+        f"{el.bulk_over_shear_needed_for_paper_nu:.2f}.</p>",
+        H.figure("nu_vs_aspect.png", "A hypothesis about the paper's band: the apparent ν of "
+                 "a clamped strip (fit over its whole length) against its aspect ratio, for "
+                 "both lattices (mean ± se over the seeds) and the FEM at the lattice's own ν. "
+                 "Short, wide bands under-report ν."),
+        H.table(cross, [H.col("band", "what", "which body"),
+                        H.col("aspect where apparent ν = 0.075", "at", "log-interpolated; – "
+                              "if never reached in the scanned range"),
+                        H.Col("interval", "from the mean ± se curves", lambda q: "–" if not
+                              q["interval"] else "–".join(f"{x:.3g}" for x in q["interval"]))]),
+        H.figure("elastic.png", "Left: the FEM band test's bias (apparent ν over true ν) "
+                 "against the aspect ratio for both grips, and the lattice's (star, mean ± se over "
+                 "the seeds). Right: ν<sub>2D</sub> against the RSA minimum distance (mean ± se "
+                 "over the seeds)."))

@@ -16,6 +16,7 @@ import numpy as np
 
 from latticeimpact.runs.sweep import Task, aggregate, outcome, sample_seed
 
+from .. import html as H
 from .. import stats
 from .common import PAPER, psi_of, style
 
@@ -227,3 +228,187 @@ def _slow_panel(ax, res, controls, calibration):
     ax.set_ylabel(r"$e(\gamma = 0)$")
     ax.set_title("the slow end")
     ax.legend(**dict(BELOW, ncol=2, bbox_to_anchor=(0.5, -0.14)))
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's section
+
+
+def section(r):
+    nr = r["normal_regime"]
+    c = r["calibrated"]
+    return H.section(
+        "normal", "3. Normal impacts: e(0) against the impact speed",
+        H.figure("normal_regime.png", "Top left: mean e(0) ± se over "
+                 f"{r['setup']['regime_samples']} lattices against v0/c_wall (circles), and "
+                 "against k_wall/k_disk at v0 = 0.1 c (squares); the band marks the "
+                 "calibrated speed and its 95 % interval. Top right: e(0) against "
+                 "k_wall/k_disk. Bottom: the slow end, this section's lattices (blue circles, "
+                 "the table) against §1's normal controls (green squares, each speed its own "
+                 "angle's lattices); open marks: each set of lattices at the other's speed, "
+                 "where they meet. Every bar is ± se of the mean."),
+        H.table(nr.points, [
+            H.col("v0/c_wall", "v0_over_c_wall", "impact speed over the wall's sound speed"),
+            H.col_unc("e(0)", "cor", "cor_se", "mean ± se over the valid lattices"),
+            H.col("sd", "cor_sd", "sd over the lattices", 2),
+            H.col("n", "count", "valid lattices"),
+            H.col("penetration (R)", "penetration_max", "deepest point of the disk below the "
+                  "undeformed wall top, from its centre of mass (negative: never reached)", 3),
+            H.col("contact (R/c)", "contact_duration", "contact duration")],
+            caption=_lattices_caption(nr)),
+        _slow_end(c, nr), meeting_table(nr, c))
+
+
+def _lattices_caption(nr):
+    n = max((q["total"] for q in nr.points), default=0)
+    shared = ("" if not nr.shared_with_psi0 else " (§1's lattices at Ψ1 = 0)"
+              if nr.shared_with_psi0 == n else f", {nr.shared_with_psi0} of them §1's "
+              "lattices at Ψ1 = 0")
+    return f"e(0) against the speed: the same {n} lattices at every speed{shared}"
+
+
+def _signed(x, se):
+    return "–" if x is None else f"{'+' if x >= 0 else '−'}{H.unc(abs(x), se)}"
+
+
+MEETING = [
+    H.col("lattices", "what", "which set of lattices"),
+    H.col("n", "n", "valid lattices (at this section's speed / at the controls')"),
+    H.col_unc("e(0) at this section's speed", "at_table", "at_table_se", "mean ± se; for "
+              "the difference, this section's lattices − the controls', ± combined se"),
+    H.col_unc("e(0) at the controls' speed", "at_control", "at_control_se", "likewise"),
+    H.Col("speed's part", "e at this section's speed − e at the controls', paired by "
+          "lattice, mean ± se", lambda q: _signed(q.get("speed"), q.get("speed_se"))
+          if q.get("speed") is not None else "–")]
+
+
+def meeting_table(nr, c):
+    """Where the table meets section 1's controls in speed: the cross-runs, a table, and
+    what splits a difference between the two (the speed, or the lattices)."""
+    if not nr.meetings:
+        return ""
+    rows = [row for m in nr.meetings for row in _meeting_rows(m)]
+    says = [_meeting_text(m) for m in nr.meetings]
+    sds = [q[f"sd_at_{at}"] for m in nr.meetings for q in m["sets"] for at in ("table",
+                                                                               "control")
+           if q[f"sd_at_{at}"] is not None]
+    n = c.normal_control
+    spread = (f" At these speeds e(0) varies from lattice to lattice with sd "
+              f"{H.num(min(sds), 2)}–{H.num(max(sds), 2)} ({H.num(n.sd[0], 2)} at the "
+              "calibrated speed): the controls' e(0) against the speed carries that spread "
+              "from one angle's lattices to the next, the table's does not."
+              if sds and n.sd and n.sd[0] else "")
+    return (
+        "<p><b>Where the table meets §1's controls.</b> Both measure e(0) at normal incidence "
+        "on the same preset, but on different lattices: the table runs the same lattices at "
+        "every speed, while each control runs its own angle's lattices at v0 cos γ, so along "
+        "the controls the lattices change with the speed. Where a speed of the table lies "
+        "among the controls', both sets of lattices also ran at the other's speed, which "
+        "splits their difference into the speed's part and the lattices' part. "
+        + " ".join(says) + spread + "</p>"
+        + H.table(rows, MEETING, caption="Each set of lattices at both speeds"))
+
+
+def _meeting_rows(m):
+    """The table's rows of one meeting: each set at both speeds, and their difference."""
+    v, (t, k) = m["v0_over_c_wall"], m["sets"]
+    head = f"v0/c_wall {v['table']:.4f}; the controls' {v['control']:.4f}"
+    rows = []
+    for q, what in ((t, "this section's"), (k, f"§1's controls of Ψ1 = {m['psi1']:g}")):
+        rows.append({"what": f"{what} ({head})" if q is t else what,
+                     "n": f"{q['n_at_table']} / {q['n_at_control']}",
+                     "at_table": q["cor_at_table"], "at_table_se": q["se_at_table"],
+                     "at_control": q["cor_at_control"],
+                     "at_control_se": q["se_at_control"],
+                     "speed": q["speed_part"], "speed_se": q["speed_part_se"]})
+    lp = m["lattice_part"]
+    rows.append({"what": "difference: this section's − the controls'", "n": "",
+                 "at_table": lp["table"]["difference"], "at_table_se": lp["table"]["se"],
+                 "at_control": lp["control"]["difference"],
+                 "at_control_se": lp["control"]["se"]})
+    return rows
+
+
+def _meeting_text(m):
+    """One meeting in words, and what splits its difference (made from its numbers)."""
+    v, (t, k), lp = m["v0_over_c_wall"], m["sets"], m["lattice_part"]
+    z_lat = [abs(d["difference"] / d["se"]) for d in lp.values()
+             if d["difference"] is not None and d["se"]]
+    z_speed = [abs(q["speed_part"] / q["speed_part_se"]) for q in (t, k)
+               if q["speed_part"] is not None and q["speed_part_se"]]
+    lat = max((abs(d["difference"]) for d in lp.values() if d["difference"] is not None),
+              default=None)
+    spd = max((abs(q["speed_part"]) for q in (t, k) if q["speed_part"] is not None),
+              default=None)
+    text = (f"At v0/c_wall = {v['table']:.4f} the table gives e(0) = "
+            f"{H.unc(t['cor_at_table'], t['se_at_table'])} (n = {t['n_at_table']}); the "
+            f"controls of Ψ1 = {m['psi1']:g}, at {v['control']:.4f}, give "
+            f"{H.unc(k['cor_at_control'], k['se_at_control'])} (n = {k['n_at_control']}). "
+            "Run at each other's speed, the table's lattices give "
+            f"{H.unc(t['cor_at_control'], t['se_at_control'])} and the controls' "
+            f"{H.unc(k['cor_at_table'], k['se_at_table'])}: the speed moves e(0) by "
+            f"{_signed(t['speed_part'], t['speed_part_se'])} on the table's lattices and "
+            f"{_signed(k['speed_part'], k['speed_part_se'])} on the controls' (paired), "
+            f"while at one speed the two sets differ by "
+            f"{_signed(lp['table']['difference'], lp['table']['se'])} and "
+            f"{_signed(lp['control']['difference'], lp['control']['se'])}.")
+    moves = bool(z_speed) and max(z_speed) >= 2
+    if z_lat and max(z_lat) >= 2 and spd is not None and lat > 2 * spd:
+        text += " <b>They differ by their lattices, not by their speeds.</b>"
+    elif z_lat and max(z_lat) < 2:
+        text += (" The two sets agree within their se" + (
+            f"; the speed moves e(0) by at most {H.num(spd, 2)} between the two speeds."
+            if moves else "."))
+    elif z_lat:
+        text += " Both the speed and the lattices move e(0) here."
+    return text
+
+
+def _slow_end(c, nr=None):
+    """What the normal controls of section 1 say about slow normal impacts (and, with the
+    section's ``nr``, whether its fixed lattices put the controls' peak elsewhere)."""
+    n = c.normal_control
+    if len(n.psi1) < 2:
+        return ""
+    slow = len(n.psi1) - 1
+    v_slow = c.v0_over_c_wall / math.sqrt(1 + n.psi1[slow] ** 2)
+    text = (f"<p>The slow end, from the normal controls of §1 (the same lattices at v0 cos γ): "
+            f"at the calibrated v0/c_wall = {c.v0_over_c_wall:.4f}, e(0) = "
+            f"{H.unc(n.mean[0], n.se[0])} (sd {H.num(n.sd[0], 2)}); at v0/c_wall = "
+            f"{v_slow:.4f} (Ψ1 = {n.psi1[slow]:g}), e(0) = {H.unc(n.mean[slow], n.se[slow])} "
+            f"(sd {H.num(n.sd[slow], 2)}, n = {n.n[slow]}). A slower normal impact is "
+            f"{'not ' if n.mean[slow] <= n.mean[0] else ''}more elastic here.")
+    top = int(np.argmax(n.mean))
+    if 0 < top < slow and n.mean[top] > PAPER["e_normal"] > n.mean[slow]:
+        speeds = [c.v0_over_c_wall / math.sqrt(1 + p**2) for p in n.psi1]
+        k = next(k for k in range(top, slow) if n.mean[k + 1] < PAPER["e_normal"])
+        w = (n.mean[k] - PAPER["e_normal"]) / (n.mean[k] - n.mean[k + 1])
+        cross = math.exp((1 - w) * math.log(speeds[k]) + w * math.log(speeds[k + 1]))
+        text += (f" e(0) is not monotone in the speed: it peaks at "
+                 f"{H.unc(n.mean[top], n.se[top])} near v0/c_wall = {speeds[top]:.4f} and "
+                 f"falls through 0.95 again near v0/c_wall ≈ {cross:.4f} (interpolated), so "
+                 "the calibration has a second, slow root; §2 measures the claims there too "
+                 "(the paper profile).")
+        later = [m for m in (nr.meetings if nr is not None else [])
+                 if m["v0_over_c_wall"]["table"] < speeds[top]
+                 and (m["sets"][0]["cor_at_table"] or 0) > n.mean[top]]
+        if later:
+            m = min(later, key=lambda m: m["v0_over_c_wall"]["table"])
+            t = m["sets"][0]
+            text += (f" On the table's fixed lattices, though, e(0) is still "
+                     f"{H.unc(t['cor_at_table'], t['se_at_table'])} at v0/c_wall = "
+                     f"{m['v0_over_c_wall']['table']:.4f}, slower than that peak and above it: "
+                     "where the controls' e(0) peaks, and where it crosses 0.95, depend on "
+                     "which lattices sit at which speed (below).")
+    rot, wall, span = c.control_rotation, c.control_wall, c.control_contact
+    if len(rot.psi1) == len(n.psi1) and len(wall.psi1) == len(n.psi1) == len(span.psi1):
+        text += (f" Where the energy goes: the disk leaves spinning with "
+                 f"{H.unc(rot.mean[0], rot.se[0])} of the initial energy at the calibrated "
+                 f"speed and {H.unc(rot.mean[slow], rot.se[slow])} at the slowest, while the "
+                 f"wall keeps {H.unc(wall.mean[0], wall.se[0])} and "
+                 f"{H.unc(wall.mean[slow], wall.se[slow])}; the contact spans "
+                 f"{H.num(span.mean[0], 2)} R and {H.num(span.mean[slow], 2)} R.")
+        if rot.mean[slow] > rot.mean[0] and span.mean[slow] < span.mean[0]:
+            text += (" The slower disk rests on fewer surface particles and rocks off them: "
+                     "its normal impact spins it, and that energy is missing from e.")
+    return text + "</p>"

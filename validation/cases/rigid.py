@@ -21,6 +21,7 @@ import numpy as np
 from latticeimpact.model.scene import speed_for
 from latticeimpact.runs.sweep import outcome
 
+from .. import html as H
 from .. import stats
 from .common import angle_tasks, psi_of, style
 
@@ -141,3 +142,47 @@ def figure(pairings, path):
     axes[1].legend()
     fig.savefig(path)
     plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's section
+
+
+def section(r):
+    ps = r["rigid"]
+    rows = [{"regime": p.regime, "v": p.v0_over_c_wall, "psi1": q, "de": de, "de_se": se,
+             "dmu": dm, "dmu_se": dms, "internal": u, "n": n}
+            for p in ps for q, de, se, dm, dms, u, n in
+            zip(p.psi1, p.de, p.de_se, p.dmu, p.dmu_se, p.internal, p.n)]
+    lines = []
+    for p in ps:
+        o = p.overall
+        if o["de"] is None:
+            lines.append(f"<li><b>{p.regime}</b>: no impact valid with both disks.</li>")
+            continue
+        use = {"untestable": "cannot be judged (too few pairs)"}.get(o["verdict"], o["verdict"])
+        lines.append(
+            f"<li><b>{p.regime}</b> (v0/c_wall = {H.num(p.v0_over_c_wall, 3)}): over "
+            f"{o['n']} paired impacts e<sub>rigid</sub> − e<sub>elastic</sub> = "
+            f"{H.unc(o['de'], o['de_se'])} (largest |Δe| {H.num(o['max_abs_de'], 2)}); the "
+            f"bound is {H.num(o['bound'], 2)} (the larger of 2 se and {TOLERANCE:g}), "
+            f"and the elastic disk keeps at most {H.num(o['internal_max'], 2)} of the initial "
+            f"energy inside it (criterion ≤ {INTERNAL_MAX:g}): the rigid disk "
+            f"<b>{use}</b> here. It ran {H.num(p.speedup, 2)}× faster (summed wall "
+            "times).</li>")
+    return H.section(
+        "rigid", "8. The rigid disk: where the disk needs no elasticity",
+        "<p>The rigid disk keeps each lattice's particles and surface and the scene's contact "
+        "law, and drops the disk's springs: it moves as one body (docs/conventions.md). Each "
+        "impact below ran with both disks on the same lattice.</p>",
+        f"<ul>{''.join(lines)}</ul>",
+        H.figure("rigid.png", "Left: e(rigid) − e(elastic) per angle, paired by lattice, ± se; "
+                 f"dotted: ±{TOLERANCE:g}. Right: the energy the elastic disk keeps as "
+                 "vibration after the impact, the criterion: the rigid disk has none."),
+        H.table(rows, [
+            H.col("regime", "regime", "impact speed"), H.col("Ψ1", "psi1", "tan γ"),
+            H.col_unc("Δe", "de", "de_se", "e(rigid) − e(elastic), paired, mean ± se"),
+            H.col_unc("Δμ", "dmu", "dmu_se", "μ(rigid) − μ(elastic), paired, mean ± se"),
+            H.col("internal energy", "internal", "the elastic disk's internal energy after "
+                  "the impact, over the initial energy (mean)", 2),
+            H.col("n", "n", "impacts valid with both disks")]))

@@ -13,8 +13,10 @@ import numpy as np
 
 from fem_reference import theory as th
 
+from latticeimpact.model.scene import EDGE_MARGIN_MIN
 from latticeimpact.runs.sweep import aggregate
 
+from .. import html as H
 from .common import psi_of
 
 FIELDS = ("cor", "mu", "x_a", "x_c", "tan_alpha_lattice", "tan_alpha_chord",
@@ -64,3 +66,27 @@ def _johnson(x_a, x_c, mu, nu):
 def _mean_field(rows, name):
     vals = [r[name] for r in rows if r.get(name) is not None]
     return float(np.mean(vals)) if vals else None
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's section
+
+
+def section(r):
+    lit = r["literal"]
+    rows = lit.curve
+    return H.section(
+        "literal", "6. The literal reading: v0 = 0.1 c",
+        f"<p>Read literally, the seed's v0 = 0.1 c is v0/c_wall = {lit.v0_over_c_wall:.2f}: "
+        "sonic for the wall. The disk drives the wall's surface past its fixed bottom row, the "
+        "contact lasts long enough for the disk to slide to the 8R wall's fixed sides, and one "
+        "impact is chaotic (round-off alone changes it). That is not the paper's regime.</p>",
+        H.table(rows, [
+            H.col("Ψ1", "psi1", "tan γ"),
+            H.col_unc("e", "cor", "cor_se", "mean ± se over the valid impacts"),
+            H.col("n", "count", "valid impacts"), H.col("of", "total", "impacts run"),
+            H.col("edge-limited", "edge_limited", f"contact within {EDGE_MARGIN_MIN:g} R of "
+                  "the wall's fixed sides: left out"),
+            H.col("slid off", "slid_off", "the disk left the wall sideways: no COR"),
+            H.col("penetration (R)", "penetration_max", "deepest point below the wall top", 3)
+        ]))

@@ -18,6 +18,8 @@ from latticeimpact import preset
 from latticeimpact.model.lattice import rect_lattice
 from latticeimpact.runs.statics import lattice_tilt
 
+from .. import html as H
+
 log = logging.getLogger(__name__)
 
 
@@ -90,3 +92,49 @@ def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6),
             lattice_contact_length=float(np.mean(lengths)),
             fem_contact_length=fem.contact_length))
     return out
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's section
+
+
+def section(r):
+    c = r["calibrated"]
+    dyn = c.eq1
+    pts = {p: {"tan_alpha": m, "tan_alpha_se": se} for p, m, se in
+           zip(c.tilt.psi1, c.tilt.mean, c.tilt.se) if p > 0}
+    for way, key in (("seed formula", "seed"), ("FEM, same load and mu", "fem")):
+        for p in dyn.get(way, {}).get("points", []):
+            pts.setdefault(p["psi1"], {})[key] = p["tan_alpha"]
+    return H.section(
+        "tilt", "5. The tilt of the wall under the disk",
+        "<p>tan α &gt; 0 turns the normal toward the incoming disk, as the seed assumes. "
+        "Continuum elasticity (the FEM, and Johnson's solution) gives tan α &lt; 0: the "
+        "contact moves backward under a sliding disk.</p>",
+        H.table(r["tilt_quasi_static"], [
+            H.col("μ", "mu", "imposed friction"), H.col("seeds", "seeds", "wall lattices"),
+            H.col_unc("lattice chord", "lattice", "lattice_se", "chord between the contact "
+                      "ends, paired with each lattice's own μ = 0 tilt, mean ± se"),
+            H.col_unc("lattice fit", "lattice_fit", "lattice_fit_se", "least-squares line "
+                      "through the contact particles, paired likewise"),
+            H.col("FEM chord", "fem_linear", "the FEM's chord at the same ν, E and load", 3),
+            H.col("FEM fit", "fem_fit", "the FEM's least-squares line", 3),
+            H.col("Johnson", "johnson", "Johnson's sliding cylinder", 3),
+            H.col("seed formula", "seed_formula", "the seed's printed tilt", 3)],
+            caption="Quasi-static: the wall lattice and the FEM under the same sliding circle"),
+        H.table([dict(v, psi1=k) for k, v in sorted(pts.items())], [
+            H.col("Ψ1", "psi1", "tan γ"),
+            H.col_unc("lattice", "tan_alpha", "tan_alpha_se", "measured lattice tilt at maximum "
+                      "force (least-squares line), mean ± se"),
+            H.col("FEM", "fem", "the FEM at the same load and μ", 2),
+            H.col("seed formula", "seed", "the seed's formula at the measured contact", 2)],
+            caption="Dynamic, at the calibrated speed (lattice tilt at maximum normal force)"))
+
+
+def fem_chord_tilt(load, mu, nu):
+    """The FEM's chord tilt on the seed's wall; None where the small-strain contact does not
+    hold (a load past the solver's range), which the tables then mark '–'."""
+    try:
+        return solve_tilt(nu, mu, load=load, block="seed").tan_alpha_linear
+    except ValueError:
+        return None

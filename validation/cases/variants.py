@@ -17,6 +17,7 @@ import numpy as np
 import scipy.sparse.linalg as sla
 from scipy import stats as sps
 
+from fem_reference.band import band_fem
 from latticeimpact.runs.calibrate import Calibration, Unreachable, calibrate
 from latticeimpact.model.lattice import disk_lattice, rect_lattice, roughness, triangle_angles
 from latticeimpact.model.scene import REGIMES, preset, speed_for
@@ -24,9 +25,11 @@ from latticeimpact.model.stiffness import stiffness_matrix
 from latticeimpact.runs.statics import angular_ratio_for_nu, body_band
 from latticeimpact.runs.sweep import Task, outcome, run_tasks, sample_seed
 
+from .. import html as H
 from .. import stats
 from ..profiles import angles_for_psi
 from .common import PAPER, psi_of, style
+from .tilt import quasi_static
 
 CAL_FACTOR = 1.6             # the calibrations start at the seed's reading's calibrated speed
 CAL_SPAN = 10.0              # ... and search v0/c_wall within this factor of it
@@ -133,10 +136,6 @@ def bending_check(preset_name, ratio, seeds):
     """The bending lattice's continuum limit: its band test against the FEM's at its own nu
     (the full-length over gauge ratio, the protocol's grip bias), and its quasi-static tilt
     against the FEM at the same nu, E and load."""
-    from fem_reference.band import band_fem
-
-    from .tilt import quasi_static
-
     scene = preset(preset_name, angular_ratio=ratio)
     band = {b: body_band(scene, b, seeds=seeds) for b in ("disk", "wall")}
     out = {"ratio": ratio, "seeds": seeds}
@@ -437,3 +436,237 @@ def _colors(plt, n):
     """``n`` distinct colours: tab10's, then tab20's lighter shades."""
     tab = plt.get_cmap("tab20")
     return [tab((2 * i) % 20 + (2 * i) // 20) for i in range(n)]
+
+
+def study(prof, store, workers, progress, out):
+    """The unstated choices: the bending ratio for nu2D = 0.075 and its continuum check, then
+    each variant calibrated and swept (``({}, [])`` for a profile without the study)."""
+    if not prof.variant_names:
+        return {}, []
+    bending = bending_fit(prof.preset, prof.variant_band_seeds)
+    bending["check"] = bending_check(prof.preset, bending["ratio"],
+                                              prof.variant_band_seeds)
+    check = bending["check"]
+    study = run(prof, store, workers, progress, bending["ratio"],
+                         {bending["ratio"]: {b: check[b]["nu"] for b in ("disk", "wall")}})
+    figure(study, out / "variants.png")
+    bounce_figure(study, out / "variants_bounce.png")
+    return bending, study
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's section
+
+
+_VARIANT_NAME = H.col("variant", "name", "the one choice changed from the seed's reading")
+
+
+VARIANT_SETUP = [
+    _VARIANT_NAME, H.col("choice", "choice", "which of the seed's open choices it is"),
+    H.col("v0/c_wall", "v0_over_c_wall", "its own calibration on e(0) = 0.95 (a "
+          "calibration of the speed, nothing else), or, where 0.95 is out of its reach, "
+          "the speed of its largest e(0)", 3),
+    H.col("95 % interval", "ci_text", "of the calibrated v0/c_wall"),
+    H.col("ν2D disk", "nu_disk", "band test, gauge section", 2),
+    H.col("ν2D wall", "nu_wall", "band test, gauge section", 2),
+    H.col("rms (wall)", "wall_rms", "rms height of the wall's top surface over its "
+          "spacing (0 for a row)", 2),
+    H.col("contact (R/c)", "contact_time", "normal-impact contact time at the calibrated "
+          "speed", 3),
+    H.col("wall mode (R/c)", "wall_period", "period of the wall's lowest mode (fixed sides "
+          "and bottom)", 3),
+    H.col("wall share", "wall_share", "the wall's energy after a normal impact, of the "
+          "initial energy", 2)]
+
+
+VARIANT_RESULTS = [
+    _VARIANT_NAME,
+    H.col_unc("μ(2)", "mu_at_2", "mu2_se", "μ at Ψ1 = 2, mean ± se"),
+    H.col_unc("μ(5)", "mu_at_5", "mu5_se", "μ at Ψ1 = 5, mean ± se"),
+    H.col_unc("e(5)", "cor_at_5", "cor5_se", "e at Ψ1 = 5, mean ± se"),
+    H.col_unc("gain(5)", "gain5", "gain5_se", "e(5) − e of the same lattices hitting "
+              "normally at v0 cos γ, paired, mean ± se"),
+    H.col("max e", "cor_max", "the largest per-angle mean e", 4),
+    H.col("at Ψ1", "cor_max_psi1", "where it is"),
+    H.Col("peak [90 %]", "bootstrap interval of the Ψ1 of the maximum", lambda q: "–" if
+          not q["peak_interval"] else "–".join(f"{x:g}" for x in q["peak_interval"])),
+    H.Col("e > 1", "one-sided t test per angle, Holm 5 %",
+          lambda q: H.verdict(q["exceeds_one_verdict"])),
+    H.Col("peak near 5", "the 90 % interval excludes the last angle and holds Ψ1 = 5",
+          lambda q: H.verdict(q["peak_verdict"])),
+    H.col("n", "n_text", "valid lattices per angle (fewest–most): each angle grows until "
+          "its se of e meets the target, or to the profile's cap"),
+    H.col("se target", "se_text", "angles whose se of e meets the target; where some do "
+          "not, the most lattices an angle would need at its sd")]
+
+
+def section(r):
+    vs, bend = r["variants"], r["bending"]
+    if not vs:
+        return H.section("variants", "2. What the seed's unstated choices do",
+                         "<p>Not in this profile.</p>")
+    rows = []
+    for v in vs:
+        q = v.to_dict()
+        q["ci_text"] = (f"{v.ci[0]:.4f}–{v.ci[1]:.4f}" if v.calibrated else
+                        "not reachable: at max e(0)")
+        if v.calibrated and not v.calibration_samples:
+            q["ci_text"] += " (stored regime, §1)"
+        q["mu2_se"], q["mu5_se"], q["cor5_se"] = (v.at("mu_se", 2.0), v.at("mu_se", 5.0),
+                                                  v.at("cor_se", 5.0))
+        q["gain5"], q["gain5_se"] = v.at("gain", 5.0), v.at("gain_se", 5.0)
+        q["n_text"], q["se_text"] = _sample_text(v)
+        rows.append(q)
+    failures = "".join(f"<li><b>{v.name}</b> cannot reach e(0) = 0.95: {v.failure}.</li>"
+                       for v in vs if v.failure)
+    n = max((k for v in vs for k in v.n), default=0)
+    psis = sorted({p for v in vs for p in v.psi1})
+    return H.section(
+        "variants", "2. What the seed's unstated choices do",
+        "<p>Each variant changes one choice that the seed leaves open, is calibrated again on "
+        "e(0) = 0.95 (each choice moves e(0)), and is then measured at its own speed against "
+        f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with "
+        f"{max(v.calibration_samples for v in vs)} lattices per calibration speed (the seed's "
+        "reading keeps the stored calibration of §1, and so §1's impacts). Each angle starts "
+        "with a first batch of lattices and gets more, in rounds sized from its sd, until the "
+        f"standard error of its mean e is at most {vs[0].se_target:g} or it holds "
+        f"{vs[0].max_samples} lattices; the table says which angles met the target, and what "
+        "the others would need.</p>",
+        H.table(rows, VARIANT_SETUP, caption="Each variant's calibration and construction"),
+        f"<ul>{failures}</ul>" if failures else "",
+        H.table(rows, VARIANT_RESULTS, caption="At its calibrated speed: the paper's claims"),
+        H.figure("variants.png", "e (left) and μ (right) against Ψ1 for each variant at its "
+                 f"own calibrated speed: mean ± se over up to {n} lattices per angle."),
+        _what_it_would_take(vs), _bounce(vs), _bending(bend))
+
+
+BOUNCE = [
+    _VARIANT_NAME, H.col("Ψ1", "psi1", "tan γ"), H.col("n", "n", "valid lattices"),
+    H.col("R²", "r2", "of the fit e = a + b J_t/J_n over the lattices at this angle", 3),
+    H.col_unc("slope b", "slope", "slope_se", "fitted, ± se"),
+    H.col("bounce's b", "slope_bounce", "−(1 + a) Ψ1: a frictionless bounce off a plane "
+          "tilted by tan α = −J_t/J_n", 3),
+    H.col_unc("a = e_α", "intercept", "intercept_se", "the fit's intercept: e at no tilt"),
+    H.col_unc("⟨J_t/J_n⟩", "tau", "tau_se", "mean signed impulse ratio (negative: against "
+              "the incoming motion)"),
+    H.col("tilt's part of e", "tilt_share", "b ⟨J_t/J_n⟩: mean e = a + this", 3)]
+
+
+def _bounce(vs):
+    """The oblique e as a bounce off a tilted plane: each variant's fit at Psi1 = 2 and 5,
+    the collapse figure, and a sentence on how well the tilt explains e."""
+    rows = [dict(b, name=v.name) for v in vs for b in v.bounce
+            if b.get("testable") and b["psi1"] in (2.0, 5.0)]
+    if not rows:
+        return ""
+    follows, strays = [], []
+    for v in vs:
+        b = v.bounce_verdict
+        if b:
+            (follows if b["follows"] else strays).append(
+                f"{v.name} (R² {b['r2']:.2f}, slope {b['slope_ratio']:.2f} of the bounce's)")
+    return "".join((
+        "<p>Where the spread of e over the lattices, and e > 1, come from. A frictionless "
+        "bounce off a plane tilted by tan α = −J_t/J_n, with a normal COR e_α along its "
+        "normal, gives e ≈ e_α − (1 + e_α) Ψ1 J_t/J_n (the seed's Eq. (1) with no friction in "
+        "the tilted frame). The fit e = a + b J_t/J_n over the lattices at each angle (at "
+        f"least {stats.MIN_PER_ANGLE}) tests it: a variant follows the bounce if, over its "
+        f"angles, the median R² is at least {BOUNCE_R2:g} and the median b is "
+        f"within {BOUNCE_SLOPE:.0%} of −(1 + a) Ψ1. There, μ = |J_t|/|J_n| is the "
+        "tilt of the contact plane, not sliding friction, and a mean e above e_α is a mean "
+        "tilt against the incoming motion (⟨J_t/J_n⟩ < 0), the seed's explanation of e > 1. "
+        f"<b>Follow the bounce:</b> {', '.join(follows) or 'none'}. <b>Do not</b>, so e there "
+        f"is not the tilt alone: {', '.join(strays) or 'none'}.</p>",
+        H.table(rows, BOUNCE, caption="e against the impulse's tilt, at Ψ1 = 2 and 5"),
+        H.figure("variants_bounce.png", "Every oblique impact of the study, collapsed: "
+                 "(e − e_α)/(1 + e_α) against −Ψ1 J_t/J_n, with e_α each angle's fitted "
+                 "intercept. The diagonal (slope 1, not fitted) is a frictionless bounce off "
+                 "a tilted plane.")))
+
+
+def _sample_text(v):
+    """A variant's lattices per angle, and how many of its angles meet the se target."""
+    n = f"{min(v.n)}–{max(v.n)}" if min(v.n) != max(v.n) else f"{v.n[0]}"
+    met = sum(se is not None and se <= v.se_target for se in v.cor_se)
+    short = [k for k, se in zip(v.needed, v.cor_se) if k and (se is None or se > v.se_target)]
+    text = f"{met}/{len(v.cor_se)} at ≤ {v.se_target:g}"
+    return n, text + (f"; needs up to {max(short)}" if short else "")
+
+
+def _bending(bend):
+    """The bending springs at nu2D = 0.075: their ratio, and their continuum check."""
+    if "disk" not in bend:
+        return ""
+    check = bend.get("check") or {}
+    text = (
+        f"<p>Bending springs V = k<sub>θ</sub>(θ − θ<sub>0</sub>)²/2 on every Delaunay angle "
+        f"reach ν<sub>2D</sub> = 0.075 at k<sub>θ</sub>/(k<sub>a</sub> ℓ²) = "
+        f"{bend['disk']['ratio']:.3f} (disk) and {bend['wall']['ratio']:.3f} (wall); the "
+        f"study uses their mean, {bend['ratio']:.3f}, for both bodies. The continuum check "
+        "at that ratio: the band's grip bias (full-length over gauge ν) is "
+        + ", ".join(f"{check[b]['lattice_bias']:.2f} for the {b} lattice against "
+                    f"{check[b]['fem_bias']:.2f} for the FEM at its ν" for b in ("disk", "wall")
+                    if b in check) + ".</p>")
+    tilt_rows = check.get("tilt") or []
+    return text + (H.table(tilt_rows, [
+        H.col("μ", "mu", "imposed friction"),
+        H.col_unc("lattice chord", "lattice", "lattice_se", "bending lattice, paired with "
+                  "its own μ = 0 tilt, mean ± se"),
+        H.col("FEM chord", "fem_linear", "the FEM at the bending lattice's ν, E and load", 3),
+        H.col("seeds", "seeds", "wall lattices")],
+        caption="Quasi-static tilt of the bending wall lattice against the FEM")
+        if tilt_rows else "")
+
+
+def _what_it_would_take(vs):
+    """Which choices move e and mu toward the paper, by how much, and whether any variant
+    reproduces both claims, from the table's numbers."""
+    base = next((v for v in vs if v.name == "seed's reading"), None)
+    lines = []
+    for v in vs:
+        if v is base or base is None:
+            continue
+        parts = []
+        for quantity, label in (("cor", "e(5)"), ("mu", "μ(5)")):
+            a, b = v.at(quantity, 5.0), base.at(quantity, 5.0)
+            sa, sb = v.at(f"{quantity}_se", 5.0), base.at(f"{quantity}_se", 5.0)
+            if a is None or b is None:
+                continue
+            se = math.hypot(sa or 0.0, sb or 0.0) or None
+            z = (a - b) / se if se else None
+            # the paper has e > 1 and mu ~ 0.03-0.04 at Psi1 = 5: both above the seed's reading
+            where = ("" if z is None or abs(z) < 2 else
+                     ", toward the paper" if z > 0 else ", away from the paper")
+            parts.append(f"{label} {'+' if a >= b else '−'}{H.unc(abs(a - b), se)}"
+                         + (f" (z = {z:.1f}{where})" if z is not None else ""))
+        if parts:
+            lines.append(f"<li><b>{v.name}</b>: {', '.join(parts)}</li>")
+    unreachable = [v.name for v in vs if not v.calibrated]
+    if unreachable:
+        lines.append(f"<li>e(0) = 0.95 is out of reach of <b>{', '.join(unreachable)}</b> at any "
+                     "speed tried: these rows are at their largest e(0), not at the paper's "
+                     "regime.</li>")
+    resonant = [f"{v.name} {v.contact_time / v.wall_period:.2f}" for v in vs
+                if v.contact_time and v.wall_period]
+    if resonant:
+        lines.append("<li>Normal-impact contact time over the period of the wall's lowest "
+                     f"mode: {', '.join(resonant)}. Near 1, the contact lasts one period of "
+                     "the whole wall: the wall rings as a resonator and hands energy back, "
+                     "rather than carrying it away as a half-space would.</li>")
+    both = [v.name for v in vs if v.calibrated
+            and v.exceeds_one_verdict == v.peak_verdict == "reproduced"]
+    best = closest(vs)
+    if both:
+        end = (f"<p><b>{', '.join(both)}</b> reproduce{'s' if len(both) == 1 else ''} both e > 1 "
+               "and a peak near Ψ1 = 5 at e(0) = 0.95.</p>")
+    elif best is not None:
+        end = ("<p><b>No variant reproduces e > 1 with a peak near Ψ1 = 5 at e(0) = 0.95.</b> "
+               f"The closest is <b>{best.name}</b> ("
+               + ("calibrated on e(0) = 0.95" if best.calibrated else "e(0) = 0.95 out of "
+                  "reach") + f"): its largest mean e is {H.num(best.cor_max, 4)} at Ψ1 = "
+               f"{best.cor_max_psi1:g} (e > 1: {best.exceeds_one_verdict}; peak near 5: "
+               f"{best.peak_verdict}).</p>")
+    else:
+        end = ""
+    return ("<p>What each choice does, against the seed's reading at Ψ1 = 5 (difference ± "
+            "combined se; independent lattices):</p><ul>" + "".join(lines) + "</ul>" + end)

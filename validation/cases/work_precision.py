@@ -20,11 +20,15 @@ import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+from matplotlib.ticker import NullFormatter
 
 from latticeimpact import build_system, dt_limit, preset
 from latticeimpact.impl_numba import DEFAULT_INTEGRATOR, SCHEMES, cost_per_time
 from latticeimpact.runs.sweep import Task
 
+from .. import html as H
 from .common import PAPER, style
 
 INTEGRATORS = ("verlet", "forest-ruth", "pefrl", "yoshida6")
@@ -197,10 +201,6 @@ def figure(res, path):
 
 
 def _draw(res, ax_cor, ax_energy, ax_chaos, ax_legend):
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
-    from matplotlib.ticker import NullFormatter
-
     colours = dict(zip(INTEGRATORS, ("C0", "C1", "C2", "C3")))
     styles = (("o", "-"), ("s", "--"), ("^", ":"))
     handles = []
@@ -242,7 +242,13 @@ def _draw(res, ax_cor, ax_energy, ax_chaos, ax_legend):
     vc = f" ($v_0/c_{{wall}}$ = {res.v0_over_c_wall:.2g})" if res.v0_over_c_wall else ""
     ax_cor.set_title(f"(a) COR error, $v_0$ = {res.speed:g} c{vc}")
     ax_energy.set_title("(b) energy error, the same runs")
-    ch = res.paper_speed
+    _draw_chaos(res.paper_speed, ax_chaos, handles)
+    ax_legend.axis("off")
+    ax_legend.legend(handles=handles, loc="center", frameon=False, handlelength=2.4)
+
+
+def _draw_chaos(ch, ax_chaos, handles):
+    """Panel (c): each scheme's mean e(0) at the paper's chaotic speed, and the reference."""
     ref = ch["reference"]
     names = list(ch["integrators"])
     means = [ch["integrators"][n]["cor_mean"] for n in names]
@@ -260,5 +266,45 @@ def _draw(res, ax_cor, ax_energy, ax_chaos, ax_legend):
     ax_chaos.set_xticks(x, names)
     ax_chaos.set_ylabel("mean e(0)")
     ax_chaos.set_title(f"(c) $v_0$ = {ch['speed']:g} c (chaotic): {ch['samples']} lattices")
-    ax_legend.axis("off")
-    ax_legend.legend(handles=handles, loc="center", frameon=False, handlelength=2.4)
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's section
+
+
+def section(r):
+    wp, ch = r["work_precision"], r["work_precision"].paper_speed
+    rows = [{"integrator": k, **v} for k, v in wp.integrators.items()]
+    hard = r["hard_cases"]
+    notes = "".join(f"<li><b>{q.case}</b>: {q.message}</li>" for q in hard if q.message)
+    return H.section(
+        "numerics", "7. Speed against error, hard cases and the contact law",
+        H.figure("work_precision.png", "(a) Cost (wall time per impact) against the COR "
+                 f"error |e − e_ref| at v0 = {wp.speed:g} c, against PEFRL at "
+                 f"{wp.reference_fraction:g} of its limit (star: the default scheme at its "
+                 f"default Δt; dotted: the tolerance {wp.cor_tolerance:g}); (b) the same runs' "
+                 "energy error; (c) the seed's speed, mean e(0) ± se over "
+                 f"{ch['samples']} lattices at each default Δt. The legend (bottom right) is "
+                 "the three panels'."),
+        H.table(rows, [
+            H.Col("integrator", "splitting scheme; the default is the cheapest per simulated "
+                  "time among those within the COR tolerance at their default Δt",
+                  lambda q: q["integrator"] + (" (default)" if q["default"] else "")),
+            H.col("cost", "cost_per_time", "force evaluations per unit of ω_max t at the "
+                  "default Δt", 3),
+            H.col("largest fraction", "largest_fraction_within_tolerance", "largest tested "
+                  f"fraction of the stability limit with |e − e_ref| < {wp.cor_tolerance:g}"),
+            H.col("default", "default_fraction", "the default Δt's fraction of the limit"),
+            H.col("max error at default", "max_cor_error_at_default", "largest |e − e_ref| "
+                  "at the default", 2)]),
+        H.table(hard, [H.col("case", "case", "what is hard"),
+                       H.col("outcome", "outcome", "how the run ended"),
+                       H.col("Δt", "dt", "time step, R/c"),
+                       H.col("energy error", "energy_error", "max |E − E0| / KE0", 2),
+                       H.col("e", "cor", "COR if it separated")], caption="Hard cases"),
+        f"<ul class='legend'>{notes}</ul>",
+        H.table(r["contact_law"], [
+            H.col("variant", "variant", "one contact parameter changed"),
+            H.col("e(0)", "cor", "normal COR at v0/c_wall = 0.1, seed 0", 4),
+            H.col("e − e(defaults)", "delta_cor", "change from the defaults", 2)],
+            caption="How e(0) depends on the contact law"))
