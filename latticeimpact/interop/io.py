@@ -14,11 +14,11 @@ atomic writes, one CSV line of numbers).
 from __future__ import annotations
 
 import csv
+import html
 import io
 import json
 import os
 from pathlib import Path
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
@@ -92,7 +92,7 @@ def save_run(result, scene, directory) -> Path:
         vel3 = np.column_stack([vel, np.zeros(len(vel))])
         meshio.Mesh(pts, cells, point_data={"velocity": vel3, "body": body, "fixed": fixed}
                     ).write(out / name)
-        entries.append(f'    <DataSet timestep="{t:.6g}" part="0" file={quoteattr(name)}/>')
+        entries.append(f'    <DataSet timestep="{t:.6g}" part="0" file="{html.escape(name)}"/>')
     pvd = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
            + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
     write_atomic(out / "trajectory.pvd", pvd)
