@@ -1,0 +1,92 @@
+"""``python -m validation.continuum``: the FEM twin of a lattice scene, at its speed and angles.
+
+It measures the scene's wall lattice (the band test: E2D and nu2D), its areal density and its
+disk's mass and moment of inertia (:mod:`validation.cases.continuum`), and runs the same
+impact in plane-stress elastodynamics (:mod:`fem_reference.dynamics`) at each Psi1.  With
+``--json`` it prints one object: the material and a list ``impacts``, one per angle, each with
+``psi1``, ``cor``, ``mu``, ``contact_duration``, the ``h`` and ``dt`` used, and the rest of the
+FEM's observables.  Bad input exits with code 2 and one line.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from latticeimpact.cli.options import OneLineParser, add_lattice_options, scene_keywords
+from latticeimpact.model.scene import PRESET_SIZES, speed_for
+from latticeimpact.runs.sweep import parse_psi1, psi1_of
+
+from .cases.continuum import BAND_SEEDS, twin_impacts, twin_material
+
+FIELDS = ("psi1", "cor", "mu", "contact_duration", "h", "dt")
+
+
+def _parser():
+    p = OneLineParser(prog="python -m validation.continuum",
+                      description="The continuum twin of a lattice scene, in FEM "
+                                  "elastodynamics.")
+    p.add_argument("--preset", default="kuninaka2004", metavar="NAME",
+                   help=f"scene preset: {', '.join(PRESET_SIZES)} (default kuninaka2004)")
+    p.add_argument("--v0-over-c-wall", type=float, required=True, metavar="X",
+                   help="impact speed over the wall lattice's nominal sound speed")
+    p.add_argument("--psi1", dest="psi1_list", required=True, metavar="LIST",
+                   help="Psi1 = tan(angle) values: 0,5 or START:STOP:N")
+    p.add_argument("--friction", type=float, default=0.0, metavar="MU",
+                   help="Coulomb friction coefficient of the contact (default 0)")
+    p.add_argument("--disk", default="rigid", metavar="MODEL",
+                   help="the FEM disk: rigid (default; the FEM's only model so far)")
+    p.add_argument("--h", type=float, default=None, metavar="H",
+                   help="finest element size at the contact, R (default: the FEM's)")
+    p.add_argument("--dt", type=float, default=None, metavar="DT",
+                   help="time step, R/c (default: 0.9 of the mesh's stability limit)")
+    p.add_argument("--band-seeds", type=int, default=BAND_SEEDS, metavar="N",
+                   help=f"wall lattices whose band test gives E2D and nu2D (default "
+                        f"{BAND_SEEDS})")
+    add_lattice_options(p)
+    p.add_argument("--json", action="store_true", help="print exactly one JSON object")
+    return p
+
+
+def run(args) -> dict:
+    """The twin's material and its impacts, as one JSON-ready object."""
+    psi1s = list(dict.fromkeys(psi1_of(a) for a in parse_psi1(args.psi1_list)))
+    options = scene_keywords(args)
+    material = twin_material(args.preset, band_seeds=args.band_seeds, **options)
+    speed = speed_for(args.preset, args.v0_over_c_wall, **options)
+    numerics = {k: v for k, v in (("h", args.h), ("dt", args.dt)) if v is not None}
+    impacts = twin_impacts(material, speed, psi1s, friction=args.friction, disk=args.disk,
+                           **numerics)
+    return {"preset": args.preset, "v0_over_c_wall": args.v0_over_c_wall, "speed": speed,
+            "friction": args.friction, "disk": args.disk, "material": material.to_dict(),
+            "impacts": [r.to_dict() for r in impacts]}
+
+
+def main(argv=None) -> int:
+    p = _parser()
+    args = p.parse_args(argv)
+    try:
+        if not args.band_seeds >= 2:
+            raise ValueError(f"band-seeds must be >= 2, got {args.band_seeds}")
+        out = run(args)
+    except ValueError as exc:
+        sys.stderr.write(f"{p.prog}: error: {exc}\n")
+        return 2
+    if args.json:
+        sys.stdout.write(json.dumps(out) + "\n")
+        return 0
+    m = out["material"]
+    print(f"continuum  twin of {out['preset']} (refine {m['refine']}): E2D = {m['E']:.4g} "
+          f"+- {m['E_sd']:.2g}, nu2D = {m['nu']:.3f} +- {m['nu_sd']:.3f} (sd over "
+          f"{m['band_seeds']} band tests), rho = {m['rho']:.4g} m/R^2, disk M = "
+          f"{m['disk_mass']:.4g}, I = {m['disk_inertia']:.4g}; v0/c_wall = "
+          f"{out['v0_over_c_wall']:g}, friction {out['friction']:g}, {out['disk']} disk")
+    for r in out["impacts"]:
+        cells = "  ".join(f"{k}={r[k]:.6g}" if isinstance(r[k], float) else f"{k}={r[k]}"
+                          for k in FIELDS)
+        print(f"  {cells}" + (f"  [{', '.join(r['warnings'])}]" if r["warnings"] else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
