@@ -18,3 +18,15 @@ def test_bench_times_one_impact_three_ways_with_their_cor_errors():
     assert r["default"]["integrator"] == "verlet" and r["rigid"]["disk"] == "rigid"
     assert r["default"]["cor_error"] < 1e-4 and r["pefrl_old_default"]["cor_error"] < 1e-4
     assert abs(r["rigid"]["cor_minus_elastic"]) < 0.01
+
+
+def test_bench_times_each_resolution_with_its_loop_and_force_apart():
+    r = run_bench("tiny", repeats=1, impact=False, compile_times=False, resolutions=(1, 2))
+    rows = r["resolutions"]
+    assert [(q["refine"], q["disk"]) for q in rows] == [
+        (1, "elastic"), (1, "rigid"), (2, "elastic"), (2, "rigid")]
+    for q in rows:
+        assert q["loop_ns_per_bond_step"] > 0 and q["force_ns_per_bond"] > 0
+        assert q["build_s"] > 0 and q["omega_max_s"] > 0 and q["steps"] > 0
+    assert rows[2]["particles"] == 4 * rows[0]["particles"]
+    assert "ns per bond-step" in summary(r)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import json
 import sys
 
-from latticeimpact.runs.bench import against_lammps, against_summary, run_bench, summary
+from latticeimpact.runs.bench import (RESOLUTIONS, against_lammps, against_summary, run_bench,
+                                      summary)
 
 
 def add_parser(sub):
@@ -18,6 +19,9 @@ def add_parser(sub):
     c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
     c.add_argument("--against", metavar="CODE",
                    help="lammps: time one impact here and in LAMMPS (needs the lammps extra)")
+    c.add_argument("--resolutions", default=",".join(map(str, RESOLUTIONS)), metavar="LIST",
+                   help="refinements K to time, elastic and rigid disk, each with its build, "
+                        "omega_max estimate and loop apart (default 1,2,4; '' for none)")
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=run)
 
@@ -32,9 +36,19 @@ def run(args) -> int:
         print(json.dumps(r) if args.json else against_summary(r))
         return 0
     r = run_bench(args.preset, args.repeats, impact=not args.no_impact,
-                  compile_times=not args.no_compile)
+                  compile_times=not args.no_compile, resolutions=_refines(args.resolutions))
     if args.json:
         sys.stdout.write(json.dumps(r) + "\n")
     else:
         print(summary(r))
     return 0
+
+
+def _refines(text):
+    try:
+        ks = [int(k) for k in text.split(",") if k.strip()]
+    except ValueError:
+        raise ValueError(f"resolutions must be a list of integers like 1,2,4, got {text!r}")
+    if any(k < 1 for k in ks):
+        raise ValueError(f"resolutions must be integers >= 1, got {text!r}")
+    return tuple(ks)

@@ -131,6 +131,52 @@ def impact_costs(preset_name, v0_over_c_wall=None, regime=None, seed=0, repeats=
     return out
 
 
+RESOLUTIONS = (1, 2, 4)
+"""The refinements :func:`run_bench` times (``preset(..., refine=K)``)."""
+
+
+def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> dict:
+    """One impact of ``preset_name`` refined ``refine`` times, at its calibrated speed with
+    the default numerics, its parts timed apart: building the system from nothing (lattices
+    and arrays), the estimate of ``omega_max``, and the integration loop (fastest of
+    ``repeats``), the loop's cost per bond and step (``loop_ns_per_bond_step``) beside one
+    force evaluation's per bond over the same arrays, with the disk pressed into the wall
+    (``force_ns_per_bond``, fastest of ``repeats`` batches), and their ratio."""
+    speed = speed_for(preset_name, regime="calibrated", refine=refine)
+    scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk)
+    for f in (build_system, disk_lattice, rect_lattice):
+        f.cache_clear()
+    t = time.perf_counter()
+    system = build_system(scene)
+    build_s = time.perf_counter() - t
+    t = time.perf_counter()
+    system.omega_max                               # a cached property: estimated once here
+    omega_s = time.perf_counter() - t
+    r = run_impact(scene)
+    num = Numerics().resolved(system)
+    loop_s = min(_timed(lambda: integrate(system, num, r.steps)) for _ in range(repeats))
+    bonds = len(system.bi)
+    pos = pressed_configuration(system)
+    frc, tally = np.zeros_like(pos), new_tally()
+    nlist, contact = system.neighbour_list(), system.contact_set(num.skin)
+    n = max(20, int(2e7 / max(bonds, 1)))          # ~0.1 s a batch at ~5 ns per bond
+    repeat_forces(pos, frc, system.bonds, contact, nlist, tally, 2)
+    force_us = min(_time(lambda k: repeat_forces(pos, frc, system.bonds, contact, nlist,
+                                                 tally, k), n) for _ in range(repeats))
+    loop_ns = loop_s / (r.steps * bonds) * 1e9
+    force_ns = force_us / bonds * 1e3
+    return {"refine": refine, "disk": disk, "particles": system.n, "bonds": bonds,
+            "steps": r.steps, "dt": r.dt, "cor": r.cor, "build_s": build_s,
+            "omega_max_s": omega_s, "loop_s": loop_s, "loop_ns_per_bond_step": loop_ns,
+            "force_ns_per_bond": force_ns, "loop_over_force": loop_ns / force_ns}
+
+
+def _timed(fn):
+    t = time.perf_counter()
+    fn()
+    return time.perf_counter() - t
+
+
 def against_lammps(preset_name="kuninaka2004", v0_over_c_wall=0.1, seed=0, repeats=3,
                    reference_fraction=0.03) -> dict:
     """One impact here (the default) and in LAMMPS (velocity Verlet at its largest stable dt,
@@ -179,8 +225,10 @@ def against_lammps(preset_name="kuninaka2004", v0_over_c_wall=0.1, seed=0, repea
 
 
 def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=True,
-              progress=False) -> dict:
-    """Medians over ``repeats`` of every timing; see the module docstring."""
+              progress=False, resolutions=RESOLUTIONS) -> dict:
+    """Medians over ``repeats`` of every timing; see the module docstring.  ``resolutions``:
+    the refinements timed by :func:`resolution_costs`, for the elastic and the rigid disk
+    (``result["resolutions"]``)."""
     system = build_system(preset(preset_name))
     num = Numerics().resolved(system)
     pos = pressed_configuration(system)
@@ -230,6 +278,9 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
         by_regime = {k: impact_costs(preset_name, repeats=n, **kw) for k, kw in regimes.items()}
         result["impacts"] = next(iter(by_regime.values()))
         result["impacts_by_regime"] = by_regime
+    result["resolutions"] = [resolution_costs(preset_name, k, disk,
+                                              repeats=max(1, min(3, repeats)))
+                             for k in resolutions for disk in ("elastic", "rigid")]
     if compile_times:
         result["compile"] = _compile_times()
     return result
@@ -246,6 +297,13 @@ def summary(r) -> str:
         "step    " + ",  ".join(f"{k}: {v:.1f} us ({r['force_evaluations_per_step'][k]} forces)"
                                for k, v in r["step_us"].items()),
     ]
+    for q in r.get("resolutions", []):
+        lines.append(f"refine  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles "
+                     f"{q['bonds']:6d} bonds: build {q['build_s']:.3f} s, omega_max "
+                     f"{q['omega_max_s']:.3f} s, loop {q['loop_s']:.3f} s ({q['steps']} steps): "
+                     f"{q['loop_ns_per_bond_step']:.2f} ns per bond-step against "
+                     f"{q['force_ns_per_bond']:.2f} ns per bond for one force evaluation "
+                     f"(x{q['loop_over_force']:.2f})")
     for regime, imp in r.get("impacts_by_regime", {}).items():
         ref = imp["reference"]
         lines.append(f"impact  {regime} (v0/c_wall = {imp['v0_over_c_wall']:.3g}), seed "
