@@ -562,25 +562,24 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         V_new = V + dt * F_disk / M
         omega_new = omega + dt * torque / I
         vn, Vn, wn = 0.5 * (v + v_new), 0.5 * (V + V_new), 0.5 * (omega + omega_new)
-        row = hist
-        row["t"][step] = step * dt
-        row["fx"][step], row["fy"][step] = F_disk
-        row["vx"][step], row["vy"][step] = Vn
-        row["omega"][step] = wn
-        row["energy"][step] = 0.5 * (vn * vn) @ m + elastic + 0.5 * M * Vn @ Vn \
+        hist["t"][step] = step * dt
+        hist["fx"][step], hist["fy"][step] = F_disk
+        hist["vx"][step], hist["vy"][step] = Vn
+        hist["omega"][step] = wn
+        hist["energy"][step] = 0.5 * (vn * vn) @ m + elastic + 0.5 * M * Vn @ Vn \
             + 0.5 * I * wn * wn
-        row["dissipated"][step] = dissipated
+        hist["dissipated"][step] = dissipated
         u += dt * v_new
         v = v_new
         X = X + dt * V_new
         V, omega = V_new, omega_new
         depth_max = max(depth_max, wall.height + R - X[1])
-        row["nodes"][step] = len(on)
+        hist["nodes"][step] = len(on)
         if len(on):
             first = step if first is None else first
             last = step
             xc = x_ref[on, 0] + u[tx[on]]          # at t_{n+1}, where the nodes touch
-            row["x_a"][step], row["x_c"][step] = xc.min() - X[0], xc.max() - X[0]
+            hist["x_a"][step], hist["x_c"][step] = xc.min() - X[0], xc.max() - X[0]
             lab_lo, lab_hi = min(lab_lo, xc.min()), max(lab_hi, xc.max())
         elif first is not None and V[1] > 0:
             separated = True

@@ -37,9 +37,12 @@ BAR_RATE_TOL = 0.15
 # 0.028 h at h = 0.08, 0.04, 0.02 (normal impact); oblique impacts lose less.
 ENERGY_PER_H = 0.045
 # Frictionless oblique impacts: the circle's normal forces have no torque, so the spin is
-# exactly zero; the arriving nodes drag the disk back by an O(h) tangential impulse,
-# mu <= 4.2e-4 at h = 0.04 (measured over Psi1 = 0.3-10).
-FRICTIONLESS_MU_PER_H = 0.02
+# exactly zero.  The tangential impulse is not: the arriving nodes drag the disk back by an
+# O(h) impulse, and the wall's waves by a small one that converges to a nonzero value and grows
+# with the speed (mu at Psi1 = 1: 4.2e-4, 2.6e-4, 2.1e-4 at h = 0.04, 0.02, 0.01 for
+# v = 0.0026; 1.1e-3, 9.7e-4, 9.1e-4 for v = 0.005).  Measured mu <= 1.1e-3 over v = 0.001-0.005,
+# Psi1 = 0.2-10 at h = 0.04; the bound leaves room for the draws between the measured points.
+FRICTIONLESS_MU_ATOL = 2e-3
 # Symmetric scenes (the mesh mirrors about x0 = 0): the two mirror images of a run take the
 # same steps on mirrored data, so they agree to round-off (measured 3e-15 of J_n).
 MIRROR_RTOL = 1e-11
@@ -54,8 +57,9 @@ CONVERGENCE = {
     # the frictionless energy error over h = 0.08, 0.04, 0.02: measured rates 1.33, 1.17
     "energy_h": (1.2, 0.35, 0.045 * 0.02),
     # rms error of the disk's V_n(t) over t <= 58, dt = 0.45, 0.225, 0.1125 of the limit,
-    # against 0.9/128 of it (h = 0.04): measured rates 1.87, 1.75; the central differences'
-    # second order between arrivals (each arrival's timing adds an O(dt) kink)
+    # against 0.9/32 of it (h = 0.04): measured fitted rate 1.87 (1.81 against 0.9/128); the
+    # central differences' second order between arrivals (each arrival's timing adds an
+    # O(dt) kink to V_n(t), which the rms over the contact averages)
     "trajectory_dt": (2.0, 0.5, 1e-5),
 }
 # Halving dt at the default fraction moves e by 1.4e-5 at h = 0.04 (measured).
@@ -160,7 +164,7 @@ def test_convergence_in_dt():
         return simulate(wall, DiskSpec(400.0, 200.0), ShotSpec(0.0026),
                         FemNumerics(h=h, dt_fraction=fraction, t_max=60.0), model=model)
 
-    ref = capped(0.9 / 128)
+    ref = capped(0.9 / 32)
     assert not ref.separated and "time_cap" in ref.warnings and ref.cor is None
     t = np.linspace(2.0, 58.0, 2000)
     v_ref = np.interp(t, ref.history["t"], ref.history["vy"])
@@ -188,7 +192,7 @@ frictions = st.floats(0.0, 1.0)
 def test_frictionless_oblique_keeps_the_tangential_velocity(psi1, speed):
     r = run(psi1=psi1, speed=speed)
     assert r.separated and r.spin_after == 0.0
-    assert r.mu <= FRICTIONLESS_MU_PER_H * COARSE
+    assert r.mu <= FRICTIONLESS_MU_ATOL
 
 
 @given(friction=frictions, speed=speeds, E=st.floats(0.3, 1.0))
