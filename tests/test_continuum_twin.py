@@ -4,8 +4,12 @@ measured constants, one JSON object with an impact per angle, and one-line refus
 import contextlib
 import io
 import json
+import math
 
+import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from latticeimpact import preset
 from validation.cases.continuum import twin_material
@@ -61,3 +65,35 @@ def test_bad_input_exits_2_with_one_line(bad, word):
             argv += bad[k:k + 2]
     code, _, err = _run(*argv)
     assert code == 2 and len(err.strip().splitlines()) == 1 and word in err, err
+
+
+@given(g0=st.floats(-0.05, 0.05), a=st.floats(-0.5, 0.5), se=st.floats(1e-4, 1e-2))
+def test_the_gap_extrapolates_exactly_when_it_is_linear_in_the_spacing(g0, a, se):
+    from validation.cases.continuum import extrapolate_gap
+    spacing = {1: 0.1, 2: 0.05, 4: 0.025}
+    out = extrapolate_gap(spacing, {k: (g0 + a * x, se) for k, x in spacing.items()})
+    assert out["g0"] == pytest.approx(g0, abs=1e-12)
+    # three points, equal se: the intercept's se from the weighted fit's covariance
+    x = np.array(list(spacing.values()))
+    assert out["g0_se"] == pytest.approx(se * math.sqrt((x**2).sum() / (3 * (x**2).sum()
+                                                                      - x.sum()**2)), rel=1e-9)
+
+
+@given(c=st.floats(0.01, 1.0), p=st.floats(0.3, 2.5))
+def test_the_exponent_of_a_power_law_gap_is_recovered(c, p):
+    from validation.cases.continuum import extrapolate_gap
+    spacing = {1: 0.1, 2: 0.05}
+    out = extrapolate_gap(spacing, {k: (c * x**p, 1e-3 * c * x**p) for k, x in spacing.items()})
+    assert out["exponent"] == pytest.approx(p, rel=1e-9)
+    mixed = extrapolate_gap(spacing, {1: (0.01, 1e-3), 2: (-0.01, 1e-3)})
+    assert mixed["exponent"] is None and mixed["g0"] is not None     # no sign, no power law
+
+
+def test_the_calibrated_speed_is_read_off_the_fast_root():
+    from validation.cases.continuum import crossing
+    curve = [{"v0_over_c_wall": x, "cor": e} for x, e in
+             ((0.004, 0.93), (0.008, 0.96), (0.016, 0.97), (0.032, 0.94))]
+    x = crossing(curve)            # between 0.016 and 0.032, linear in log v
+    assert 0.016 < x < 0.032 and x == pytest.approx(0.016 * 2 ** (2 / 3), rel=1e-12)
+    assert crossing([{"v0_over_c_wall": 0.01, "cor": 0.9}, {"v0_over_c_wall": 0.02,
+                                                                "cor": 0.91}]) is None

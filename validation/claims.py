@@ -145,6 +145,45 @@ def slow_root(r):
             {"exceeds_one": v.exceeds_one, "peak": v.peak})
 
 
+def _continuum_test(r, name):
+    c = r.get("continuum")
+    return (None, None) if c is None else (c, c.tests[name])
+
+
+def converges(r):
+    """The lattice's e against its FEM twin's, extrapolated to l -> 0 (section 9)."""
+    c, t = _continuum_test(r, "converges")
+    if c is None:
+        return "untestable", "not run in this profile (§9)", None
+    if not t.testable:
+        return _untestable(t, "convergence")
+    worst = max((g for g in c.gaps if g["g0"] is not None),
+                key=lambda g: abs(g["g0"]) / g["g0_se"])
+    return ("reproduced" if t.value <= Z_MAX else "not reproduced",
+            f"K = {', '.join(map(str, c.refines))}: the extrapolated gap e − e_FEM is largest "
+            f"at Ψ1 = {worst['psi1']:g}, {unc(worst['g0'], worst['g0_se'])} "
+            f"({t.value:.1f} se from 0; rigid disk, the calibrated speed, "
+            f"{c.samples} lattices per angle and K)", t)
+
+
+def gain_survives(r):
+    """The oblique gain extrapolated to l -> 0 against the FEM twin's (section 9)."""
+    c, t = _continuum_test(r, "gain_survives")
+    if c is None:
+        return "untestable", "not run in this profile (§9)", None
+    if not t.testable:
+        return _untestable(t, "gain")
+    at = t.detail["gain_at"]
+    k = max(c.refines)
+    fine = "; ".join(f"Ψ1 = {float(p):g}: {unc(*g)}" for p, g in t.detail["finest"].items())
+    ext = "; ".join(f"{float(p):g}: {unc(*g)}" for p, g in t.detail["extrapolated"].items())
+    return ("reproduced" if at else "not reproduced",
+            f"the paired gain at K = {k}: {fine}; extrapolated linearly in ℓ/R from K = "
+            f"{', '.join(map(str, c.refines))}: {ext}, against the twin's ≈ 0 ("
+            + (f"above it at Ψ1 = {', '.join(f'{p:g}' for p in at)}" if at else
+               f"not above it at 5 %, Holm; smallest p = {t.p_value:.2g}") + ")", t)
+
+
 CLAIMS = [
     ("normal-impact COR e(0) = 0.95", "0.95", "calibrated regime", calibration, "calibrated"),
     ("the COR grows with Ψ1 = tan γ", "grows up to Ψ1 ≈ 5", "calibrated regime", trend,
@@ -163,6 +202,11 @@ CLAIMS = [
     ("e(0) = 0.95 at the literal v0 = 0.1 c", "0.95", "literal reading", literal, "literal"),
     ("the COR exceeds 1 and peaks near Ψ1 = 5, at the slow speed where e(0) = 0.95 too",
      "e > 1, peak at Ψ1 ≈ 5", "calibrated regime, slow root", slow_root, "variants"),
+    ("the lattice is an elastic continuum: its COR converges to elasticity's as it is refined",
+     "the study is 'based upon the theory of elasticity'", "continuum limit", converges,
+     "continuum"),
+    ("the oblique gain survives the continuum limit", "e grows with Ψ1",
+     "continuum limit", gain_survives, "continuum"),
 ]
 """``(claim, paper, regime, judge, section)`` for each claim, in the report's order."""
 

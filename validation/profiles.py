@@ -47,6 +47,11 @@ class Profile:
     variant_band_seeds: int = 10
     wall_ratios: tuple = (1e-2, 3e-2, 1e-1, 3e-1)
     sweep_seed: int = 2004
+    continuum_refines: tuple = ()            # the continuum limit (cases/continuum.py): K
+    continuum_samples: int = 6               # lattices per angle at each K
+    continuum_psis: tuple = (0.0, 2.0, 5.0)  # the first must be 0
+    continuum_h: float = 0.01                # the FEM twin's mesh size at the contact, R
+    continuum_band_seeds: int = 4            # band tests for the twin's E2D and nu2D
 
     @property
     def variant_cap(self):
@@ -75,13 +80,15 @@ PROFILES = {
         regime_speeds=(0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=4,
         wp_preset="kuninaka2004", wp_chaos_samples=2, wp_fractions=(0.9, 0.6, 0.3),
         variant_names=QUICK_VARIANTS, variant_samples=5, variant_cal_samples=6,
-        variant_psis=(0.0, 2.0, 5.0), variant_band_seeds=4),
+        variant_psis=(0.0, 2.0, 5.0), variant_band_seeds=4, continuum_refines=(1, 2)),
     "paper": Profile(
         name="paper", preset="kuninaka2004", samples=10,
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),
         speeds=(0.1,), regime_speeds=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2),
         regime_samples=10, wp_preset="kuninaka2004", wp_chaos_samples=16, band_seeds=50,
-        cal_samples=100, variant_names=ALL_VARIANTS, variant_max_samples=100),
+        cal_samples=100, variant_names=ALL_VARIANTS, variant_max_samples=100,
+        continuum_refines=(1, 2, 4), continuum_samples=30,
+        continuum_psis=(0.0, 1.0, 2.0, 3.0, 5.0, 8.0), continuum_band_seeds=10),
 }
 
 
@@ -91,7 +98,9 @@ PROFILES["smoke"] = Profile(
     wp_angles=(0.0,), wp_fractions=(0.9,), band_seeds=2, wall_ratios=(1e-2,),
     cal_psis=(0.0, 1.0, 2.0, 3.0), cal_samples=5, aspects=(0.5, 1.0, 4.0), hard_preset="tiny",
     variant_names=("seed's reading", "random surface"), variant_samples=5, variant_cal_samples=5,
-    variant_max_samples=8, variant_psis=(0.0, 2.0), variant_band_seeds=2)
+    variant_max_samples=8, variant_psis=(0.0, 2.0), variant_band_seeds=2,
+    continuum_refines=(1, 2), continuum_samples=2, continuum_psis=(0.0, 2.0), continuum_h=0.05,
+    continuum_band_seeds=2)
 """A minute on the tiny preset: the whole report end to end, for the tests."""
 
 

@@ -25,8 +25,8 @@ from latticeimpact.runs.sweep import Store, run_tasks
 
 from . import claims as C
 from . import html as H
-from .cases import (calibrated, contact_law, elastic, hard_cases, normal_regime, rigid,
-                    seed_fig2, setup, tilt, variants, work_precision)
+from .cases import (calibrated, continuum, contact_law, elastic, hard_cases, normal_regime,
+                    rigid, seed_fig2, setup, tilt, variants, work_precision)
 from .cases.common import PAPER, angle_tasks
 from .profiles import profile as get_profile
 
@@ -66,7 +66,7 @@ def _summary(r):
 
 SECTIONS = (calibrated.section, variants.section, normal_regime.section, elastic.section,
             tilt.section, seed_fig2.section, work_precision.section, rigid.section,
-            setup.section)
+            continuum.section, setup.section)
 """The page's sections, in order: each case renders its own from the results (``(anchor,
 title, html)``); the set-up section is the report's own."""
 
@@ -80,14 +80,16 @@ def _tasks(prof):
     literal = [t for v in prof.speeds for t in angle_tasks(prof, v)]
     paired = rigid.elastic_tasks(prof, oblique, literal)
     meet = normal_regime.meetings(prof, oblique, control)
+    refined = continuum.tasks(prof)
     return {"calibrated": oblique + control, "literal": literal,
             "rigid disk": [t for ts in paired.values() for t in ts] + [
                 rigid.rigid_twin(t) for ts in paired.values() for t in ts],
             "normal_regime": normal_regime.tasks(prof) + normal_regime.stiffness_tasks(prof)
             + normal_regime.meeting_tasks(meet),
             "work_precision": work_precision.tasks(prof),
-            "hard_cases": [t for _, t in hard], "contact_law": [t for _, t in contact_scan]
-            }, (oblique, control, hard, contact_scan, paired, meet)
+            "hard_cases": [t for _, t in hard], "contact_law": [t for _, t in contact_scan],
+            "continuum": continuum.all_tasks(refined),
+            }, (oblique, control, hard, contact_scan, paired, meet, refined)
 
 
 def _announce(name, everything, store):
@@ -154,7 +156,7 @@ def _profile(name, variant_max_samples):
 def _analyse(prof, sections, parts, by_key, section_time, stage, out):
     """Every case's analysis of its impacts (and the band tests and FEM solves it needs),
     and the figures; ``section_time`` gains the band tests' and the FEM's wall time."""
-    oblique, control, hard, contact_scan, paired, meet = parts
+    oblique, control, hard, contact_scan, paired, meet, refined = parts
     rows = lambda ts: [by_key[t.key] for t in ts]  # noqa: E731
     stage(f"band tests: {prof.band_seeds} lattice seeds per body and aspect, and the FEM's")
     t = time.perf_counter()
@@ -177,6 +179,8 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out):
     wp = work_precision.analyse(prof, rows(sections["work_precision"]))
     pairings = rigid.analyse(paired, rows)
     _figures(out, cal, el, aspects, regime, wp, pairings)
+    twin = _continuum(prof, refined, rows, stage, out) if refined else None
+    section_time["continuum FEM"] = twin.time_s["fem_and_analysis"] if twin else 0.0
     return {
         "calibrated": cal, "elastic": el, "aspect_scan": aspects, "tilt_quasi_static": quasi,
         "literal": seed_fig2.analyse(rows(sections["literal"]), PAPER["speed"], el.nu_disk,
@@ -184,7 +188,18 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out):
         "normal_regime": regime, "work_precision": wp,
         "hard_cases": hard_cases.analyse([(n, by_key[t.key]) for n, t in hard]),
         "contact_law": contact_law.analyse([(n, by_key[t.key]) for n, t in contact_scan]),
-        "rigid": pairings}
+        "rigid": pairings, "continuum": twin}
+
+
+def _continuum(prof, refined, rows, stage, out):
+    """The continuum limit: the FEM twin's material, its impacts, and the comparison."""
+    stage(f"the continuum limit: the FEM twin (band tests, then elastodynamic impacts at "
+          f"h = {prof.continuum_h:g} R) against the lattice at K = "
+          f"{', '.join(map(str, prof.continuum_refines))}")
+    material = continuum.twin_material(prof.preset, band_seeds=prof.continuum_band_seeds)
+    twin = continuum.analyse(prof, refined, rows, material)
+    continuum.figure(twin, out / "continuum.png")
+    return twin
 
 
 def _figures(out, cal, el, aspects, regime, wp, pairings):
@@ -192,8 +207,8 @@ def _figures(out, cal, el, aspects, regime, wp, pairings):
     calibrated.figure_mu(cal, out / "fig4_calibrated.png")
     elastic.figure(el, out / "elastic.png")
     elastic.aspect_figure(aspects, out / "nu_vs_aspect.png")
-    normal_regime.figure(regime, out / "normal_regime.png",
-                         calibration=(cal.v0_over_c_wall, cal.ci), controls=calibrated.controls(cal))
+    normal_regime.figure(regime, out / "normal_regime.png", calibration=(cal.v0_over_c_wall,
+                         cal.ci), controls=calibrated.controls(cal))
     work_precision.figure(wp, out / "work_precision.png")
     rigid.figure(pairings, out / "rigid.png")
 

@@ -14,14 +14,23 @@ and its inertia in m R^2, the speed in c.
 
 from __future__ import annotations
 
+import math
+import time
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from scipy import stats as sps
 
 from fem_reference.dynamics import impact as fem_impact
-from latticeimpact.model.scene import preset
+from latticeimpact.model.scene import REGIMES, preset, speed_for
 from latticeimpact.model.system import build_system
 from latticeimpact.runs.statics import body_band
+from latticeimpact.runs.sweep import Task, outcome, sample_seed
+
+from .. import html as H
+from .. import stats
+from ..profiles import angles_for_psi
+from .common import psi_of, style
 
 BAND_SEEDS = 4
 """Band tests per twin: the wall's E2D and nu2D are means over this many lattices."""
@@ -88,3 +97,493 @@ def twin_impacts(material: TwinMaterial, speed: float, psi1s, friction: float = 
                        radius=material.radius, width=material.width, height=material.height,
                        **numerics)
             for p in psi1s]
+
+
+# ---------------------------------------------------------------------------------------------
+# the report's case: the lattice refined toward its continuum twin
+
+SPEED_REGIME = "calibrated"
+"""The case runs at the preset's calibrated speed (a calibration on e(0) = 0.95 at K = 1)."""
+
+
+def _changes(refine):
+    """The lattice side's scene changes: the rigid disk (the FEM's disk is rigid, so both
+    sides model the same disk), and the refinement."""
+    return tuple(sorted((("disk_model", "rigid"),) + ((("refine", refine),) if refine > 1
+                                                       else ())))
+
+
+def tasks(profile) -> dict:
+    """``{K: (oblique, control)}``: at each refinement, each sample's lattice (the same at
+    every angle, so that gains are paired) at each Psi1 of the profile, and its normal
+    control at ``v0 cos(gamma)``; rigid disk, the calibrated speed."""
+    out = {}
+    for k in profile.continuum_refines:
+        v = speed_for(profile.preset, regime=SPEED_REGIME, refine=k)
+        seeds = [sample_seed(profile.sweep_seed, 0.0, s)
+                 for s in range(profile.continuum_samples)]
+        oblique = [Task(preset=profile.preset, seed=seed, angle_deg=a, speed=v, sample=s,
+                        changes=_changes(k))
+                   for a in angles_for_psi(profile.continuum_psis)
+                   for s, seed in enumerate(seeds)]
+        control = [Task(preset=profile.preset, seed=t.seed, angle_deg=0.0,
+                        speed=v * math.cos(math.radians(t.angle_deg)), sample=t.sample,
+                        changes=t.changes)
+                   for t in oblique if t.angle_deg > 0.0]
+        out[k] = (oblique, control)
+    return out
+
+
+def all_tasks(by_refine) -> list:
+    return [t for oblique, control in by_refine.values() for t in oblique + control]
+
+
+@dataclass(frozen=True)
+class ContinuumResult:
+    """The lattice at each refinement against its FEM twin (see :func:`analyse`)."""
+
+    preset: str
+    v0_over_c_wall: float
+    refines: tuple
+    spacing: dict                 # K -> the disk's mean spacing over R
+    samples: int
+    lattice: dict                 # K -> per-Psi1 rows
+    normal: dict                  # K -> e(0) against v0/c_wall
+    fem: dict
+    gaps: list                    # per Psi1: lattice - FEM at each K, extrapolated
+    gains: list                   # per Psi1 > 0: the gain extrapolated, and the FEM's
+    tilt_exponent: dict
+    calibrated_speed: dict        # K (or "fem") -> v0/c_wall where e(0) = 0.95, or None
+    tests: dict
+    time_s: dict
+
+    def to_dict(self):
+        d = asdict(self)
+        d["lattice"] = {str(k): v for k, v in self.lattice.items()}
+        d["normal"] = {str(k): v for k, v in self.normal.items()}
+        d["spacing"] = {str(k): v for k, v in self.spacing.items()}
+        d["calibrated_speed"] = {str(k): v for k, v in self.calibrated_speed.items()}
+        d["tests"] = {k: t.to_dict() for k, t in self.tests.items()}
+        return d
+
+
+def _lattice_rows(oblique, control, rows):
+    """Per Psi1: e, mu and J_t/J_n over the valid impacts, the normal control at v0 cos
+    gamma, and the gain paired by lattice."""
+    by = {t.key: r for t, r in zip(oblique + control, rows)}
+    ctrl = {(t.seed, round(t.speed, 15)): by[t.key] for t in control}
+    out = []
+    for a in sorted({t.angle_deg for t in oblique}):
+        ts = [t for t in oblique if t.angle_deg == a]
+        ok = [(t, by[t.key]) for t in ts if outcome(by[t.key]) == "valid"]
+        e = [r["cor"] for _, r in ok]
+        tilt = [r["J_t"] / r["J_n"] for _, r in ok if r["J_n"]]
+        pairs = []
+        for t, r in ok:
+            c = ctrl.get((t.seed, round(t.speed * math.cos(math.radians(a)), 15)))
+            if a > 0.0 and c is not None and outcome(c) == "valid":
+                pairs.append((r["cor"], c["cor"]))
+        cm, _, cse, _ = stats.mean_se([b for _, b in pairs])
+        gm, _, gse, gn = stats.paired_difference(pairs)
+        m, sd, se, n = stats.mean_se(e)
+        mu, _, mu_se, _ = stats.mean_se([r["mu"] for _, r in ok])
+        tm, tsd, _, _ = stats.mean_se(tilt)
+        out.append({"psi1": round(psi_of(a), 6), "n": n, "total": len(ts), "cor": m,
+                    "cor_sd": sd, "cor_se": se, "cor_values": e, "mu": mu, "mu_se": mu_se,
+                    "tilt_mean": tm, "tilt_sd": tsd, "control": cm if a > 0 else m,
+                    "control_se": cse if a > 0 else se, "gain": gm if a > 0 else 0.0,
+                    "gain_se": gse, "gain_n": gn})
+    return out
+
+
+def _normal_curve(oblique, control, rows, v0):
+    """e(0) against v0/c_wall: the controls at each v0 cos(gamma), and Psi1 = 0 at v0."""
+    by = {t.key: r for t, r in zip(oblique + control, rows)}
+    points = {}
+    for t in [t for t in oblique if t.angle_deg == 0.0] + control:
+        x = v0 * (t.speed / max(u.speed for u in oblique))
+        points.setdefault(round(x, 12), []).append(by[t.key])
+    out = []
+    for x, rs in sorted(points.items()):
+        m, _, se, n = stats.mean_se([r["cor"] for r in rs if outcome(r) == "valid"])
+        out.append({"v0_over_c_wall": x, "cor": m, "cor_se": se, "n": n})
+    return out
+
+
+def crossing(points, target=0.95):
+    """The v0/c_wall where a curve of e(0) crosses ``target``, linear in log v between the
+    bracketing points nearest the calibrated speed (the fast root), or None."""
+    pts = [(p["v0_over_c_wall"], p["cor"]) for p in points if p["cor"] is not None]
+    for (x1, e1), (x2, e2) in reversed(list(zip(pts, pts[1:]))):
+        if (e1 - target) * (e2 - target) <= 0 and e1 != e2:
+            w = (target - e1) / (e2 - e1)
+            return float(math.exp(math.log(x1) + w * (math.log(x2) - math.log(x1))))
+    return None
+
+
+def _fem_runs(material, v0, psis, mu_by_psi, h):
+    """The twin at each Psi1 (the first is 0), frictionless and with Coulomb mu at the
+    lattice's measured mu(Psi1), and normal at each v0 cos(gamma): the continuum's own
+    control, against which its oblique gain is measured."""
+    speed = v0 * _c_wall(material)
+    free = dict(zip(psis, twin_impacts(material, speed, psis, h=h)))
+    ctrl = {p: twin_impacts(material, speed / math.hypot(1.0, p), [0.0], h=h)[0] if p > 0
+            else free[p] for p in psis}
+    rub = {p: twin_impacts(material, speed, [p], friction=mu_by_psi[p], h=h)[0]
+           for p in psis if p > 0 and mu_by_psi.get(p)}
+    rows = []
+    for p, f in free.items():
+        r = rub.get(p)
+        rows.append({"psi1": p, "cor": f.cor, "mu": f.mu,
+                     "tilt": (f.J_t / f.J_n) if f.J_n else None,
+                     "contact_duration": f.contact_duration,
+                     "friction": mu_by_psi.get(p) if r is not None else None,
+                     "cor_friction": r.cor if r is not None else None,
+                     "mu_friction": r.mu if r is not None else None,
+                     "control": ctrl[p].cor, "gain": f.cor - ctrl[p].cor,
+                     "gain_friction": (r.cor - ctrl[p].cor) if r is not None else None,
+                     "warnings": sorted(set(f.warnings) | set(r.warnings if r else ())),
+                     "dt": f.dt, "h": f.h})
+    curve = sorted(({"v0_over_c_wall": v0 / math.hypot(1.0, p), "cor": c.cor}
+                    for p, c in ctrl.items()), key=lambda q: q["v0_over_c_wall"])
+    return {"material": material.to_dict(), "h": h, "rows": rows, "normal": curve,
+            "impacts": len(free) + len(ctrl) - 1 + len(rub)}
+
+
+def _c_wall(material):
+    """The wall lattice's nominal sound speed in c, from its spacing and k_a (the units of
+    v0/c_wall): sqrt(k_wall/k_disk) l_w / l_d, through the twin's preset."""
+    scene = preset(material.preset, refine=material.refine)
+    return scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
+
+
+def extrapolate_gap(spacing, gaps):
+    """Weighted least squares of ``gap = g0 + a l`` over the refinements (``l`` the spacing
+    over R; weights 1/se^2): ``g0`` and its se, by propagation of the gaps' se; and the
+    exponent ``p`` of ``|gap| ~ l^p`` where the gaps share a sign, with its se."""
+    pts = [(spacing[k], g, se) for k, (g, se) in gaps.items() if g is not None and se]
+    if len(pts) < 2:
+        return {"g0": None, "g0_se": None, "exponent": None, "exponent_se": None}
+    x = np.array([[1.0, p[0]] for p in pts])
+    w = np.diag([1.0 / p[2] ** 2 for p in pts])
+    cov = np.linalg.inv(x.T @ w @ x)
+    g0, _ = cov @ x.T @ w @ np.array([p[1] for p in pts])
+    out = {"g0": float(g0), "g0_se": float(math.sqrt(cov[0, 0])), "exponent": None,
+           "exponent_se": None}
+    if len({np.sign(p[1]) for p in pts}) == 1 and all(p[1] != 0.0 for p in pts):
+        lx = np.array([[1.0, math.log(p[0])] for p in pts])
+        lw = np.diag([(p[1] / p[2]) ** 2 for p in pts])        # se of log|g| = se / |g|
+        lcov = np.linalg.inv(lx.T @ lw @ lx)
+        _, slope = lcov @ lx.T @ lw @ np.array([math.log(abs(p[1])) for p in pts])
+        out.update(exponent=float(slope), exponent_se=float(math.sqrt(lcov[1, 1])))
+    return out
+
+
+def _gaps(spacing, lattice, fem):
+    out = []
+    for q in fem["rows"]:
+        by_k = {k: next(r for r in rows if math.isclose(r["psi1"], q["psi1"]))
+                for k, rows in lattice.items()}
+        gaps = {k: ((r["cor"] - q["cor"]) if r["cor"] is not None else None, r["cor_se"])
+                for k, r in by_k.items()}
+        out.append({"psi1": q["psi1"], "gap": {str(k): g for k, (g, _) in gaps.items()},
+                    "gap_se": {str(k): s for k, (_, s) in gaps.items()},
+                    **extrapolate_gap(spacing, gaps)})
+    return out
+
+
+def _tests(refines, lattice, fem, gaps, gains):
+    """The claims' tests: does the lattice converge to its twin, does the oblique gain survive
+    at the finest lattice, and is e > 1 there (see :mod:`validation.claims`)."""
+    finest = lattice[max(refines)]
+    enough = all(r["n"] >= stats.MIN_PER_ANGLE for rows in lattice.values() for r in rows)
+    z = [abs(g["g0"]) / g["g0_se"] for g in gaps if g["g0"] is not None and g["g0_se"]]
+    shrink = [abs(g["gap"][str(max(refines))]) < abs(g["gap"][str(min(refines))])
+              for g in gaps if None not in g["gap"].values()]
+    converge = stats.Test(
+        "the gap e_lattice - e_FEM extrapolated linearly in l/R to l = 0, per angle",
+        "largest |extrapolated gap| / its se", max(z) if z else None,
+        sum(r["n"] for rows in lattice.values() for r in rows), interval=None,
+        testable=enough and len(refines) >= 2 and bool(z),
+        detail={"shrinks_at": [g["psi1"] for g, s in zip(gaps, shrink) if s],
+                "angles": len(gaps), "refines": list(refines),
+                "needed": f"at least 2 refinements and {stats.MIN_PER_ANGLE} valid lattices "
+                          "per angle"})
+    pvals, rows = [], []
+    for g in gains:
+        if g["g0"] is not None and g["g0_se"]:
+            twin = max(x for x in (g["fem_gain"], g["fem_gain_friction"]) if x is not None)
+            pvals.append(float(sps.norm.sf((g["g0"] - twin) / g["g0_se"])))
+            rows.append(g)
+    reject = stats.holm(pvals) if pvals else []
+    fine = {r["psi1"]: r for r in finest}
+    gain = stats.Test(
+        "one-sided z test of the gain extrapolated to l = 0 above the FEM twin's (the larger "
+        "of frictionless and Coulomb), per angle, Holm 5 %",
+        "largest extrapolated gain", max((g["g0"] for g in rows), default=None),
+        sum(fine[g["psi1"]]["gain_n"] for g in rows), p_value=min(pvals) if pvals else None,
+        testable=enough and bool(rows),
+        detail={"gain_at": [g["psi1"] for g, k in zip(rows, reject) if k],
+                "extrapolated": {str(g["psi1"]): [g["g0"], g["g0_se"]] for g in rows},
+                "finest": {str(p): [r["gain"], r["gain_se"]] for p, r in fine.items()
+                           if p > 0},
+                "fem_gain": {str(g["psi1"]): g["fem_gain"] for g in gains},
+                "needed": f"at least 2 refinements and {stats.MIN_PER_ANGLE} valid pairs "
+                          "per angle"})
+    above = stats.exceeds_one({r["psi1"]: r["cor_values"] for r in finest})
+    return {"converges": converge, "gain_survives": gain, "exceeds_one": above}
+
+
+def analyse(profile, by_refine, rows_of, material) -> ContinuumResult:
+    """The lattice at each refinement (``by_refine`` from :func:`tasks`, ``rows_of`` maps
+    tasks to their rows) against the FEM twin of ``material`` (:func:`twin_material`)."""
+    v0 = REGIMES[profile.preset][SPEED_REGIME].v0_over_c_wall
+    t = time.perf_counter()
+    lattice, normal, spacing, cost = {}, {}, {}, {}
+    for k, (oblique, control) in by_refine.items():
+        rows = rows_of(oblique + control)
+        lattice[k] = _lattice_rows(oblique, control, rows)
+        normal[k] = _normal_curve(oblique, control, rows, v0)
+        spacing[k] = preset(profile.preset, refine=k).units.spacing_disk
+        cost[k] = float(np.mean([r.get("wall_time_s") or 0.0 for r in rows]))
+    finest = lattice[max(by_refine)]
+    mu = {r["psi1"]: r["mu"] for r in finest}
+    fem = _fem_runs(material, v0, list(profile.continuum_psis), mu, profile.continuum_h)
+    fem_s = time.perf_counter() - t
+    gaps = _gaps(spacing, lattice, fem)
+    gains = gain_extrapolation(spacing, lattice, fem)
+    tilt = {}
+    for r in finest:
+        if r["psi1"] > 0:
+            sds = {k: (next(q for q in lattice[k] if q["psi1"] == r["psi1"])["tilt_sd"], None)
+                   for k in lattice}
+            pts = [(spacing[k], sd) for k, (sd, _) in sds.items() if sd]
+            if len(pts) >= 2:
+                x, y = np.log([p[0] for p in pts]), np.log([p[1] for p in pts])
+                tilt[str(r["psi1"])] = {"exponent": float(np.polyfit(x, y, 1)[0]),
+                                        "sd": {str(k): sd for k, (sd, _) in sds.items()}}
+    speeds = {k: crossing(c) for k, c in normal.items()}
+    speeds["fem"] = crossing(fem["normal"])
+    return ContinuumResult(
+        preset=profile.preset, v0_over_c_wall=v0, refines=tuple(by_refine), spacing=spacing,
+        samples=profile.continuum_samples, lattice=lattice, normal=normal, fem=fem, gaps=gaps,
+        gains=gains, tilt_exponent=tilt,
+        calibrated_speed=speeds,
+        tests=_tests(tuple(by_refine), lattice, fem, gaps, gains),
+        time_s={"lattice_per_impact": {str(k): v for k, v in cost.items()},
+                "fem_and_analysis": fem_s, "fem_impacts": fem["impacts"]})
+
+
+def figure(res: ContinuumResult, path):
+    """Left: e(Psi1) at each refinement (mean +- se) and the FEM twin, frictionless and
+    with the lattice's mu.  Right: e(0) against v0/c_wall, the same."""
+    plt = style()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.0))
+    for k, rows in res.lattice.items():
+        ax.errorbar([r["psi1"] for r in rows], [r["cor"] for r in rows],
+                    yerr=[r["cor_se"] or 0.0 for r in rows], fmt="o-", ms=4,
+                    label=f"lattice K = {k} (ℓ/R = {res.spacing[k]:.3f}), ± se")
+        pts = res.normal[k]
+        bx.errorbar([p["v0_over_c_wall"] for p in pts], [p["cor"] for p in pts],
+                    yerr=[p["cor_se"] or 0.0 for p in pts], fmt="o-", ms=4,
+                    label=f"lattice K = {k}, ± se")
+    rows = res.fem["rows"]
+    ax.plot([q["psi1"] for q in rows], [q["cor"] for q in rows], "k-s", ms=4,
+            label="FEM twin, frictionless")
+    rub = [q for q in rows if q["cor_friction"] is not None]
+    if rub:
+        ax.plot([q["psi1"] for q in rub], [q["cor_friction"] for q in rub], "k--^", ms=4,
+                label="FEM twin, Coulomb μ = the finest lattice's μ(Ψ1)")
+    bx.plot([p["v0_over_c_wall"] for p in res.fem["normal"]],
+            [p["cor"] for p in res.fem["normal"]], "k-s", ms=4, label="FEM twin")
+    bx.axhline(0.95, color="gray", ls=":", label="the paper's e(0) = 0.95")
+    bx.set_xscale("log")
+    ax.set_xlabel("Ψ1 = tan γ")
+    ax.set_ylabel("e")
+    ax.set_title(f"at the calibrated speed, v0/c_wall = {res.v0_over_c_wall:.4f}")
+    bx.set_xlabel("v0/c_wall (normal impacts)")
+    bx.set_ylabel("e(0)")
+    bx.set_title("normal impacts at v0 cos γ")
+    for a in (ax, bx):
+        a.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=1)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def section(r):
+    """Section 9: the continuum limit (``r["continuum"]``, absent in a profile without it)."""
+    c = r.get("continuum")
+    if c is None:
+        return H.section("continuum", "9. The continuum limit",
+                         "<p>This profile does not run it.</p>")
+    return H.section(
+        "continuum", "9. The continuum limit: the same impact in elastodynamics, and the "
+        "lattice refined toward it",
+        _intro(c),
+        H.figure("continuum.png", "<b>The lattice at each refinement and its continuum "
+                 "twin.</b> Rigid disk on both sides, at the calibrated speed; every bar is ± "
+                 "se of the mean over the valid lattices. Left: e(Ψ1). Right: e(0) at the "
+                 "normal speeds v0 cos γ."),
+        H.table(_rows(c), _COLUMNS, caption="e, μ and J_t/J_n at each refinement, the "
+                "gap to the FEM and its extrapolation to ℓ → 0"),
+        _verdicts(c))
+
+
+_COLUMNS = [
+    H.col("Ψ1", "psi1", "tan γ"),
+    H.col("K", "k", "refinement: K² times the particles; ℓ/R the disk's mean spacing"),
+    H.col("ℓ/R", "l", "the disk lattice's mean spacing over R", 3),
+    H.col("n", "n", "valid lattices"),
+    H.col_unc("e", "e", "e_se", "mean COR ± se"),
+    H.col_unc("gain", "gain", "gain_se", "e − e(0) at v0 cos γ, paired by lattice, ± se"),
+    H.col_unc("μ", "mu", "mu_se", "|J_t|/|J_n|, mean ± se"),
+    H.col("sd J_t/J_n", "tsd", "spread of the local tilt over the lattices", 2),
+    H.col_unc("e − e_FEM", "gap", "gap_se", "the gap to the frictionless FEM twin ± se; on the "
+              "FEM's row, the lattice's gap extrapolated linearly in ℓ/R to ℓ = 0"),
+]
+
+
+def _rows(c):
+    out = []
+    for g in c.gaps:
+        for k in c.refines:
+            q = next(x for x in c.lattice[k] if math.isclose(x["psi1"], g["psi1"]))
+            out.append({"psi1": g["psi1"], "k": k, "l": c.spacing[k], "n": q["n"],
+                        "e": q["cor"], "e_se": q["cor_se"], "gain": q["gain"],
+                        "gain_se": q["gain_se"], "mu": q["mu"], "mu_se": q["mu_se"],
+                        "tsd": q["tilt_sd"], "gap": g["gap"][str(k)],
+                        "gap_se": g["gap_se"][str(k)]})
+        f = next(q for q in c.fem["rows"] if q["psi1"] == g["psi1"])
+        out.append({"psi1": g["psi1"], "k": "FEM (ℓ → 0)", "l": 0.0, "n": "", "e": f["cor"],
+                    "e_se": None, "gain": f["gain"], "gain_se": None, "mu": f["mu"],
+                    "mu_se": None, "tsd": None, "gap": g["g0"], "gap_se": g["g0_se"]})
+    return out
+
+
+def _intro(c):
+    m = c.fem["material"]
+    speeds = c.calibrated_speed
+    cross = ", ".join(f"K = {k}: {H.num(speeds[k], 3) if speeds[k] else '–'}"
+                      for k in c.refines)
+    fem = H.num(speeds["fem"], 3) if speeds["fem"] else "not crossed in the speeds run"
+    return (f"<p>The twin is the same wall in plane-stress elastodynamics with the wall "
+            f"lattice's own band-test constants, E2D = {H.unc(m['E'], m['E_sd'])} m c²/R² and "
+            f"ν2D = {H.unc(m['nu'], m['nu_sd'])} (sd over {m['band_seeds']} lattices), its "
+            f"areal density {H.num(m['rho'], 4)} m/R², and a rigid disk of the lattice "
+            f"disk's mass {H.num(m['disk_mass'], 4)} m and moment of inertia "
+            f"{H.num(m['disk_inertia'], 4)} m R² (mesh size h = {c.fem['h']:g} R at the "
+            "contact; central differences, Carpenter's Lagrange-multiplier contact: "
+            "docs/continuum.md). The lattice side uses the rigid disk too, so that both "
+            f"model the same disk; {c.samples} lattices per angle at each refinement K, "
+            "each lattice the same at every angle, so that the gains are paired. The speed "
+            "where e(0) = 0.95, from the normal impacts at v0 cos γ: "
+            f"{cross}; the FEM: {fem}.</p>")
+
+
+def _verdicts(c):
+    """The claims' tests in words, and which findings are elasticity and which the lattice,
+    every number from the results."""
+    conv, gain, above = (c.tests[k] for k in ("converges", "gain_survives", "exceeds_one"))
+    kmin, kmax = min(c.refines), max(c.refines)
+    lines = []
+    for g in c.gaps:
+        f = next(q for q in c.fem["rows"] if q["psi1"] == g["psi1"])
+        exp = (f"; |gap| ∝ (ℓ/R)^{H.unc(g['exponent'], g['exponent_se'])}"
+               if g["exponent"] is not None else "")
+        lines.append(f"Ψ1 = {g['psi1']:g}: FEM e = {H.num(f['cor'], 4)}; the gap is "
+                     f"{H.unc(g['gap'][str(kmin)], g['gap_se'][str(kmin)])} at K = {kmin} and "
+                     f"{H.unc(g['gap'][str(kmax)], g['gap_se'][str(kmax)])} at K = {kmax}, "
+                     f"{H.unc(g['g0'], g['g0_se'])} extrapolated to ℓ → 0{exp}")
+    text = "<p><b>Does the lattice converge to its twin?</b> " + "; ".join(lines) + ". "
+    if not conv.testable:
+        text += f"Untestable here: {conv.detail['needed']}.</p>"
+    elif conv.value <= 2.0:
+        text += ("Every extrapolated gap is within 2 se of 0: consistent with a lattice that "
+                 "converges to continuum elasticity (with the gap linear in ℓ/R assumed, "
+                 f"from {len(c.refines)} refinements).</p>")
+    else:
+        text += (f"The largest extrapolated gap is {conv.value:.1f} se from 0: at these "
+                 "resolutions the lattice does not extrapolate to its twin (with the gap "
+                 "linear in ℓ/R).</p>")
+    finest = {r["psi1"]: r for r in c.lattice[kmax]}
+    gains = "; ".join(
+        f"Ψ1 = {q['psi1']:g}: {H.unc(finest[q['psi1']]['gain'], finest[q['psi1']]['gain_se'])}"
+        f" (FEM {H.num(q['gain'], 3)})" for q in c.fem["rows"] if q["psi1"] > 0)
+    text += (f"<p><b>The oblique gain</b> (e − e(0) at v0 cos γ) at K = {kmax}, against the "
+             f"frictionless twin's own: {gains}. ")
+    if gain.testable:
+        at = gain.detail["gain_at"]
+        text += ((f"Extrapolated to ℓ → 0 it stays above the twin's at Ψ1 = "
+                  f"{', '.join(f'{p:g}' for p in at)} (one-sided z, Holm 5 %)" if at else
+                  "Extrapolated to ℓ → 0, no angle's gain is above the twin's at 5 % after "
+                  f"Holm's correction (smallest p = {gain.p_value:.2g})") + ". ")
+    else:
+        text += f"Untestable here: {gain.detail['needed']}. "
+    last = c.fem["rows"][-1]
+    at_last = {k: next(r for r in c.lattice[k] if r["psi1"] == last["psi1"]) for k in c.refines}
+    mus = "; ".join(f"K = {k}: {H.unc(q['mu'], q['mu_se'])}" for k, q in at_last.items())
+    text += (f"μ at Ψ1 = {last['psi1']:g}: {mus}; the frictionless twin's is "
+             f"{H.num(last['mu'], 2)}.</p>")
+    text += _which(c)
+    text += ("<p><b>e &gt; 1 at the finest lattice</b>: " + (
+        (f"e &gt; 1 at Ψ1 = {', '.join(f'{p:g}' for p in above.detail['angles_above_1'])}"
+         if above.detail.get("angles_above_1") else
+         f"no angle (largest mean {H.num(above.value, 4)}, smallest Holm p = "
+         f"{above.p_value:.2g})") if above.testable else
+        f"untestable here ({above.detail.get('needed', 'too few lattices')})") + ".</p>")
+    return text
+
+
+def gain_extrapolation(spacing, lattice, fem) -> list:
+    """Per Psi1 > 0: the lattice's paired gain at each refinement extrapolated linearly in
+    l/R to l = 0 (:func:`extrapolate_gap`), beside the frictionless twin's gain."""
+    out = []
+    for q in fem["rows"]:
+        if q["psi1"] > 0:
+            at = {k: next(r for r in rows if r["psi1"] == q["psi1"])
+                  for k, rows in lattice.items()}
+            x = extrapolate_gap(spacing, {k: (r["gain"], r["gain_se"]) for k, r in at.items()})
+            out.append({"psi1": q["psi1"], "fem_gain": q["gain"],
+                        "fem_gain_friction": q["gain_friction"], **x})
+    return out
+
+
+def _which(c):
+    """Which findings are elasticity and which the lattice, from the tests above."""
+    conv = c.tests["converges"]
+    parts = []
+    if conv.testable:
+        parts.append("e itself is " + ("elasticity's: the lattice's e extrapolates to its "
+                                       "twin's" if conv.value <= 2.0 else
+                                       "the lattice's at these resolutions: it does not "
+                                       "extrapolate to the twin's"))
+    for g in c.gains:
+        if g["g0"] is None:
+            continue
+        twin = [x for x in (g["fem_gain"], g["fem_gain_friction"]) if x is not None]
+        fric = (f" and {g['fem_gain_friction']:+.4f} with Coulomb μ"
+                if g["fem_gain_friction"] is not None else "")
+        text = (f"the oblique gain at Ψ1 = {g['psi1']:g} extrapolates to "
+                f"{H.unc(g['g0'], g['g0_se'])}; the twin's is {g['fem_gain']:+.4f} frictionless"
+                f"{fric}: ")
+        if g["g0"] - 2 * g["g0_se"] > max(twin):
+            text += ("it survives the limit beyond what elasticity gives, so it is the "
+                     "lattice's")
+        elif all(abs(g["g0"] - x) <= 2 * g["g0_se"] for x in twin):
+            text += ("consistent with the continuum's within 2 se, so the gain the lattice "
+                     "shows at finite ℓ is the lattice's and may vanish as ℓ → 0")
+        else:
+            text += "between the two: the refinements run cannot tell"
+        parts.append(text)
+    last = c.fem["rows"][-1]
+    fine = next(r for r in c.lattice[max(c.refines)] if r["psi1"] == last["psi1"])
+    if fine["mu"] is not None and fine["mu_se"]:
+        z = (fine["mu"] - last["mu"]) / fine["mu_se"]
+        parts.append(f"μ at Ψ1 = {last['psi1']:g} is {H.unc(fine['mu'], fine['mu_se'])} at "
+                     f"K = {max(c.refines)} against the frictionless twin's "
+                     f"{H.num(last['mu'], 2)}" + (f" ({z:.0f} se apart: μ is the lattice's, "
+                                                  "its surface)" if z > 2 else ""))
+    if not parts:
+        return ""
+    return ("<p><b>Which findings are elasticity, and which the lattice.</b> "
+            + "; ".join(parts) + ".</p>")

@@ -52,10 +52,10 @@ def setup(prof, first, section_time):
 
 
 def section(r):
-    """Section 9: the set-up, the versions and the compute time of each section."""
+    """Section 10: the set-up, the versions and the compute time of each section."""
     s = r["setup"]
     return H.section(
-        "setup", "9. Set-up, versions and compute time",
+        "setup", "10. Set-up, versions and compute time",
         H.table([{"k": k, "v": v} for k, v in s["dimensionless_groups"].items()],
                 [H.col("dimensionless group", "k", ""), H.col("value", "v", "", 4)],
                 caption="At the calibrated speed"),
