@@ -13,6 +13,7 @@ import sys
 from .band import band_fem
 from .contact import BLOCKS, solve_tilt
 from .dynamics import DISK_MODELS, SIDES, FemNumerics, impact
+from .elasticity import save_vtu
 
 EXIT_BAD_INPUT = 2
 
@@ -29,7 +30,6 @@ def _tilt(args):
     r = solve_tilt(args.nu, args.mu, load=args.load, indent=args.indent, block=args.block,
                    resolution=args.resolution, keep_field=bool(args.save))
     if args.save:
-        from .elasticity import save_vtu
         model, u = r.field
         save_vtu(model, u, args.save)
     d = r.to_dict()

@@ -100,7 +100,7 @@ def assemble(xs, ys, E, nu) -> Model:
 
 def save_vtu(model: Model, u, path, point_data=None):
     """Write the mesh with the displacement (and more point data) and the stress as VTU."""
-    import meshio
+    import meshio            # start-up: loaded only when a field is saved (~55 ms)
 
     disp = np.column_stack([u[model.basis.nodal_dofs[0]], u[model.basis.nodal_dofs[1]],
                             np.zeros(model.mesh.nvertices)])

@@ -20,6 +20,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.optimize import curve_fit
+from scipy.special import beta as beta_fn
 
 INERTIA_FACTOR_UNIFORM_DISK = 3.0
 """``1 + M R^2 / I`` for a uniform disk (I = M R^2 / 2); the seed's factor 3."""
@@ -72,8 +74,6 @@ def johnson_contact(a_half, mu, beta, R=1.0):
 def johnson_pressure(x, x_a, x_c, load, mu, beta):
     """Johnson's sliding pressure on ``[x_a, x_c]``, normalised to the normal ``load``:
     ``p ∝ (x - x_a)^{1/2 - g} (x_c - x)^{1/2 + g}`` for sliding in +x."""
-    from scipy.special import beta as beta_fn
-
     g = johnson_exponent(mu, beta)
     a = 0.5 * (x_c - x_a)
     x = np.asarray(x, dtype=float)
@@ -193,8 +193,6 @@ def fit_mu_toy(psi1, mu, cor, speed, mu_sd=None, R=1.0, c=1.0):
     absolute value, ``(zeta, eta_rho)`` and ``(-zeta, -eta_rho)`` fit equally well; the branch
     with ``zeta >= 0`` is returned.
     """
-    from scipy.optimize import curve_fit
-
     psi1 = np.asarray(psi1, dtype=float)
     cor = np.asarray(cor, dtype=float)
 

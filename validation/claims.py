@@ -145,18 +145,21 @@ def slow_root(r):
             {"exceeds_one": v.exceeds_one, "peak": v.peak})
 
 
-def _continuum_test(r, name):
+def _continuum_test(r, name, what):
+    """Section 9's result, its test ``name``, and the verdict where it cannot be judged (not
+    run in this profile, or untestable), else None."""
     c = r.get("continuum")
-    return (None, None) if c is None else (c, c.tests[name])
+    if c is None:
+        return None, None, ("untestable", "not run in this profile (§9)", None)
+    t = c.tests[name]
+    return c, t, (None if t.testable else _untestable(t, what))
 
 
 def converges(r):
     """The lattice's e against its FEM twin's, extrapolated to l -> 0 (section 9)."""
-    c, t = _continuum_test(r, "converges")
-    if c is None:
-        return "untestable", "not run in this profile (§9)", None
-    if not t.testable:
-        return _untestable(t, "convergence")
+    c, t, early = _continuum_test(r, "converges", "convergence")
+    if early:
+        return early
     worst = max((g for g in c.gaps if g["g0"] is not None),
                 key=lambda g: abs(g["g0"]) / g["g0_se"])
     return ("reproduced" if t.value <= Z_MAX else "not reproduced",
@@ -168,11 +171,9 @@ def converges(r):
 
 def gain_survives(r):
     """The oblique gain extrapolated to l -> 0 against the FEM twin's (section 9)."""
-    c, t = _continuum_test(r, "gain_survives")
-    if c is None:
-        return "untestable", "not run in this profile (§9)", None
-    if not t.testable:
-        return _untestable(t, "gain")
+    c, t, early = _continuum_test(r, "gain_survives", "gain")
+    if early:
+        return early
     at = t.detail["gain_at"]
     k = max(c.refines)
     fine = "; ".join(f"Ψ1 = {float(p):g}: {unc(*g)}" for p, g in t.detail["finest"].items())
