@@ -78,8 +78,13 @@ def test_a_partial_results_csv_has_its_header_during_and_after_an_interruption(t
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     done = jsonl.read_text().count("\n")
+    assert (cut / "results.csv").read_text().startswith(",".join(ROW_COLUMNS) + "\n")
     rows = _numeric_columns_are_numbers(cut / "results.csv", ["cor", "mu"])
-    assert 1 <= len(rows) <= done < 10               # the header row is not taken for an impact
+    # the CSV follows the JSON lines (a kill between the two writes leaves it one behind,
+    # until the store is opened again); its header is never taken for an impact
+    assert done - 1 <= len(rows) <= done < 10
+    Store(cut, csv_columns=ROW_COLUMNS)              # opening it again catches it up
+    assert len(_numeric_columns_are_numbers(cut / "results.csv", ["cor"])) == done
 
 
 def test_a_store_refuses_a_sweep_with_other_parameters_unless_merged(tmp_path):
