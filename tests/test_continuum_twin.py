@@ -97,3 +97,14 @@ def test_the_calibrated_speed_is_read_off_the_fast_root():
     assert 0.016 < x < 0.032 and x == pytest.approx(0.016 * 2 ** (2 / 3), rel=1e-12)
     assert crossing([{"v0_over_c_wall": 0.01, "cor": 0.9}, {"v0_over_c_wall": 0.02,
                                                                 "cor": 0.91}]) is None
+
+
+def test_the_convergence_verdict_follows_the_model_that_fits():
+    from validation.cases.continuum import converged, extrapolate_gap
+    spacing = {1: 0.1, 2: 0.05, 4: 0.025}
+    root = {k: (0.1 * x**0.5, 1e-4) for k, x in spacing.items()}        # falls as sqrt(l)
+    assert converged(extrapolate_gap(spacing, root)) == "converges"
+    floor = {k: (0.01 + 0.2 * x, 1e-4) for k, x in spacing.items()}     # levels off at 0.01
+    assert converged(extrapolate_gap(spacing, floor)) == "elsewhere"
+    two = extrapolate_gap({1: 0.1, 2: 0.05}, {1: (0.03, 1e-3), 2: (0.02, 1e-3)})
+    assert converged(two) is None and two["dof"] == 0       # two refinements cannot tell

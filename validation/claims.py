@@ -160,13 +160,16 @@ def converges(r):
     c, t, early = _continuum_test(r, "converges", "convergence")
     if early:
         return early
-    worst = max((g for g in c.gaps if g["g0"] is not None),
-                key=lambda g: abs(g["g0"]) / g["g0_se"])
-    return ("reproduced" if t.value <= Z_MAX else "not reproduced",
-            f"K = {', '.join(map(str, c.refines))}: the extrapolated gap e − e_FEM is largest "
-            f"at Ψ1 = {worst['psi1']:g}, {unc(worst['g0'], worst['g0_se'])} "
-            f"({t.value:.1f} se from 0; rigid disk, the calibrated speed, "
-            f"{c.samples} lattices per angle and K)", t)
+    psi0 = c.gaps[0]
+    every = int(t.value) == t.detail["angles"]
+    return ("reproduced" if every else "not reproduced",
+            f"K = {', '.join(map(str, c.refines))}: the gap e − e_FEM falls toward 0 at "
+            f"{int(t.value)} of {t.detail['angles']} angles; at Ψ1 = 0 it is "
+            f"{unc(psi0['gap'][str(min(c.refines))], psi0['gap_se'][str(min(c.refines))])} at "
+            f"K = {min(c.refines)} and "
+            f"{unc(psi0['gap'][str(max(c.refines))], psi0['gap_se'][str(max(c.refines))])} at "
+            f"K = {max(c.refines)}, ∝ (ℓ/R)^{unc(psi0['exponent'], psi0['exponent_se'])} "
+            f"(rigid disk, the calibrated speed, {c.samples} lattices per angle and K)", t)
 
 
 def gain_survives(r):
@@ -177,12 +180,12 @@ def gain_survives(r):
     at = t.detail["gain_at"]
     k = max(c.refines)
     fine = "; ".join(f"Ψ1 = {float(p):g}: {unc(*g)}" for p, g in t.detail["finest"].items())
-    ext = "; ".join(f"{float(p):g}: {unc(*g)}" for p, g in t.detail["extrapolated"].items())
+    falls = [p for p, v in t.detail["verdicts"].items() if v == "converges"]
     return ("reproduced" if at else "not reproduced",
-            f"the paired gain at K = {k}: {fine}; extrapolated linearly in ℓ/R from K = "
-            f"{', '.join(map(str, c.refines))}: {ext}, against the twin's ≈ 0 ("
-            + (f"above it at Ψ1 = {', '.join(f'{p:g}' for p in at)}" if at else
-               f"not above it at 5 %, Holm; smallest p = {t.p_value:.2g}") + ")", t)
+            f"the paired gain at K = {k}: {fine}; " + (
+                f"it survives the limit at Ψ1 = {', '.join(f'{p:g}' for p in at)}" if at else
+                f"its excess over the frictionless twin's (≈ 0) falls toward 0 with ℓ/R at "
+                f"{len(falls)} of {len(t.detail['verdicts'])} angles"), t)
 
 
 CLAIMS = [

@@ -258,25 +258,60 @@ def _c_wall(material):
 
 
 def extrapolate_gap(spacing, gaps):
-    """Weighted least squares of ``gap = g0 + a l`` over the refinements (``l`` the spacing
-    over R; weights 1/se^2): ``g0`` and its se, by propagation of the gaps' se; and the
-    exponent ``p`` of ``|gap| ~ l^p`` where the gaps share a sign, with its se."""
+    """Two models of a gap against the spacing ``l`` over R, each fitted by weighted least
+    squares over the refinements (weights 1/se^2, se by propagation):
+
+    - linear, ``gap = g0 + a l``: the limit ``g0`` and its se, and ``chi2_linear``;
+    - a power law through 0, ``|gap| = b l^p`` (where the gaps share a sign): the exponent
+      ``p`` and its se, and ``chi2_power`` (in log|gap|, whose se is se/|gap|).
+
+    Each chi^2 has ``dof = refinements - 2`` (None below 3 refinements)."""
     pts = [(spacing[k], g, se) for k, (g, se) in gaps.items() if g is not None and se]
+    out = {"g0": None, "g0_se": None, "exponent": None, "exponent_se": None,
+           "chi2_linear": None, "chi2_power": None, "dof": len(pts) - 2}
     if len(pts) < 2:
-        return {"g0": None, "g0_se": None, "exponent": None, "exponent_se": None}
-    x = np.array([[1.0, p[0]] for p in pts])
-    w = np.diag([1.0 / p[2] ** 2 for p in pts])
-    cov = np.linalg.inv(x.T @ w @ x)
-    g0, _ = cov @ x.T @ w @ np.array([p[1] for p in pts])
-    out = {"g0": float(g0), "g0_se": float(math.sqrt(cov[0, 0])), "exponent": None,
-           "exponent_se": None}
-    if len({np.sign(p[1]) for p in pts}) == 1 and all(p[1] != 0.0 for p in pts):
-        lx = np.array([[1.0, math.log(p[0])] for p in pts])
-        lw = np.diag([(p[1] / p[2]) ** 2 for p in pts])        # se of log|g| = se / |g|
-        lcov = np.linalg.inv(lx.T @ lw @ lx)
-        _, slope = lcov @ lx.T @ lw @ np.array([math.log(abs(p[1])) for p in pts])
-        out.update(exponent=float(slope), exponent_se=float(math.sqrt(lcov[1, 1])))
+        return out
+    (g0, _), g0_var, chi2 = _wls([(1.0, q[0]) for q in pts], [q[1] for q in pts],
+                                 [q[2] for q in pts])
+    out.update(g0=g0, g0_se=math.sqrt(g0_var), chi2_linear=chi2 if len(pts) > 2 else None)
+    if len({np.sign(q[1]) for q in pts}) == 1 and all(q[1] != 0.0 for q in pts):
+        (_, slope), _, chi2 = _wls([(1.0, math.log(q[0])) for q in pts],
+                                   [math.log(abs(q[1])) for q in pts],
+                                   [q[2] / abs(q[1]) for q in pts], slope_var=True)
+        out.update(exponent=slope[0], exponent_se=math.sqrt(slope[1]),
+                   chi2_power=chi2 if len(pts) > 2 else None)
     return out
+
+
+def _wls(rows, y, se, slope_var=False):
+    """Weighted least squares of ``y`` on the columns ``rows``: the coefficients, the
+    variance of the first (or, with ``slope_var``, the second and its value), and chi^2."""
+    x, y, w = np.array(rows), np.array(y), 1.0 / np.array(se) ** 2
+    cov = np.linalg.inv(x.T @ (x * w[:, None]))
+    beta = cov @ x.T @ (w * y)
+    chi2 = float((w * (y - x @ beta) ** 2).sum())
+    if slope_var:
+        return (float(beta[0]), (float(beta[1]), float(cov[1, 1]))), None, chi2
+    return (float(beta[0]), float(beta[1])), float(cov[0, 0]), chi2
+
+
+def converged(g) -> str | None:
+    """One angle's verdict from :func:`extrapolate_gap`'s two models (at least 3
+    refinements): ``converges`` where the power law through 0 fits (chi^2 within the 95 %
+    quantile of its dof) at least as well as the line and its exponent is > 0 by 2 se, or
+    where the line fits and its limit is within 2 se of 0; ``elsewhere`` where the line fits
+    better and its limit is not 0; None where neither model fits."""
+    if g["dof"] is None or g["dof"] < 1 or g["chi2_linear"] is None:
+        return None
+    bound = float(sps.chi2.ppf(0.95, g["dof"]))
+    line = g["chi2_linear"] <= bound
+    power = (g["chi2_power"] is not None and g["chi2_power"] <= bound
+             and g["exponent"] - 2 * g["exponent_se"] > 0)
+    if power and (not line or g["chi2_power"] <= g["chi2_linear"]):
+        return "converges"
+    if line:
+        return "converges" if abs(g["g0"]) <= 2 * g["g0_se"] else "elsewhere"
+    return None
 
 
 def _gaps(spacing, lattice, fem):
@@ -297,38 +332,34 @@ def _tests(refines, lattice, fem, gaps, gains):
     at the finest lattice, and is e > 1 there (see :mod:`validation.claims`)."""
     finest = lattice[max(refines)]
     enough = all(r["n"] >= stats.MIN_PER_ANGLE for rows in lattice.values() for r in rows)
-    z = [abs(g["g0"]) / g["g0_se"] for g in gaps if g["g0"] is not None and g["g0_se"]]
-    shrink = [abs(g["gap"][str(max(refines))]) < abs(g["gap"][str(min(refines))])
-              for g in gaps if None not in g["gap"].values()]
+    verdicts = [converged(g) for g in gaps]
     converge = stats.Test(
-        "the gap e_lattice - e_FEM extrapolated linearly in l/R to l = 0, per angle",
-        "largest |extrapolated gap| / its se", max(z) if z else None,
-        sum(r["n"] for rows in lattice.values() for r in rows), interval=None,
-        testable=enough and len(refines) >= 2 and bool(z),
-        detail={"shrinks_at": [g["psi1"] for g, s in zip(gaps, shrink) if s],
+        "per angle, the gap e_lattice - e_FEM against l/R: a power law through 0 or a line "
+        "(weighted, chi^2 at 95 %), the better-fitting one judging (see converged)",
+        "angles that converge", float(verdicts.count("converges")),
+        sum(r["n"] for rows in lattice.values() for r in rows),
+        testable=enough and len(refines) >= 3,
+        detail={"verdicts": {str(g["psi1"]): v for g, v in zip(gaps, verdicts)},
                 "angles": len(gaps), "refines": list(refines),
-                "needed": f"at least 2 refinements and {stats.MIN_PER_ANGLE} valid lattices "
-                          "per angle"})
-    pvals, rows = [], []
-    for g in gains:
-        if g["g0"] is not None and g["g0_se"]:
-            twin = max(x for x in (g["fem_gain"], g["fem_gain_friction"]) if x is not None)
-            pvals.append(float(sps.norm.sf((g["g0"] - twin) / g["g0_se"])))
-            rows.append(g)
-    reject = stats.holm(pvals) if pvals else []
+                "needed": f"at least 3 refinements (the extrapolation's form is tested on "
+                          f"the third) and {stats.MIN_PER_ANGLE} valid lattices per angle"})
+    survives = [g["psi1"] for g in gains if g["verdict"] == "elsewhere" and g["g0"] > 0]
     fine = {r["psi1"]: r for r in finest}
     gain = stats.Test(
-        "one-sided z test of the gain extrapolated to l = 0 above the FEM twin's (the larger "
-        "of frictionless and Coulomb), per angle, Holm 5 %",
-        "largest extrapolated gain", max((g["g0"] for g in rows), default=None),
-        sum(fine[g["psi1"]]["gain_n"] for g in rows), p_value=min(pvals) if pvals else None,
-        testable=enough and bool(rows),
-        detail={"gain_at": [g["psi1"] for g, k in zip(rows, reject) if k],
-                "extrapolated": {str(g["psi1"]): [g["g0"], g["g0_se"]] for g in rows},
+        "per angle, the paired gain in excess of the frictionless twin's against l/R: a power "
+        "law through 0 or a line (see converged); it survives where the line fits better "
+        "and its limit is > 0 by 2 se",
+        "angles where the gain survives", float(len(survives)),
+        sum(fine[g["psi1"]]["gain_n"] for g in gains),
+        testable=enough and len(refines) >= 3 and bool(gains),
+        detail={"gain_at": survives,
+                "verdicts": {str(g["psi1"]): g["verdict"] for g in gains},
+                "extrapolated": {str(g["psi1"]): [g["g0"], g["g0_se"]] for g in gains},
+                "exponent": {str(g["psi1"]): [g["exponent"], g["exponent_se"]] for g in gains},
                 "finest": {str(p): [r["gain"], r["gain_se"]] for p, r in fine.items()
                            if p > 0},
                 "fem_gain": {str(g["psi1"]): g["fem_gain"] for g in gains},
-                "needed": f"at least 2 refinements and {stats.MIN_PER_ANGLE} valid pairs "
+                "needed": f"at least 3 refinements and {stats.MIN_PER_ANGLE} valid pairs "
                           "per angle"})
     above = stats.exceeds_one({r["psi1"]: r["cor_values"] for r in finest})
     return {"converges": converge, "gain_survives": gain, "exceeds_one": above}
@@ -488,23 +519,31 @@ def _verdicts(c):
     lines = []
     for g in c.gaps:
         f = next(q for q in c.fem["rows"] if q["psi1"] == g["psi1"])
-        exp = (f"; |gap| ∝ (ℓ/R)^{H.unc(g['exponent'], g['exponent_se'])}"
-               if g["exponent"] is not None else "")
+        fits = ""
+        if g["chi2_linear"] is not None:
+            power = (f"a power law through 0, |gap| ∝ (ℓ/R)^"
+                     f"{H.unc(g['exponent'], g['exponent_se'])} (χ² = {g['chi2_power']:.2f})"
+                     if g["chi2_power"] is not None else "no power law (the gaps change sign)")
+            fits = (f"; a line gives the limit {H.unc(g['g0'], g['g0_se'])} (χ² = "
+                    f"{g['chi2_linear']:.2f}, {g['dof']} dof), {power}: "
+                    f"{conv.detail['verdicts'][str(g['psi1'])] or 'neither fits'}")
+        elif g["g0"] is not None:
+            fits = f"; a line through them reaches {H.unc(g['g0'], g['g0_se'])} at ℓ = 0"
         lines.append(f"Ψ1 = {g['psi1']:g}: FEM e = {H.num(f['cor'], 4)}; the gap is "
                      f"{H.unc(g['gap'][str(kmin)], g['gap_se'][str(kmin)])} at K = {kmin} and "
-                     f"{H.unc(g['gap'][str(kmax)], g['gap_se'][str(kmax)])} at K = {kmax}, "
-                     f"{H.unc(g['g0'], g['g0_se'])} extrapolated to ℓ → 0{exp}")
+                     f"{H.unc(g['gap'][str(kmax)], g['gap_se'][str(kmax)])} at K = {kmax}"
+                     + fits)
     text = "<p><b>Does the lattice converge to its twin?</b> " + "; ".join(lines) + ". "
+    n = int(conv.value or 0)
     if not conv.testable:
         text += f"Untestable here: {conv.detail['needed']}.</p>"
-    elif conv.value <= 2.0:
-        text += ("Every extrapolated gap is within 2 se of 0: consistent with a lattice that "
-                 "converges to continuum elasticity (with the gap linear in ℓ/R assumed, "
-                 f"from {len(c.refines)} refinements).</p>")
+    elif n == conv.detail["angles"]:
+        text += (f"At all {n} angles the gap falls toward 0 as the lattice is refined: the "
+                 "lattice converges to continuum elasticity, at the rate the power law "
+                 "gives.</p>")
     else:
-        text += (f"The largest extrapolated gap is {conv.value:.1f} se from 0: at these "
-                 "resolutions the lattice does not extrapolate to its twin (with the gap "
-                 "linear in ℓ/R).</p>")
+        text += (f"{n} of {conv.detail['angles']} angles converge by this test; at the others "
+                 "the gap levels off at a limit other than 0, or neither model fits.</p>")
     finest = {r["psi1"]: r for r in c.lattice[kmax]}
     gains = "; ".join(
         f"Ψ1 = {q['psi1']:g}: {H.unc(finest[q['psi1']]['gain'], finest[q['psi1']]['gain_se'])}"
@@ -513,10 +552,9 @@ def _verdicts(c):
              f"frictionless twin's own: {gains}. ")
     if gain.testable:
         at = gain.detail["gain_at"]
-        text += ((f"Extrapolated to ℓ → 0 it stays above the twin's at Ψ1 = "
-                  f"{', '.join(f'{p:g}' for p in at)} (one-sided z, Holm 5 %)" if at else
-                  "Extrapolated to ℓ → 0, no angle's gain is above the twin's at 5 % after "
-                  f"Holm's correction (smallest p = {gain.p_value:.2g})") + ". ")
+        text += ((f"It survives the limit at Ψ1 = {', '.join(f'{p:g}' for p in at)}"
+                  if at else "At no angle does it survive the limit: its excess over the "
+                  "twin's falls toward 0, or no model decides") + ". ")
     else:
         text += f"Untestable here: {gain.detail['needed']}. "
     last = c.fem["rows"][-1]
@@ -535,16 +573,19 @@ def _verdicts(c):
 
 
 def gain_extrapolation(spacing, lattice, fem) -> list:
-    """Per Psi1 > 0: the lattice's paired gain at each refinement extrapolated linearly in
-    l/R to l = 0 (:func:`extrapolate_gap`), beside the frictionless twin's gain."""
+    """Per Psi1 > 0: the lattice's paired gain in excess of the frictionless twin's, at each
+    refinement, against l/R (:func:`extrapolate_gap`, judged by :func:`converged`: an excess
+    that ``converges`` vanishes in the limit)."""
     out = []
     for q in fem["rows"]:
         if q["psi1"] > 0:
             at = {k: next(r for r in rows if r["psi1"] == q["psi1"])
                   for k, rows in lattice.items()}
-            x = extrapolate_gap(spacing, {k: (r["gain"], r["gain_se"]) for k, r in at.items()})
+            x = extrapolate_gap(spacing, {k: (r["gain"] - q["gain"], r["gain_se"])
+                                          for k, r in at.items()})
             out.append({"psi1": q["psi1"], "fem_gain": q["gain"],
-                        "fem_gain_friction": q["gain_friction"], **x})
+                        "fem_gain_friction": q["gain_friction"], **x,
+                        "verdict": converged(x)})
     return out
 
 
@@ -553,28 +594,25 @@ def _which(c):
     conv = c.tests["converges"]
     parts = []
     if conv.testable:
-        parts.append("e itself is " + ("elasticity's: the lattice's e extrapolates to its "
-                                       "twin's" if conv.value <= 2.0 else
-                                       "the lattice's at these resolutions: it does not "
-                                       "extrapolate to the twin's"))
+        every = int(conv.value) == conv.detail["angles"]
+        parts.append("e itself is " + ("elasticity's in the limit: the lattice's gap to its "
+                                       "twin falls toward 0 at every angle, and what remains "
+                                       "at a finite K is the lattice's" if every else
+                                       "not elasticity's at every angle: its gap to the twin "
+                                       "does not fall toward 0 at all of them"))
     for g in c.gains:
-        if g["g0"] is None:
+        if g["verdict"] is None and g["dof"] < 1:
             continue
-        twin = [x for x in (g["fem_gain"], g["fem_gain_friction"]) if x is not None]
-        fric = (f" and {g['fem_gain_friction']:+.4f} with Coulomb μ"
-                if g["fem_gain_friction"] is not None else "")
-        text = (f"the oblique gain at Ψ1 = {g['psi1']:g} extrapolates to "
-                f"{H.unc(g['g0'], g['g0_se'])}; the twin's is {g['fem_gain']:+.4f} frictionless"
-                f"{fric}: ")
-        if g["g0"] - 2 * g["g0_se"] > max(twin):
-            text += ("it survives the limit beyond what elasticity gives, so it is the "
-                     "lattice's")
-        elif all(abs(g["g0"] - x) <= 2 * g["g0_se"] for x in twin):
-            text += ("consistent with the continuum's within 2 se, so the gain the lattice "
-                     "shows at finite ℓ is the lattice's and may vanish as ℓ → 0")
+        head = f"the oblique gain at Ψ1 = {g['psi1']:g} (the twin's: {g['fem_gain']:+.4f})"
+        if g["verdict"] == "converges":
+            parts.append(head + " is the lattice's: its excess over the twin's falls toward 0 "
+                         + (f"as (ℓ/R)^{H.unc(g['exponent'], g['exponent_se'])}"
+                            if g["exponent"] is not None else "with ℓ"))
+        elif g["verdict"] == "elsewhere":
+            parts.append(head + (f" survives the limit: {H.unc(g['g0'], g['g0_se'])} above "
+                                 "the twin's" if g["g0"] > 0 else " falls below the twin's"))
         else:
-            text += "between the two: the refinements run cannot tell"
-        parts.append(text)
+            parts.append(head + ": neither model fits its change with ℓ")
     last = c.fem["rows"][-1]
     fine = next(r for r in c.lattice[max(c.refines)] if r["psi1"] == last["psi1"])
     if fine["mu"] is not None and fine["mu_se"]:
