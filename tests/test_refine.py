@@ -59,3 +59,17 @@ def test_a_refined_impact_reports_its_particle_counts():
     import json
     r = json.loads(p.stdout)
     assert (r["n_disk"], r["n_wall"]) == (160, 800) and r["cor"] is not None
+
+
+def test_a_refinement_past_the_particle_limit_is_refused_before_any_lattice_is_built():
+    import time
+    t = time.perf_counter()
+    with pytest.raises(ValueError, match="particles"):
+        preset("tiny", refine=100)                    # 2.4 million particles
+    assert time.perf_counter() - t < 5
+
+
+@pytest.mark.parametrize("name", ["nope", "TINY"])
+def test_an_unknown_preset_is_named_as_such_whatever_the_speed_option(name):
+    with pytest.raises(ValueError, match="unknown preset"):
+        speed_for(name, regime="calibrated")

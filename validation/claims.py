@@ -168,7 +168,8 @@ def converges(r):
             f"{unc(psi0['gap'][str(min(c.refines))], psi0['gap_se'][str(min(c.refines))])} at "
             f"K = {min(c.refines)} and "
             f"{unc(psi0['gap'][str(max(c.refines))], psi0['gap_se'][str(max(c.refines))])} at "
-            f"K = {max(c.refines)}, ∝ (ℓ/R)^{unc(psi0['exponent'], psi0['exponent_se'])} "
+            f"K = {max(c.refines)}, ∝ (ℓ/R)<sup>p</sup>, p = "
+            f"{unc(psi0['exponent'], psi0['exponent_se'])} "
             f"(rigid disk, the calibrated speed, {c.samples} lattices per angle and K)", t)
 
 

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from latticeimpact.interop.io import check_writable, save_run
-from latticeimpact.model.scene import EDGE_MARGIN_MIN
+from latticeimpact.model.scene import EDGE_MARGIN_MIN, check_positive
 from latticeimpact.runs.simulate import run_impact
 
 from .options import (add_numerics_options, add_run_options, add_scene_options,
@@ -46,6 +46,7 @@ def add_parser(sub):
 def run(args) -> int:
     scene = scene_from_args(args)
     if args.save:
+        check_positive("frame_dt", args.frame_dt)      # before the directory is made
         check_writable(args.save, "save")
     numerics = numerics_from_args(args, t_max=args.t_max)
     progress = sys.stderr.isatty()

@@ -105,7 +105,9 @@ def print_summary(summary):
     for e in summary:
         m, se = e["cor"], e["cor_se"]
         others = ", ".join(f"{e[k]} {k.replace('_', ' ')}" for k in OUTCOMES[1:] if e[k])
-        label = f"  {e['preset']} v0={e['speed']:.4g} c" if several else ""
+        label = (f"  {e['preset']} v0={e['speed']:.4g} c"
+                 + "".join(f" {k}={v}" for k, v in json.loads(e["changes"] or "[]"))
+                 if several else "")
         print(f"{label}  angle {e['angle_deg']:7.3f}  Psi1 {e['psi1']:7.3f}  n={e['count']:4d}  "
               f"e = {'n/a' if m is None else f'{m:.4f}'} +- "
               f"{'n/a' if se is None else f'{se:.4f}'} (se)"

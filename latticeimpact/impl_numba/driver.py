@@ -1,5 +1,5 @@
-"""The integrator driver: any splitting scheme of :mod:`latticeimpact.impl_numba.integrators`, advanced
-in three parts, stepping (:func:`step`), recording (:func:`record`) and stop tests
+"""The integrator driver: any splitting scheme of :mod:`.integrators`, advanced in three parts,
+stepping (:func:`step`), recording (:func:`record`) and stop tests
 (:func:`stop_status`), which :func:`advance` strings together.
 
 The drift and the kick act on the mobile particles through :data:`Bodies`.  A rigid disk

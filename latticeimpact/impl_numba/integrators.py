@@ -2,8 +2,8 @@
 
 A scheme is the alternating sequence ``drift(a_0) kick(b_0) drift(a_1) ... kick(b_{s-1})
 drift(a_s)``, where ``drift(a)``: ``x += a dt v`` and ``kick(b)``: ``v += b dt F(x) / m``.  One
-driver kernel (:func:`latticeimpact.impl_numba.driver.advance`) runs any row of this table; a force is
-reused when the positions have not moved since it was computed (first-same-as-last).
+driver kernel (:func:`.driver.advance`) runs any row of this table; a force is reused when the
+positions have not moved since it was computed (first-same-as-last).
 
 References
 ----------

@@ -7,7 +7,8 @@ atomic writes, one CSV line of numbers).
 - ``trajectory.pvd``: a ParaView collection of ``frames/frame_NNNNN.vtu`` (one per kept frame),
   each with the particles as points (z = 0), every bond as a line cell, and point data
   ``velocity`` (3-vectors), ``body`` (0 disk, 1 wall) and ``fixed`` (1 if not integrated);
-- ``history.csv``: the recorded time histories (columns of ``latticeimpact.impl_numba.observables.COLUMNS``);
+- ``history.csv``: the recorded time histories (columns of
+  ``latticeimpact.impl_numba.COLUMNS``);
 - ``result.json``: the same object as ``python -m latticeimpact impact --json``.
 """
 
@@ -76,6 +77,8 @@ def save_run(result, scene, directory) -> Path:
 
     out = Path(directory)
     (out / "frames").mkdir(parents=True, exist_ok=True)
+    for old in (out / "frames").glob("frame_*.vtu"):     # a run saved here before
+        old.unlink()
     system = build_system(scene)
     lines = [system.disk.bonds]
     if system.wall is not None:

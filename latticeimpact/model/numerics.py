@@ -25,11 +25,13 @@ class Numerics:
 
     Parameters
     ----------
-    integrator : ``verlet`` (the default, :data:`~latticeimpact.impl_numba.integrators.DEFAULT_INTEGRATOR`),
-        ``forest-ruth``, ``pefrl`` or ``yoshida6``
+    integrator : ``verlet`` (the default,
+        :data:`~latticeimpact.impl_numba.integrators.DEFAULT_INTEGRATOR`), ``forest-ruth``,
+        ``pefrl`` or ``yoshida6``
     dt : time step, R/c; ``None`` (default) = the scheme's ``dt_fraction`` of its stability
-        limit at the scene's estimated ``omega_max`` (see :mod:`latticeimpact.impl_numba.integrators`).
-        A given dt is refused beyond that limit unless ``allow_unstable``
+        limit at the scene's estimated ``omega_max`` (see
+        :mod:`latticeimpact.impl_numba.integrators`).  A given dt is refused beyond that limit
+        unless ``allow_unstable``
     t_max : time cap, R/c; ``None`` = free flight to the wall + ``contact_time_cap``
     contact_time_cap : R/c allowed after the free flight (default 400)
     record_dt : interval of the recorded histories, R/c (rounded to whole steps, at least one):

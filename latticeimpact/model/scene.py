@@ -349,11 +349,21 @@ DEFAULT_REGIME = "calibrated"
 (:func:`preset` itself keeps the paper's literal ``|v(0)| = 0.1 c``: ``Impact.speed``.)"""
 
 
+MAX_PARTICLES = 1_000_000
+"""The most particles a scene may hold (its lattices are built before any other check)."""
+
+
+def _check_preset(name):
+    if name not in PRESET_SIZES:
+        raise ValueError(f"unknown preset {name!r}; choose one of {', '.join(PRESET_SIZES)}")
+
+
 def speed_for(name: str, v0_over_c_wall: float | None = None, regime: str | None = None,
               wall_ratio: float = WALL_TO_DISK_STIFFNESS, **options) -> float:
     """The impact speed (c) of preset ``name`` at ``v0_over_c_wall``, or at a named
     ``regime`` of :data:`REGIMES` (e.g. ``"calibrated"``); ``options`` are the preset's
     other choices (:func:`preset`), which can change the wall's nominal sound speed."""
+    _check_preset(name)
     if regime is not None:
         known = REGIMES.get(name, {})
         if regime not in known:
@@ -415,10 +425,13 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
 
     ``changes`` go to :meth:`Scene.replaced`.
     """
-    if name not in PRESET_SIZES:
-        raise ValueError(f"unknown preset {name!r}; choose one of {', '.join(PRESET_SIZES)}")
+    _check_preset(name)
     _count("refine", refine, 1)
     n_disk, n_wall = (n * refine**2 for n in PRESET_SIZES[name])
+    if (n_disk + n_wall * wall_scale**2) > MAX_PARTICLES:
+        raise ValueError(f"refine = {refine} gives {n_disk + round(n_wall * wall_scale**2)} "
+                         f"particles, more than the {MAX_PARTICLES:.0e} a scene may hold "
+                         f"(kuninaka2004 at refine = 4 has 38400)")
     check_positive("wall_ratio", wall_ratio)
     check_nonnegative("angular_ratio", angular_ratio)
     check_positive("wall_scale", wall_scale)

@@ -3,7 +3,8 @@
 The assembly computes only what the scene declares: fixed particles are left out of the
 integrated set, bonds between two fixed particles are dropped (they never change), the quartic
 term is switched off when every ``kb`` is 0, and the contact list only holds the disk's surface
-and the wall's top (the only faces that can touch).  Layout: see :mod:`latticeimpact.impl_numba.kernels`.
+and the wall's top (the only faces that can touch).  Layout: see
+:mod:`latticeimpact.impl_numba.kernels`.
 """
 
 from __future__ import annotations

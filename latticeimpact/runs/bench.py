@@ -1,8 +1,9 @@
 """``python -m latticeimpact bench``: how fast the kernels are, measured on this machine.
 
 Each repeat times, one after another, the production force kernel, the straightforward numba
-reference (:mod:`latticeimpact.impl_numba.reference`) and the NumPy baseline on the same configuration (the
-preset's disk pressed into the wall, contact active); the medians over repeats are reported.
+reference (:mod:`latticeimpact.impl_numba.reference`) and the NumPy baseline on the same
+configuration (the preset's disk pressed into the wall, contact active); the medians over
+repeats are reported.
 On a shared virtual machine absolute times drift by tens of percent between runs, so the ratios
 measured within one run are the robust figures.
 

@@ -462,7 +462,7 @@ def section(r):
 
 _COLUMNS = [
     H.col("Ψ1", "psi1", "tan γ"),
-    H.col("K", "k", "refinement: K² times the particles; ℓ/R the disk's mean spacing"),
+    H.col("K", "k", "refinement: K² times the particles of the preset"),
     H.col("ℓ/R", "l", "the disk lattice's mean spacing over R", 3),
     H.col("n", "n", "valid lattices"),
     H.col_unc("e", "e", "e_se", "mean COR ± se"),
@@ -494,7 +494,7 @@ def _rows(c):
 def _intro(c):
     m = c.fem["material"]
     speeds = c.calibrated_speed
-    cross = ", ".join(f"K = {k}: {H.num(speeds[k], 3) if speeds[k] else '–'}"
+    cross = ", ".join(f"K = {k}: {H.num(speeds[k], 3) if speeds[k] else 'not crossed'}"
                       for k in c.refines)
     fem = H.num(speeds["fem"], 3) if speeds["fem"] else "not crossed in the speeds run"
     return (f"<p>The twin is the same wall in plane-stress elastodynamics with the wall "
@@ -521,7 +521,7 @@ def _verdicts(c):
         f = next(q for q in c.fem["rows"] if q["psi1"] == g["psi1"])
         fits = ""
         if g["chi2_linear"] is not None:
-            power = (f"a power law through 0, |gap| ∝ (ℓ/R)^"
+            power = (f"a power law through 0, |gap| ∝ (ℓ/R)<sup>p</sup> with p = "
                      f"{H.unc(g['exponent'], g['exponent_se'])} (χ² = {g['chi2_power']:.2f})"
                      if g["chi2_power"] is not None else "no power law (the gaps change sign)")
             fits = (f"; a line gives the limit {H.unc(g['g0'], g['g0_se'])} (χ² = "
@@ -606,7 +606,7 @@ def _which(c):
         head = f"the oblique gain at Ψ1 = {g['psi1']:g} (the twin's: {g['fem_gain']:+.4f})"
         if g["verdict"] == "converges":
             parts.append(head + " is the lattice's: its excess over the twin's falls toward 0 "
-                         + (f"as (ℓ/R)^{H.unc(g['exponent'], g['exponent_se'])}"
+                         + (f"as (ℓ/R)<sup>p</sup>, p = {H.unc(g['exponent'], g['exponent_se'])}"
                             if g["exponent"] is not None else "with ℓ"))
         elif g["verdict"] == "elsewhere":
             parts.append(head + (f" survives the limit: {H.unc(g['g0'], g['g0_se'])} above "
