@@ -210,8 +210,9 @@ CLAIMS = [
     ("the lattice is an elastic continuum: its COR converges to elasticity's as it is refined",
      "the study is 'based upon the theory of elasticity'", "continuum limit", converges,
      "continuum"),
-    ("the oblique gain survives the continuum limit", "e grows with Ψ1",
-     "continuum limit", gain_survives, "continuum"),
+    ("the oblique gain survives the continuum limit",
+     "the rise is elastic: a tilt of the wall's surface (Eq. (1))", "continuum limit",
+     gain_survives, "continuum"),
 ]
 """``(claim, paper, regime, judge, section)`` for each claim, in the report's order."""
 
