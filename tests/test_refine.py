@@ -59,6 +59,7 @@ def test_a_refined_impact_reports_its_particle_counts():
     import json
     r = json.loads(p.stdout)
     assert (r["n_disk"], r["n_wall"]) == (160, 800) and r["cor"] is not None
+    assert r["refine"] == 2
 
 
 def test_a_refinement_past_the_particle_limit_is_refused_before_any_lattice_is_built():

@@ -59,7 +59,8 @@ def run(args) -> int:
         save_run(result, scene, args.save)
     source = speed_source(args)
     if args.json:
-        sys.stdout.write(json.dumps({**result.to_dict(), **source}) + "\n")
+        sys.stdout.write(json.dumps({**result.to_dict(), **source, "refine": args.refine})
+                         + "\n")
         return 0
     print(summary(result))
     if source["regime"]:
