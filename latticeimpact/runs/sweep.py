@@ -28,7 +28,7 @@ from tqdm import tqdm
 
 from latticeimpact.impl_numba import DEFAULT_INTEGRATOR
 from latticeimpact.interop.io import csv_line, write_atomic
-from latticeimpact.model.numerics import Numerics, plan
+from latticeimpact.model.numerics import STEP_BUDGET, Numerics, plan
 from latticeimpact.model.scene import EDGE_MARGIN_MIN, preset
 
 from .simulate import DivergenceError, ImpactResult, run_impact
@@ -55,7 +55,7 @@ class Task:
     sample: int = 0
     changes: tuple = field(default=())      # further scene changes, as sorted (name, value)
     allow_unstable: bool = False
-    step_budget: int = field(default=10_000_000, compare=False)   # bounds the run, not its result
+    step_budget: int = field(default=STEP_BUDGET, compare=False)   # bounds the run, not its result
 
     @property
     def key(self) -> str:
