@@ -23,10 +23,14 @@ from .conf import kernel
 from .kernels import compute_forces
 from .observables import RECORD, beyond_the_wall, measure
 
-Bodies = namedtuple("Bodies", "mass inv_mass_dof n_mobile nd rigid body inertia")
+Bodies = namedtuple("Bodies", "mass inv_mass_dof n_mobile nd rigid body inertia loaded")
 """Masses (n,), inverse masses per mobile degree of freedom (2 n_mobile,), the number of
 mobile particles (they come first) and of disk particles; for a ``rigid`` disk, its particles'
-offsets ``body`` (nd, 2) from its centre of mass at ``theta = 0``, and ``inertia`` = (M, I)."""
+offsets ``body`` (nd, 2) from its centre of mass at ``theta = 0``, ``inertia`` = (M, I), and
+``loaded``, the disk particles that any force acts on (its surface: a rigid disk has no
+springs).  Only those are placed at every drift and summed at every kick; the others are
+placed, and every disk particle's velocity set, only where a record or the caller sees them
+(:func:`rigid_place` with ``everything``)."""
 State = namedtuple("State", "pos vel frc rb")
 """Particle positions, velocities and forces (n, 2); ``rb`` = (X, Y, theta, V_x, V_y, omega),
 the rigid disk's coordinates and velocities (unused for an elastic disk)."""
@@ -36,93 +40,169 @@ StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation floor")
 """Stop when the energy error passes ``energy_bound * ke0``, when the collision has ended (if
 ``on_separation``), or when the disk's centre of mass falls below ``floor`` (it punched
 through the wall)."""
-Log = namedtuple("Log", "rec count contact_steps peak peak_pos")
+Log = namedtuple("Log", "rec count contact_steps peak peak_pos peak_rb touched")
 """Records (a :data:`latticeimpact.impl_numba.observables.RECORD` array), how many are filled (1,),
 ``contact_steps = [first, last]``, the global steps with an active contact pair (-1 before),
 and the state of maximum normal contact force: ``peak = [t, fx, fy]`` (fy = -inf before) and
-the positions then, ``peak_pos`` (n, 2).  The peak is checked at every step whose final
+the positions then of what its record needs, ``peak_pos`` (nd + len(surf_w), 2): the disk's
+particles (a rigid disk's: its ``rb`` then, ``peak_rb``, places them afterwards), then the
+wall's contact surface.  The peak is checked at every step whose final
 forces are known (every step of a scheme that ends in a kick, the record steps of others), so
-it needs no record clock."""
+it needs no record clock.  ``touched`` (n,) is the records' scratch (all False between
+records)."""
 
 
-def new_log(n_records, n_particles):
+def new_log(n_records, n_particles, n_peak):
+    """An empty log: room for ``n_records`` records of a system of ``n_particles``, whose peak
+    state holds ``n_peak`` = nd + len(surf_w) positions."""
     return Log(np.zeros(n_records, dtype=RECORD), np.zeros(1, dtype=np.int64),
                -np.ones(2, dtype=np.int64), np.array([0.0, 0.0, -np.inf]),
-               np.zeros((n_particles, 2)))
+               np.zeros((n_peak, 2)), np.zeros(6), np.zeros(n_particles, dtype=np.bool_))
 
 # status codes of advance()
 RUNNING, NONFINITE, ENERGY_DRIFT, SEPARATED, SLID_OFF, PUNCHED_THROUGH = 0, 1, 2, 3, 4, 5
 
 
 @kernel
-def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_at_end):
+def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_at_end,
+         pending, defer):
     """One step of ``scheme``.  ``valid``: the forces in ``state.frc`` belong to the current
     positions (first-same-as-last reuse).  With ``energy_at_end``, a force evaluation at the
-    step's last kick also computes the energies.  Returns ``(valid, fresh)``: whether the
-    final forces belong to the final positions, and whether they carry the energies."""
+    step's last kick also computes the energies.
+
+    A kick is applied in one pass with the drift that follows it (and a kick left over by the
+    previous step, ``pending``, with the first): ``v += b w f`` then ``x += a v`` element by
+    element, the same operations in the same order as two passes, so the same bits.  With
+    ``defer`` the step's last kick, when nothing follows it, is left pending for the next
+    step instead (the velocities are then half a kick behind until it is applied).
+    Returns ``(valid, fresh, pending)``: whether the final forces belong to the final
+    positions, whether they carry the energies, and the kick coefficient (times dt) left
+    pending (0: none)."""
     n = 2 * bodies.n_mobile
     lo = 2 * bodies.nd if bodies.rigid else 0      # a rigid disk moves as one body
-    x = state.pos.reshape(-1)[:n]
-    v = state.vel.reshape(-1)[:n]
-    f = state.frc.reshape(-1)[:n]
-    w = bodies.inv_mass_dof
+    x = state.pos.reshape(-1)[lo:n]
+    v = state.vel.reshape(-1)[lo:n]
+    f = state.frc.reshape(-1)[lo:n]
+    w = bodies.inv_mass_dof[lo:n]
     nstage = scheme.kick.shape[0]
     fresh = False
+    p1 = pending                                   # kicks not applied yet, in their order
+    p2 = 0.0
     for k in range(nstage + 1):
         a = scheme.drift[k] * dt
         if a != 0.0:
-            for q in range(lo, n):
-                x[q] += a * v[q]
+            kick_drift(x, v, f, w, p1, p2, a)
             if bodies.rigid:
+                if p1 != 0.0:
+                    rigid_kick(state, bodies, p1)
+                if p2 != 0.0:
+                    rigid_kick(state, bodies, p2)
                 rigid_drift(state, bodies, a)
+            p1 = 0.0
+            p2 = 0.0
             valid = False
         if k < nstage and scheme.kick[k] != 0.0:
             if not valid:
+                if p1 != 0.0:          # pending kicks use the old forces: apply them first
+                    flush(state, bodies, x, v, f, w, p1, p2)
+                    p1 = 0.0
+                    p2 = 0.0
                 fresh = energy_at_end and k == nstage - 1
                 compute_forces(state.pos, state.frc, bonds, contact, nlist, tally, fresh)
                 valid = True
             b = scheme.kick[k] * dt
-            for q in range(lo, n):
-                v[q] += b * w[q] * f[q]
-            if bodies.rigid:
-                rigid_kick(state, bodies, b)
-    return valid, fresh
+            if p1 == 0.0:
+                p1 = b
+            elif p2 == 0.0:
+                p2 = b
+            else:
+                flush(state, bodies, x, v, f, w, p1, p2)
+                p1 = b
+                p2 = 0.0
+    if p2 != 0.0 or (p1 != 0.0 and not defer):
+        flush(state, bodies, x, v, f, w, p1, p2)
+        p1 = 0.0
+    return valid, fresh, p1
 
 
 @kernel
-def rigid_place(state, bodies):
-    """Set the disk particles' positions and velocities from the rigid body's ``rb``."""
+def kick_drift(x, v, f, w, b1, b2, a):
+    """``v += b1 w f``, then ``v += b2 w f`` (if ``b2`` is non-zero), then ``x += a v`` (if
+    ``a`` is), element by element in one pass; ``b1 = 0``: the drift alone.  The loops start
+    at 0 (the caller slices): from a run-time start numba keeps its negative-index check in
+    the loop, which then does not vectorise and costs about twice as much."""
+    m = x.shape[0]
+    if b1 == 0.0:
+        for q in range(m):
+            x[q] += a * v[q]
+    elif b2 != 0.0 and a != 0.0:
+        for q in range(m):
+            v[q] += b1 * w[q] * f[q]
+            v[q] += b2 * w[q] * f[q]
+            x[q] += a * v[q]
+    elif b2 != 0.0:
+        for q in range(m):
+            v[q] += b1 * w[q] * f[q]
+            v[q] += b2 * w[q] * f[q]
+    elif a != 0.0:
+        for q in range(m):
+            v[q] += b1 * w[q] * f[q]
+            x[q] += a * v[q]
+    else:
+        for q in range(m):
+            v[q] += b1 * w[q] * f[q]
+
+
+@kernel
+def flush(state, bodies, x, v, f, w, b1, b2):
+    """Apply the pending kicks ``b1`` (then ``b2``, if non-zero) with the current forces."""
+    kick_drift(x, v, f, w, b1, b2, 0.0)
+    if bodies.rigid:
+        rigid_kick(state, bodies, b1)
+        if b2 != 0.0:
+            rigid_kick(state, bodies, b2)
+
+
+@kernel
+def rigid_place(state, bodies, everything=True):
+    """Set the disk particles' positions from the rigid body's ``rb``: every particle's, and
+    its velocity, with ``everything``; else the positions of the ``loaded`` ones only."""
     rb = state.rb
     c = np.cos(rb[2])
     s = np.sin(rb[2])
-    for i in range(bodies.nd):
+    m = bodies.nd if everything else bodies.loaded.shape[0]
+    for a in range(m):
+        i = a if everything else bodies.loaded[a]
         rx = c * bodies.body[i, 0] - s * bodies.body[i, 1]
         ry = s * bodies.body[i, 0] + c * bodies.body[i, 1]
         state.pos[i, 0] = rb[0] + rx
         state.pos[i, 1] = rb[1] + ry
-        state.vel[i, 0] = rb[3] - rb[5] * ry
-        state.vel[i, 1] = rb[4] + rb[5] * rx
+        if everything:
+            state.vel[i, 0] = rb[3] - rb[5] * ry
+            state.vel[i, 1] = rb[4] + rb[5] * rx
 
 
 @kernel
 def rigid_drift(state, bodies, a):
-    """``(X, Y, theta) += a (V_x, V_y, omega)``: the free flow of a 2D rigid body."""
+    """``(X, Y, theta) += a (V_x, V_y, omega)``: the free flow of a 2D rigid body; the loaded
+    particles follow."""
     rb = state.rb
     rb[0] += a * rb[3]
     rb[1] += a * rb[4]
     rb[2] += a * rb[5]
-    rigid_place(state, bodies)
+    rigid_place(state, bodies, False)
 
 
 @kernel
 def rigid_kick(state, bodies, b):
     """``(P, L) += b (F, tau)``: the total force and torque (about the centre of mass) of the
-    forces on the disk particles."""
+    forces on the disk particles (the loaded ones: on the others they are 0)."""
     rb = state.rb
     fx = 0.0
     fy = 0.0
     tau = 0.0
-    for i in range(bodies.nd):
+    for a in range(bodies.loaded.shape[0]):
+        i = bodies.loaded[a]
         fi = state.frc[i, 0]
         fj = state.frc[i, 1]
         fx += fi
@@ -131,20 +211,19 @@ def rigid_kick(state, bodies, b):
     rb[3] += b * fx / bodies.inertia[0]
     rb[4] += b * fy / bodies.inertia[0]
     rb[5] += b * tau / bodies.inertia[1]
-    for i in range(bodies.nd):
-        state.vel[i, 0] = rb[3] - rb[5] * (state.pos[i, 1] - rb[1])
-        state.vel[i, 1] = rb[4] + rb[5] * (state.pos[i, 0] - rb[0])
 
 
 @kernel
 def record(t, state, bodies, bonds, contact, nlist, tally, log, fresh):
     """Append one record at time ``t``; a force evaluation with energies first unless
     ``fresh``.  Returns the row."""
+    if bodies.rigid:
+        rigid_place(state, bodies, True)
     if not fresh:
         compute_forces(state.pos, state.frc, bonds, contact, nlist, tally, True)
     row = log.rec[log.count[0]]
-    measure(t, state.pos, state.vel, bodies.mass, bodies.nd, contact.surf_w, nlist.pairs,
-            nlist.count[0], contact.law.rc, tally, row)
+    measure(t, state.pos, state.vel, bodies.mass, bodies.nd, bodies.n_mobile, contact.surf_w,
+            nlist.pairs, nlist.count[0], contact.law.rc, tally, row, log.touched)
     log.count[0] += 1
     return row
 
@@ -171,23 +250,44 @@ def stop_status(row, state, contact, tally, log, rule):
 
 
 @kernel
+def keep_peak(state, bodies, contact, log):
+    """Copy what the peak's record needs: the disk's positions (a rigid disk's ``rb``), then
+    the wall surface's."""
+    nd = bodies.nd
+    if bodies.rigid:
+        log.peak_rb[:] = state.rb
+    else:
+        for i in range(nd):
+            log.peak_pos[i, 0] = state.pos[i, 0]
+            log.peak_pos[i, 1] = state.pos[i, 1]
+    for b in range(contact.surf_w.shape[0]):
+        j = contact.surf_w[b]
+        log.peak_pos[nd + b, 0] = state.pos[j, 0]
+        log.peak_pos[nd + b, 1] = state.pos[j, 1]
+
+
+@kernel
 def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rule):
     """Advance ``clock.nsteps`` steps from global step ``clock.step0``, recording every
     ``clock.record_every`` global steps.
 
     ``state.frc`` and ``tally`` must hold the forces of the current positions on entry; they
-    hold those of the final positions on return.  Returns ``(status, steps_done)``.
+    hold those of the final positions on return, and every particle's position and velocity
+    is current (a rigid disk's too).  Between records a step's last kick is deferred to the
+    next step's first pass (:func:`step`).  Returns ``(status, steps_done)``.
     """
     nstage = scheme.kick.shape[0]
     # a scheme ending in a kick evaluates its last force at the step's final positions: on a
     # record step that evaluation also computes the energies, instead of an extra one
     kick_last = scheme.drift[nstage] == 0.0 and scheme.kick[nstage - 1] != 0.0
     valid = True
+    pending = 0.0
     for s in range(clock.nsteps):
         n = clock.step0 + s + 1
         recording = n % clock.record_every == 0
-        valid, fresh = step(state, bodies, bonds, contact, nlist, tally, scheme, clock.dt,
-                            valid, recording and kick_last)
+        defer = not recording and s < clock.nsteps - 1
+        valid, fresh, pending = step(state, bodies, bonds, contact, nlist, tally, scheme,
+                                     clock.dt, valid, recording and kick_last, pending, defer)
         if tally[0]["pairs"] > 0:
             if log.contact_steps[0] < 0:
                 log.contact_steps[0] = n
@@ -200,11 +300,15 @@ def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rul
             log.peak[0] = n * clock.dt
             log.peak[1] = tally[0]["fx"]
             log.peak[2] = tally[0]["fy"]
-            log.peak_pos[:, :] = state.pos
+            keep_peak(state, bodies, contact, log)
         if recording:
             status = stop_status(row, state, contact, tally, log, rule)
             if status != RUNNING:
+                if bodies.rigid:
+                    rigid_place(state, bodies, True)
                 return status, s + 1
     if not valid:
         compute_forces(state.pos, state.frc, bonds, contact, nlist, tally, True)
+    if bodies.rigid:
+        rigid_place(state, bodies, True)
     return RUNNING, clock.nsteps

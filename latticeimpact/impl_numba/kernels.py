@@ -49,11 +49,15 @@ def new_tally():
 @kernel
 def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
     """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy
-    (0 unless ``want_energy``).  ``x``, ``f``: flat positions and forces."""
+    (0 unless ``want_energy``).  ``x``, ``f``: flat positions and forces.  The loop runs
+    from 0 over slices: from a run-time start numba checks every index for wraparound."""
     e = 0.0
     if not quartic:
         kb = 0.0
-    for k in range(lo, hi):
+    bi = bi[lo:hi]
+    bj = bj[lo:hi]
+    rest = rest[lo:hi]
+    for k in range(hi - lo):
         i = bi[k]
         j = bj[k]
         dx = x[j] - x[i]
@@ -74,7 +78,11 @@ def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
 def _bend_range(x, f, ai, aj, ak, theta0, lo, hi, kt, want_energy):
     """Bond-bending springs ``lo .. hi-1`` of one body: add forces, return the energy."""
     e = 0.0
-    for a in range(lo, hi):
+    ai = ai[lo:hi]
+    aj = aj[lo:hi]
+    ak = ak[lo:hi]
+    theta0 = theta0[lo:hi]
+    for a in range(hi - lo):
         i = ai[a]
         j = aj[a]
         k = ak[a]

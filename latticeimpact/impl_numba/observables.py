@@ -24,13 +24,15 @@ def as_table(records) -> np.ndarray:
 
 
 @kernel
-def measure(t, pos, vel, mass, nd, surf_w, pairs, npairs, rc, tally, row):
+def measure(t, pos, vel, mass, nd, n_mobile, surf_w, pairs, npairs, rc, tally, row, touched):
     """Fill one record ``row`` from the state and the fresh ``tally[0]`` of its forces.
 
     Disk centre of mass, its velocity, spin and energies; the contact ends ``x_a``, ``x_c``
     (the x-range of the wall's surface particles within rc of the disk, from the centre of
     mass), and two tilts of those particles: ``slope``, a least-squares line through them, and
-    ``chord``, the line through the two end particles.
+    ``chord``, the line through the two end particles.  The wall's kinetic energy sums the
+    mobile particles ``nd .. n_mobile-1`` (the fixed ones never move).  ``touched`` (n,) is
+    scratch, all False on entry and on return.
     """
     m_tot = 0.0
     cx = 0.0
@@ -59,13 +61,12 @@ def measure(t, pos, vel, mass, nd, surf_w, pairs, npairs, rc, tally, row):
         ang += m * (rx * (vel[i, 1] - vy) - ry * (vel[i, 0] - vx))
         inertia += m * (rx * rx + ry * ry)
     ke_wall = 0.0
-    for i in range(nd, pos.shape[0]):
+    for i in range(nd, n_mobile):
         ke_wall += 0.5 * mass[i] * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
     e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
     e_rot = 0.5 * ang * ang / inertia
     # wall surface particles in contact: the x-range, the chord and a least-squares line
     rc2 = rc * rc
-    touched = np.zeros(pos.shape[0], dtype=np.bool_)
     for p in range(npairs):
         i = pairs[p, 0]
         j = pairs[p, 1]
@@ -107,6 +108,8 @@ def measure(t, pos, vel, mass, nd, surf_w, pairs, npairs, rc, tally, row):
                 sxy += (pos[j, 0] - mx) * (pos[j, 1] - my)
         slope = sxy / sxx
         chord = (yc - ya) / (xc - xa)
+    for p in range(npairs):
+        touched[pairs[p, 1]] = False
     if count == 0:
         xa = np.nan
         xc = np.nan

@@ -88,12 +88,16 @@ class Numerics:
         return self.t_max or scene.impact.gap / -scene.impact.velocity[1] + \
             self.contact_time_cap
 
-    def steps_per_chunk(self, frame_dt: float | None, max_steps: int) -> int:
+    def steps_per_chunk(self, frame_dt: float | None, max_steps: int, bonds: int = 0) -> int:
         """Steps between two returns of the driver to Python (where frames are kept, and a
-        progress bar moves): ``frame_dt`` (default 1 R/c) in steps, at least one record
+        progress bar moves): ``frame_dt`` in steps; without frames, 1 R/c or
+        :data:`CHUNK_BOND_STEPS` over ``bonds``, whichever is more (a return costs tens of
+        microseconds, as much as a step of a few thousand bonds); at least one record
         interval and at most ``max_steps`` (needs a resolved ``dt``)."""
-        steps = min((frame_dt or 1.0) / self.dt, max_steps)
-        return max(self.record_every, int(round(steps)))
+        steps = (frame_dt or 1.0) / self.dt
+        if frame_dt is None and bonds > 0:
+            steps = max(steps, CHUNK_BOND_STEPS / bonds)
+        return max(self.record_every, int(round(min(steps, max_steps))))
 
     def max_steps(self, scene: Scene) -> int:
         """The step cap: :meth:`time_cap` over ``dt`` (needs a resolved ``dt``)."""
@@ -108,6 +112,9 @@ class Numerics:
 
 STEP_BUDGET = Numerics.step_budget
 """The default step budget: 10^7 steps, about 10 min of a kuninaka2004 impact here."""
+CHUNK_BOND_STEPS = 2e7
+"""Bond-steps of one driver call without frames (about 0.1 s): the progress bar still moves
+several times a second, and the calls' own cost is negligible."""
 MEMORY_BUDGET = 4 << 30
 """The most memory (bytes) a run's records and frames may be planned to take."""
 

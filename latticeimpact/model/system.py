@@ -98,10 +98,18 @@ class System:
         inv_dof = np.repeat(self.inv_mass[: self.n_mobile], 2)
         body = self.pos0[: self.nd] - self.disk_centre_of_mass
         inertia = np.array([self.disk_mass, float((self.mass[: self.nd, None] * body**2).sum())])
-        if not self.rigid:
+        loaded = np.zeros(0, dtype=np.int64)
+        if self.rigid:
+            # the disk particles any force acts on: a rigid disk has no springs or angles, so
+            # only the contact's, on its surface
+            if self.nbd or self.ntd:
+                raise RuntimeError("a rigid disk cannot have springs or bending angles")
+            loaded = np.unique(self.surf_d).astype(np.int64)
+        else:
             body = np.zeros((0, 2))
-        _readonly(inv_dof, body, inertia)
-        return Bodies(self.mass, inv_dof, self.n_mobile, self.nd, self.rigid, body, inertia)
+        _readonly(inv_dof, body, inertia, loaded)
+        return Bodies(self.mass, inv_dof, self.n_mobile, self.nd, self.rigid, body, inertia,
+                      loaded)
 
     @property
     def disk_centre_of_mass(self) -> np.ndarray:

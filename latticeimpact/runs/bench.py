@@ -245,7 +245,7 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
     steps = {name: [] for name in SCHEMES}
     drift_kick = {name: s.arrays for name, s in SCHEMES.items()}
     n_steps = 1000
-    log = D.new_log(n_steps + 2, system.n)
+    log = D.new_log(n_steps + 2, system.n, system.nd + len(system.surf_w))
     free_run = D.StopRule(0.0, 1.0, 1e300, False, -np.inf)
     for _ in range(repeats):
         prod.append(_time(lambda n: repeat_forces(pos, frc, system.bonds, contact, nlist,

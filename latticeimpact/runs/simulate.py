@@ -198,19 +198,20 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     tally = new_tally()
     nlist = system.neighbour_list()
     contact = system.contact_set(numerics.skin)
-    log = D.new_log(min(max_steps // every + 2, LOG_CHUNK), system.n)
+    log = D.new_log(min(max_steps // every + 2, LOG_CHUNK), system.n,
+                    system.nd + len(system.surf_w))
     scheme = D.Coefficients(*sch.arrays)
 
     compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally)
-    measure(0.0, state.pos, state.vel, system.mass, system.nd, system.surf_w, nlist.pairs,
-            nlist.count[0], contact.law.rc, tally, log.rec[0])
+    measure(0.0, state.pos, state.vel, system.mass, system.nd, system.n_mobile, system.surf_w,
+            nlist.pairs, nlist.count[0], contact.law.rc, tally, log.rec[0], log.touched)
     log.count[0] = 1
     e0 = float(log.rec[0]["e_total"])
     ke0 = kinetic_energy(system.mass, state.vel)
     floor = -scene.disk.radius if system.wall is not None else -np.inf   # wall bottom: y = 0
     rule = D.StopRule(e0, ke0, numerics.energy_bound, stop_on_separation, float(floor))
     frames = [(0.0, state.pos.copy(), state.vel.copy())] if frame_dt is not None else []
-    chunk = numerics.steps_per_chunk(frame_dt, max_steps)
+    chunk = numerics.steps_per_chunk(frame_dt, max_steps, len(system.bi))
 
     bar = None
     if progress:
@@ -258,15 +259,21 @@ def _peak_row(system, contact, log):
     tilts, from the positions then), or None if the disk never touched."""
     if not np.isfinite(log.peak[2]):
         return None
-    pos = log.peak_pos
+    pos = np.array(system.pos0)              # the peak's disk and wall surface; the rest
+    pos[system.surf_w] = log.peak_pos[system.nd:]            # is not read by its record
+    if system.rigid:
+        D.rigid_place(D.State(pos, np.zeros_like(pos), np.zeros_like(pos), log.peak_rb.copy()),
+                      system.bodies)
+    else:
+        pos[: system.nd] = log.peak_pos[: system.nd]
     nl = system.neighbour_list()
     pairs = nl.pairs
     npairs = build_pairs(pos, system.surf_d, system.surf_w, contact.law.rc, pairs, nl.ref)
     tally = new_tally()
     tally[0]["fx"], tally[0]["fy"], tally[0]["pairs"] = log.peak[1], log.peak[2], npairs
     row = np.zeros(1, dtype=RECORD)
-    measure(log.peak[0], pos, np.zeros_like(pos), system.mass, system.nd, system.surf_w, pairs,
-            npairs, contact.law.rc, tally, row[0])
+    measure(log.peak[0], pos, np.zeros_like(pos), system.mass, system.nd, system.n_mobile,
+            system.surf_w, pairs, npairs, contact.law.rc, tally, row[0], log.touched)
     return as_table(row)[0]
 
 
