@@ -9,7 +9,11 @@ Construction, for a disk of radius R or a rectangle W x H holding ``n`` particle
 3. the interior is filled by random sequential addition (RSA): uniform candidates are accepted
    when no particle lies closer than ``d_min = min_distance * a``;
 4. bonds are the edges of the Delaunay triangulation, and each natural length is the initial
-   edge length, so the body starts stress-free.
+   edge length, so the body starts stress-free;
+5. the particles are numbered along a Hilbert curve through the body's bounding square
+   (:func:`hilbert_order`) and the bonds sorted by their first particle, so that particles
+   near in space are near in memory: a bond loop over 38 400 particles in the RSA's order is
+   1.5x slower than along a space-filling curve.
 
 The contact surface (the circle, the rectangle's top) is built in one of two ways
 (:data:`SURFACES`):
@@ -192,6 +196,50 @@ def _outline(points, triangles, candidates):
     return np.flatnonzero(on & candidates)
 
 
+HILBERT_BITS = 16
+"""Bits per coordinate of the Hilbert curve's grid (65 536 cells a side)."""
+
+
+def hilbert_order(points: np.ndarray, bits: int = HILBERT_BITS) -> np.ndarray:
+    """The permutation that sorts ``points`` (n, 2) along a Hilbert curve through their
+    bounding square, gridded ``2**bits`` cells a side (ties, points in one cell, keep their
+    order).  The curve's index of a cell is the usual one (Hilbert 1891; the iterative
+    ``xy2d`` of Warren's *Hacker's Delight*, 2nd ed., section 16-2), vectorised."""
+    lo = points.min(axis=0)
+    side = float((points.max(axis=0) - lo).max()) or 1.0
+    cells = 1 << bits
+    g = np.minimum(((points - lo) / side * cells).astype(np.int64), cells - 1)
+    x, y = g[:, 0].copy(), g[:, 1].copy()
+    d = np.zeros(len(points), dtype=np.int64)
+    s = cells >> 1
+    while s > 0:
+        rx = (x & s) > 0
+        ry = (y & s) > 0
+        d += s * s * ((3 * rx) ^ ry)
+        flip = ~ry & rx                       # rotate the quadrant so the curve joins up
+        x = np.where(flip, cells - 1 - x, x)
+        y = np.where(flip, cells - 1 - y, y)
+        swap = ~ry
+        x, y = np.where(swap, y, x), np.where(swap, x, y)
+        s >>= 1
+    return np.argsort(d, kind="stable")
+
+
+def _renumbered(lattice: Lattice) -> Lattice:
+    """The same lattice with its particles in :func:`hilbert_order`: every index array is
+    mapped, the bonds re-sorted by (first, second) particle with ``i < j``, the triangles and
+    the surface kept in their order (each triangle still counter-clockwise)."""
+    order = hilbert_order(lattice.points)
+    new = np.empty(lattice.n, dtype=np.int64)
+    new[order] = np.arange(lattice.n)
+    b = new[lattice.bonds]
+    swap = b[:, 0] > b[:, 1]
+    b[swap] = b[swap][:, ::-1]
+    by = np.lexsort((b[:, 1], b[:, 0]))
+    return Lattice(lattice.points[order], b[by], lattice.rest[by], new[lattice.triangles],
+                   new[lattice.surface], lattice.tags[order], lattice.spacing)
+
+
 def _frozen(lattice: Lattice) -> Lattice:
     for arr in (lattice.points, lattice.bonds, lattice.rest, lattice.triangles, lattice.surface,
                 lattice.tags):
@@ -245,7 +293,7 @@ def disk_lattice(n: int, radius: float, seed: int, min_distance: float = 0.6,
         surf = surf[np.argsort(np.arctan2(points[surf, 1], points[surf, 0]))]
     tags = np.zeros(n, dtype=np.int8)
     tags[surf] = TAG_CIRCLE
-    return _frozen(Lattice(points, bonds, rest, tri, surf, tags, a))
+    return _frozen(_renumbered(Lattice(points, bonds, rest, tri, surf, tags, a)))
 
 
 @functools.lru_cache(maxsize=64)
@@ -292,7 +340,8 @@ def rect_lattice(n: int, width: float, height: float, seed: int,
                    (-width / 2 - pad, -pad, width / 2 + pad, height + pad), sample, rng)
     if surface == "row":
         bonds, rest, tri = _triangulate(points)
-        return _frozen(Lattice(points, bonds, rest, tri, np.arange(nb, dtype=np.int64), tags, a))
+        return _frozen(_renumbered(Lattice(points, bonds, rest, tri,
+                                           np.arange(nb, dtype=np.int64), tags, a)))
     sides = (tags & (TAG_LEFT | TAG_RIGHT | TAG_BOTTOM)) != 0
     corners = np.abs(points[:, 1] - height) < eps
     bonds, rest, tri = _triangulate(points, peel=a, keep=sides & ~corners)
@@ -300,7 +349,8 @@ def rect_lattice(n: int, width: float, height: float, seed: int,
     top_row = top_row[np.argsort(-points[top_row, 0])]
     tags[top_row] |= TAG_TOP
     rows = np.flatnonzero(sides & ~(tags & TAG_TOP).astype(bool))
-    return _frozen(Lattice(points, bonds, rest, tri, np.concatenate([rows, top_row]), tags, a))
+    return _frozen(_renumbered(Lattice(points, bonds, rest, tri,
+                                           np.concatenate([rows, top_row]), tags, a)))
 
 
 def triangle_angles(triangles) -> np.ndarray:
