@@ -38,13 +38,33 @@ def test_the_export_holds_the_scene_exactly(tmp_path):
     assert sum(1 for line in table if line[:1].isdigit()) == TABLE_POINTS
 
 
-def test_only_the_elastic_disk_central_springs_and_verlet_are_exported(tmp_path):
-    for extra in (["--disk", "rigid"], ["--integrator", "pefrl"], ["--angular-ratio", "0.1"]):
+def test_only_central_springs_and_verlet_are_exported(tmp_path):
+    for extra in (["--integrator", "pefrl"], ["--angular-ratio", "0.1"]):
         p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "x"), *extra)
         assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
     p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "y"), "--json")
     assert p.returncode == 0
     assert set(json.loads(p.stdout)["files"]) == {"data.impact", "contact.table", "in.impact"}
+
+
+def test_the_rigid_disk_is_one_lammps_body_without_bonds(tmp_path):
+    scene = preset("tiny", disk_model="rigid")
+    info = export(scene, Numerics(integrator="verlet"), tmp_path)
+    system = build_system(scene)
+    script = (tmp_path / "in.impact").read_text()
+    assert "fix body disk rigid/nve single" in script and "fix step wmobile nve" in script
+    assert "fix step mobile nve" not in script
+    assert info["bonds"] == len(system.bi) and np.all(system.bi >= system.nd)
+
+
+def test_the_bare_timing_input_has_no_per_step_work(tmp_path):
+    """Known stop step, no compute, thermo only at the ends, no halt: LAMMPS timed bare."""
+    scene = preset("tiny")
+    export(scene, Numerics(integrator="verlet"), tmp_path, bare_steps=123)
+    script = (tmp_path / "in.impact").read_text()
+    assert "run 123" in script and "thermo 0" in script
+    for word in ("compute", "fix stop", "fix cfirst", "halt", "atom_modify sort"):
+        assert word not in script, word
 
 
 def _lammps():
@@ -65,3 +85,19 @@ def test_lammps_runs_the_export_to_the_same_impact(psi1):
     assert r["lammps"]["steps"] == r["latticeimpact"]["steps"]
     assert r["difference"]["cor"] < TOLERANCE
     assert r["difference"]["contact_duration"] < 1e-9
+
+
+@pytest.mark.skipif(_lammps() is None, reason="LAMMPS's Python module is not installed "
+                                               "(pip install -e '.[lammps]')")
+def test_lammps_rigid_body_runs_the_same_rigid_impact(tmp_path):
+    """fix rigid/nve is not this project's rigid drift (it integrates quaternions), so the
+    two agree to the step's error, not to round-off: measured 2e-12 at kuninaka2004 K = 1."""
+    from latticeimpact.interop.lammps import run_lammps
+    from latticeimpact.runs.simulate import run_impact
+    scene = preset("tiny", disk_model="rigid", angle_deg=30.0)
+    ours = run_impact(scene, Numerics(integrator="verlet"))
+    export(scene, Numerics(integrator="verlet"), tmp_path)
+    r = run_lammps(tmp_path)
+    assert r["status"] == "separated" and r["steps"] == ours.steps
+    assert r["cor"] == pytest.approx(ours.cor, abs=1e-8)
+    assert r["mu"] == pytest.approx(ours.mu, rel=1e-6)

@@ -18,7 +18,9 @@ def add_parser(sub):
     c.add_argument("--no-impact", action="store_true", help="skip the whole-impact timing")
     c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
     c.add_argument("--against", metavar="CODE",
-                   help="lammps: time one impact here and in LAMMPS (needs the lammps extra)")
+                   help="lammps: one impact here and in LAMMPS at each K of --resolutions, "
+                        "elastic and rigid disk, LAMMPS timed bare (needs the lammps extra; "
+                        "at most 3 repeats)")
     c.add_argument("--resolutions", default=",".join(map(str, RESOLUTIONS)), metavar="LIST",
                    help="refinements K to time, elastic and rigid disk, each with its build, "
                         "omega_max estimate and loop apart (default 1,2,4; '' for none)")
@@ -32,7 +34,8 @@ def run(args) -> int:
     if args.against is not None:
         if args.against != "lammps":
             raise ValueError(f"--against must be lammps, got {args.against!r}")
-        r = against_lammps(args.preset, repeats=args.repeats)
+        r = against_lammps(args.preset, resolutions=_refines(args.resolutions),
+                           repeats=min(args.repeats, 3), progress=not args.json)
         print(json.dumps(r) if args.json else against_summary(r))
         return 0
     r = run_bench(args.preset, args.repeats, impact=not args.no_impact,

@@ -22,7 +22,8 @@ is the same kick-drift-kick step):
   found at every step, as here.
 
 The last line LAMMPS prints is ``latticeimpact: status=... steps=... cor=... mu=...
-contact_duration=...``, with this project's definitions.  The rigid disk is not exported.
+contact_duration=...``, with this project's definitions.  A rigid disk is LAMMPS's
+``fix rigid/nve single`` on the disk's atoms (which have no bonds then).
 """
 
 from __future__ import annotations
@@ -106,22 +107,23 @@ def write_table(system, path, points=TABLE_POINTS):
     return r_lo
 
 
-def input_script(system, numerics, every, max_steps, table_points=TABLE_POINTS,
-                 lean=False) -> str:
-    """The LAMMPS input that runs the impact with this project's stop rule.  ``lean``: look
-    for contact pairs on the record clock only, not at every step (the contact duration is
-    then resolved to ``every`` steps; the COR, mu and the step count are unchanged)."""
-    contact_every = every if lean else 1
+def _setup(system, numerics, table_points) -> str:
+    """The input's set-up: the system, the contact, the groups, the integration and dt."""
     scene = system.scene
     rc = scene.contact.rc
     skin = numerics.skin if numerics.skin is not None else 0.3 * rc
     pairs = [(a, b) for a in range(1, 7) for b in range(a, 7)]
     keep = {(DISK_SURFACE, WALL_TOP), (DISK_SURFACE, FIXED_TOP)}
     exclude = " ".join(f"exclude type {a} {b}" for a, b in pairs if (a, b) not in keep)
-    floor = -scene.disk.radius
     angle = scene.impact.angle_deg
+    if system.rigid:        # the disk as one body (its bonds are not in the data file)
+        fixes = (f"group wmobile type {WALL} {WALL_TOP}\nfix step wmobile nve\n"
+                 "fix body disk rigid/nve single")
+    else:
+        fixes = "fix step mobile nve"
     return f"""# latticeimpact export: {scene.name}, seed {scene.seed}, angle {angle:g} deg,
-# speed {scene.impact.speed:g} c, velocity Verlet at dt = {numerics.dt!r} R/c; units: R, m, c
+# speed {scene.impact.speed:g} c, {scene.disk.model} disk, velocity Verlet at
+# dt = {numerics.dt!r} R/c; units: R, m, c
 units lj
 dimension 2
 boundary s s p
@@ -139,10 +141,22 @@ group disk type {DISK} {DISK_SURFACE}
 group dsurf type {DISK_SURFACE}
 group wtop type {WALL_TOP} {FIXED_TOP}
 group mobile type {DISK} {DISK_SURFACE} {WALL} {WALL_TOP}
-fix step mobile nve
+{fixes}
 fix flat all enforce2d
 timestep {numerics.dt!r}
+"""
 
+
+def input_script(system, numerics, every, max_steps, table_points=TABLE_POINTS,
+                 lean=False) -> str:
+    """The LAMMPS input that runs the impact with this project's stop rule.  ``lean``: look
+    for contact pairs on the record clock only, not at every step (the contact duration is
+    then resolved to ``every`` steps; the COR, mu and the step count are unchanged)."""
+    contact_every = every if lean else 1
+    scene = system.scene
+    rc = scene.contact.rc
+    floor = -scene.disk.radius
+    return _setup(system, numerics, table_points) + f"""
 # the contact: the closest disk-wall pair inside rc, every {contact_every} step(s)
 compute pl all pair/local dist
 compute dmin all reduce min c_pl inputs local
@@ -180,13 +194,28 @@ mu=$(v_mu:%.17g) contact_duration=$(v_duration:%.17g)"
 """
 
 
-def export(scene, numerics, out, lean=False) -> dict:
-    """Write ``data.impact``, ``contact.table`` and ``in.impact`` into ``out``; return what
-    was written and the numbers the run uses (``lean``: see :func:`input_script`)."""
+def bare_script(system, numerics, steps, table_points=TABLE_POINTS) -> str:
+    """The LAMMPS input for timing: ``steps`` steps with the stop known in advance, no
+    per-step compute, thermo output only at the run's ends, LAMMPS's default atom sorting;
+    then the disk's COR and mu after those steps."""
+    return _setup(system, numerics, table_points) + f"""thermo 0
+variable vx0 equal $(vcm(disk,x):%.17g)
+variable vy0 equal $(vcm(disk,y):%.17g)
+run {int(steps)}
+variable cor equal "-vcm(disk,y) / v_vy0"
+variable mu equal "abs(vcm(disk,x) - v_vx0) / abs(vcm(disk,y) - v_vy0)"
+print "latticeimpact: status=0 steps={int(steps)} cor=$(v_cor:%.17g) mu=$(v_mu:%.17g) &
+contact_duration=nan"
+"""
 
-    if scene.disk.rigid:
-        raise ValueError("the rigid disk cannot be exported to LAMMPS (only the elastic disk "
-                         "runs there exactly as here); use --disk elastic")
+
+def export(scene, numerics, out, lean=False, bare_steps=None) -> dict:
+    """Write ``data.impact``, ``contact.table`` and ``in.impact`` into ``out``; return what
+    was written and the numbers the run uses (``lean``: see :func:`input_script`;
+    ``bare_steps``: the timing input of :func:`bare_script` instead).  A rigid disk becomes
+    LAMMPS's ``fix rigid/nve single`` (the same body: its particles' mass and moment of
+    inertia, no springs)."""
+
     if scene.disk.material.k_theta or scene.wall.material.k_theta:
         raise ValueError("bond-bending springs cannot be exported to LAMMPS: its angle styles "
                          "take the natural angle per angle type, and each angle of a random "
@@ -202,8 +231,9 @@ def export(scene, numerics, out, lean=False) -> dict:
     every, max_steps = numerics.record_every, p.max_steps
     write_data(system, out / "data.impact")
     r_lo = write_table(system, out / "contact.table")
-    (out / "in.impact").write_text(input_script(system, numerics, every, max_steps,
-                                                lean=lean))
+    (out / "in.impact").write_text(
+        bare_script(system, numerics, bare_steps) if bare_steps is not None
+        else input_script(system, numerics, every, max_steps, lean=lean))
     return {"directory": str(out), "files": ["data.impact", "contact.table", "in.impact"],
             "dt": numerics.dt, "check_every": every, "max_steps": max_steps,
             "table_points": TABLE_POINTS, "table_r_min": r_lo, "atoms": system.n,

@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
 from latticeimpact import impl_numba as D
 from latticeimpact.impl_numba import (SCHEMES, compute_forces, new_tally, numpy_forces,
@@ -178,51 +179,95 @@ def _timed(fn):
     return time.perf_counter() - t
 
 
-def against_lammps(preset_name="kuninaka2004", v0_over_c_wall=0.1, seed=0, repeats=3,
-                   reference_fraction=0.03) -> dict:
-    """One impact here (the default) and in LAMMPS (velocity Verlet at its largest stable dt,
-    found by a scan in steps of 1 % from this project's limit, with the table pair style and
-    a lean stop check: everything, contact pairs included, on the record clock): the
-    integration loop (LAMMPS: the "Loop time" of its run) and the whole impact (LAMMPS:
-    reading the export, set-up and run; here: lattices, assembly, frequency estimate and
-    loop), fastest of ``repeats``, and each code's
-    COR error against this project's PEFRL at ``reference_fraction`` of its limit."""
+LAMMPS_PSI1 = 2.0
+"""The angle of the side-by-side impacts (oblique, as in the paper's range)."""
+
+
+def _lammps_loop(directory) -> float:
+    """LAMMPS's "Loop time" of the last run in ``directory``'s log, s."""
+    log = (Path(directory) / "log.lammps").read_text()
+    return float(re.findall(r"Loop time of (\S+) on", log)[-1])
+
+
+def lammps_stable_dt(scene, limit, tmp, resolution=0.01, max_factor=4.0) -> tuple:
+    """LAMMPS's largest stable Verlet dt, to ``resolution`` of this project's ``limit``: from
+    the limit up, factors growing 1 %, 2 %, 4 %, ... until an impact (with the stop rule)
+    does not end ``separated``, then bisection.  Returns the largest stable one (dt, steps,
+    COR) and every run of the scan."""
+    runs = {}
+
+    def separated(factor):
+        dt = limit * factor
+        d = Path(tmp) / f"scan{len(runs)}"
+        export(scene, Numerics(integrator="verlet", dt=dt, allow_unstable=True), d, lean=True)
+        r = run_lammps(d)
+        runs[factor] = {"dt": dt, "status": r["status"], "steps": r["steps"], "cor": r["cor"]}
+        return r["status"] == "separated"
+
+    if not separated(1.0):
+        raise ValueError("LAMMPS diverged at this project's own Verlet limit")
+    lo, step = 1.0, resolution
+    while lo + step <= max_factor and separated(lo + step):
+        lo, step = lo + step, 2.0 * step
+    hi = lo + step
+    while hi - lo > resolution * 1.0001 and hi <= max_factor:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if separated(mid) else (lo, mid)
+    best = runs[lo]
+    return ({"dt": best["dt"], "steps": best["steps"], "cor": best["cor"]},
+            [{"dt": v["dt"], "status": v["status"]} for _, v in sorted(runs.items())])
+
+
+def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
+                        psi1=LAMMPS_PSI1) -> dict:
+    """One impact of ``preset_name`` refined ``refine`` times at its calibrated speed and
+    ``psi1``, here and in LAMMPS, for the ``disk`` model (LAMMPS's rigid disk: ``fix
+    rigid/nve single``, the disk's bonds deleted).  Each code at its own step: here the
+    default (0.9 of the limit), LAMMPS at its largest stable dt (:func:`lammps_stable_dt`).
+    LAMMPS's loop is timed bare (:func:`latticeimpact.interop.lammps.bare_script`: the stop
+    step of its own stop-rule run known in advance, no per-step compute, thermo off, its
+    default atom sorting); this project's loop is :func:`integrate` with its records and stop
+    tests.  Loop times are the fastest of ``repeats``; ``ratio`` is LAMMPS's loop time over
+    this project's for the same simulated time."""
+    speed = speed_for(preset_name, regime="calibrated", refine=refine)
+    scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk,
+                   angle_deg=math.degrees(math.atan(psi1)))
+    system = build_system(scene)
+    r = run_impact(scene)
+    num = Numerics().resolved(system)
+    loop_s = min(_timed(lambda: integrate(system, num, r.steps)) for _ in range(repeats))
+    with tempfile.TemporaryDirectory() as tmp:
+        stable, scan = lammps_stable_dt(scene, dt_limit(system, "verlet"), tmp)
+        d = Path(tmp) / "bare"
+        export(scene, Numerics(integrator="verlet", dt=stable["dt"], allow_unstable=True), d,
+               bare_steps=stable["steps"])
+        lammps_loop, bare = math.inf, None
+        for _ in range(repeats):
+            bare = run_lammps(d)
+            lammps_loop = min(lammps_loop, _lammps_loop(d))
+    ours_time, lammps_time = r.steps * r.dt, stable["steps"] * stable["dt"]
+    return {"refine": refine, "disk": disk, "preset": preset_name, "seed": seed, "psi1": psi1,
+            "particles": system.n, "bonds": len(system.bi),
+            "dt": r.dt, "steps": r.steps, "loop_s": loop_s, "cor": r.cor,
+            "lammps_dt": stable["dt"], "lammps_steps": stable["steps"],
+            "lammps_loop_s": lammps_loop, "lammps_cor": bare["cor"],
+            "lammps_stop_rule_cor": stable["cor"], "lammps_scan": scan,
+            "ratio": (lammps_loop / lammps_time) / (loop_s / ours_time)}
+
+
+def against_lammps(preset_name="kuninaka2004", resolutions=RESOLUTIONS, seed=0, repeats=3,
+                   progress=False) -> dict:
+    """:func:`lammps_side_by_side` at each refinement, for the elastic and the rigid disk:
+    ``{"against_lammps": [...]}``, one object per K and disk model."""
     if lammps_module() is None:
         raise ValueError("LAMMPS's Python module is not importable: pip install -e '.[lammps]'")
-    scene = preset(preset_name, seed=seed, speed=speed_for(preset_name, v0_over_c_wall))
-    system = build_system(scene)
-    ref = run_impact(scene, Numerics(integrator="pefrl", dt=reference_fraction
-                                     * dt_limit(system, "pefrl"))).cor
-    limit = dt_limit(system, "verlet")
-    with tempfile.TemporaryDirectory() as tmp:
-        stable, scan = None, []
-        for k in range(40):
-            dt = limit * (1.0 + 0.01 * k)
-            d = Path(tmp) / f"scan{k}"
-            export(scene, Numerics(integrator="verlet", dt=dt, allow_unstable=True), d,
-                   lean=True)
-            status = run_lammps(d)["status"]
-            scan.append({"dt": dt, "status": status})
-            if status != "separated":
-                break
-            stable = (dt, d)
-        if stable is None:
-            raise ValueError("LAMMPS diverged at this project's own Verlet limit")
-        best = {"loop_s": math.inf, "total_s": math.inf}
-        for _ in range(repeats):
-            r = run_lammps(stable[1])
-            loop = float(re.findall(r"Loop time of (\S+) on", (stable[1] / "log.lammps")
-                                    .read_text())[-1])
-            best = {"loop_s": min(best["loop_s"], loop), "total_s": min(best["total_s"],
-                                                                          r["time_s"])}
-    lmp = dict(best, dt=stable[0], steps=r["steps"], cor=r["cor"],
-               cor_error=abs(r["cor"] - ref), scan=scan, integrator="verlet (fix nve)")
-    ours = impact_costs(preset_name, v0_over_c_wall, seed=seed, repeats=repeats,
-                        reference_fraction=reference_fraction)["default"]
-    return {"preset": preset_name, "v0_over_c_wall": v0_over_c_wall, "seed": seed,
-            "lammps": lmp, "latticeimpact": ours,
-            "loop_ratio": lmp["loop_s"] / ours["loop_s"],
-            "total_ratio": lmp["total_s"] / ours["total_s"]}
+    jobs = [(k, disk) for k in resolutions for disk in ("elastic", "rigid")]
+    rows = []
+    for k, disk in tqdm(jobs, desc="against LAMMPS", unit="impact", disable=not progress,
+                        leave=False):
+        rows.append(lammps_side_by_side(preset_name, k, disk, seed=seed, repeats=repeats))
+    return {"preset": preset_name, "psi1": LAMMPS_PSI1, "seed": seed, "repeats": repeats,
+            "against_lammps": rows}
 
 
 def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=True,
@@ -325,15 +370,14 @@ def summary(r) -> str:
 
 
 def against_summary(r) -> str:
-    a, b = r["lammps"], r["latticeimpact"]
-    lines = [f"against LAMMPS  {r['preset']}, v0/c_wall = {r['v0_over_c_wall']:g}, seed "
-             f"{r['seed']}: loop / whole impact (fastest of repeats); |de| against PEFRL at "
-             "0.03 of its limit"]
-    for name, d in (("LAMMPS", a), ("latticeimpact", b)):
-        lines.append(f"  {name:14s} {d['integrator']:16s} dt={d['dt']:<9.5g} {d['steps']:6d} "
-                     f"steps  {d['loop_s']:6.3f} s / {d['total_s']:6.3f} s  "
-                     f"|de| = {d['cor_error']:.1e}")
-    lines.append(f"  LAMMPS / latticeimpact: loop x{r['loop_ratio']:.2f}, whole x"
-                 f"{r['total_ratio']:.2f}; LAMMPS's largest stable dt from a scan of "
-                 f"{len(a['scan'])} runs")
+    lines = [f"against LAMMPS  {r['preset']}, Psi1 = {r['psi1']:g}, seed {r['seed']}, at the "
+             f"calibrated speed of each K; loops, fastest of {r['repeats']}: here the default "
+             "step with records and stop tests, LAMMPS bare at its largest stable dt"]
+    for q in r["against_lammps"]:
+        lines.append(
+            f"  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles: here "
+            f"{q['loop_s']:7.3f} s ({q['steps']} steps of {q['dt']:.4g}), LAMMPS "
+            f"{q['lammps_loop_s']:7.3f} s ({q['lammps_steps']} of {q['lammps_dt']:.4g}): "
+            f"LAMMPS x{q['ratio']:.2f} slower per simulated time; e = {q['cor']:.10f} here, "
+            f"{q['lammps_cor']:.10f} in LAMMPS")
     return "\n".join(lines)
