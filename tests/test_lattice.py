@@ -93,9 +93,9 @@ def _permuted(lat, rng):
 def test_particles_are_numbered_along_the_hilbert_curve(build):
     """The numbering is a function of the point set alone (any order renumbers to the same
     bits), and it is local: a bond spans far fewer indices than in a random order."""
-    from latticeimpact.model.lattice import _renumbered
+    from latticeimpact.model.lattice import hilbert_renumbered
     lat = build()
-    again = _renumbered(_permuted(lat, np.random.default_rng(0)))
+    again = hilbert_renumbered(_permuted(lat, np.random.default_rng(0)))
     for name in ("points", "bonds", "rest", "triangles", "surface", "tags"):
         np.testing.assert_array_equal(getattr(again, name), getattr(lat, name))
     assert np.all(np.diff(lat.bonds[:, 0]) >= 0)            # sorted by the first particle

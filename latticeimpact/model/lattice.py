@@ -225,7 +225,7 @@ def hilbert_order(points: np.ndarray, bits: int = HILBERT_BITS) -> np.ndarray:
     return np.argsort(d, kind="stable")
 
 
-def _renumbered(lattice: Lattice) -> Lattice:
+def hilbert_renumbered(lattice: Lattice) -> Lattice:
     """The same lattice with its particles in :func:`hilbert_order`: every index array is
     mapped, the bonds re-sorted by (first, second) particle with ``i < j``, the triangles and
     the surface kept in their order (each triangle still counter-clockwise)."""
@@ -293,7 +293,7 @@ def disk_lattice(n: int, radius: float, seed: int, min_distance: float = 0.6,
         surf = surf[np.argsort(np.arctan2(points[surf, 1], points[surf, 0]))]
     tags = np.zeros(n, dtype=np.int8)
     tags[surf] = TAG_CIRCLE
-    return _frozen(_renumbered(Lattice(points, bonds, rest, tri, surf, tags, a)))
+    return _frozen(hilbert_renumbered(Lattice(points, bonds, rest, tri, surf, tags, a)))
 
 
 @functools.lru_cache(maxsize=64)
@@ -340,7 +340,7 @@ def rect_lattice(n: int, width: float, height: float, seed: int,
                    (-width / 2 - pad, -pad, width / 2 + pad, height + pad), sample, rng)
     if surface == "row":
         bonds, rest, tri = _triangulate(points)
-        return _frozen(_renumbered(Lattice(points, bonds, rest, tri,
+        return _frozen(hilbert_renumbered(Lattice(points, bonds, rest, tri,
                                            np.arange(nb, dtype=np.int64), tags, a)))
     sides = (tags & (TAG_LEFT | TAG_RIGHT | TAG_BOTTOM)) != 0
     corners = np.abs(points[:, 1] - height) < eps
@@ -349,7 +349,7 @@ def rect_lattice(n: int, width: float, height: float, seed: int,
     top_row = top_row[np.argsort(-points[top_row, 0])]
     tags[top_row] |= TAG_TOP
     rows = np.flatnonzero(sides & ~(tags & TAG_TOP).astype(bool))
-    return _frozen(_renumbered(Lattice(points, bonds, rest, tri,
+    return _frozen(hilbert_renumbered(Lattice(points, bonds, rest, tri,
                                            np.concatenate([rows, top_row]), tags, a)))
 
 
