@@ -97,7 +97,9 @@ def driver_steps(system, numerics, pos, vel, nsteps, record_every):
 def test_the_driver_gives_the_textbook_loops_bits(disk, integrator, nsteps, record_every):
     """Through a contact (the disk starts inside the contact range), at any record clock."""
     system = build_system(preset("tiny", disk_model=disk, speed=0.05))
-    numerics = Numerics(integrator=integrator).resolved(system)
+    sch = SCHEMES[integrator]        # a step the pressed start is stable at, for both disks
+    numerics = Numerics(integrator=integrator, dt=0.5 * sch.stability_limit
+                        / system.omega_bound).resolved(system)
     pos, vel = system.pos0.copy(), system.vel0.copy()
     pos[: system.nd, 1] -= system.scene.impact.gap - 0.5 * system.scene.contact.rc
     a = textbook_steps(system, numerics, pos, vel, nsteps)

@@ -120,3 +120,54 @@ def test_stiffer_elastic_disks_approach_the_rigid_disk(psi1):
 def test_bad_disk_model_is_refused_with_the_choices():
     with pytest.raises(ValueError, match="elastic, rigid"):
         preset("tiny").replaced(disk_model="soft")
+
+
+# ------------------------------------------------------------- the rigid disk's planned step
+def test_the_rigid_step_is_planned_for_the_springs_and_meets_the_cor_criterion():
+    """At the calibrated speed the contact raises the frequency by nothing the plan does not
+    allow (no second run), and the default step keeps the COR within the integrators' 1e-4
+    of PEFRL at 0.03 of the contact's energy-bound limit (measured: 1.3e-5 at Psi1 = 0)."""
+    from latticeimpact.impl_numba import SCHEMES
+    from latticeimpact.model.system import RIGID_ALLOWANCE
+    scene = preset("kuninaka2004", speed=speed_for("kuninaka2004", regime="calibrated"),
+                   disk_model="rigid")
+    system = build_system(scene)
+    assert system.omega_max == pytest.approx(RIGID_ALLOWANCE * system.omega_springs)
+    assert system.omega_max < system.omega_bound
+    r = run_impact(scene)
+    assert r.separated and not r.rerun_at_bound and r.omega_contact <= r.omega_max
+    ref = run_impact(scene, Numerics(integrator="pefrl", dt=0.03 * SCHEMES["pefrl"]
+                                     .stability_limit / system.omega_bound))
+    assert abs(r.cor - ref.cor) < 1e-4 and r.energy_error < 1e-3
+
+
+def test_a_contact_stiffer_than_planned_reruns_at_the_bound():
+    """At the literal sonic speed the contact's stiffness passes the plan: the default run
+    is made again at the bound's step, and is then the run at that step given explicitly."""
+    from latticeimpact.runs.simulate import bound_dt
+    scene = preset("kuninaka2004", speed=0.1, disk_model="rigid")
+    system = build_system(scene)
+    r = run_impact(scene)
+    assert r.rerun_at_bound and r.omega_max == system.omega_bound
+    again = run_impact(scene, Numerics(dt=bound_dt(system, Numerics())))
+    assert (r.cor, r.steps, r.dt) == (again.cor, again.steps, again.dt)
+    assert not again.rerun_at_bound
+
+
+def test_a_given_step_the_contact_made_unstable_is_refused_with_one_line():
+    scene = preset("kuninaka2004", speed=0.1, disk_model="rigid")
+    system = build_system(scene)
+    with pytest.raises(ValueError, match="the contact got stiffer than dt") as e:
+        run_impact(scene, Numerics(dt=0.95 * dt_limit(system, "verlet")))
+    assert "\n" not in str(e.value)
+
+
+@given(push=st.floats(1e-6, 1e3))
+def test_the_weyl_shortcut_bounds_the_lanczos_frequency(push):
+    """``contact_omega`` returns Weyl's bound only where it is within the plan, and that bound
+    is never below the one-pair Hessian's frequency it stands for."""
+    from latticeimpact.model.system import hessian_omega
+    system = build_system(preset("tiny", disk_model="rigid"))
+    law = system.contact_set().law
+    exact = hessian_omega(system, (push + law.f_cut) / law.lam)
+    assert system.contact_omega(push) >= exact * (1 - 1e-6)

@@ -37,9 +37,12 @@ NeighbourList = namedtuple("NeighbourList", "pairs count ref")
 
 TALLY = np.dtype([("pe_disk", np.float64), ("pe_wall", np.float64),
                   ("pe_contact", np.float64), ("fx", np.float64), ("fy", np.float64),
-                  ("pairs", np.float64)])
+                  ("pairs", np.float64), ("push_max", np.float64)])
 """What one force evaluation adds up: spring energies of each body (0 unless wanted), contact
-energy, the contact force on the disk and the number of pairs inside rc."""
+energy, the contact force on the disk and the number of pairs inside rc; and ``push_max``,
+the largest single pair force of every evaluation since the tally was made (the contact's
+stiffest state, for the rigid disk's step check: :meth:`latticeimpact.model.system.System.
+contact_omega`)."""
 
 
 def new_tally():
@@ -185,12 +188,13 @@ def needs_rebuild(pos, surf_d, surf_w, ref, half_skin):
 @kernel
 def contact_forces(pos, frc, pairs, npairs, law):
     """Add the contact forces of the listed pairs; return (energy, fx on disk, fy on disk,
-    active pairs)."""
+    active pairs, the largest pair force)."""
     rc2 = law.rc * law.rc
     energy = 0.0
     fx = 0.0
     fy = 0.0
     active = 0
+    strongest = 0.0
     for p in range(npairs):
         i = pairs[p, 0]
         j = pairs[p, 1]
@@ -210,7 +214,8 @@ def contact_forces(pos, frc, pairs, npairs, law):
         fx -= g * dx
         fy -= g * dy
         active += 1
-    return energy, fx, fy, active
+        strongest = max(strongest, push)
+    return energy, fx, fy, active, strongest
 
 
 @kernel
@@ -228,11 +233,12 @@ def compute_forces(pos, frc, bonds, contact, nlist, tally, want_energy=True):
         if needs_rebuild(pos, contact.surf_d, contact.surf_w, nlist.ref, 0.5 * contact.skin):
             nlist.count[0] = build_pairs(pos, contact.surf_d, contact.surf_w,
                                          contact.law.rc + contact.skin, nlist.pairs, nlist.ref)
-        e_c, fx, fy, active = contact_forces(pos, frc, nlist.pairs, nlist.count[0],
-                                             contact.law)
+        e_c, fx, fy, active, strongest = contact_forces(pos, frc, nlist.pairs,
+                                                        nlist.count[0], contact.law)
         t["pe_contact"] = e_c
         t["fx"] = fx
         t["fy"] = fy
         t["pairs"] = active
+        t["push_max"] = max(t["push_max"], strongest)
     t["pe_disk"] = e_disk
     t["pe_wall"] = e_wall

@@ -173,10 +173,57 @@ class System:
         return contact_curvature(closest_approach(energy, law), law)
 
     @functools.cached_property
-    def omega_max(self) -> float:
-        """Estimate of the largest angular frequency: :func:`hessian_omega` of the springs
-        plus the contact at its stiffest expected state (:meth:`contact_stiffness`)."""
+    def omega_bound(self) -> float:
+        """:func:`hessian_omega` of the springs plus the contact at the stiffest state the
+        initial energy allows (:meth:`contact_stiffness`): a bound, safe before any run."""
         return hessian_omega(self, self.contact_stiffness())
+
+    @functools.cached_property
+    def omega_max(self) -> float:
+        """The largest angular frequency the time step is planned for.
+
+        With an elastic disk (or no wall), :attr:`omega_bound`: the disk's springs set it,
+        and it is sharp to 2 % (blow-up scans).  With a rigid disk on a wall, the contact
+        sets the bound, and it is the whole energy in one pair: safe, but 1.5, 2.8 and 5.5
+        times the springs' own frequency at K = 1, 2 and 4 (kuninaka2004 at its calibrated
+        speed), which the stiffest pair of a run raises by less than 7 %.  So the rigid disk's
+        step is planned for :data:`RIGID_ALLOWANCE` times the springs' own frequency, the
+        contact allowed to raise it that far, and the run checks afterwards that it did not
+        (:meth:`contact_omega`; :func:`latticeimpact.runs.simulate.run_impact` runs again at
+        the bound's step if it did)."""
+        if self.rigid and self.wall is not None:
+            return RIGID_ALLOWANCE * self.omega_springs
+        return self.omega_bound
+
+    def contact_omega(self, push_max: float) -> float:
+        """The largest frequency with the stiffest pair a run had (its largest pair force
+        ``push_max``, :data:`latticeimpact.impl_numba.TALLY`): :func:`hessian_omega` with that
+        pair's stiffness, ``U''(r) = (push + f_cut) / lam``, where :attr:`omega_bound` puts
+        the whole energy.  Weyl's inequality bounds it by ``sqrt(omega_springs^2 + k g)``
+        (``g = 1/m_wall + 1/M + R^2/I``, the pair's mass-weighted length); when that bound is
+        within the plan, the Lanczos solve is skipped and the bound returned."""
+        law = self.contact_set().law
+        if push_max <= 0.0 or self.wall is None:
+            return self.omega_springs
+        k = (push_max + law.f_cut) / law.lam
+        m_wall = float(self.mass[self.surf_w].min())
+        g = 1.0 / m_wall
+        if self.rigid:
+            M, inertia = self.bodies.inertia
+            g += 1.0 / M + self.scene.disk.radius**2 / inertia
+        else:
+            g += 1.0 / float(self.mass[self.surf_d].min())
+        weyl = math.sqrt(self.omega_springs**2 + k * g)
+        if weyl <= self.omega_max:
+            return weyl
+        return hessian_omega(self, k)
+
+
+RIGID_ALLOWANCE = 1.1
+"""How far the contact may raise a rigid disk's largest frequency above the springs' own in
+the step's plan (:attr:`System.omega_max`): the default step is then 0.9 / 1.1 = 0.82 of the
+springs' limit.  At the calibrated speed the contact raises it by nothing measurable at
+K = 1, 2 (the one-pair Hessian with the stiffest pair of the run equals the springs')."""
 
 
 def hessian_omega(system: System, contact_stiffness: float) -> float:

@@ -30,11 +30,20 @@ surface, the only face it can touch) stops there with ``slid_off: true``; a disk
 of mass falls a radius below the wall's bottom has punched through the wall and stops there
 with ``punched_through: true``.  None of these, nor a run that reaches ``t_max`` first, is
 ``separated``, and none has a COR.
+
+The rigid disk's step is planned for the springs' frequency with room for the contact
+(:attr:`latticeimpact.model.system.System.omega_max`), and checked after the run:
+``omega_contact`` is the largest frequency with the stiffest pair the run had
+(:meth:`~latticeimpact.model.system.System.contact_omega`).  If it passed the plan, a run at
+the default step is made again at the contact's energy bound (``rerun_at_bound: true``;
+``omega_max`` and ``dt_limit`` are then the bound's), and a run at a given dt is refused.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import logging
+import math
 import time
 from dataclasses import asdict, dataclass, field
 
@@ -106,6 +115,8 @@ class ImpactResult:
     n_wall: int
     omega_max: float
     dt_limit: float
+    omega_contact: float | None
+    rerun_at_bound: bool
     wall_time_s: float
     history: dict = field(repr=False, compare=False, default_factory=dict)
     frames: list = field(repr=False, compare=False, default_factory=list)
@@ -157,6 +168,7 @@ class Trajectory:
     slid_off: bool = False
     punched_through: bool = False
     peak: np.ndarray | None = None
+    push_max: float = 0.0
 
 
 def evaluate(system: System, pos: np.ndarray) -> tuple[np.ndarray, dict]:
@@ -237,7 +249,8 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
         _raise_divergence(status, step, numerics, system, records[-1], e0, ke0)
     return Trajectory(state.pos, state.vel, records, log.contact_steps, step,
                       status == D.SEPARATED, frames, status == D.SLID_OFF,
-                      status == D.PUNCHED_THROUGH, _peak_row(system, contact, log))
+                      status == D.PUNCHED_THROUGH, _peak_row(system, contact, log),
+                      float(tally[0]["push_max"]))
 
 
 LOG_CHUNK = 4096
@@ -297,8 +310,41 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     """
     t_start = time.perf_counter()
     p = plan(scene, numerics, frame_dt)
-    traj = integrate(p.system, p.numerics, p.max_steps, progress=progress, frame_dt=frame_dt)
-    return _observe(p.system, p.numerics, traj, p.limit, time.perf_counter() - t_start)
+    system = p.system
+    checked = system.rigid and system.wall is not None
+    try:
+        traj = integrate(system, p.numerics, p.max_steps, progress=progress, frame_dt=frame_dt)
+        omega = system.contact_omega(traj.push_max) if checked else None
+    except DivergenceError:
+        if not checked:
+            raise
+        omega = math.inf
+    given = numerics is not None and numerics.dt is not None
+    sch = get_scheme(p.numerics.integrator)
+    if checked and given and not numerics.allow_unstable \
+            and numerics.dt * omega > sch.stability_limit:
+        raise ValueError(
+            f"the contact got stiffer than dt = {numerics.dt:g} R/c allows: the stiffest pair "
+            f"raised omega_max to {omega:.4g} c/R, whose limit is "
+            f"{sch.stability_limit / omega:.4g} R/c; lower dt to "
+            f"{bound_dt(system, p.numerics):.4g} (the contact's energy bound) or leave it to "
+            "the default")
+    rerun = bool(checked and not given and omega > system.omega_max)
+    if rerun:
+        # the contact got stiffer than the rigid disk's plan allows (System.omega_max)
+        safe = Numerics(**{**vars(p.numerics), "dt": bound_dt(system, p.numerics)})
+        p = plan(scene, safe, frame_dt, system)
+        traj = integrate(system, p.numerics, p.max_steps, progress=progress, frame_dt=frame_dt)
+        p = dataclasses.replace(p, limit=get_scheme(safe.integrator).stability_limit
+                                / system.omega_bound)
+    return _observe(system, p.numerics, traj, p.limit, time.perf_counter() - t_start,
+                    omega, rerun)
+
+
+def bound_dt(system, numerics) -> float:
+    """The default step at the contact's energy bound :attr:`System.omega_bound`."""
+    sch = get_scheme(numerics.integrator)
+    return sch.dt_fraction * sch.stability_limit / system.omega_bound
 
 
 def _raise_divergence(status, step, numerics, system, row, e0, ke0):
@@ -321,7 +367,7 @@ def _raise_divergence(status, step, numerics, system, row, e0, ke0):
                           f"likely cause: {cause}", step, t)
 
 
-def _observe(system, numerics, traj, limit, wall_time):
+def _observe(system, numerics, traj, limit, wall_time, omega_contact=None, rerun=False):
     scene = system.scene
     records, contact_steps, separated = traj.records, traj.contact_steps, traj.separated
     col = C
@@ -398,7 +444,8 @@ def _observe(system, numerics, traj, limit, wall_time):
         v0_over_c_disk=scene.impact.speed / c_disk, v0_over_c_wall=scene.impact.speed / c_wall,
         k_wall_over_k_disk=ka_w / ka_d, rc_over_l_disk=scene.contact.rc / l_d,
         rc_over_l_wall=scene.contact.rc / l_w, n_disk=system.nd, n_wall=system.wall.n,
-        omega_max=system.omega_max, dt_limit=limit, wall_time_s=wall_time,
+        omega_max=system.omega_bound if rerun else system.omega_max, dt_limit=limit,
+        omega_contact=omega_contact, rerun_at_bound=rerun, wall_time_s=wall_time,
         history=hist, frames=traj.frames)
 
 
