@@ -66,15 +66,22 @@ def _impact(args):
     else:
         psi1 = args.psi1
     r = impact(args.E, args.nu, args.rho, args.disk_mass, args.disk_inertia, args.speed, psi1,
-               friction=args.friction, disk=args.disk, radius=args.radius, x0=args.x0,
-               width=args.width, height=args.height, sides=args.sides, h=args.h, dt=args.dt,
-               t_max=args.t_max)
+               friction=args.friction, disk=args.disk, disk_E=args.disk_E, disk_nu=args.disk_nu,
+               radius=args.radius, x0=args.x0, width=args.width, height=args.height,
+               sides=args.sides, h=args.h, dt=args.dt, t_max=args.t_max)
     d = r.to_dict()
     if args.json:
         print(json.dumps(d, default=float))
         return 0
     print(f"impact  {r.disk_model} disk M={r.disk_mass:g} I={r.disk_inertia:g} R={r.radius:g} on a "
           f"{r.width:g} x {r.height:g} wall (E={r.E:g} nu={r.nu:g} rho={r.rho:g}, sides {r.sides})")
+    if r.disk_model == "elastic":
+        given = ("" if r.disk_inertia_given is None else
+                 f"; the given I={r.disk_inertia_given:g}, "
+                 f"{r.disk_inertia / r.disk_inertia_given - 1:+.2%} from it")
+        print(f"disk    E={r.disk_E:g} nu={r.disk_nu:g} rho={r.disk_rho:.5g} (M over the mesh's "
+              f"area), {r.disk_dofs} dofs; its own I={r.disk_inertia:.5g} "
+              f"= {r.disk_inertia / (r.disk_mass * r.radius**2):.4f} M R^2{given}")
     print(f"        v={r.speed:g} Psi1={r.psi1:g} ({r.angle_deg:.4g} deg) x0={r.x0:g} "
           f"friction={r.friction:g}")
     print(f"mesh    h={r.h:g} R, {r.dofs} dofs; dt={r.dt:.4g} (limit {r.dt_limit:.4g}), "
@@ -87,7 +94,8 @@ def _impact(args):
     if r.x_a is not None:
         print(f"peak    F_n={r.normal_force_max:.5g} at t={r.time_of_max_force:.5g}: "
               f"x_a={r.x_a:.4g} x_c={r.x_c:.4g} ({r.contact_nodes_at_max} nodes)")
-    print(f"energy  wall share {r.wall_share:.5g}, friction {r.dissipated:.4g}, "
+    disk_share = "" if r.disk_share is None else f", disk share {r.disk_share:.4g}"
+    print(f"energy  wall share {r.wall_share:.5g}{disk_share}, friction {r.dissipated:.4g}, "
           f"balance error {r.energy_error:.3g} (of the initial kinetic energy)")
     if d["warnings"]:
         print(f"warning {', '.join(d['warnings'])}")
@@ -121,13 +129,17 @@ def build_parser():
     i.add_argument("--nu", type=float, required=True, help="the wall's 2D Poisson ratio")
     i.add_argument("--rho", type=float, required=True, help="the wall's areal density")
     i.add_argument("--disk-mass", type=float, required=True, help="the disk's mass M")
-    i.add_argument("--disk-inertia", type=float, required=True, help="its moment of inertia I")
+    i.add_argument("--disk-inertia", type=float,
+                   help="its moment of inertia I (the rigid disk's; with an elastic disk, "
+                        "only reported beside the disk's own)")
     i.add_argument("--speed", type=float, required=True, help="impact speed v > 0")
     a = i.add_mutually_exclusive_group()
     a.add_argument("--psi1", type=float, default=0.0, help="tan(gamma) (default 0)")
     a.add_argument("--angle", type=float, help="gamma in degrees, from the wall's normal")
     i.add_argument("--friction", type=float, default=0.0, help="Coulomb mu >= 0 (default 0)")
     i.add_argument("--disk", default="rigid", help=f"{' | '.join(DISK_MODELS)} (default rigid)")
+    i.add_argument("--disk-E", type=float, help="the elastic disk's 2D Young's modulus")
+    i.add_argument("--disk-nu", type=float, help="the elastic disk's 2D Poisson ratio")
     i.add_argument("--radius", type=float, default=1.0, help="disk radius R (default 1)")
     i.add_argument("--x0", type=float, default=0.0, help="impact point (default 0)")
     i.add_argument("--width", type=float, default=8.0, help="wall width (default 8)")

@@ -62,13 +62,14 @@ from skfem import Basis, ElementTriP1, ElementVector, MeshTri, asm
 from skfem.models.elasticity import linear_elasticity
 
 from .active_set import MIN_CONTACT_NODES
+from .elastic_disk import DiskModel, disk_model, integrate
 from .elasticity import check_nu, lame_plane_stress
 
 log = logging.getLogger(__name__)
 
-DISK_MODELS = ("rigid",)
-"""Disk models this module integrates.  The elastic FEM disk (``"elastic"``, a P1 disk with its
-own E, nu, rho) is not implemented yet and is refused by name."""
+DISK_MODELS = ("rigid", "elastic")
+"""Disk models this module integrates: the rigid disk (M, I, R) and the elastic P1 disk of
+:mod:`fem_reference.elastic_disk` (M, R and its own E, nu; its rho and I follow from them)."""
 SIDES = ("fixed", "free")
 H_MAX_FRACTION = 0.1
 """The finest element may be at most this fraction of R: a coarser mesh puts too few nodes
@@ -113,23 +114,41 @@ class WallSpec:
 
 @dataclass(frozen=True)
 class DiskSpec:
-    """The disk: ``model="rigid"`` with its mass, moment of inertia and radius."""
+    """The disk: ``model="rigid"`` with its mass, moment of inertia and radius, or
+    ``model="elastic"``, a P1 plane-stress disk of mass ``mass`` (areal density ``M / area``)
+    with its own 2D modulus ``E`` and Poisson ratio ``nu``.  An elastic disk's moment of
+    inertia is its mesh's (``M R^2 / 2`` up to the polygon); an ``inertia`` given with it is
+    only reported beside it (the lattice disk's, for comparison)."""
 
     mass: float
-    inertia: float
+    inertia: float | None = None
     radius: float = 1.0
     model: str = "rigid"
+    E: float | None = None
+    nu: float | None = None
 
     def __post_init__(self):
-        if self.model == "elastic":
-            raise ValueError("the elastic FEM disk (disk model 'elastic') is not implemented "
-                             "yet; use 'rigid'")
         if self.model not in DISK_MODELS:
             raise ValueError(f"disk model must be one of {', '.join(DISK_MODELS)}, "
                              f"got {self.model!r}")
         _positive("disk mass", self.mass)
-        _positive("disk inertia", self.inertia)
         _positive("radius", self.radius)
+        if self.model == "rigid":
+            if self.inertia is None:
+                raise ValueError("the rigid disk needs its moment of inertia (disk inertia)")
+            if self.E is not None or self.nu is not None:
+                raise ValueError("the rigid disk takes no material: disk E and nu are for "
+                                 "the elastic disk")
+        else:
+            if self.E is None or self.nu is None:
+                raise ValueError("the elastic disk needs its material: disk E and disk nu")
+            _positive("disk E", self.E)
+            if not (isinstance(self.nu, (int, float)) and math.isfinite(self.nu)
+                    and -1.0 < self.nu < 1.0):
+                raise ValueError(f"disk nu must be a 2D Poisson ratio in (-1, 1), "
+                                 f"got {self.nu}")
+        if self.inertia is not None:
+            _positive("disk inertia", self.inertia)
 
 
 @dataclass(frozen=True)
@@ -166,7 +185,8 @@ class ShotSpec:
 @dataclass(frozen=True)
 class FemNumerics:
     """Mesh and step.  ``h``: finest element size (at the contact), in the units of R.
-    ``reach``: half-width of the uniform top strip about x0; ``fine_depth``: its depth.
+    ``reach``: half-width of the uniform top strip about x0; ``fine_depth``: its depth;
+    ``disk_reach``: the elastic disk's uniform zone, the distance from its lowest point.
     ``dt``: the step, default ``dt_fraction`` of the limit ``2 / omega_max``.  ``t_max``: the
     time cap, default 20 times the larger of ``pi sqrt(M / E)`` and ``2 H / c_L``."""
 
@@ -178,6 +198,7 @@ class FemNumerics:
     growth: float = 1.15
     coarsest: float = 4.0
     t_max: float | None = None
+    disk_reach: float = 0.4
 
     def __post_init__(self):
         if not (isinstance(self.h, (int, float)) and math.isfinite(self.h) and self.h > 0):
@@ -194,6 +215,7 @@ class FemNumerics:
             raise ValueError(f"coarsest must be >= 1 (in units of h), got {self.coarsest}")
         if self.t_max is not None:
             _positive("t_max", self.t_max)
+        _positive("disk_reach", self.disk_reach)
 
 
 # --------------------------------------------------------------------------------- the mesh
@@ -377,16 +399,24 @@ PEAK_WINDOW = 0.01
 contact duration: each node's arrival on the circle is an impulse (the method's inelastic
 node collisions), so the step-by-step force carries spikes that grow as ``1/dt``."""
 
-HISTORY = ("t", "fx", "fy", "vx", "vy", "omega", "energy", "dissipated", "x_a", "x_c",
-           "nodes")
-"""Per-step records: time t_n, contact force on the disk at t_n, the disk's velocity and spin
-at t_n, the total energy (kinetic + elastic) and the friction's dissipated work up to t_n, the
-contact ends from the disk centre's abscissa and the number of nodes in contact."""
+HISTORY = ("t", "fx", "fy", "wfx", "wfy", "vx", "vy", "omega", "energy", "dissipated", "x_a",
+           "x_c", "nodes")
+"""Per-step records: time t_n, contact force on the disk at t_n and on the wall's nodes, the
+disk's (centre-of-mass) velocity and spin at t_n, the total energy (kinetic + elastic of both
+bodies) and the friction's dissipated work up to t_n, the contact ends from the disk centre's
+abscissa and the number of nodes in contact (the wall's top nodes for the rigid disk, the
+disk's boundary nodes for the elastic one)."""
 
 
 @dataclass(frozen=True)
 class FemImpact:
-    """One continuum impact.  Lengths in the units of R, times in those of the inputs."""
+    """One continuum impact.  Lengths in the units of R, times in those of the inputs.
+
+    ``disk_inertia`` is the disk's own moment of inertia: the input for the rigid disk, the
+    mesh's for the elastic one (then ``disk_inertia_given`` is the input, if any, for
+    comparison).  ``disk_share``: the elastic disk's internal (vibrational and elastic)
+    energy after the contact over the initial kinetic energy, its own loss channel (None for
+    the rigid disk)."""
 
     E: float
     nu: float
@@ -433,6 +463,15 @@ class FemImpact:
     energy_error: float
     wall_time_s: float
     cpu_time_s: float
+    disk_E: float | None = None
+    disk_nu: float | None = None
+    disk_rho: float | None = None
+    disk_inertia_given: float | None = None
+    disk_dofs: int = 0
+    disk_min_angle_deg: float | None = None
+    omega_max_wall: float | None = None
+    omega_max_disk: float | None = None
+    disk_share: float | None = None
     history: dict = field(repr=False, compare=False, default_factory=dict)
 
     @property
@@ -470,20 +509,32 @@ def _peak(hist, first, last):
 
 
 # -------------------------------------------------------------------------------- the driver
+def disk_model_for(disk: DiskSpec, numerics: FemNumerics) -> DiskModel:
+    """Mesh and assemble an elastic disk: the layers about its lowest point are uniform (size
+    ``h``) up to ``disk_reach`` and grow by ``growth`` up to ``coarsest h`` (as the wall's)."""
+    h = numerics.h
+    layers = graded_offsets(2.0 * disk.radius, h, numerics.disk_reach, numerics.growth,
+                            numerics.coarsest * h)
+    return disk_model(disk.radius, disk.E, disk.nu, disk.mass, layers)
+
+
 def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
-             numerics: FemNumerics = FemNumerics(), model: WallModel | None = None) -> FemImpact:
+             numerics: FemNumerics = FemNumerics(), model: WallModel | None = None,
+             disk_body: DiskModel | None = None) -> FemImpact:
     """Integrate one impact until the disk leaves the wall (or ``t_max``) and measure it.
 
     ``model`` reuses an assembled wall (from :func:`wall_model` with the same ``wall``,
-    ``numerics`` and ``shot.x0``).  Raises ``ValueError`` for a mesh too coarse for the
-    contact (``h > H_MAX_FRACTION R`` or more than a quarter of the wall's height) or a step
-    beyond the stability limit ``2 / omega_max``.
+    ``numerics`` and ``shot.x0``), ``disk_body`` an assembled elastic disk (from
+    :func:`disk_model_for` with the same ``disk`` and ``numerics``).  Raises ``ValueError``
+    for a mesh too coarse for the contact (``h > H_MAX_FRACTION R`` or more than a quarter
+    of the wall's height) or a step beyond the stability limit ``2 / omega_max`` (of both
+    bodies: the contact couples them without stiffness).
 
-    The step (see the module docstring): the wall's internal forces at ``t_n`` give the
-    predicted ``v_{n+1/2}``, hence predicted top-node and disk positions at ``t_{n+1}``;
-    :func:`contact_forces` gives the forces at ``t_n`` that keep the nodes out of the circle
-    at ``t_{n+1}``, with the circle's normal at ``t_n`` as their direction; both bodies are
-    kicked by them and drift.
+    The step (see the module docstring): the internal forces at ``t_n`` give the predicted
+    ``v_{n+1/2}``, hence predicted positions at ``t_{n+1}``; the contact's multipliers
+    (:func:`contact_forces` for the rigid disk, :func:`elastic_disk.segment_contact_forces`
+    for the elastic one) give the forces at ``t_n`` that keep the contact closed but not
+    crossed at ``t_{n+1}``; both bodies are kicked by them and drift.
     """
     t_start, cpu_start = time.perf_counter(), time.process_time()
     R = disk.radius
@@ -494,7 +545,12 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         raise ValueError(f"h = {numerics.h:g} is too coarse for the wall of height "
                          f"{wall.height:g}: it must be at most a quarter of it")
     model = model if model is not None else wall_model(wall, numerics, shot.x0)
-    w_max = omega_max(model)
+    w_wall = omega_max(model)
+    body = None
+    if disk.model == "elastic":
+        body = disk_body if disk_body is not None else disk_model_for(disk, numerics)
+    w_disk = omega_max(body) if body is not None else None
+    w_max = max(w_wall, w_disk or 0.0)
     limit = 2.0 / w_max
     if numerics.dt is not None and numerics.dt > limit:
         raise ValueError(f"dt = {numerics.dt:g} exceeds the stability limit 2/omega_max = "
@@ -505,7 +561,76 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         t_max = 20.0 * max(math.pi * math.sqrt(disk.mass / wall.E),
                            2.0 * wall.height / wall.c_longitudinal)
     n_max = math.ceil(t_max / dt)
+    hist = {key: np.full(n_max, np.nan) for key in HISTORY}
+    V0 = shot.velocity
+    if body is None:
+        M, I = disk.mass, disk.inertia
+        run = _integrate_rigid(model, wall, disk, shot, dt, n_max, hist)
+    else:
+        M, I = body.mass_total, body.inertia
+        run = integrate(model, body, (shot.x0, wall.height + R), V0, dt, n_max,
+                        shot.friction, hist)
+    ke0 = 0.5 * M * V0 @ V0
+    steps, first, last, V = run["steps"], run["first"], run["last"], run["V"]
+    separated = run["separated"]
+    hist = {key: a[:steps] for key, a in hist.items()}
+    touched = first is not None
+    after, peak = {}, {}
+    if separated:
+        j_n, j_t = M * (V[1] - V0[1]), M * (V[0] - V0[0])
+        after = {"cor": float(-V[1] / V0[1]), "J_n": float(j_n), "J_t": float(j_t),
+                 "mu": float(abs(j_t) / abs(j_n)), "spin_after": float(run["omega"]),
+                 "contact_duration": float((last - first) * dt)}
+    else:
+        log.info("time cap t_max = %g reached before the disk left the wall", t_max)
+    if touched:
+        i, fmax = _peak(hist, first, last)
+        if not hist["nodes"][i] > 0:                # a gap in the contact: take the nearest
+            on_steps = np.flatnonzero(hist["nodes"] > 0)
+            i = int(on_steps[np.argmin(np.abs(on_steps - i))])
+        peak = {"x_a": float(hist["x_a"][i]), "x_c": float(hist["x_c"][i]), "fy": fmax,
+                "fx": float(hist["fx"][i]), "t": float(hist["t"][i]),
+                "nodes": int(hist["nodes"][i])}
+    balance = hist["energy"] + hist["dissipated"]
+    W = wall.width
+    lab_lo, lab_hi = run["lab_lo"], run["lab_hi"]
+    margin = float(W / 2 - max(abs(lab_lo), abs(lab_hi))) if touched else None
+    lo, hi = model.fine_x
+    elastic = body is not None
+    return FemImpact(
+        E=wall.E, nu=wall.nu, rho=wall.rho, width=W, height=wall.height, sides=wall.sides,
+        disk_model=disk.model, disk_mass=M, disk_inertia=I, radius=R, speed=shot.speed,
+        psi1=shot.psi1, angle_deg=shot.angle_deg, x0=shot.x0, friction=shot.friction,
+        h=numerics.h, dt=dt, dt_limit=limit, omega_max=w_max,
+        dofs=model.ndofs + (body.ndofs if elastic else 0), steps=steps,
+        separated=separated, cor=after.get("cor"), mu=after.get("mu"), J_n=after.get("J_n"),
+        J_t=after.get("J_t"), spin_after=after.get("spin_after"),
+        contact_duration=after.get("contact_duration"),
+        x_a=peak.get("x_a"), x_c=peak.get("x_c"), normal_force_max=peak.get("fy"),
+        tangential_force_at_max=peak.get("fx"), time_of_max_force=peak.get("t"),
+        contact_nodes_at_max=int(peak.get("nodes", 0)),
+        indentation_max=float(run["depth_max"]) if touched else None,
+        contact_x_min=float(lab_lo) if touched else None,
+        contact_x_max=float(lab_hi) if touched else None, edge_margin=margin,
+        edge_limited=bool(wall.sides == "fixed" and margin is not None
+                          and margin < EDGE_MARGIN * R),
+        left_fine_zone=bool(touched and (lab_lo < lo - 1e-12 or lab_hi > hi + 1e-12)),
+        wall_share=float(run["wall_energy"] / ke0), dissipated=float(run["dissipated"] / ke0),
+        energy_error=float(np.max(np.abs(balance - ke0)) / ke0),
+        wall_time_s=time.perf_counter() - t_start,
+        cpu_time_s=time.process_time() - cpu_start,
+        disk_E=disk.E, disk_nu=disk.nu, disk_rho=body.rho if elastic else None,
+        disk_inertia_given=disk.inertia if elastic else None,
+        disk_dofs=body.ndofs if elastic else 0,
+        disk_min_angle_deg=body.min_angle_deg if elastic else None,
+        omega_max_wall=w_wall, omega_max_disk=w_disk,
+        disk_share=float(run["disk_internal"] / ke0) if elastic else None, history=hist)
 
+
+def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
+    """The rigid disk's steps (see :func:`simulate`); fills ``hist`` and returns what
+    :func:`elastic_disk.integrate` returns (``disk_internal`` None)."""
+    R = disk.radius
     K, m = model.K, model.mass
     tx, ty = model.top_dofs[:, 0], model.top_dofs[:, 1]
     x_ref = model.xy[model.top]                     # (ntop, 2) undeformed top nodes
@@ -515,11 +640,8 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
     u = np.zeros(model.ndofs)
     v = np.zeros(model.ndofs)                       # v_{n-1/2}
     X = np.array([shot.x0, wall.height + R])
-    V0 = shot.velocity
-    V = V0.copy()
+    V = shot.velocity.copy()
     omega = 0.0
-    ke0 = 0.5 * M * V0 @ V0
-    hist = {key: np.full(n_max, np.nan) for key in HISTORY}
     dissipated = 0.0
     first = last = None
     lab_lo, lab_hi = np.inf, -np.inf
@@ -564,6 +686,7 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         vn, Vn, wn = 0.5 * (v + v_new), 0.5 * (V + V_new), 0.5 * (omega + omega_new)
         hist["t"][step] = step * dt
         hist["fx"][step], hist["fy"][step] = F_disk
+        hist["wfx"][step], hist["wfy"][step] = -F_disk
         hist["vx"][step], hist["vy"][step] = Vn
         hist["omega"][step] = wn
         hist["energy"][step] = 0.5 * (vn * vn) @ m + elastic + 0.5 * M * Vn @ Vn \
@@ -584,61 +707,21 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         elif first is not None and V[1] > 0:
             separated = True
             break
-    steps = step + 1
-    hist = {key: a[:steps] for key, a in hist.items()}
     f = -(K @ u)
-    wall_energy = 0.5 * (v * v) @ m - 0.5 * (u @ f)
-    touched = first is not None
-    after, peak = {}, {}
-    if separated:
-        j_n, j_t = M * (V[1] - V0[1]), M * (V[0] - V0[0])
-        after = {"cor": float(-V[1] / V0[1]), "J_n": float(j_n), "J_t": float(j_t),
-                 "mu": float(abs(j_t) / abs(j_n)), "spin_after": float(omega),
-                 "contact_duration": float((last - first) * dt)}
-    else:
-        log.info("time cap t_max = %g reached before the disk left the wall", t_max)
-    if touched:
-        i, fmax = _peak(hist, first, last)
-        if not hist["nodes"][i] > 0:                # a gap in the contact: take the nearest
-            on_steps = np.flatnonzero(hist["nodes"] > 0)
-            i = int(on_steps[np.argmin(np.abs(on_steps - i))])
-        peak = {"x_a": float(hist["x_a"][i]), "x_c": float(hist["x_c"][i]), "fy": fmax,
-                "fx": float(hist["fx"][i]), "t": float(hist["t"][i]),
-                "nodes": int(hist["nodes"][i])}
-    balance = hist["energy"] + hist["dissipated"]
-    W = wall.width
-    margin = float(W / 2 - max(abs(lab_lo), abs(lab_hi))) if touched else None
-    lo, hi = model.fine_x
-    return FemImpact(
-        E=wall.E, nu=wall.nu, rho=wall.rho, width=W, height=wall.height, sides=wall.sides,
-        disk_model=disk.model, disk_mass=M, disk_inertia=I, radius=R, speed=shot.speed,
-        psi1=shot.psi1, angle_deg=shot.angle_deg, x0=shot.x0, friction=mu_f, h=numerics.h,
-        dt=dt, dt_limit=limit, omega_max=w_max, dofs=model.ndofs, steps=steps,
-        separated=separated, cor=after.get("cor"), mu=after.get("mu"), J_n=after.get("J_n"),
-        J_t=after.get("J_t"), spin_after=after.get("spin_after"),
-        contact_duration=after.get("contact_duration"),
-        x_a=peak.get("x_a"), x_c=peak.get("x_c"), normal_force_max=peak.get("fy"),
-        tangential_force_at_max=peak.get("fx"), time_of_max_force=peak.get("t"),
-        contact_nodes_at_max=int(peak.get("nodes", 0)),
-        indentation_max=float(depth_max) if touched else None,
-        contact_x_min=float(lab_lo) if touched else None,
-        contact_x_max=float(lab_hi) if touched else None, edge_margin=margin,
-        edge_limited=bool(wall.sides == "fixed" and margin is not None
-                          and margin < EDGE_MARGIN * R),
-        left_fine_zone=bool(touched and (lab_lo < lo - 1e-12 or lab_hi > hi + 1e-12)),
-        wall_share=float(wall_energy / ke0), dissipated=float(dissipated / ke0),
-        energy_error=float(np.max(np.abs(balance - ke0)) / ke0),
-        wall_time_s=time.perf_counter() - t_start,
-        cpu_time_s=time.process_time() - cpu_start, history=hist)
+    return {"steps": step + 1, "separated": separated, "first": first, "last": last,
+            "V": V, "omega": float(omega), "lab_lo": lab_lo, "lab_hi": lab_hi,
+            "depth_max": depth_max, "wall_energy": float(0.5 * (v * v) @ m - 0.5 * (u @ f)),
+            "disk_internal": None, "dissipated": dissipated}
 
 
-def impact(E, nu, rho, disk_mass, disk_inertia, speed, psi1=0.0, *, friction=0.0,
-           disk="rigid", radius=1.0, x0=0.0, width=8.0, height=2.0, sides="fixed",
-           **numerics) -> FemImpact:
+def impact(E, nu, rho, disk_mass, disk_inertia=None, speed=None, psi1=0.0, *, friction=0.0,
+           disk="rigid", disk_E=None, disk_nu=None, radius=1.0, x0=0.0, width=8.0,
+           height=2.0, sides="fixed", **numerics) -> FemImpact:
     """One impact from plain numbers: :func:`simulate` on ``WallSpec(E, nu, rho, width,
-    height, sides)``, ``DiskSpec(disk_mass, disk_inertia, radius, disk)``,
+    height, sides)``, ``DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu)``,
     ``ShotSpec(speed, psi1, x0, friction)`` and ``FemNumerics(**numerics)`` (``h``, ``dt``,
-    ``dt_fraction``, ``reach``, ``fine_depth``, ``growth``, ``coarsest``, ``t_max``)."""
+    ``dt_fraction``, ``reach``, ``fine_depth``, ``growth``, ``coarsest``, ``t_max``,
+    ``disk_reach``)."""
     return simulate(WallSpec(E, nu, rho, width, height, sides),
-                    DiskSpec(disk_mass, disk_inertia, radius, disk),
+                    DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu),
                     ShotSpec(speed, psi1, x0, friction), FemNumerics(**numerics))

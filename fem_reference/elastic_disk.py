@@ -1,0 +1,478 @@
+"""The elastic FEM disk: its mesh, and its node-to-segment contact with the elastic wall.
+
+The disk (docs/continuum.md) is a P1 plane-stress disk of radius ``R`` centred at the origin,
+its lowest point ``P = (0, -R)`` the point that first touches the wall.  The mesh
+(:func:`disk_mesh`) is graded toward ``P``: its nodes lie on arcs of circles about ``P`` at
+the distances ``d_k`` given by the caller (uniform, ``h``, near ``P``, then growing), spaced
+along each arc by the local layer spacing, plus boundary nodes on the circle at about the
+same spacing; the right half ``x >= 0`` is triangulated by Delaunay (scipy) and mirrored, so
+the mesh is exactly its own mirror image about ``x = 0``.
+
+Contact (:func:`segment_contact_forces`): node-to-segment, one pass.  The disk's boundary
+nodes are the slaves, the wall's top polyline the master.  The forward-increment Lagrange
+multipliers of N. J. Carpenter, R. L. Taylor and M. G. Katona, "Lagrange constraints for
+transient finite element surface contact", IJNME 32 (1991) 103-128 (their section 3, the
+slave node against a master segment): the force on a slave, ``F = lambda_n n + lambda_t t``,
+acts at ``t_n`` and puts it exactly on or outside its segment at ``t_{n+1}``; minus ``F`` is
+distributed to the segment's two nodes by the linear shape functions ``(1 - xi, xi)``, so the
+contact's forces on the two bodies sum to zero exactly.  With Coulomb friction a slave sticks
+to the master's material point over the step or slides with ``|lambda_t| = mu lambda_n``
+against its slip (their section 4).  The wall's top nodes are shared by neighbouring slaves,
+so the slaves couple through them: the unknowns are the corrections ``c`` of the master
+nodes' positions at ``t_{n+1}``; given ``c`` each slave (a lumped mass of its own) solves its
+constraint in closed form, and ``c`` is the root of a piecewise-linear map in ``2 x`` (the
+number of master nodes involved), found exactly (to round-off) by a semismooth Newton
+iteration with a backtracking line search on the residual.  The segment, its normal and the
+slave's parameter ``xi`` are those at ``t_n``; the gap is evaluated at the predicted
+positions, linear in the corrections.
+
+Error of the method.  As for the rigid disk, each slave's arrival on the wall is a perfectly
+inelastic collision of that slave with its segment's nodes: a loss of order ``rho h^2 w^2``
+per arrival, ``w`` the relative normal velocity, that vanishes with ``h``, and the whole
+frictionless energy error apart from the central differences' ``O(dt^2)``.  One pass keeps the
+slaves out of the wall, not the wall's nodes out of the disk: a wall node between two slaves
+may lie inside the disk's polygon by the disk's sagitta ``h^2 / (8 R)`` (1.25e-5 R at h =
+0.01), far below the indentation.
+
+Nothing here knows the lattice, and nothing here imports :mod:`fem_reference.dynamics`: the
+driver (:func:`fem_reference.dynamics.simulate`) passes plain arrays.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import Delaunay
+from skfem import Basis, BilinearForm, ElementTriP1, ElementVector, MeshTri, asm
+from skfem.models.elasticity import linear_elasticity
+
+from .elasticity import lame_plane_stress
+
+NEWTON_MAX_ITER = 60
+LINE_SEARCH_HALVINGS = 30
+BOUNDARY_MARGIN = 0.5
+"""Interior nodes closer than this many local spacings to the circle or the axis are
+dropped: the boundary and axis nodes stand there."""
+
+
+# -------------------------------------------------------------------------------- the mesh
+def disk_mesh(radius, layers):
+    """The P1 mesh of the disk of radius ``radius`` about the origin, graded toward its
+    lowest point ``P = (0, -R)``.
+
+    ``layers`` (K+1,): increasing distances from ``P``, ``0 = d_0 < ... < d_K = 2 R``; the
+    local mesh size at distance ``d`` from ``P`` is the layer spacing ``d_{k+1} - d_k`` there.
+    Returns ``(p, t, boundary)``: nodes ``(2, n)``, counter-clockwise triangles ``(3, m)``
+    and the boundary nodes ``(nb,)`` in counter-clockwise order starting at ``P`` (node 0).
+    Raises ``ValueError`` if the Delaunay triangulation drops a node or does not cover the
+    half disk (it never did on the meshes of the tests).
+    """
+    R = float(radius)
+    d = np.asarray(layers, dtype=float)
+    if not (d[0] == 0.0 and abs(d[-1] - 2 * R) <= 1e-12 * R and np.all(np.diff(d) > 0)):
+        raise ValueError("layers must increase from 0 to 2 R")
+    spacing = np.diff(d)
+
+    def size(dist):
+        return np.interp(dist, d[:-1], spacing)
+
+    # the axis x = 0: P, one node per layer, the top
+    axis = np.column_stack([np.zeros(len(d)), -R + d])
+    # the right half of the circle: the layers' arcs meet it at the central angles
+    # 2 asin(d_k / 2R) from P; each interval is split to the layer's spacing
+    theta = 2.0 * np.arcsin(np.clip(d / (2 * R), 0.0, 1.0))
+    bth = []
+    for k in range(1, len(d) - 1):
+        lo, hi = theta[k], theta[k + 1]
+        parts = max(1, math.ceil((hi - lo) * R / spacing[k] - 1e-9))
+        bth.extend(lo + (hi - lo) * np.arange(parts) / parts)
+    first = max(1, math.ceil(theta[1] * R / spacing[0] - 1e-9))
+    bth = np.concatenate([theta[1] * np.arange(1, first) / first, bth])
+    bth = bth[(bth > 0) & (bth < math.pi)]
+    ring = np.column_stack([R * np.sin(bth), -R * np.cos(bth)])
+    # interior: the arcs about P, x > 0, away from the circle and the axis
+    inner = []
+    for k in range(1, len(d) - 1):
+        phi_max = math.acos(d[k] / (2 * R))
+        n = max(1, round(phi_max * d[k] / spacing[k]))
+        phi = phi_max * np.arange(1, n) / n
+        pts = np.column_stack([d[k] * np.sin(phi), -R + d[k] * np.cos(phi)])
+        s = size(d[k])
+        keep = (R - np.hypot(pts[:, 0], pts[:, 1]) >= BOUNDARY_MARGIN * s) & \
+               (pts[:, 0] >= BOUNDARY_MARGIN * s)
+        inner.append(pts[keep])
+    inner = np.concatenate(inner) if inner else np.zeros((0, 2))
+    half = np.concatenate([axis, ring, inner])
+    tri = Delaunay(half).simplices.T
+    tri = _oriented(half, tri)
+    area = _areas(half, tri)
+    tri = tri[:, area > 1e-12 * spacing.min() ** 2]
+    used = np.zeros(len(half), dtype=bool)
+    used[tri.ravel()] = True
+    poly = np.concatenate([axis[::-1], ring])      # the half disk's polygon: top, P, ring
+    poly_area = 0.5 * abs(np.dot(poly[:, 0], np.roll(poly[:, 1], -1))
+                          - np.dot(poly[:, 1], np.roll(poly[:, 0], -1)))
+    if not used.all() or abs(_areas(half, tri).sum() - poly_area) > 1e-9 * poly_area:
+        raise ValueError("the disk's Delaunay triangulation does not cover the half disk")
+    # mirror: axis nodes are shared, the others get an image at -x
+    na = len(axis)
+    right = np.arange(na, len(half))
+    image = np.arange(len(half))
+    image[right] = len(half) + np.arange(len(right))
+    p = np.concatenate([half, half[right] * np.array([-1.0, 1.0])]).T
+    t = np.concatenate([tri, _oriented(p.T, image[tri])], axis=1)
+    nring = len(ring)
+    ring_nodes = na + np.arange(nring)               # counter-clockwise from P on the right
+    boundary = np.concatenate([[0], ring_nodes, [na - 1], image[ring_nodes][::-1]])
+    return p, t, boundary
+
+
+def _areas(p, t):
+    x, y = p[t, 0], p[t, 1]
+    return 0.5 * ((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]))
+
+
+def _oriented(p, t):
+    t = t.copy()
+    neg = _areas(p, t) < 0
+    t[[1, 2]] = np.where(neg, t[[2, 1]], t[[1, 2]])
+    return t
+
+
+def min_angle_deg(p, t):
+    """The smallest interior angle of the triangles ``t`` (3, m) of the nodes ``p`` (2, n)."""
+    x = p[:, t]                                     # (2, 3, m)
+    out = np.inf
+    for i in range(3):
+        a = x[:, (i + 1) % 3] - x[:, i]
+        b = x[:, (i + 2) % 3] - x[:, i]
+        cos = (a * b).sum(0) / np.sqrt((a * a).sum(0) * (b * b).sum(0))
+        out = min(out, float(np.degrees(np.arccos(np.clip(cos, -1, 1))).min()))
+    return out
+
+
+# ------------------------------------------------------------------------------- the body
+@dataclass(frozen=True, eq=False)
+class DiskModel:
+    """The assembled elastic disk, a free body (no fixed DOF).
+
+    Numbers: the 2D modulus ``E``, ``nu``, the areal density ``rho`` (mass over the mesh's
+    area), the ``mass`` (the input M, exactly), ``inertia`` (the lumped masses' moment about
+    their centre of mass), ``radius`` and the finest size ``h``.  Arrays: ``p`` (2, n) the
+    nodes about the circle's centre; ``t`` (3, m); ``K`` (2n, 2n) CSR stiffness; ``mass``
+    (2n,) lumped mass per DOF; ``nodal`` (2, n) the x and y DOF of each node; ``boundary``
+    (nb,) the circle's nodes, counter-clockwise from the lowest point (node 0); ``com`` (2,)
+    the centre of mass about the circle's centre; ``area`` the mesh's area (``pi R^2`` less
+    the polygon's sagittae).
+    """
+
+    E: float
+    nu: float
+    rho: float
+    mass_total: float
+    inertia: float
+    radius: float
+    h: float
+    area: float
+    min_angle_deg: float
+    p: np.ndarray
+    t: np.ndarray
+    K: object
+    mass: np.ndarray
+    nodal: np.ndarray
+    boundary: np.ndarray
+    com: np.ndarray
+
+    @property
+    def ndofs(self):
+        return len(self.mass)
+
+
+def disk_model(radius, E, nu, mass, layers) -> DiskModel:
+    """Mesh the disk (:func:`disk_mesh` on ``layers``) and assemble its plane-stress
+    stiffness and its lumped mass: the row sums of the consistent P1 mass matrix (a third of
+    each triangle's area per vertex, as for the wall), at the density that gives the mesh the
+    mass ``mass`` exactly."""
+    p, t, boundary = disk_mesh(radius, layers)
+    mesh = MeshTri(p, t)
+    basis = Basis(mesh, ElementVector(ElementTriP1()))
+    lam, mu = lame_plane_stress(E, nu)
+    K = asm(linear_elasticity(lam, mu), basis).tocsr()
+    scalar = Basis(mesh, ElementTriP1())
+    node_area = np.asarray(asm(_unit_mass, scalar).sum(axis=1)).ravel()
+    area = float(node_area.sum())
+    rho = mass / area
+    node_mass = rho * node_area
+    nodal = basis.nodal_dofs
+    m = np.empty(basis.N)
+    m[nodal[0]] = node_mass
+    m[nodal[1]] = node_mass
+    com = (p * node_mass).sum(1) / node_mass.sum()
+    r2 = ((p - com[:, None]) ** 2).sum(0)
+    return DiskModel(E=float(E), nu=float(nu), rho=float(rho), mass_total=float(mass),
+                     inertia=float(node_mass @ r2), radius=float(radius),
+                     h=float(layers[1] - layers[0]), area=area,
+                     min_angle_deg=min_angle_deg(p, t), p=p, t=t, K=K, mass=m, nodal=nodal,
+                     boundary=boundary, com=com)
+
+
+@BilinearForm
+def _unit_mass(u, v, w):
+    return u * v
+
+
+# ---------------------------------------------------------------------------- the contact
+def segment_contact_forces(gap, slip, n, t, m_slave, a, b, xi, m_master, dt2, friction):
+    """Forward-increment Lagrange multipliers (Carpenter, Taylor & Katona 1991) of ``k``
+    slave nodes against master segments whose ``nm`` nodes are shared.
+
+    ``gap`` (k,): each slave's predicted gap to its segment at ``t_{n+1}`` (< 0: inside);
+    ``slip`` (k,): its predicted tangential increment over the step relative to the
+    segment's material point; ``n``, ``t`` (k, 2): the master surface's outward normal at the
+    slave's point (:func:`nodal_normals`, interpolated) and the tangent ``t = n x z``;
+    ``m_slave`` (k,); ``a``, ``b`` (k,): the segment's two nodes (indices into ``m_master``
+    (nm,), the master nodes' lumped masses); ``xi`` (k,): the slave's parameter on its
+    segment, shape functions ``(1 - xi, xi)``; ``dt2`` the position factor ``dt^2``.
+
+    The slave's force ``F = lambda_n n + lambda_t t`` moves it by ``dt2 F / m``; its segment's
+    nodes get ``-(1 - xi) F`` and ``-xi F``.  Given the masters' corrections ``c`` (nm, 2),
+    with ``W = (1 - xi) c_a + xi c_b`` the correction of the slave's master point, each slave
+    solves its own constraint:
+
+        lambda_n = (m / dt2) max(0, n . W - gap),
+        lambda_t = clip((m / dt2) (t . W - slip), -mu lambda_n, mu lambda_n),
+
+    so ``c`` is the root of ``r(c) = c + dt2 M^{-1} sum_s N_s F_s(c)``, piecewise linear in
+    ``2 nm`` dimensions: semismooth Newton from ``c = 0`` with a backtracking line search on
+    ``|r|``, to ``|r| <= 1e-13`` of the corrections' scale.  Frictionless, ``r`` is the
+    gradient of a strongly convex piecewise-quadratic function and the iteration finds its
+    minimiser exactly.
+
+    Returns ``(lambda_n, lambda_t, c, iterations)``.
+    """
+    k_s = m_slave / dt2
+    nm = len(m_master)
+    rows = np.arange(len(gap))
+    N = np.zeros((len(gap), nm))
+    np.add.at(N, (rows, a), 1.0 - xi)
+    np.add.at(N, (rows, b), xi)
+    A_n = np.empty((len(gap), 2 * nm))
+    A_n[:, 0::2], A_n[:, 1::2] = N * n[:, :1], N * n[:, 1:]
+    A_t = np.empty_like(A_n)
+    A_t[:, 0::2], A_t[:, 1::2] = N * t[:, :1], N * t[:, 1:]
+    winv = dt2 / np.repeat(m_master, 2)
+    rubs = friction > 0
+
+    def residual(c):
+        ln_trial = k_s * (A_n @ c - gap)
+        on = ln_trial > 0
+        ln = np.where(on, ln_trial, 0.0)
+        if rubs:
+            lt_trial = k_s * (A_t @ c - slip)
+            cone = friction * ln
+            stick = on & (np.abs(lt_trial) <= cone)
+            lt = np.where(stick, lt_trial, np.sign(lt_trial) * cone)
+        else:
+            lt_trial, stick, lt = None, None, np.zeros_like(ln)
+        r = c + winv * (A_n.T @ ln + A_t.T @ lt)
+        return r, ln, lt, on, stick, lt_trial
+
+    c = np.zeros(2 * nm)
+    r, ln, lt, on, stick, lt_trial = residual(c)
+    for it in range(1, NEWTON_MAX_ITER + 1):
+        scale = float((winv * (np.abs(A_n).T @ ln + np.abs(A_t).T @ np.abs(lt))).max())
+        norm = float(np.abs(r).max())
+        if norm <= 1e-13 * scale or norm == 0.0:
+            return ln, lt, c.reshape(nm, 2), it
+        Dn = (k_s * on)[:, None] * A_n
+        H = A_n.T @ Dn
+        if rubs:
+            slide = on & ~stick
+            Dt = (k_s * stick)[:, None] * A_t \
+                + (np.sign(lt_trial) * friction * slide)[:, None] * Dn
+            H = H + A_t.T @ Dt
+        J = np.eye(2 * nm) + winv[:, None] * H
+        step = np.linalg.solve(J, -r)
+        alpha, merit = 1.0, float(r @ r)
+        for _ in range(LINE_SEARCH_HALVINGS):
+            trial = residual(c + alpha * step)
+            if float(trial[0] @ trial[0]) < (1.0 - 1e-4 * alpha) * merit:
+                break
+            alpha *= 0.5
+        c = c + alpha * step
+        r, ln, lt, on, stick, lt_trial = trial
+    raise RuntimeError(f"the node-to-segment contact's Newton iteration did not converge in "
+                       f"{NEWTON_MAX_ITER} iterations")
+
+
+# ---------------------------------------------------------------------------- the stepper
+def nodal_normals(line):
+    """Unit normals (k, 2) at the nodes of the polyline ``line`` (k, 2), ordered by x with
+    the body below: the normalised mean of the two adjacent segments' outward normals (the
+    one segment's at the ends).  A slave's normal is interpolated between its segment's two
+    nodal normals by the shape functions, so it is continuous along the surface and no
+    slave's force jumps when it passes a master node (and the choice of segment for a slave
+    exactly above a master node does not matter)."""
+    seg = np.diff(line, axis=0)
+    seg /= np.hypot(seg[:, 0], seg[:, 1])[:, None]
+    sn = np.column_stack([-seg[:, 1], seg[:, 0]])
+    out = np.empty_like(line)
+    out[0], out[-1] = sn[0], sn[-1]
+    out[1:-1] = sn[:-1] + sn[1:]
+    return out / np.hypot(out[:, 0], out[:, 1])[:, None]
+
+
+CLEAR_FRACTION = 0.05
+SEARCH_LAYERS = 4.0
+"""A slave is a contact candidate when its predicted gap is below this many h."""
+
+
+def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_time=None):
+    """Central differences on the wall and the disk with the node-to-segment contact, until
+    the disk leaves the wall or ``n_max`` steps.
+
+    ``wall``: the wall's ``K``, ``mass``, ``top_dofs`` (ntop, 2), ``xy``, ``top`` and ``h``
+    (a :class:`fem_reference.dynamics.WallModel`); ``disk``: a :class:`DiskModel`, placed with
+    its circle's centre at ``origin`` (2,) and moving rigidly at ``velocity`` (2,).  ``hist``:
+    the driver's per-step arrays (``t``, ``fx``, ``fy`` the contact force on the disk,
+    ``wfx``, ``wfy`` the one on the wall's nodes, ``vx``, ``vy``, ``omega`` of the disk's
+    centre of mass, ``energy``, ``dissipated``, ``x_a``, ``x_c``, ``nodes``), filled here.
+
+    The step, as for the rigid disk: internal forces at ``t_n`` give the predicted
+    ``v_{n+1/2}`` of both bodies, hence the predicted positions; the slaves near the wall get
+    their segment, gap and slip, :func:`segment_contact_forces` the multipliers; both bodies
+    are kicked by them (each node ``dt F / m``) and drift.
+
+    Returns a dict: ``steps``, ``separated``, ``first``, ``last`` (steps with a slave in
+    contact), ``V`` (2,) and ``omega`` of the centre of mass at the end, ``lab_lo``,
+    ``lab_hi`` (the contact's x-range), ``depth_max`` (the centre of mass's approach),
+    ``wall_energy``, ``disk_internal`` (the disk's energy less that of its rigid motion) and
+    ``dissipated`` (the friction's work).
+    """
+    if clear_time is None:
+        def clear_time(steps):
+            return CLEAR_FRACTION * steps * dt
+    Kw, mw = wall.K, wall.mass
+    tx, ty = wall.top_dofs[:, 0], wall.top_dofs[:, 1]
+    x_top = wall.xy[wall.top]
+    m_top = mw[ty]
+    Kd, md = disk.K, disk.mass
+    dx, dy = disk.nodal
+    node_m = md[dx]
+    M, I = float(node_m.sum()), disk.inertia
+    ref = disk.p.T + np.asarray(origin)            # (n, 2) the disk's nodes, undeformed
+    bnd = disk.boundary
+    sx, sy = dx[bnd], dy[bnd]
+    x_bnd = ref[bnd]
+    m_bnd = node_m[bnd]
+    h, dt2 = wall.h, dt * dt
+    uw, vw = np.zeros(len(mw)), np.zeros(len(mw))
+    ud, vd = np.zeros(len(md)), np.zeros(len(md))
+    vd[dx], vd[dy] = velocity
+    top_level = float(x_top[:, 1].max())
+    dissipated = 0.0
+    first = last = None
+    lab_lo, lab_hi = np.inf, -np.inf
+    depth0 = float(ref[:, 1] @ node_m) / M
+    depth_max = -np.inf
+    separated = False
+    step = 0
+
+    def rigid(v, u):
+        """Centre-of-mass velocity (2,) and spin (angular momentum about it / I)."""
+        V = np.array([node_m @ v[dx], node_m @ v[dy]]) / M
+        x = ref + np.column_stack([u[dx], u[dy]])
+        xc = node_m @ x / M
+        L = node_m @ ((x[:, 0] - xc[0]) * (v[dy] - V[1]) - (x[:, 1] - xc[1]) * (v[dx] - V[0]))
+        return V, L / I, xc
+
+    for step in range(n_max):
+        fw, fd = -(Kw @ uw), -(Kd @ ud)
+        elastic = -0.5 * (uw @ fw) - 0.5 * (ud @ fd)
+        vw_new = vw + dt * fw / mw
+        vd_new = vd + dt * fd / md
+        top_now = x_top + np.column_stack([uw[tx], uw[ty]])
+        top_pred = top_now + dt * np.column_stack([vw_new[tx], vw_new[ty]])
+        s_now = x_bnd + np.column_stack([ud[sx], ud[sy]])
+        s_pred = s_now + dt * np.column_stack([vd_new[sx], vd_new[sy]])
+        near = np.flatnonzero(s_pred[:, 1] < top_level + float(uw[ty].max())
+                              + SEARCH_LAYERS * h)
+        F_disk, F_wall = np.zeros(2), np.zeros(2)
+        on = near[:0]
+        if len(near):
+            j = np.clip(np.searchsorted(top_now[:, 0], s_now[near, 0]) - 1, 0, len(tx) - 2)
+            a_now = top_now[j]
+            seg = top_now[j + 1] - a_now
+            length = np.hypot(seg[:, 0], seg[:, 1])
+            xi = np.clip(((s_now[near] - a_now) * seg).sum(1) / length**2, 0.0, 1.0)
+            xi_ = xi[:, None]
+            normals = nodal_normals(top_now)
+            nvec = (1 - xi_) * normals[j] + xi_ * normals[j + 1]
+            nvec /= np.hypot(nvec[:, 0], nvec[:, 1])[:, None]
+            tvec = np.column_stack([nvec[:, 1], -nvec[:, 0]])
+            master_pred = (1 - xi_) * top_pred[j] + xi_ * top_pred[j + 1]
+            gap = ((s_pred[near] - master_pred) * nvec).sum(1)
+            close = gap < SEARCH_LAYERS * h
+            if close.any():
+                sel = near[close]
+                j, xi, nvec, tvec, gap = j[close], xi[close], nvec[close], tvec[close], gap[close]
+                xi_ = xi[:, None]
+                master_now = (1 - xi_) * top_now[j] + xi_ * top_now[j + 1]
+                rel = (s_pred[sel] - s_now[sel]) - ((1 - xi_) * top_pred[j]
+                                                    + xi_ * top_pred[j + 1] - master_now)
+                slip = (rel * tvec).sum(1)
+                masters, loc = np.unique(np.concatenate([j, j + 1]), return_inverse=True)
+                a_loc, b_loc = loc[:len(j)], loc[len(j):]
+                ln, lt, c, _ = segment_contact_forces(gap, slip, nvec, tvec, m_bnd[sel],
+                                                      a_loc, b_loc, xi, m_top[masters], dt2,
+                                                      friction)
+                active = ln > 0
+                if active.any():
+                    F = ln[:, None] * nvec + lt[:, None] * tvec      # on the slaves
+                    vd_new[sx[sel]] += dt * F[:, 0] / m_bnd[sel]
+                    vd_new[sy[sel]] += dt * F[:, 1] / m_bnd[sel]
+                    Fm = np.zeros((len(masters), 2))                 # on the masters
+                    np.add.at(Fm, a_loc, -(1 - xi_) * F)
+                    np.add.at(Fm, b_loc, -xi_ * F)
+                    vw_new[tx[masters]] += dt * Fm[:, 0] / m_top[masters]
+                    vw_new[ty[masters]] += dt * Fm[:, 1] / m_top[masters]
+                    F_disk, F_wall = F.sum(0), Fm.sum(0)
+                    if friction > 0:                # the friction's work on the final slip
+                        W = (1 - xi_) * c[a_loc] + xi_ * c[b_loc]
+                        s_final = slip + dt2 * lt / m_bnd[sel] - (W * tvec).sum(1)
+                        dissipated -= float(lt @ s_final)
+                    on = sel[active]
+        vwm, vdm = 0.5 * (vw + vw_new), 0.5 * (vd + vd_new)
+        V_mid, w_mid, _ = rigid(vdm, ud)
+        hist["t"][step] = step * dt
+        hist["fx"][step], hist["fy"][step] = F_disk
+        hist["wfx"][step], hist["wfy"][step] = F_wall
+        hist["vx"][step], hist["vy"][step] = V_mid
+        hist["omega"][step] = w_mid
+        hist["energy"][step] = 0.5 * (vwm * vwm) @ mw + 0.5 * (vdm * vdm) @ md + elastic
+        hist["dissipated"][step] = dissipated
+        uw += dt * vw_new
+        ud += dt * vd_new
+        vw, vd = vw_new, vd_new
+        hist["nodes"][step] = len(on)
+        V, omega, xc = rigid(vd, ud)
+        depth_max = max(depth_max, depth0 - xc[1])
+        if len(on):
+            first = step if first is None else first
+            last = step
+            xs = x_bnd[on, 0] + ud[sx[on]]          # at t_{n+1}, where the slaves touch
+            hist["x_a"][step], hist["x_c"][step] = xs.min() - xc[0], xs.max() - xc[0]
+            lab_lo, lab_hi = min(lab_lo, xs.min()), max(lab_hi, xs.max())
+        elif first is not None and V[1] > 0 and (step - last) * dt > clear_time(last - first):
+            separated = True
+            break
+    wall_energy = 0.5 * (vw * vw) @ mw + 0.5 * (uw @ (Kw @ uw))
+    V, omega, _ = rigid(vd, ud)
+    disk_energy = 0.5 * (vd * vd) @ md + 0.5 * (ud @ (Kd @ ud))
+    return {"steps": step + 1, "separated": separated, "first": first, "last": last,
+            "V": V, "omega": float(omega), "lab_lo": lab_lo, "lab_hi": lab_hi,
+            "depth_max": depth_max, "wall_energy": float(wall_energy),
+            "disk_internal": float(disk_energy - 0.5 * M * V @ V - 0.5 * I * omega**2),
+            "dissipated": dissipated}
