@@ -1,7 +1,8 @@
 """``python -m validation.continuum``: the FEM twin of a lattice scene, at its speed and angles.
 
-It measures the scene's wall lattice (the band test: E2D and nu2D), its areal density and its
-disk's mass and moment of inertia (:mod:`validation.cases.continuum`), and runs the same
+It measures the scene's wall lattice (the band test: E2D and nu2D), its areal density, its
+disk's mass and moment of inertia and the disk lattice's own E2D and nu2D (the same band
+test, for ``--disk elastic``) (:mod:`validation.cases.continuum`), and runs the same
 impact in plane-stress elastodynamics (:mod:`fem_reference.dynamics`) at each Psi1.  With
 ``--json`` it prints one object: the material and a list ``impacts``, one per angle, each with
 ``psi1``, ``cor``, ``mu``, ``contact_duration``, the ``h`` and ``dt`` used, and the rest of the
@@ -35,7 +36,8 @@ def _parser():
     p.add_argument("--friction", type=float, default=0.0, metavar="MU",
                    help="Coulomb friction coefficient of the contact (default 0)")
     p.add_argument("--disk", default="rigid", metavar="MODEL",
-                   help="the FEM disk: rigid (default; the FEM's only model so far)")
+                   help="the FEM disk: rigid (default) or elastic (the disk lattice's "
+                        "band-test E2D and nu2D)")
     p.add_argument("--h", type=float, default=None, metavar="H",
                    help="finest element size at the contact, R (default: the FEM's)")
     p.add_argument("--dt", type=float, default=None, metavar="DT",
@@ -81,6 +83,12 @@ def main(argv=None) -> int:
           f"{m['band_seeds']} band tests), rho = {m['rho']:.4g} m/R^2, disk M = "
           f"{m['disk_mass']:.4g}, I = {m['disk_inertia']:.4g}; v0/c_wall = "
           f"{out['v0_over_c_wall']:g}, friction {out['friction']:g}, {out['disk']} disk")
+    if out["disk"] == "elastic" and out["impacts"]:
+        own = out["impacts"][0]["disk_inertia"]
+        print(f"  elastic disk: E2D = {m['disk_E']:.4g} +- {m['disk_E_sd']:.2g}, nu2D = "
+              f"{m['disk_nu']:.3f} +- {m['disk_nu_sd']:.3f} (band tests of the disk lattice), "
+              f"rho = {m['disk_rho']:.4g} m/R^2; its own I = {own:.4g} m R^2, "
+              f"{own / m['disk_inertia'] - 1:+.1%} from the lattice disk's")
     for r in out["impacts"]:
         cells = "  ".join(f"{k}={r[k]:.6g}" if isinstance(r[k], float) else f"{k}={r[k]}"
                           for k in FIELDS)

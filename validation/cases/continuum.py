@@ -3,10 +3,13 @@
 The twin (:func:`twin_material`) takes from a lattice scene only what a continuum has: the
 wall's geometry, its own measured 2D modulus and Poisson ratio (the band test of its wall
 lattice, :func:`latticeimpact.runs.statics.body_band`), the wall's areal density (its
-particles' mass over its area), and the disk's mass and moment of inertia (its particles',
-about their centre of mass).  :func:`twin_impacts` then runs
+particles' mass over its area), the disk's mass and moment of inertia (its particles', about
+their centre of mass), and the disk's own 2D modulus and Poisson ratio, measured by the same
+band test on a band of the disk's lattice (its density, spacing and springs), and its areal
+density ``M / (pi R^2)``.  :func:`twin_impacts` then runs
 :func:`fem_reference.dynamics.impact` at the lattice's speed and angles, frictionless or with
-Coulomb friction, with a rigid disk: the FEM's only disk model so far.
+Coulomb friction, with a rigid disk (M, I) or an elastic one (M, disk E, disk nu; its I is
+its own, ``M R^2 / 2``).
 
 Units are the lattice's (R, m, c): E2D in m c^2 / R^2, rho in m / R^2, the disk's mass in m
 and its inertia in m R^2, the speed in c.
@@ -56,6 +59,11 @@ class TwinMaterial:
     radius: float
     band_seeds: int
     spacing_wall: float
+    disk_E: float
+    disk_E_sd: float
+    disk_nu: float
+    disk_nu_sd: float
+    disk_rho: float
 
     @property
     def c_longitudinal(self) -> float:
@@ -70,10 +78,12 @@ def twin_material(preset_name: str, refine: int = 1, band_seeds: int = BAND_SEED
                   **options) -> TwinMaterial:
     """The continuum twin of preset ``preset_name`` (refined ``refine`` times, with the
     preset's other ``options``): the wall lattice's band-test E2D and nu2D (mean and sd over
-    ``band_seeds`` lattices), its areal density, and the disk lattices' mean mass and moment
-    of inertia."""
+    ``band_seeds`` lattices), its areal density, the disk lattices' mean mass and moment of
+    inertia, and the band-test E2D and nu2D of the disk's lattice (the same test on a band of
+    the disk's density, spacing and springs) with the disk's areal density."""
     scene = preset(preset_name, refine=refine, **options)
     band = body_band(scene, "wall", seeds=band_seeds)
+    disk_band = body_band(scene, "disk", seeds=band_seeds)
     wall = scene.wall
     inertia = [build_system(scene.replaced(seed=s)).bodies.inertia
                for s in range(INERTIA_SEEDS)]
@@ -84,18 +94,24 @@ def twin_material(preset_name: str, refine: int = 1, band_seeds: int = BAND_SEED
         rho=wall.n * wall.material.mass / (wall.width * wall.height),
         disk_mass=float(mass), disk_inertia=float(moment), width=wall.width,
         height=wall.height, radius=scene.disk.radius, band_seeds=band_seeds,
-        spacing_wall=scene.units.spacing_wall)
+        spacing_wall=scene.units.spacing_wall, disk_E=disk_band["E_mean"],
+        disk_E_sd=disk_band["E_sd"], disk_nu=disk_band["nu_mean"],
+        disk_nu_sd=disk_band["nu_sd"],
+        disk_rho=scene.disk.n * scene.disk.material.mass / (math.pi * scene.disk.radius**2))
 
 
 def twin_impacts(material: TwinMaterial, speed: float, psi1s, friction: float = 0.0,
                  disk: str = "rigid", **numerics) -> list:
     """The FEM impact of ``material``'s twin at ``speed`` (c) for each ``Psi1`` in
     ``psi1s``: a list of :class:`fem_reference.dynamics.FemImpact` (``numerics``: the FEM's
-    ``h``, ``dt``, ...)."""
+    ``h``, ``dt``, ...).  An ``elastic`` disk is made of the disk lattice's band-test E2D and
+    nu2D and has the lattice disk's mass (its own I, which the FEM reports beside the
+    lattice's)."""
+    own = {"disk_E": material.disk_E, "disk_nu": material.disk_nu} if disk == "elastic" else {}
     return [fem_impact(material.E, material.nu, material.rho, material.disk_mass,
                        material.disk_inertia, speed, float(p), friction=friction, disk=disk,
                        radius=material.radius, width=material.width, height=material.height,
-                       **numerics)
+                       **own, **numerics)
             for p in psi1s]
 
 
