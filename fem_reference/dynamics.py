@@ -1,4 +1,5 @@
-"""The impact in elastodynamics: a rigid disk strikes the plane-stress wall (the lattice's twin).
+"""The impact in elastodynamics: a rigid or elastic disk strikes the plane-stress wall (the
+lattice's twin).
 
 Set-up (docs/continuum.md).  The wall is the rectangle ``[-W/2, W/2] x [0, H]`` of a linear
 elastic plane-stress continuum with the 2D modulus ``E`` (force per length), the 2D Poisson
@@ -40,6 +41,17 @@ loss of order ``rho h^2 w^2`` per arriving node, ``w`` its relative velocity at 
 vanishes with ``h`` (measured in docs/continuum.md), and it is the whole frictionless energy
 error apart from the central-difference error ``O(dt^2)``.  Unlike a penalty, the method has
 no stiffness to choose and needs no smaller step.
+
+The elastic disk (``DiskSpec(model="elastic")``, :mod:`fem_reference.elastic_disk`): a P1
+plane-stress disk of mass ``M`` with its own ``E``, ``nu``, lumped like the wall, on a mesh
+graded toward its lowest point, which starts on the undeformed top at ``x0``; all its nodes
+move at ``v (sin gamma, -cos gamma)``.  Its boundary nodes are the slaves of a node-to-segment
+contact on the wall's top polyline by the same forward-increment multipliers; the step limit
+is the stiffer body's, ``2 / max(omega_max)``.  Its observables are those of its centre of
+mass (the spin: its angular momentum about it over its inertia); it adds ``disk_share``, its
+internal energy after the contact.  The collision of an elastic disk ends only after no node
+has touched for ``CLEAR_FRACTION`` of the contact so far (its boundary nodes chatter: single
+steps without contact occur while it still pushes).
 
 Observables (as on the lattice, latticeimpact.simulate): ``e = -V_n(after) / V_n(before)``
 of the disk's centre, ``J_n = M dV_n``, ``J_t = M dV_t``, ``mu = |J_t| / |J_n|``, the spin
