@@ -77,8 +77,8 @@ def _impact(args):
           f"{r.width:g} x {r.height:g} wall (E={r.E:g} nu={r.nu:g} rho={r.rho:g}, sides {r.sides})")
     if r.disk_model == "elastic":
         given = ("" if r.disk_inertia_given is None else
-                 f"; the given I={r.disk_inertia_given:g}, "
-                 f"{r.disk_inertia / r.disk_inertia_given - 1:+.2%} from it")
+                 f", {r.disk_inertia / r.disk_inertia_given - 1:+.2%} from the given "
+                 f"I={r.disk_inertia_given:g}")
         print(f"disk    E={r.disk_E:g} nu={r.disk_nu:g} rho={r.disk_rho:.5g} (M over the mesh's "
               f"area), {r.disk_dofs} dofs; its own I={r.disk_inertia:.5g} "
               f"= {r.disk_inertia / (r.disk_mass * r.radius**2):.4f} M R^2{given}")

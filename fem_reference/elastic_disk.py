@@ -121,7 +121,7 @@ def disk_mesh(radius, layers):
     right = np.arange(na, len(half))
     image = np.arange(len(half))
     image[right] = len(half) + np.arange(len(right))
-    p = np.concatenate([half, half[right] * np.array([-1.0, 1.0])]).T
+    p = np.ascontiguousarray(np.concatenate([half, half[right] * np.array([-1.0, 1.0])]).T)
     t = np.concatenate([tri, _oriented(p.T, image[tri])], axis=1)
     nring = len(ring)
     ring_nodes = na + np.arange(nring)               # counter-clockwise from P on the right

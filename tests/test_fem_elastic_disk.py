@@ -235,7 +235,7 @@ def test_cli_elastic_summary_and_json(capsys):
     assert main(CLI + ["--disk-E", "107", "--disk-nu", "0.28", "--disk-inertia", "219.7",
                        "--psi1", "1"]) == 0
     out = capsys.readouterr().out
-    assert "disk    E=107" in out and "the given I=219.7" in out and "disk share" in out
+    assert "disk    E=107" in out and "from the given I=219.7" in out and "disk share" in out
     p = subprocess.run([sys.executable, "-m", "fem_reference", *CLI, "--disk-E", "107",
                         "--disk-nu", "0.28", "--json"], capture_output=True, text=True,
                        timeout=300, check=False)
