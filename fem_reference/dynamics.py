@@ -530,17 +530,25 @@ def disk_model_for(disk: DiskSpec, numerics: FemNumerics) -> DiskModel:
     return disk_model(disk.radius, disk.E, disk.nu, disk.mass, layers)
 
 
+UNVALIDATED = ("the elastic FEM disk with Coulomb friction is not validated: converged in h "
+               "and dt, it disagrees with the rigid disk by 0.019 in e on a test case, for a "
+               "reason not yet found (docs/continuum.md, 'Not done'); use friction 0 with the "
+               "elastic disk, or the rigid disk")
+"""Why :func:`simulate` refuses an elastic disk with friction unless told otherwise."""
+
+
 def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
              numerics: FemNumerics = FemNumerics(), model: WallModel | None = None,
-             disk_body: DiskModel | None = None) -> FemImpact:
+             disk_body: DiskModel | None = None, unvalidated: bool = False) -> FemImpact:
     """Integrate one impact until the disk leaves the wall (or ``t_max``) and measure it.
 
     ``model`` reuses an assembled wall (from :func:`wall_model` with the same ``wall``,
     ``numerics`` and ``shot.x0``), ``disk_body`` an assembled elastic disk (from
     :func:`disk_model_for` with the same ``disk`` and ``numerics``).  Raises ``ValueError``
     for a mesh too coarse for the contact (``h > H_MAX_FRACTION R`` or more than a quarter
-    of the wall's height) or a step beyond the stability limit ``2 / omega_max`` (of both
-    bodies: the contact couples them without stiffness).
+    of the wall's height), a step beyond the stability limit ``2 / omega_max`` (of both
+    bodies: the contact couples them without stiffness), or an elastic disk with friction
+    unless ``unvalidated`` (:data:`UNVALIDATED`: the tests study it with that switch).
 
     The step (see the module docstring): the internal forces at ``t_n`` give the predicted
     ``v_{n+1/2}``, hence predicted positions at ``t_{n+1}``; the contact's multipliers
@@ -549,6 +557,8 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
     crossed at ``t_{n+1}``; both bodies are kicked by them and drift.
     """
     t_start, cpu_start = time.perf_counter(), time.process_time()
+    if disk.model == "elastic" and shot.friction > 0 and not unvalidated:
+        raise ValueError(UNVALIDATED)
     R = disk.radius
     if numerics.h > H_MAX_FRACTION * R:
         raise ValueError(f"h = {numerics.h:g} is too coarse for the contact: it must be at "
@@ -728,12 +738,13 @@ def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
 
 def impact(E, nu, rho, disk_mass, disk_inertia=None, speed=None, psi1=0.0, *, friction=0.0,
            disk="rigid", disk_E=None, disk_nu=None, radius=1.0, x0=0.0, width=8.0,
-           height=2.0, sides="fixed", **numerics) -> FemImpact:
+           height=2.0, sides="fixed", unvalidated=False, **numerics) -> FemImpact:
     """One impact from plain numbers: :func:`simulate` on ``WallSpec(E, nu, rho, width,
     height, sides)``, ``DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu)``,
     ``ShotSpec(speed, psi1, x0, friction)`` and ``FemNumerics(**numerics)`` (``h``, ``dt``,
     ``dt_fraction``, ``reach``, ``fine_depth``, ``growth``, ``coarsest``, ``t_max``,
-    ``disk_reach``)."""
+    ``disk_reach``); ``unvalidated``: see :func:`simulate`."""
     return simulate(WallSpec(E, nu, rho, width, height, sides),
                     DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu),
-                    ShotSpec(speed, psi1, x0, friction), FemNumerics(**numerics))
+                    ShotSpec(speed, psi1, x0, friction), FemNumerics(**numerics),
+                    unvalidated=unvalidated)

@@ -55,7 +55,9 @@ DISK = {"disk": "elastic", "disk_E": 107.0, "disk_nu": 0.28}
 
 
 def run(**kw):
-    return impact(**{**SCENE, **DISK, **kw})
+    """The elastic disk; with friction behind the ``unvalidated`` switch (it is studied here,
+    and refused elsewhere: fem_reference.dynamics.UNVALIDATED)."""
+    return impact(**{**SCENE, **DISK, "unvalidated": kw.get("friction", 0.0) > 0, **kw})
 
 
 # --------------------------------------------------------------------------------- the mesh
@@ -263,3 +265,9 @@ def test_the_twin_runs_an_elastic_disk_of_the_disk_lattices_material():
     (i,) = r["impacts"]
     assert i["disk_model"] == "elastic" and i["disk_E"] == m["disk_E"]
     assert {"psi1", "cor", "mu", "contact_duration", "h", "dt"} <= set(i)
+
+
+def test_the_elastic_disk_with_friction_is_refused_unless_asked_for():
+    with pytest.raises(ValueError, match="not validated") as e:
+        impact(**SCENE, **DISK, psi1=3.0, friction=0.3)
+    assert "\n" not in str(e.value)
