@@ -262,8 +262,31 @@ def _fem_runs(material, v0, psis, mu_by_psi, h):
                      "dt": f.dt, "h": f.h})
     curve = sorted(({"v0_over_c_wall": v0 / math.hypot(1.0, p), "cor": c.cor}
                     for p, c in ctrl.items()), key=lambda q: q["v0_over_c_wall"])
+    disks = _disk_models(material, speed, [psis[0], psis[-1]], h)
     return {"material": material.to_dict(), "h": h, "rows": rows, "normal": curve,
-            "impacts": len(free) + len(ctrl) - 1 + len(rub)}
+            "disk_models": disks,
+            "impacts": len(free) + len(ctrl) - 1 + len(rub) + 2 * len(disks)}
+
+
+DISK_CHECK_H_FACTOR = 2.0
+"""The rigid-against-elastic FEM disk check runs at this multiple of the section's h (at most
+R/10): the elastic disk's step is 17 times the rigid one's shorter (its own stiffness), and at
+twice the default h it costs 15 s instead of 70 s, with e within 2.4e-4 of h = 0.01
+(docs/continuum.md)."""
+
+
+def _disk_models(material, speed, psis, h):
+    """The FEM twin's two disks, frictionless, at ``psis``: the rigid disk (the lattice's
+    mass and I) and the elastic disk (the disk lattice's own E2D and nu2D), on one mesh:
+    what the disk's compliance does in the continuum, where both sides of the section use
+    the rigid disk."""
+    h = min(DISK_CHECK_H_FACTOR * h, 0.1)
+    rigid = twin_impacts(material, speed, psis, h=h)
+    elastic = twin_impacts(material, speed, psis, disk="elastic", h=h)
+    return [{"psi1": p, "h": h, "rigid": a.cor, "elastic": b.cor,
+             "difference": (b.cor - a.cor) if a.cor is not None and b.cor is not None
+             else None, "disk_share": b.disk_share, "wall_time_s": b.wall_time_s}
+            for p, a, b in zip(psis, rigid, elastic)]
 
 
 def _c_wall(material):
@@ -524,7 +547,34 @@ def _intro(c):
             f"model the same disk; {c.samples} lattices per angle at each refinement K, "
             "each lattice the same at every angle, so that the gains are paired. The speed "
             "where e(0) = 0.95, from the normal impacts at v0 cos γ: "
-            f"{cross}; the FEM: {fem}.</p>")
+            f"{cross}; the FEM: {fem}.</p>" + _disk_check(c))
+
+
+def _disk_check(c):
+    """The FEM's rigid disk against its elastic disk, in words."""
+    rows = [q for q in c.fem.get("disk_models", []) if q["difference"] is not None]
+    if not rows:
+        return ""
+    m = c.fem["material"]
+    cells = "; ".join(f"Ψ1 = {H.num(q['psi1'], 3)}: e = {H.num(q['rigid'], 5)} rigid, "
+                      f"{H.num(q['elastic'], 5)} elastic ({q['difference']:+.1e}; the disk "
+                      f"keeps {q['disk_share']:.1e} of the energy)" for q in rows)
+    kmin = str(min(c.refines))
+    gap = next((g["gap"].get(kmin) for g in c.gaps if g["psi1"] == 0.0), None)
+    if gap is None:
+        return ""
+    worst = max(abs(q["difference"]) for q in rows)
+    verdict = ("a tenth of it or less, so the rigid disk on both sides changes no conclusion "
+               "about the gap." if worst <= 0.1 * abs(gap) else
+               "more than a tenth of it, so the disk's compliance is part of the gap's size.")
+    return (f"<p><b>The disk's compliance in the continuum.</b> The FEM's elastic disk (the "
+            f"disk lattice's own band-test constants, E2D = "
+            f"{H.unc(m['disk_E'], m['disk_E_sd'])}, ν2D = {H.unc(m['disk_nu'], m['disk_nu_sd'])}"
+            f"), frictionless, against its rigid disk on one mesh (h = {rows[0]['h']:g} R): "
+            f"{cells}. The disk's compliance moves the continuum's e by "
+            f"{worst:.1e} at most, against the gap {gap:+.4f} between the lattice at K = "
+            f"{kmin} and the FEM at Ψ1 = 0: {verdict} (The elastic disk with friction is not "
+            "validated and not used: docs/continuum.md.)</p>")
 
 
 def _verdicts(c):
