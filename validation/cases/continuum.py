@@ -446,7 +446,8 @@ def analyse(profile, by_refine, rows_of, material) -> ContinuumResult:
 
 def figure(res: ContinuumResult, path):
     """Left: e(Psi1) at each refinement (mean +- se) and the FEM twin, frictionless and
-    with the lattice's mu.  Right: e(0) against v0/c_wall, the same."""
+    with the lattice's mu, and its elastic disk where it ran.  Right: e(0) against v0/c_wall,
+    the same."""
     plt = style()
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.0))
     for k, rows in res.lattice.items():
@@ -464,6 +465,10 @@ def figure(res: ContinuumResult, path):
     if rub:
         ax.plot([q["psi1"] for q in rub], [q["cor_friction"] for q in rub], "k--^", ms=4,
                 label="FEM twin, Coulomb μ = the finest lattice's μ(Ψ1)")
+    disks = [q for q in res.fem.get("disk_models", []) if q["elastic"] is not None]
+    if disks:
+        ax.plot([q["psi1"] for q in disks], [q["elastic"] for q in disks], "ks", ms=7,
+                mfc="none", label=f"FEM twin, elastic disk, frictionless (h = {disks[0]['h']:g})")
     bx.plot([p["v0_over_c_wall"] for p in res.fem["normal"]],
             [p["cor"] for p in res.fem["normal"]], "k-s", ms=4, label="FEM twin")
     bx.axhline(0.95, color="gray", ls=":", label="the paper's e(0) = 0.95")
