@@ -130,16 +130,18 @@ def build_parser():
     i.add_argument("--rho", type=float, required=True, help="the wall's areal density")
     i.add_argument("--disk-mass", type=float, required=True, help="the disk's mass M")
     i.add_argument("--disk-inertia", type=float,
-                   help="its moment of inertia I (the rigid disk's; with an elastic disk, "
-                        "only reported beside the disk's own)")
+                   help="its moment of inertia I: required for the rigid disk (the default); "
+                        "with an elastic disk, only reported beside the disk's own")
     i.add_argument("--speed", type=float, required=True, help="impact speed v > 0")
     a = i.add_mutually_exclusive_group()
     a.add_argument("--psi1", type=float, default=0.0, help="tan(gamma) (default 0)")
     a.add_argument("--angle", type=float, help="gamma in degrees, from the wall's normal")
-    i.add_argument("--friction", type=float, default=0.0, help="Coulomb mu >= 0 (default 0)")
+    i.add_argument("--friction", type=float, default=0.0, help="Coulomb mu >= 0 (default 0; the elastic disk only takes 0: "
+                        "with friction it is not validated, docs/continuum.md)")
     i.add_argument("--disk", default="rigid", help=f"{' | '.join(DISK_MODELS)} (default rigid)")
-    i.add_argument("--disk-E", type=float, help="the elastic disk's 2D Young's modulus")
-    i.add_argument("--disk-nu", type=float, help="the elastic disk's 2D Poisson ratio")
+    i.add_argument("--disk-E", type=float, help="the elastic disk's 2D Young's modulus (required with --disk elastic)")
+    i.add_argument("--disk-nu", type=float, help="the elastic disk's 2D Poisson ratio in (-1, 1) (required with --disk "
+                        "elastic)")
     i.add_argument("--radius", type=float, default=1.0, help="disk radius R (default 1)")
     i.add_argument("--x0", type=float, default=0.0, help="impact point (default 0)")
     i.add_argument("--width", type=float, default=8.0, help="wall width (default 8)")
@@ -149,7 +151,7 @@ def build_parser():
                    help=f"finest element size, at the contact (default {FemNumerics.h:g})")
     i.add_argument("--dt", type=float, help="time step (default 0.9 of 2/omega_max)")
     i.add_argument("--t-max", type=float, help="time cap (default 20 pi sqrt(M/E) or more)")
-    i.add_argument("--json", action="store_true")
+    i.add_argument("--json", action="store_true", help="print exactly one JSON object")
     i.set_defaults(func=_impact)
     return parser
 

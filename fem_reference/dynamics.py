@@ -147,13 +147,15 @@ class DiskSpec:
         _positive("radius", self.radius)
         if self.model == "rigid":
             if self.inertia is None:
-                raise ValueError("the rigid disk needs its moment of inertia (disk inertia)")
+                raise ValueError("the rigid disk needs its moment of inertia (disk_inertia; "
+                                 "--disk-inertia on the command line)")
             if self.E is not None or self.nu is not None:
                 raise ValueError("the rigid disk takes no material: disk E and nu are for "
                                  "the elastic disk")
         else:
             if self.E is None or self.nu is None:
-                raise ValueError("the elastic disk needs its material: disk E and disk nu")
+                raise ValueError("the elastic disk needs its material: disk_E and disk_nu "
+                                 "(--disk-E and --disk-nu on the command line)")
             _positive("disk E", self.E)
             if not (isinstance(self.nu, (int, float)) and math.isfinite(self.nu)
                     and -1.0 < self.nu < 1.0):

@@ -118,8 +118,8 @@ def literal(r):
     e0 = r["literal"].e_normal
     sd = next((a["cor_sd"] for a in r["literal"].curve if a["psi1"] == 0.0), None)
     return ("not reproduced" if e0 is None or abs(e0 - PAPER["e_normal"]) > 0.05 else
-            "reproduced", f"e(0) = {unc(e0, sd)} (sd) at v0/c_wall = "
-                          f"{r['literal'].v0_over_c_wall:.2f}", None)
+            "reproduced", f"e(0) = {unc(e0, sd)}{' (sd)' if sd is not None else ''} at "
+                          f"v0/c_wall = {r['literal'].v0_over_c_wall:.2f}", None)
 
 
 SLOW_ROOT = "seed's reading, slow crossing"

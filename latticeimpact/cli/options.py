@@ -20,7 +20,10 @@ from latticeimpact.model.scene import (DEFAULT_REGIME, DISK_MODELS, PRESET_SIZES
 EXIT_BAD_INPUT = 2
 DT_HELP = ("time step, R/c (default: "
            + ", ".join(f"{n} {s.dt_fraction:g}" for n, s in SCHEMES.items())
-           + " of the integrator's stability limit)")
+           + " of the integrator's stability limit; with --disk rigid that limit is planned "
+           "for 1.1 times the wall springs' frequency and checked after the run against its "
+           "stiffest contact pair: a default run that passed it is run again at the contact's "
+           "energy bound, a given dt beyond it is refused)")
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -31,12 +31,15 @@ of mass falls a radius below the wall's bottom has punched through the wall and 
 with ``punched_through: true``.  None of these, nor a run that reaches ``t_max`` first, is
 ``separated``, and none has a COR.
 
-The rigid disk's step is planned for the springs' frequency with room for the contact
-(:attr:`latticeimpact.model.system.System.omega_max`), and checked after the run:
-``omega_contact`` is the largest frequency with the stiffest pair the run had
-(:meth:`~latticeimpact.model.system.System.contact_omega`).  If it passed the plan, a run at
-the default step is made again at the contact's energy bound (``rerun_at_bound: true``;
-``omega_max`` and ``dt_limit`` are then the bound's), and a run at a given dt is refused.
+The rigid disk's step is planned for the springs' frequency ``omega_springs`` with room for
+the contact (``omega_max`` = 1.1 of it, :attr:`latticeimpact.model.system.System.omega_max`),
+and checked after the run: ``omega_contact`` is the largest frequency with the stiffest pair
+the run had, or Weyl's upper bound of it where that bound is within the plan
+(:meth:`~latticeimpact.model.system.System.contact_omega`); None for an elastic disk, and
+when the planned run diverged.  If it passed the plan (or the run diverged), a run at the
+default step is made again at the contact's energy bound (``rerun_at_bound: true``;
+``omega_max`` and ``dt_limit`` are then the bound's), and a run at a given dt beyond the
+contact's limit is refused.
 """
 
 from __future__ import annotations
@@ -115,6 +118,7 @@ class ImpactResult:
     n_wall: int
     omega_max: float
     dt_limit: float
+    omega_springs: float | None
     omega_contact: float | None
     rerun_at_bound: bool
     wall_time_s: float
@@ -323,12 +327,16 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     sch = get_scheme(p.numerics.integrator)
     if checked and given and not numerics.allow_unstable \
             and numerics.dt * omega > sch.stability_limit:
+        safe = (f"{bound_dt(system, p.numerics):.4g} (safe for any run: the contact's energy "
+                "bound), or leave it to the default")
+        if math.isinf(omega):
+            raise ValueError(f"the run diverged: the contact got stiffer than dt = "
+                             f"{numerics.dt:g} R/c allows; lower dt to {safe}")
         raise ValueError(
             f"the contact got stiffer than dt = {numerics.dt:g} R/c allows: the stiffest pair "
             f"raised omega_max to {omega:.4g} c/R, whose limit is "
-            f"{sch.stability_limit / omega:.4g} R/c; lower dt to "
-            f"{bound_dt(system, p.numerics):.4g} (the contact's energy bound) or leave it to "
-            "the default")
+            f"{sch.stability_limit / omega:.4g} R/c (at this dt; another dt reaches another "
+            f"pair); lower dt to {safe}")
     rerun = bool(checked and not given and omega > system.omega_max)
     if rerun:
         # the contact got stiffer than the rigid disk's plan allows (System.omega_max)
@@ -338,7 +346,7 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
         p = dataclasses.replace(p, limit=get_scheme(safe.integrator).stability_limit
                                 / system.omega_bound)
     return _observe(system, p.numerics, traj, p.limit, time.perf_counter() - t_start,
-                    omega, rerun)
+                    omega if omega is None or math.isfinite(omega) else None, rerun)
 
 
 def bound_dt(system, numerics) -> float:
@@ -445,6 +453,7 @@ def _observe(system, numerics, traj, limit, wall_time, omega_contact=None, rerun
         k_wall_over_k_disk=ka_w / ka_d, rc_over_l_disk=scene.contact.rc / l_d,
         rc_over_l_wall=scene.contact.rc / l_w, n_disk=system.nd, n_wall=system.wall.n,
         omega_max=system.omega_bound if rerun else system.omega_max, dt_limit=limit,
+        omega_springs=system.omega_springs if system.rigid else None,
         omega_contact=omega_contact, rerun_at_bound=rerun, wall_time_s=wall_time,
         history=hist, frames=traj.frames)
 
