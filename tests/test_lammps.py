@@ -93,10 +93,13 @@ def test_lammps_rigid_body_runs_the_same_rigid_impact(tmp_path):
     """fix rigid/nve is not this project's rigid drift (it integrates quaternions), so the
     two agree to the step's error, not to round-off: measured 2e-12 at kuninaka2004 K = 1."""
     from latticeimpact.interop.lammps import run_lammps
-    from latticeimpact.runs.simulate import run_impact
+    from latticeimpact.runs.simulate import bound_dt, run_impact
     scene = preset("tiny", disk_model="rigid", angle_deg=30.0)
-    ours = run_impact(scene, Numerics(integrator="verlet"))
-    export(scene, Numerics(integrator="verlet"), tmp_path)
+    # at the contact's energy bound: this project's planned step (0.82 of the springs' limit)
+    # is beyond what fix rigid/nve keeps stable on this coarse preset
+    numerics = Numerics(integrator="verlet", dt=bound_dt(build_system(scene), Numerics()))
+    ours = run_impact(scene, numerics)
+    export(scene, numerics, tmp_path)
     r = run_lammps(tmp_path)
     assert r["status"] == "separated" and r["steps"] == ours.steps
     assert r["cor"] == pytest.approx(ours.cor, abs=1e-8)

@@ -191,8 +191,9 @@ def _lammps_loop(directory) -> float:
 
 def lammps_stable_dt(scene, limit, tmp, resolution=0.01, max_factor=4.0) -> tuple:
     """LAMMPS's largest stable Verlet dt, to ``resolution`` of this project's ``limit``: from
-    the limit up, factors growing 1 %, 2 %, 4 %, ... until an impact (with the stop rule)
-    does not end ``separated``, then bisection.  Returns the largest stable one (dt, steps,
+    the limit up (or, where LAMMPS is unstable there, from the first of its halves that is
+    stable), factors growing 1 %, 2 %, 4 %, ... until an impact (with the stop rule) does not
+    end ``separated``, then bisection.  Returns the largest stable one (dt, steps,
     COR) and every run of the scan."""
     runs = {}
 
@@ -204,13 +205,17 @@ def lammps_stable_dt(scene, limit, tmp, resolution=0.01, max_factor=4.0) -> tupl
         runs[factor] = {"dt": dt, "status": r["status"], "steps": r["steps"], "cor": r["cor"]}
         return r["status"] == "separated"
 
-    if not separated(1.0):
-        raise ValueError("LAMMPS diverged at this project's own Verlet limit")
-    lo, step = 1.0, resolution
+    lo = 1.0
+    while not separated(lo):                 # below this project's limit: halve down to it
+        lo *= 0.5
+        if lo < 1e-3:
+            raise ValueError("LAMMPS diverged at every step down to 1e-3 of this project's "
+                             "Verlet limit")
+    step = resolution * lo
     while lo + step <= max_factor and separated(lo + step):
         lo, step = lo + step, 2.0 * step
     hi = lo + step
-    while hi - lo > resolution * 1.0001 and hi <= max_factor:
+    while hi - lo > resolution * lo * 1.0001 and hi <= max_factor:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if separated(mid) else (lo, mid)
     best = runs[lo]
