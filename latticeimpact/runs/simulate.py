@@ -340,7 +340,7 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     rerun = bool(checked and not given and omega > system.omega_max)
     if rerun:
         # the contact got stiffer than the rigid disk's plan allows (System.omega_max)
-        safe = Numerics(**{**vars(p.numerics), "dt": bound_dt(system, p.numerics)})
+        safe = dataclasses.replace(p.numerics, dt=bound_dt(system, p.numerics))
         p = plan(scene, safe, frame_dt, system)
         traj = integrate(system, p.numerics, p.max_steps, progress=progress, frame_dt=frame_dt)
         p = dataclasses.replace(p, limit=get_scheme(safe.integrator).stability_limit
