@@ -37,6 +37,20 @@ def test_production_forces_equal_the_reference(seed, depth, name):
     np.testing.assert_allclose(npf, ref, atol=PIN_RTOL * scale)
 
 
+@given(seed=small_seeds, name=st.sampled_from(["tiny", "kuninaka2004"]))
+def test_spring_forces_are_the_one_loop_formula_bit_for_bit(seed, name):
+    """The production springs (gather, vectorised bond forces, scatter) do the reference's
+    operations on the same numbers in the same order: the same bits, not just close ones.
+    The disk is out of contact range, so only springs act."""
+    system = build_system(preset(name))
+    pos = system.pos0 + 0.02 * system.disk.spacing * np.random.default_rng(seed).normal(
+        size=system.pos0.shape)
+    frc, _ = evaluate(system, pos)
+    ref, out = _reference(system, pos)
+    assert out[4] == 0
+    np.testing.assert_array_equal(frc, ref)
+
+
 def test_pinned_impact_observables():
     """A regression pin: the tiny preset's normal impact at dt = 4e-3, recorded every 0.01 R/c
     (measured at the commit that optimised the kernels).  A physics change moves these numbers

@@ -50,30 +50,56 @@ def new_tally():
 
 
 @kernel
-def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy):
+def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy, gx, gy, es):
     """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy
-    (0 unless ``want_energy``).  ``x``, ``f``: flat positions and forces.  The loop runs
-    from 0 over slices: from a run-time start numba checks every index for wraparound."""
+    (0 unless ``want_energy``).  ``x``, ``f``: flat positions and forces; ``gx``, ``gy``
+    and, with ``want_energy``, ``es`` (the stretches): scratch of at least ``hi - lo`` each.
+
+    Three passes: gather the bond vectors ``d``, compute the bond forces ``g d`` (one
+    contiguous loop, which LLVM vectorises: its square root and division are most of a
+    bond's cost and run four at a time), scatter them.  A single fused loop cannot
+    vectorise (its loads are gathers) and cost 5.0-5.5 ns per bond against 4.2-4.4 here,
+    measured at K = 1 and 4.  With ``want_energy`` the second pass keeps the stretches and
+    a loop of their own sums the energy, in bond order (a running sum does not vectorise:
+    inside the second pass it would keep the square roots scalar).  Every bond's force is
+    the same operations on the same numbers, added in the same order, as in one fused loop,
+    so the same bits.  The loops run from 0 over slices: from a run-time start numba checks
+    every index for wraparound."""
     e = 0.0
     if not quartic:
         kb = 0.0
+    n = hi - lo
     bi = bi[lo:hi]
     bj = bj[lo:hi]
     rest = rest[lo:hi]
-    for k in range(hi - lo):
+    gx = gx[:n]
+    gy = gy[:n]
+    es = es[:n]
+    for k in range(n):
         i = bi[k]
         j = bj[k]
-        dx = x[j] - x[i]
-        dy = x[j + 1] - x[i + 1]
+        gx[k] = x[j] - x[i]
+        gy[k] = x[j + 1] - x[i + 1]
+    for k in range(n):
+        dx = gx[k]
+        dy = gy[k]
         r = np.sqrt(dx * dx + dy * dy)
         s = r - rest[k]
         g = spring_tension(s, ka, kb) / r
+        gx[k] = g * dx
+        gy[k] = g * dy
         if want_energy:
-            e += spring_energy(s, ka, kb)
-        f[i] += g * dx
-        f[i + 1] += g * dy
-        f[j] -= g * dx
-        f[j + 1] -= g * dy
+            es[k] = s
+    if want_energy:             # the running sum is scalar: a loop of its own
+        for k in range(n):
+            e += spring_energy(es[k], ka, kb)
+    for k in range(n):
+        i = bi[k]
+        j = bj[k]
+        f[i] += gx[k]
+        f[i + 1] += gy[k]
+        f[j] -= gx[k]
+        f[j + 1] -= gy[k]
     return e
 
 
@@ -118,10 +144,14 @@ def spring_forces(pos, frc, bonds, want_energy):
     x = pos.reshape(-1)
     f = frc.reshape(-1)
     b = bonds
+    nb = b.bi.shape[0]
+    gx = np.empty(nb)          # per call, not per system: concurrent runs share a system
+    gy = np.empty(nb)
+    es = np.empty(nb if want_energy else 0)
     e_disk = _spring_range(x, f, b.bi, b.bj, b.rest, 0, b.n_disk, b.ka_disk, b.kb_disk,
-                           b.quartic, want_energy)
-    e_wall = _spring_range(x, f, b.bi, b.bj, b.rest, b.n_disk, b.bi.shape[0], b.ka_wall,
-                           b.kb_wall, b.quartic, want_energy)
+                           b.quartic, want_energy, gx, gy, es)
+    e_wall = _spring_range(x, f, b.bi, b.bj, b.rest, b.n_disk, nb, b.ka_wall,
+                           b.kb_wall, b.quartic, want_energy, gx, gy, es)
     if b.ak.shape[0]:
         e_disk += _bend_range(x, f, b.ai, b.aj, b.ak, b.theta0, 0, b.nt_disk, b.kt_disk,
                               want_energy)
