@@ -118,7 +118,17 @@ class System:
 
     def rigid_state(self, pos=None, vel=None) -> np.ndarray:
         """The driver's ``rb`` = (X, Y, theta, V_x, V_y, omega) of the disk at ``pos``, ``vel``
-        (default: the initial state), fitted to the particles (exact for a rigid disk)."""
+        (default: the initial state, fitted once), fitted to the particles (exact for a rigid
+        disk).  A new array each call: the driver advances it."""
+        if pos is None and vel is None:
+            return self._rigid_state0.copy()
+        return self._fit_rigid_state(pos, vel)
+
+    @functools.cached_property
+    def _rigid_state0(self) -> np.ndarray:
+        return self._fit_rigid_state(None, None)
+
+    def _fit_rigid_state(self, pos, vel) -> np.ndarray:
         pos = self.pos0 if pos is None else np.asarray(pos)
         vel = self.vel0 if vel is None else np.asarray(vel)
         m = self.mass[: self.nd, None]
@@ -149,7 +159,7 @@ class System:
     def disk_mass(self) -> float:
         return float(self.mass[: self.nd].sum())
 
-    @property
+    @functools.cached_property
     def kinetic_energy0(self) -> float:
         return kinetic_energy(self.mass, self.vel0)
 

@@ -232,22 +232,22 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
     LAMMPS's loop is timed bare (:func:`latticeimpact.interop.lammps.bare_script`: the stop
     step of its own stop-rule run known in advance, no per-step compute, thermo off, its
     default atom sorting); this project's loop is :func:`integrate` with its records and stop
-    tests.  Loop times are the fastest of ``repeats``; ``ratio`` is LAMMPS's loop time over
-    this project's for the same simulated time."""
+    tests.  Loop times are the fastest of ``repeats``, the two codes' runs interleaved;
+    ``ratio`` is LAMMPS's loop time over this project's for the same simulated time."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
     scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk,
                    angle_deg=math.degrees(math.atan(psi1)))
     system = build_system(scene)
     r = run_impact(scene)
     num = Numerics().resolved(system)
-    loop_s = min(_timed(lambda: integrate(system, num, r.steps)) for _ in range(repeats))
     with tempfile.TemporaryDirectory() as tmp:
         stable, scan = lammps_stable_dt(scene, dt_limit(system, "verlet"), tmp)
         d = Path(tmp) / "bare"
         export(scene, Numerics(integrator="verlet", dt=stable["dt"], allow_unstable=True), d,
                bare_steps=stable["steps"])
-        lammps_loop, bare = math.inf, None
-        for _ in range(repeats):
+        loop_s, lammps_loop, bare = math.inf, math.inf, None
+        for _ in range(repeats):          # interleaved: a noisy spell slows both codes
+            loop_s = min(loop_s, _timed(lambda: integrate(system, num, r.steps)))
             bare = run_lammps(d)
             lammps_loop = min(lammps_loop, _lammps_loop(d))
     ours_time, lammps_time = r.steps * r.dt, stable["steps"] * stable["dt"]

@@ -208,7 +208,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     state = D.State(np.array(system.pos0 if pos is None else pos, dtype=np.float64, order="C"),
                     np.array(system.vel0 if vel is None else vel, dtype=np.float64, order="C"),
                     np.zeros_like(system.pos0, dtype=np.float64),
-                    system.rigid_state(pos, vel))
+                    system.rigid_state(pos, vel) if system.rigid else np.zeros(6))
     if system.rigid:
         D.rigid_place(state, system.bodies)
     tally = new_tally()
@@ -223,7 +223,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
             nlist.pairs, nlist.count[0], contact.law.rc, tally, log.rec[0], log.touched)
     log.count[0] = 1
     e0 = float(log.rec[0]["e_total"])
-    ke0 = kinetic_energy(system.mass, state.vel)
+    ke0 = system.kinetic_energy0 if vel is None else kinetic_energy(system.mass, state.vel)
     floor = -scene.disk.radius if system.wall is not None else -np.inf   # wall bottom: y = 0
     rule = D.StopRule(e0, ke0, numerics.energy_bound, stop_on_separation, float(floor))
     frames = [(0.0, state.pos.copy(), state.vel.copy())] if frame_dt is not None else []
