@@ -162,6 +162,17 @@ def test_a_given_step_the_contact_made_unstable_is_refused_with_one_line():
     assert "\n" not in str(e.value)
 
 
+def test_a_given_unstable_step_allowed_to_be_unstable_raises_the_divergence():
+    """``allow_unstable`` lets a rigid run past the limit start; when it diverges, the
+    divergence is what the caller gets (not a failure to observe a run that has none)."""
+    from latticeimpact.runs.simulate import DivergenceError
+    scene = preset("kuninaka2004", disk_model="rigid",
+                   speed=speed_for("kuninaka2004", regime="calibrated"))
+    system = build_system(scene)
+    with pytest.raises(DivergenceError):
+        run_impact(scene, Numerics(dt=3.0 * dt_limit(system, "verlet"), allow_unstable=True))
+
+
 @given(push=st.floats(1e-6, 1e3))
 def test_the_weyl_shortcut_bounds_the_lanczos_frequency(push):
     """``contact_omega`` returns Weyl's bound only where it is within the plan, and that bound

@@ -316,13 +316,14 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     p = plan(scene, numerics, frame_dt)
     system = p.system
     checked = system.rigid and system.wall is not None
+    diverged = None
     try:
         traj = integrate(system, p.numerics, p.max_steps, progress=progress, frame_dt=frame_dt)
         omega = system.contact_omega(traj.push_max) if checked else None
-    except DivergenceError:
+    except DivergenceError as e:
         if not checked:
             raise
-        omega = math.inf
+        omega, diverged = math.inf, e
     given = numerics is not None and numerics.dt is not None
     sch = get_scheme(p.numerics.integrator)
     if checked and given and not numerics.allow_unstable \
@@ -338,6 +339,8 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
             f"{sch.stability_limit / omega:.4g} R/c (at this dt; another dt reaches another "
             f"pair); lower dt to {safe}")
     rerun = bool(checked and not given and omega > system.omega_max)
+    if diverged is not None and not rerun:       # a given dt, allowed to be unstable
+        raise diverged
     if rerun:
         # the contact got stiffer than the rigid disk's plan allows (System.omega_max)
         safe = dataclasses.replace(p.numerics, dt=bound_dt(system, p.numerics))
