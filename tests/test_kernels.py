@@ -51,6 +51,19 @@ def test_spring_forces_are_the_one_loop_formula_bit_for_bit(seed, name):
     np.testing.assert_array_equal(frc, ref)
 
 
+@given(u=st.lists(st.floats(-1e3, 1e3), max_size=100))
+def test_lane_sums_are_the_sum_to_round_off_and_repeat_bit_for_bit(u):
+    """The energies' summation order (:func:`lane_sum`): within ``len(u)`` ulps of
+    ``sum |u|`` of the exact sum, and the same bits every time."""
+    import math
+    from latticeimpact.impl_numba.kernels import lane_sum
+    a = np.array(u, dtype=np.float64)
+    total = lane_sum(a)
+    bound = max(len(u), 1) * np.finfo(float).eps * float(np.abs(a).sum())
+    assert abs(total - math.fsum(u)) <= bound
+    assert lane_sum(a.copy()) == total
+
+
 def test_pinned_impact_observables():
     """A regression pin: the tiny preset's normal impact at dt = 4e-3, recorded every 0.01 R/c
     (measured at the commit that optimised the kernels).  A physics change moves these numbers

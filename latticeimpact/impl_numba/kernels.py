@@ -49,21 +49,48 @@ def new_tally():
     return np.zeros(1, dtype=TALLY)
 
 
+LANES = 8
+"""The partial sums of :func:`lane_sum`."""
+
+
+@kernel
+def lane_sum(u):
+    """``sum(u)`` as :data:`LANES` partial sums over the residues of the index, added
+    pairwise at the end: a fixed order, so the same bits on every run, and about 0.2 ns per
+    term against 1.1 for one running sum, whose every addition waits for the one before
+    (measured).  It differs from the running sum by round-off: at most ``len(u)`` ulps of
+    ``sum(|u|)``."""
+    n = u.shape[0]
+    m = n - n % LANES
+    e0 = e1 = e2 = e3 = e4 = e5 = e6 = e7 = 0.0
+    for k in range(0, m, LANES):
+        e0 += u[k]
+        e1 += u[k + 1]
+        e2 += u[k + 2]
+        e3 += u[k + 3]
+        e4 += u[k + 4]
+        e5 += u[k + 5]
+        e6 += u[k + 6]
+        e7 += u[k + 7]
+    for k in range(m, n):
+        e0 += u[k]
+    return ((e0 + e1) + (e2 + e3)) + ((e4 + e5) + (e6 + e7))
+
+
 @kernel
 def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy, gx, gy, es):
     """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy
     (0 unless ``want_energy``).  ``x``, ``f``: flat positions and forces; ``gx``, ``gy``
-    and, with ``want_energy``, ``es`` (the stretches): scratch of at least ``hi - lo`` each.
+    and, with ``want_energy``, ``es`` (the bond energies): scratch of at least ``hi - lo`` each.
 
     Three passes: gather the bond vectors ``d``, compute the bond forces ``g d`` (one
     contiguous loop, which LLVM vectorises: its square root and division are most of a
     bond's cost and run four at a time), scatter them.  A single fused loop cannot
     vectorise (its loads are gathers) and cost 5.0-5.5 ns per bond against 4.2-4.4 here,
-    measured at K = 1 and 4.  With ``want_energy`` the second pass keeps the stretches and
-    a loop of their own sums the energy, in bond order (a running sum does not vectorise:
-    inside the second pass it would keep the square roots scalar).  Every bond's force is
-    the same operations on the same numbers, added in the same order, as in one fused loop,
-    so the same bits.  The loops run from 0 over slices: from a run-time start numba checks
+    measured at K = 1 and 4.  With ``want_energy`` the second pass keeps every bond's
+    energy and :func:`lane_sum` adds them up (a running sum inside the second pass would
+    keep its square roots scalar).  Every bond's force is the same operations on the same
+    numbers, added in the same order, as in one fused loop, so the same bits.  The loops run from 0 over slices: from a run-time start numba checks
     every index for wraparound."""
     e = 0.0
     if not quartic:
@@ -89,10 +116,9 @@ def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy, gx, 
         gx[k] = g * dx
         gy[k] = g * dy
         if want_energy:
-            es[k] = s
-    if want_energy:             # the running sum is scalar: a loop of its own
-        for k in range(n):
-            e += spring_energy(es[k], ka, kb)
+            es[k] = spring_energy(s, ka, kb)
+    if want_energy:
+        e = lane_sum(es)
     for k in range(n):
         i = bi[k]
         j = bj[k]

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from .conf import kernel
+from .kernels import lane_sum
 
 COLUMNS = ("t", "vx", "vy", "omega", "fx", "fy", "pairs", "x_a", "x_c", "slope", "chord",
            "e_trans", "e_rot", "e_disk_internal", "e_wall", "e_contact", "e_total", "cx", "cy")
@@ -31,7 +32,8 @@ def measure(t, pos, vel, mass, nd, n_mobile, surf_w, pairs, npairs, rc, tally, r
     (the x-range of the wall's surface particles within rc of the disk, from the centre of
     mass), and two tilts of those particles: ``slope``, a least-squares line through them, and
     ``chord``, the line through the two end particles.  The wall's kinetic energy sums the
-    mobile particles ``nd .. n_mobile-1`` (the fixed ones never move).  ``touched`` (n,) is
+    mobile particles ``nd .. n_mobile-1`` (the fixed ones never move), in the lanes of
+    :func:`~latticeimpact.impl_numba.kernels.lane_sum`.  ``touched`` (n,) is
     scratch, all False on entry and on return.
     """
     m_tot = 0.0
@@ -60,9 +62,10 @@ def measure(t, pos, vel, mass, nd, n_mobile, surf_w, pairs, npairs, rc, tally, r
         ry = pos[i, 1] - cy
         ang += m * (rx * (vel[i, 1] - vy) - ry * (vel[i, 0] - vx))
         inertia += m * (rx * rx + ry * ry)
-    ke_wall = 0.0
+    ke = np.empty(n_mobile - nd)
     for i in range(nd, n_mobile):
-        ke_wall += 0.5 * mass[i] * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
+        ke[i - nd] = 0.5 * mass[i] * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
+    ke_wall = lane_sum(ke)
     e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
     e_rot = 0.5 * ang * ang / inertia
     # wall surface particles in contact: the x-range, the chord and a least-squares line

@@ -38,7 +38,7 @@ from latticeimpact.model.numerics import Numerics, dt_limit
 from latticeimpact.model.scene import REGIMES, preset, speed_for
 from latticeimpact.model.system import build_system
 
-from .simulate import integrate, run_impact
+from .simulate import DivergenceError, integrate, run_impact
 
 
 def pressed_configuration(system, depth=0.3, jitter=1e-3, seed=0):
@@ -189,12 +189,37 @@ def _lammps_loop(directory) -> float:
     return float(re.findall(r"Loop time of (\S+) on", log)[-1])
 
 
+def largest_stable_factor(separated, resolution=0.01, max_factor=4.0, who="the code"):
+    """The largest factor of a reference step at which ``separated(factor)`` (an impact
+    with the stop rule ends separated), to ``resolution``: from 1 up (or, where the run is
+    unstable there, from the first of its halves that is stable), factors growing 1 %, 2 %,
+    4 %, ... until a run does not separate, then bisection."""
+    lo = 1.0
+    while not separated(lo):                 # unstable at the reference: halve down to it
+        lo *= 0.5
+        if lo < 1e-3:
+            raise ValueError(f"{who} diverged at every step down to 1e-3 of this project's "
+                             "Verlet limit")
+    step = resolution * lo
+    while lo + step <= max_factor and separated(lo + step):
+        lo, step = lo + step, 2.0 * step
+    hi = lo + step
+    while hi - lo > resolution * lo * 1.0001 and hi <= max_factor:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if separated(mid) else (lo, mid)
+    return lo
+
+
+def _scan_result(runs, factor) -> tuple:
+    best = runs[factor]
+    return ({"dt": best["dt"], "steps": best["steps"], "cor": best["cor"]},
+            [{"dt": v["dt"], "status": v["status"]} for _, v in sorted(runs.items())])
+
+
 def lammps_stable_dt(scene, limit, tmp, resolution=0.01, max_factor=4.0) -> tuple:
-    """LAMMPS's largest stable Verlet dt, to ``resolution`` of this project's ``limit``: from
-    the limit up (or, where LAMMPS is unstable there, from the first of its halves that is
-    stable), factors growing 1 %, 2 %, 4 %, ... until an impact (with the stop rule) does not
-    end ``separated``, then bisection.  Returns the largest stable one (dt, steps,
-    COR) and every run of the scan."""
+    """LAMMPS's largest stable Verlet dt, to ``resolution`` of this project's ``limit``
+    (:func:`largest_stable_factor`).  Returns the largest stable one (dt, steps, COR) and
+    every run of the scan."""
     runs = {}
 
     def separated(factor):
@@ -205,59 +230,77 @@ def lammps_stable_dt(scene, limit, tmp, resolution=0.01, max_factor=4.0) -> tupl
         runs[factor] = {"dt": dt, "status": r["status"], "steps": r["steps"], "cor": r["cor"]}
         return r["status"] == "separated"
 
-    lo = 1.0
-    while not separated(lo):                 # below this project's limit: halve down to it
-        lo *= 0.5
-        if lo < 1e-3:
-            raise ValueError("LAMMPS diverged at every step down to 1e-3 of this project's "
-                             "Verlet limit")
-    step = resolution * lo
-    while lo + step <= max_factor and separated(lo + step):
-        lo, step = lo + step, 2.0 * step
-    hi = lo + step
-    while hi - lo > resolution * lo * 1.0001 and hi <= max_factor:
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if separated(mid) else (lo, mid)
-    best = runs[lo]
-    return ({"dt": best["dt"], "steps": best["steps"], "cor": best["cor"]},
-            [{"dt": v["dt"], "status": v["status"]} for _, v in sorted(runs.items())])
+    return _scan_result(runs, largest_stable_factor(separated, resolution, max_factor,
+                                                    "LAMMPS"))
+
+
+def own_stable_dt(scene, limit, resolution=0.01, max_factor=4.0) -> tuple:
+    """This project's largest stable Verlet dt, found as LAMMPS's is
+    (:func:`lammps_stable_dt`): a run is stable when it ends separated without diverging."""
+    runs = {}
+
+    def separated(factor):
+        dt = limit * factor
+        try:
+            r = run_impact(scene, Numerics(integrator="verlet", dt=dt, allow_unstable=True))
+            status, steps, cor = ("separated" if r.separated else "not separated"), r.steps, \
+                r.cor
+        except DivergenceError:
+            status, steps, cor = "diverged", None, None
+        runs[factor] = {"dt": dt, "status": status, "steps": steps, "cor": cor}
+        return status == "separated"
+
+    return _scan_result(runs, largest_stable_factor(separated, resolution, max_factor,
+                                                    "this project"))
 
 
 def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
                         psi1=LAMMPS_PSI1) -> dict:
     """One impact of ``preset_name`` refined ``refine`` times at its calibrated speed and
     ``psi1``, here and in LAMMPS, for the ``disk`` model (LAMMPS's rigid disk: ``fix
-    rigid/nve single``, the disk's bonds deleted).  Each code at its own step: here the
-    default (0.9 of the limit), LAMMPS at its largest stable dt (:func:`lammps_stable_dt`).
-    LAMMPS's loop is timed bare (:func:`latticeimpact.interop.lammps.bare_script`: the stop
-    step of its own stop-rule run known in advance, no per-step compute, thermo off, its
-    default atom sorting); this project's loop is :func:`integrate` with its records and stop
-    tests.  Loop times are the fastest of ``repeats``, the two codes' runs interleaved;
-    ``ratio`` is LAMMPS's loop time over this project's for the same simulated time."""
+    rigid/nve single``, the disk's bonds deleted), both with velocity Verlet.
+
+    Each code runs at its own largest stable dt, found the same way (:func:`own_stable_dt`,
+    :func:`lammps_stable_dt`); ``ratio`` compares those runs.  This project's default step
+    (0.9 of its estimated limit, for a margin) is timed too, and ``ratio_at_default``
+    compares it.  LAMMPS's loop is timed bare
+    (:func:`latticeimpact.interop.lammps.bare_script`: the stop step of its own stop-rule run
+    known in advance, no per-step compute, thermo off, its default atom sorting); this
+    project's loop is :func:`integrate` with its records and stop tests.  Loop times are the
+    fastest of ``repeats``, the codes' runs interleaved; a ratio is LAMMPS's loop time over
+    this project's for the same simulated time."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
     scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk,
                    angle_deg=math.degrees(math.atan(psi1)))
     system = build_system(scene)
     r = run_impact(scene)
     num = Numerics().resolved(system)
+    limit = dt_limit(system, "verlet")
+    own, own_scan = own_stable_dt(scene, limit)
+    own_num = Numerics(integrator="verlet", dt=own["dt"], allow_unstable=True)
     with tempfile.TemporaryDirectory() as tmp:
-        stable, scan = lammps_stable_dt(scene, dt_limit(system, "verlet"), tmp)
+        stable, scan = lammps_stable_dt(scene, limit, tmp)
         d = Path(tmp) / "bare"
         export(scene, Numerics(integrator="verlet", dt=stable["dt"], allow_unstable=True), d,
                bare_steps=stable["steps"])
-        loop_s, lammps_loop, bare = math.inf, math.inf, None
-        for _ in range(repeats):          # interleaved: a noisy spell slows both codes
-            loop_s = min(loop_s, _timed(lambda: integrate(system, num, r.steps)))
+        default_s, loop_s, lammps_loop, bare = math.inf, math.inf, math.inf, None
+        for _ in range(repeats):          # interleaved: a noisy spell slows every code
+            loop_s = min(loop_s, _timed(lambda: integrate(system, own_num, own["steps"])))
+            default_s = min(default_s, _timed(lambda: integrate(system, num, r.steps)))
             bare = run_lammps(d)
             lammps_loop = min(lammps_loop, _lammps_loop(d))
-    ours_time, lammps_time = r.steps * r.dt, stable["steps"] * stable["dt"]
+    lammps_per_time = lammps_loop / (stable["steps"] * stable["dt"])
     return {"refine": refine, "disk": disk, "preset": preset_name, "seed": seed, "psi1": psi1,
-            "particles": system.n, "bonds": len(system.bi),
-            "dt": r.dt, "steps": r.steps, "loop_s": loop_s, "cor": r.cor,
+            "particles": system.n, "bonds": len(system.bi), "integrator": "verlet",
+            "dt": own["dt"], "steps": own["steps"], "loop_s": loop_s, "cor": own["cor"],
+            "own_scan": own_scan,
+            "default_dt": r.dt, "default_steps": r.steps, "default_loop_s": default_s,
+            "default_cor": r.cor,
             "lammps_dt": stable["dt"], "lammps_steps": stable["steps"],
             "lammps_loop_s": lammps_loop, "lammps_cor": bare["cor"],
             "lammps_stop_rule_cor": stable["cor"], "lammps_scan": scan,
-            "ratio": (lammps_loop / lammps_time) / (loop_s / ours_time)}
+            "ratio": lammps_per_time / (loop_s / (own["steps"] * own["dt"])),
+            "ratio_at_default": lammps_per_time / (default_s / (r.steps * r.dt))}
 
 
 def against_lammps(preset_name="kuninaka2004", resolutions=RESOLUTIONS, seed=0, repeats=3,
@@ -376,8 +419,9 @@ def summary(r) -> str:
 
 def against_summary(r) -> str:
     lines = [f"against LAMMPS  {r['preset']}, Psi1 = {r['psi1']:g}, seed {r['seed']}, at the "
-             f"calibrated speed of each K; loops, fastest of {r['repeats']}: here the default "
-             "step with records and stop tests, LAMMPS bare at its largest stable dt"]
+             f"calibrated speed of each K, velocity Verlet; loops, fastest of {r['repeats']}: "
+             "each code at its own largest stable dt, here with records and stop tests, "
+             "LAMMPS bare; and here at the default dt (0.9 of the estimated limit)"]
     for q in r["against_lammps"]:
         lines.append(
             f"  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles: here "
@@ -385,4 +429,8 @@ def against_summary(r) -> str:
             f"{q['lammps_loop_s']:7.3f} s ({q['lammps_steps']} of {q['lammps_dt']:.4g}): "
             f"LAMMPS x{q['ratio']:.2f} slower per simulated time; e = {q['cor']:.10f} here, "
             f"{q['lammps_cor']:.10f} in LAMMPS")
+        lines.append(
+            f"  {'':16s}{'':17s}here at the default {q['default_loop_s']:7.3f} s "
+            f"({q['default_steps']} of {q['default_dt']:.4g}): LAMMPS "
+            f"x{q['ratio_at_default']:.2f} slower; e = {q['default_cor']:.10f}")
     return "\n".join(lines)
