@@ -30,3 +30,41 @@ def test_bench_times_each_resolution_with_its_loop_and_force_apart():
         assert q["build_s"] > 0 and q["omega_max_s"] > 0 and q["steps"] > 0
     assert rows[2]["particles"] == 4 * rows[0]["particles"]
     assert "ns per bond-step" in summary(r)
+
+
+def test_the_stable_step_scan_brackets_the_threshold_from_either_side():
+    """The scan behind both codes' largest stable dt: from 1 up where 1 is stable, halving
+    down where it is not, then bisection to the resolution."""
+    import pytest
+    from latticeimpact.runs.bench import largest_stable_factor
+    for threshold in (1.37, 1.0, 0.3):
+        tried = []
+
+        def separated(f):
+            tried.append(f)
+            return f <= threshold
+
+        found = largest_stable_factor(separated, resolution=0.01)
+        assert found <= threshold < found * 1.0101
+        assert len(tried) < 30
+    with pytest.raises(ValueError, match="diverged at every step"):
+        largest_stable_factor(lambda f: False, who="LAMMPS")
+
+
+def test_this_codes_largest_stable_step_separates_and_a_step_above_does_not():
+    from latticeimpact import Numerics, build_system, preset, run_impact
+    from latticeimpact.model.numerics import dt_limit
+    from latticeimpact.runs.bench import own_stable_dt
+    from latticeimpact.runs.simulate import DivergenceError
+    scene = preset("tiny")
+    limit = dt_limit(build_system(scene), "verlet")
+    best, scan = own_stable_dt(scene, limit, resolution=0.02)
+    assert best["dt"] >= 0.9 * limit and best["steps"] > 0 and best["cor"] > 0
+    assert any(run["status"] != "separated" for run in scan)
+    above = min(run["dt"] for run in scan if run["status"] != "separated")
+    assert above > best["dt"]
+    try:
+        r = run_impact(scene, Numerics(integrator="verlet", dt=above, allow_unstable=True))
+        assert not r.separated
+    except DivergenceError:
+        pass

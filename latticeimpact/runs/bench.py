@@ -143,7 +143,8 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
     and arrays), the estimate of ``omega_max``, and the integration loop (fastest of
     ``repeats``), the loop's cost per bond and step (``loop_ns_per_bond_step``) beside one
     force evaluation's per bond over the same arrays, with the disk pressed into the wall
-    (``force_ns_per_bond``, fastest of ``repeats`` batches), and their ratio."""
+    (``force_ns_per_bond``, fastest of ``repeats`` batches, interleaved with the loop's
+    repeats), and their ratio."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
     scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk)
     for f in (build_system, disk_lattice, rect_lattice):
@@ -156,15 +157,17 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
     omega_s = time.perf_counter() - t
     r = run_impact(scene)
     num = Numerics().resolved(system)
-    loop_s = min(_timed(lambda: integrate(system, num, r.steps)) for _ in range(repeats))
     bonds = len(system.bi)
     pos = pressed_configuration(system)
     frc, tally = np.zeros_like(pos), new_tally()
     nlist, contact = system.neighbour_list(), system.contact_set(num.skin)
     n = max(20, int(2e7 / max(bonds, 1)))          # ~0.1 s a batch at ~5 ns per bond
     repeat_forces(pos, frc, system.bonds, contact, nlist, tally, 2)
-    force_us = min(_time(lambda k: repeat_forces(pos, frc, system.bonds, contact, nlist,
-                                                 tally, k), n) for _ in range(repeats))
+    loop_s, force_us = math.inf, math.inf
+    for _ in range(repeats):             # interleaved: a noisy spell slows both
+        loop_s = min(loop_s, _timed(lambda: integrate(system, num, r.steps)))
+        force_us = min(force_us, _time(lambda k: repeat_forces(pos, frc, system.bonds, contact,
+                                                               nlist, tally, k), n))
     loop_ns = loop_s / (r.steps * bonds) * 1e9
     force_ns = force_us / bonds * 1e3
     return {"refine": refine, "disk": disk, "particles": system.n, "bonds": bonds,
