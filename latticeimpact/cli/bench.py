@@ -5,7 +5,8 @@ from __future__ import annotations
 import json
 import sys
 
-from latticeimpact.runs.bench import (RESOLUTIONS, against_lammps, against_summary, run_bench,
+from latticeimpact.runs.bench import (RESOLUTIONS, against_lammps, against_summary,
+                                      resolutions_costs, resolutions_summary, run_bench,
                                       summary)
 
 
@@ -20,7 +21,7 @@ def add_parser(sub):
     c.add_argument("--against", metavar="CODE",
                    help="lammps: one impact here and in LAMMPS at each K of --resolutions, "
                         "elastic and rigid disk, LAMMPS timed bare (needs the lammps extra; "
-                        "at most 3 repeats)")
+                        "at most 3 repeats), and each K's loop against its forces")
     c.add_argument("--resolutions", default=",".join(map(str, RESOLUTIONS)), metavar="LIST",
                    help="refinements K to time, elastic and rigid disk, each with its build, "
                         "omega_max estimate and loop apart (default 1,2,4; '' for none)")
@@ -34,9 +35,14 @@ def run(args) -> int:
     if args.against is not None:
         if args.against != "lammps":
             raise ValueError(f"--against must be lammps, got {args.against!r}")
-        r = against_lammps(args.preset, resolutions=_refines(args.resolutions),
-                           repeats=min(args.repeats, 3), progress=not args.json)
-        print(json.dumps(r) if args.json else against_summary(r))
+        ks = _refines(args.resolutions)
+        r = against_lammps(args.preset, resolutions=ks, repeats=min(args.repeats, 3),
+                           progress=not args.json)
+        # the same run also times each K's loop against its forces: every figure of the
+        # comparison then comes from one run
+        r["resolutions"] = resolutions_costs(args.preset, ks, args.repeats)
+        print(json.dumps(r) if args.json else
+              against_summary(r) + "\n" + resolutions_summary(r["resolutions"], args.repeats))
         return 0
     r = run_bench(args.preset, args.repeats, impact=not args.no_impact,
                   compile_times=not args.no_compile, resolutions=_refines(args.resolutions))

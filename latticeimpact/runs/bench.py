@@ -176,6 +176,22 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
             "force_ns_per_bond": force_ns, "loop_over_force": loop_ns / force_ns}
 
 
+def resolutions_costs(preset_name, resolutions=RESOLUTIONS, repeats=3) -> list:
+    """:func:`resolution_costs` at each refinement, for the elastic and the rigid disk."""
+    return [resolution_costs(preset_name, k, disk, repeats=repeats)
+            for k in resolutions for disk in ("elastic", "rigid")]
+
+
+def resolutions_summary(rows, repeats) -> str:
+    return "\n".join(
+        f"refine  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles "
+        f"{q['bonds']:6d} bonds: build {q['build_s']:.3f} s, omega_max "
+        f"{q['omega_max_s']:.3f} s, loop {q['loop_s']:.3f} s ({q['steps']} steps, "
+        f"fastest of {repeats}): {q['loop_ns_per_bond_step']:.2f} ns per bond-step against "
+        f"{q['force_ns_per_bond']:.2f} ns per bond for one force evaluation "
+        f"(x{q['loop_over_force']:.2f})" for q in rows)
+
+
 def _timed(fn):
     t = time.perf_counter()
     fn()
@@ -343,20 +359,24 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
     n_steps = 1000
     log = D.new_log(n_steps + 2, system.n, system.nd + len(system.surf_w))
     free_run = D.StopRule(0.0, 1.0, 1e300, False, -np.inf)
+    def time_steps(drift, kick, n):
+        state = D.State(pos.copy(), system.vel0.copy(), np.zeros_like(pos),
+                        system.rigid_state())
+        compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally, True)
+        log.count[0] = 0
+        t = time.perf_counter()
+        D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
+                  D.Coefficients(drift, kick), D.Clock(num.dt, 0, n, 10), log, free_run)
+        return (time.perf_counter() - t) / n * 1e6
+
+    time_steps(*drift_kick["verlet"], 10)      # loads the driver before the first timing
     for _ in range(repeats):
         prod.append(_time(lambda n: repeat_forces(pos, frc, system.bonds, contact, nlist,
                                                      tally, n), n_prod))
         ref.append(_time(lambda n: repeat_reference_forces(pos, frc, *args_ref, n), n_ref))
         npy.append(_time(lambda n: [numpy_forces(pos, *args_ref[:-1]) for _ in range(n)], n_np))
         for name, (drift, kick) in drift_kick.items():
-            state = D.State(pos.copy(), system.vel0.copy(), np.zeros_like(pos),
-                            system.rigid_state())
-            compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally, True)
-            log.count[0] = 0
-            t = time.perf_counter()
-            D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
-                      D.Coefficients(drift, kick), D.Clock(num.dt, 0, n_steps, 10), log, free_run)
-            steps[name].append((time.perf_counter() - t) / n_steps * 1e6)
+            steps[name].append(time_steps(drift, kick, n_steps))
     med = statistics.median
     result = {
         "preset": preset_name, "particles": system.n, "mobile": int(len(system.mobile)),
@@ -375,9 +395,7 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
         by_regime = {k: impact_costs(preset_name, repeats=n, **kw) for k, kw in regimes.items()}
         result["impacts"] = next(iter(by_regime.values()))
         result["impacts_by_regime"] = by_regime
-    result["resolutions"] = [resolution_costs(preset_name, k, disk,
-                                              repeats=max(1, min(3, repeats)))
-                             for k in resolutions for disk in ("elastic", "rigid")]
+    result["resolutions"] = resolutions_costs(preset_name, resolutions, repeats)
     if compile_times:
         result["compile"] = _compile_times()
     return result
@@ -394,13 +412,8 @@ def summary(r) -> str:
         "step    " + ",  ".join(f"{k}: {v:.1f} us ({r['force_evaluations_per_step'][k]} forces)"
                                for k, v in r["step_us"].items()),
     ]
-    for q in r.get("resolutions", []):
-        lines.append(f"refine  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles "
-                     f"{q['bonds']:6d} bonds: build {q['build_s']:.3f} s, omega_max "
-                     f"{q['omega_max_s']:.3f} s, loop {q['loop_s']:.3f} s ({q['steps']} steps): "
-                     f"{q['loop_ns_per_bond_step']:.2f} ns per bond-step against "
-                     f"{q['force_ns_per_bond']:.2f} ns per bond for one force evaluation "
-                     f"(x{q['loop_over_force']:.2f})")
+    if r.get("resolutions"):
+        lines.append(resolutions_summary(r["resolutions"], r["repeats"]))
     for regime, imp in r.get("impacts_by_regime", {}).items():
         ref = imp["reference"]
         lines.append(f"impact  {regime} (v0/c_wall = {imp['v0_over_c_wall']:.3g}), seed "
