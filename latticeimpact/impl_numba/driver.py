@@ -7,8 +7,9 @@ The drift and the kick act on the mobile particles through :data:`Bodies`.  A ri
 ``(P / M, L / I)`` and its momenta are kicked by the total contact force and torque on its
 particles.  In 2D the free rigid body's flow is exact (theta grows linearly), so every
 scheme stays symplectic and time-reversible with it.  The disk particles' positions and
-velocities are kept equal to the body's (``x_i = X + R(theta) b_i``,
-``v_i = V + omega z x (x_i - X)``), so that the forces and the records see them as usual.
+velocities are the body's (``x_i = X + R(theta) b_i``, ``v_i = V + omega z x (x_i - X)``):
+its surface's positions at every drift, for the forces; every particle's where the caller
+sees them.  The records read the body's coordinates themselves.
 The forces come from :func:`latticeimpact.impl_numba.kernels.compute_forces`.  Layout: see
 :mod:`latticeimpact.impl_numba.kernels`.
 """
@@ -29,8 +30,8 @@ mobile particles (they come first) and of disk particles; for a ``rigid`` disk, 
 offsets ``body`` (nd, 2) from its centre of mass at ``theta = 0``, ``inertia`` = (M, I), and
 ``loaded``, the disk particles that any force acts on (its surface: a rigid disk has no
 springs).  Only those are placed at every drift and summed at every kick; the others are
-placed, and every disk particle's velocity set, only where a record or the caller sees them
-(:func:`rigid_place` with ``everything``)."""
+placed, and every disk particle's velocity set, only where the caller sees them (the end of
+:func:`advance`; :func:`rigid_place` with ``everything``)."""
 State = namedtuple("State", "pos vel frc rb")
 """Particle positions, velocities and forces (n, 2); ``rb`` = (X, Y, theta, V_x, V_y, omega),
 the rigid disk's coordinates and velocities (unused for an elastic disk)."""
@@ -216,14 +217,13 @@ def rigid_kick(state, bodies, b):
 @kernel
 def record(t, state, bodies, bonds, contact, nlist, tally, log, fresh):
     """Append one record at time ``t``; a force evaluation with energies first unless
-    ``fresh``.  Returns the row."""
-    if bodies.rigid:
-        rigid_place(state, bodies, True)
+    ``fresh``.  Returns the row.  A rigid disk's inner particles are not placed: the record
+    reads its body's coordinates and its surface (placed at every drift)."""
     if not fresh:
         compute_forces(state.pos, state.frc, bonds, contact, nlist, tally, True)
     row = log.rec[log.count[0]]
-    measure(t, state.pos, state.vel, bodies.mass, bodies.nd, bodies.n_mobile, contact.surf_w,
-            nlist.pairs, nlist.count[0], contact.law.rc, tally, row, log.touched)
+    measure(t, state.pos, state.vel, bodies, state.rb, contact.surf_w, nlist.pairs,
+            nlist.count[0], contact.law.rc, tally, row, log.touched)
     log.count[0] += 1
     return row
 

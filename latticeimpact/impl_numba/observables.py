@@ -25,10 +25,14 @@ def as_table(records) -> np.ndarray:
 
 
 @kernel
-def measure(t, pos, vel, mass, nd, n_mobile, surf_w, pairs, npairs, rc, tally, row, touched):
-    """Fill one record ``row`` from the state and the fresh ``tally[0]`` of its forces.
+def measure(t, pos, vel, bodies, rb, surf_w, pairs, npairs, rc, tally, row, touched):
+    """Fill one record ``row`` from the state and the fresh ``tally[0]`` of its forces;
+    ``bodies``: the driver's :data:`~latticeimpact.impl_numba.driver.Bodies`; ``rb``: a rigid
+    disk's coordinates and velocities (unused for an elastic disk).
 
-    Disk centre of mass, its velocity, spin and energies; the contact ends ``x_a``, ``x_c``
+    Disk centre of mass, its velocity, spin and energies (an elastic disk's summed over its
+    particles; a rigid disk's are its body's, so that only its surface, which the contact
+    part reads, needs to be placed); the contact ends ``x_a``, ``x_c``
     (the x-range of the wall's surface particles within rc of the disk, from the centre of
     mass), and two tilts of those particles: ``slope``, a least-squares line through them, and
     ``chord``, the line through the two end particles.  The wall's kinetic energy sums the
@@ -36,38 +40,53 @@ def measure(t, pos, vel, mass, nd, n_mobile, surf_w, pairs, npairs, rc, tally, r
     :func:`~latticeimpact.impl_numba.kernels.lane_sum`.  ``touched`` (n,) is
     scratch, all False on entry and on return.
     """
-    m_tot = 0.0
-    cx = 0.0
-    cy = 0.0
-    vx = 0.0
-    vy = 0.0
-    ke_disk = 0.0
-    for i in range(nd):
-        m = mass[i]
-        m_tot += m
-        cx += m * pos[i, 0]
-        cy += m * pos[i, 1]
-        vx += m * vel[i, 0]
-        vy += m * vel[i, 1]
-        ke_disk += 0.5 * m * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
-    cx /= m_tot
-    cy /= m_tot
-    vx /= m_tot
-    vy /= m_tot
-    ang = 0.0
-    inertia = 0.0
-    for i in range(nd):
-        m = mass[i]
-        rx = pos[i, 0] - cx
-        ry = pos[i, 1] - cy
-        ang += m * (rx * (vel[i, 1] - vy) - ry * (vel[i, 0] - vx))
-        inertia += m * (rx * rx + ry * ry)
+    mass = bodies.mass
+    nd = bodies.nd
+    n_mobile = bodies.n_mobile
+    if bodies.rigid:                 # the body's own coordinates: exact, and no sum over it
+        m_tot = bodies.inertia[0]
+        inertia = bodies.inertia[1]
+        cx = rb[0]
+        cy = rb[1]
+        vx = rb[3]
+        vy = rb[4]
+        ang = inertia * rb[5]
+        e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
+        e_rot = 0.5 * inertia * rb[5] * rb[5]
+        ke_disk = e_trans + e_rot
+    else:
+        m_tot = 0.0
+        cx = 0.0
+        cy = 0.0
+        vx = 0.0
+        vy = 0.0
+        ke_disk = 0.0
+        for i in range(nd):
+            m = mass[i]
+            m_tot += m
+            cx += m * pos[i, 0]
+            cy += m * pos[i, 1]
+            vx += m * vel[i, 0]
+            vy += m * vel[i, 1]
+            ke_disk += 0.5 * m * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
+        cx /= m_tot
+        cy /= m_tot
+        vx /= m_tot
+        vy /= m_tot
+        ang = 0.0
+        inertia = 0.0
+        for i in range(nd):
+            m = mass[i]
+            rx = pos[i, 0] - cx
+            ry = pos[i, 1] - cy
+            ang += m * (rx * (vel[i, 1] - vy) - ry * (vel[i, 0] - vx))
+            inertia += m * (rx * rx + ry * ry)
+        e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
+        e_rot = 0.5 * ang * ang / inertia
     ke = np.empty(n_mobile - nd)
     for i in range(nd, n_mobile):
         ke[i - nd] = 0.5 * mass[i] * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
     ke_wall = lane_sum(ke)
-    e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
-    e_rot = 0.5 * ang * ang / inertia
     # wall surface particles in contact: the x-range, the chord and a least-squares line
     rc2 = rc * rc
     for p in range(npairs):

@@ -219,8 +219,8 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     scheme = D.Coefficients(*sch.arrays)
 
     compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally)
-    measure(0.0, state.pos, state.vel, system.mass, system.nd, system.n_mobile, system.surf_w,
-            nlist.pairs, nlist.count[0], contact.law.rc, tally, log.rec[0], log.touched)
+    measure(0.0, state.pos, state.vel, system.bodies, state.rb, system.surf_w, nlist.pairs,
+            nlist.count[0], contact.law.rc, tally, log.rec[0], log.touched)
     log.count[0] = 1
     e0 = float(log.rec[0]["e_total"])
     ke0 = system.kinetic_energy0 if vel is None else kinetic_energy(system.mass, state.vel)
@@ -278,9 +278,9 @@ def _peak_row(system, contact, log):
         return None
     pos = np.array(system.pos0)              # the peak's disk and wall surface; the rest
     pos[system.surf_w] = log.peak_pos[system.nd:]            # is not read by its record
+    rb = log.peak_rb.copy()
     if system.rigid:
-        D.rigid_place(D.State(pos, np.zeros_like(pos), np.zeros_like(pos), log.peak_rb.copy()),
-                      system.bodies)
+        D.rigid_place(D.State(pos, np.zeros_like(pos), np.zeros_like(pos), rb), system.bodies)
     else:
         pos[: system.nd] = log.peak_pos[: system.nd]
     nl = system.neighbour_list()
@@ -289,8 +289,8 @@ def _peak_row(system, contact, log):
     tally = new_tally()
     tally[0]["fx"], tally[0]["fy"], tally[0]["pairs"] = log.peak[1], log.peak[2], npairs
     row = np.zeros(1, dtype=RECORD)
-    measure(log.peak[0], pos, np.zeros_like(pos), system.mass, system.nd, system.n_mobile,
-            system.surf_w, pairs, npairs, contact.law.rc, tally, row[0], log.touched)
+    measure(log.peak[0], pos, np.zeros_like(pos), system.bodies, rb, system.surf_w, pairs,
+            npairs, contact.law.rc, tally, row[0], log.touched)
     return as_table(row)[0]
 
 
