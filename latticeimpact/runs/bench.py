@@ -143,8 +143,8 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
     and arrays), the estimate of ``omega_max``, and the integration loop (fastest of
     ``repeats``), the loop's cost per bond and step (``loop_ns_per_bond_step``) beside one
     force evaluation's per bond over the same arrays, with the disk pressed into the wall
-    (``force_ns_per_bond``, fastest of ``repeats`` batches, interleaved with the loop's
-    repeats), and their ratio."""
+    (``force_ns_per_bond``, fastest of ``repeats`` batches of as many evaluations as the loop
+    has steps, interleaved with the loop's repeats), and their ratio."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
     scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk)
     for f in (build_system, disk_lattice, rect_lattice):
@@ -161,7 +161,7 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
     pos = pressed_configuration(system)
     frc, tally = np.zeros_like(pos), new_tally()
     nlist, contact = system.neighbour_list(), system.contact_set(num.skin)
-    n = max(20, int(2e7 / max(bonds, 1)))          # ~0.1 s a batch at ~5 ns per bond
+    n = r.steps          # a batch as long as the loop: a noisy spell weighs on both alike
     repeat_forces(pos, frc, system.bonds, contact, nlist, tally, 2)
     loop_s, force_us = math.inf, math.inf
     for _ in range(repeats):             # interleaved: a noisy spell slows both
