@@ -68,3 +68,15 @@ def test_this_codes_largest_stable_step_separates_and_a_step_above_does_not():
         assert not r.separated
     except DivergenceError:
         pass
+
+
+def test_against_lammps_refuses_no_refinement_and_an_unknown_preset_in_one_line():
+    """Before any progress bar or LAMMPS check: the same one line with or without LAMMPS."""
+    import subprocess
+    import sys
+    for args, message in ((["--resolutions", ""], "needs at least one refinement"),
+                          (["--preset", "nosuch"], "unknown preset 'nosuch'")):
+        p = subprocess.run([sys.executable, "-m", "latticeimpact", "bench", "--against",
+                            "lammps", *args], capture_output=True, text=True, timeout=300)
+        assert p.returncode == 2 and p.stdout == ""
+        assert message in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr

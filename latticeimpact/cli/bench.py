@@ -15,7 +15,8 @@ def add_parser(sub):
     c.add_argument("--preset", default="kuninaka2004", metavar="NAME",
                    help="scene preset (default kuninaka2004)")
     c.add_argument("--repeats", type=int, default=7, metavar="N",
-                   help="repeats of each timing; medians are printed (default 7)")
+                   help="repeats of each timing: the medians of the kernel and step "
+                        "timings are printed, the fastest of the loops (default 7)")
     c.add_argument("--no-impact", action="store_true", help="skip the whole-impact timing")
     c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
     c.add_argument("--against", metavar="CODE",

@@ -326,6 +326,10 @@ def against_lammps(preset_name="kuninaka2004", resolutions=RESOLUTIONS, seed=0, 
                    progress=False) -> dict:
     """:func:`lammps_side_by_side` at each refinement, for the elastic and the rigid disk:
     ``{"against_lammps": [...]}``, one object per K and disk model."""
+    if not resolutions:
+        raise ValueError("--against lammps needs at least one refinement in --resolutions "
+                         "(e.g. 1,2,4)")
+    preset(preset_name)                    # refuses an unknown name before any bar starts
     if lammps_module() is None:
         raise ValueError("LAMMPS's Python module is not importable: pip install -e '.[lammps]'")
     jobs = [(k, disk) for k in resolutions for disk in ("elastic", "rigid")]
@@ -416,7 +420,8 @@ def summary(r) -> str:
         lines.append(resolutions_summary(r["resolutions"], r["repeats"]))
     for regime, imp in r.get("impacts_by_regime", {}).items():
         ref = imp["reference"]
-        lines.append(f"impact  {regime} (v0/c_wall = {imp['v0_over_c_wall']:.3g}), seed "
+        label = regime if regime == "calibrated" else "at"
+        lines.append(f"impact  {label} v0/c_wall = {imp['v0_over_c_wall']:.3g}, seed "
                      f"{imp['seed']}, fastest of {imp['repeats']}: loop / whole impact; |de| "
                      f"against {ref['integrator']} at {ref['fraction_of_limit']:g} of its limit")
         for name, d in ((k, imp[k]) for k in ("pefrl_old_default", "default", "rigid")):

@@ -368,7 +368,7 @@ def _raise_divergence(status, step, numerics, system, row, e0, ke0):
         what = (f"relative energy error {err:.3g} passed the bound {numerics.energy_bound:g}")
     ratio = numerics.dt / limit
     if ratio > 0.5:
-        cause = (f"dt = {numerics.dt:g} is {ratio:.2f} of the estimated stability limit "
+        cause = (f"dt = {numerics.dt:g} is {ratio:.2f} times the estimated stability limit "
                  f"{limit:.3g}: lower dt")
     else:
         cause = ("the contact or the springs got stiffer than estimated (deep interpenetration, "
