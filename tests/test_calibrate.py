@@ -11,13 +11,16 @@ from latticeimpact.runs.calibrate import calibrate
 from latticeimpact.model.scene import REGIMES
 
 
-def test_targets_outside_0_1_are_refused_at_once():
+def test_targets_outside_0_1_are_refused_at_once(tmp_path):
     for bad in (0.0, 1.0, 1.2, -0.5, float("nan")):
         with pytest.raises(ValueError, match="target COR"):
             calibrate("tiny", bad)
-    p = subprocess.run([sys.executable, "-m", "latticeimpact", "calibrate", "--preset", "tiny",
-                        "--target-cor", "1.5"], capture_output=True, text=True, timeout=120)
-    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
+    for args in (["--target-cor", "1.5"], ["--preset", "nosuch"], ["--samples", "1"]):
+        p = subprocess.run([sys.executable, "-m", "latticeimpact", "calibrate", "--preset",
+                            "tiny", *args, "--out", str(tmp_path / "store" / "x")],
+                           capture_output=True, text=True, timeout=120)
+        assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
+        assert not (tmp_path / "store").exists()      # refused before anything is written
 
 
 def test_calibration_brackets_the_target_and_reports_every_point(tmp_path):

@@ -40,8 +40,9 @@ def test_the_export_holds_the_scene_exactly(tmp_path):
 
 def test_only_central_springs_and_verlet_are_exported(tmp_path):
     for extra in (["--integrator", "pefrl"], ["--angular-ratio", "0.1"]):
-        p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "x"), *extra)
+        p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "x" / "run"), *extra)
         assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+        assert not (tmp_path / "x").exists()          # refused before anything is written
     p = _cli("export", "--preset", "tiny", "--out", str(tmp_path / "y"), "--json")
     assert p.returncode == 0
     assert set(json.loads(p.stdout)["files"]) == {"data.impact", "contact.table", "in.impact"}

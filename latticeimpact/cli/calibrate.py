@@ -7,7 +7,7 @@ import json
 import sys
 
 from latticeimpact.interop.io import check_writable, write_atomic
-from latticeimpact.runs.calibrate import calibrate
+from latticeimpact.runs.calibrate import calibrate, check_calibration
 from latticeimpact.runs.sweep import Store
 
 from .options import add_disk_option, add_lattice_options, scene_keywords
@@ -37,6 +37,8 @@ def add_parser(sub):
 def run(args) -> int:
     options = scene_keywords(args)
     disk = options.pop("disk_model", "elastic")
+    check_calibration(args.preset, args.target_cor, samples=args.samples, start=args.start,
+                      disk=disk, options=options)      # a refusal leaves no directory behind
     check_writable(args.out, "out")
     store = Store(args.out)
     cal = calibrate(args.preset, args.target_cor, samples=args.samples, seed=args.seed,

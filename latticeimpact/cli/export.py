@@ -7,7 +7,7 @@ import json
 import sys
 
 from latticeimpact.interop.io import check_writable
-from latticeimpact.interop.lammps import export
+from latticeimpact.interop.lammps import export, export_plan
 
 from .options import (add_run_options, add_scene_options, numerics_from_args, scene_from_args,
                       speed_source)
@@ -32,9 +32,10 @@ def add_parser(sub):
 def run(args) -> int:
     if args.format != "lammps":
         raise ValueError(f"format must be lammps, got {args.format!r}")
+    scene, numerics = scene_from_args(args), numerics_from_args(args)
+    export_plan(scene, numerics)          # a refused run leaves no directory behind
     check_writable(args.out, "out")
-    scene = scene_from_args(args)
-    info = export(scene, numerics_from_args(args), args.out)
+    info = export(scene, numerics, args.out)
     if args.json:
         sys.stdout.write(json.dumps({**info, **speed_source(args)}) + "\n")
         return 0

@@ -209,13 +209,10 @@ contact_duration=nan"
 """
 
 
-def export(scene, numerics, out, lean=False, bare_steps=None) -> dict:
-    """Write ``data.impact``, ``contact.table`` and ``in.impact`` into ``out``; return what
-    was written and the numbers the run uses (``lean``: see :func:`input_script`;
-    ``bare_steps``: the timing input of :func:`bare_script` instead).  A rigid disk becomes
-    LAMMPS's ``fix rigid/nve single`` (the same body: its particles' mass and moment of
-    inertia, no springs)."""
-
+def export_plan(scene, numerics):
+    """The run :func:`export` writes, or ``ValueError`` if LAMMPS cannot run it (bond-bending
+    springs, a scheme other than Verlet) or it is refused anyway (an unstable dt, a run past
+    its budget): checked before anything is written."""
     if scene.disk.material.k_theta or scene.wall.material.k_theta:
         raise ValueError("bond-bending springs cannot be exported to LAMMPS: its angle styles "
                          "take the natural angle per angle type, and each angle of a random "
@@ -224,7 +221,16 @@ def export(scene, numerics, out, lean=False, bare_steps=None) -> dict:
     if numerics.integrator != "verlet":
         raise ValueError(f"LAMMPS runs velocity Verlet only (fix nve); got integrator "
                          f"{numerics.integrator!r}: use --integrator verlet")
-    p = plan(scene, numerics)            # refuses an unstable dt and a run past its budget
+    return plan(scene, numerics)
+
+
+def export(scene, numerics, out, lean=False, bare_steps=None) -> dict:
+    """Write ``data.impact``, ``contact.table`` and ``in.impact`` into ``out``; return what
+    was written and the numbers the run uses (``lean``: see :func:`input_script`;
+    ``bare_steps``: the timing input of :func:`bare_script` instead).  A rigid disk becomes
+    LAMMPS's ``fix rigid/nve single`` (the same body: its particles' mass and moment of
+    inertia, no springs)."""
+    p = export_plan(scene, numerics)
     system, numerics = p.system, p.numerics
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

@@ -93,6 +93,25 @@ def normal_tasks(preset_name, speed, samples, seed, disk="elastic", options=()):
                  speed=speed, sample=s, changes=changes) for s in range(samples)]
 
 
+def check_calibration(preset_name: str, target_cor: float, samples: int = 30,
+                      start: float = 0.1, max_points: int = 12, disk: str = "elastic",
+                      options=(), speed_range: tuple = SPEED_RANGE):
+    """The scene :func:`calibrate` would calibrate, or its ``ValueError`` for bad input,
+    before any impact runs or anything is written."""
+    if not (isinstance(target_cor, (int, float)) and 0.0 < target_cor < 1.0):
+        raise ValueError(f"target COR must be in (0, 1) for a normal impact, got {target_cor}")
+    if not (isinstance(samples, int) and samples >= 2):
+        raise ValueError(f"samples must be an integer >= 2 (a standard error needs two), "
+                         f"got {samples!r}")
+    if samples * max_points > MAX_SWEEP:
+        raise ValueError(f"samples x the {max_points} speeds it may try = "
+                         f"{samples * max_points} impacts exceeds the limit of {MAX_SWEEP}; "
+                         f"use at most {MAX_SWEEP // max_points} samples")
+    if not (math.isfinite(start) and speed_range[0] <= start <= speed_range[1]):
+        raise ValueError(f"start must be a v0/c_wall in {tuple(speed_range)}, got {start}")
+    return preset(preset_name, **dict(options)).replaced(disk_model=disk)   # checks them
+
+
 def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int = 2004,
               store: Store | None = None, workers: int | None = None, progress: bool = False,
               start: float = 0.1, factor: float = 3.0, rtol: float = 0.02,
@@ -108,19 +127,9 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
     energy than it had), for too few samples, or when no speed in :data:`SPEED_RANGE` brackets
     the target; the message names the range of e(0) found.
     """
-    if not (isinstance(target_cor, (int, float)) and 0.0 < target_cor < 1.0):
-        raise ValueError(f"target COR must be in (0, 1) for a normal impact, got {target_cor}")
-    if not (isinstance(samples, int) and samples >= 2):
-        raise ValueError(f"samples must be an integer >= 2 (a standard error needs two), "
-                         f"got {samples!r}")
-    if samples * max_points > MAX_SWEEP:
-        raise ValueError(f"samples x the {max_points} speeds it may try = "
-                         f"{samples * max_points} impacts exceeds the limit of {MAX_SWEEP}; "
-                         f"use at most {MAX_SWEEP // max_points} samples")
-    if not (math.isfinite(start) and speed_range[0] <= start <= speed_range[1]):
-        raise ValueError(f"start must be a v0/c_wall in {tuple(speed_range)}, got {start}")
+    scene = check_calibration(preset_name, target_cor, samples, start, max_points, disk,
+                              options, speed_range)
     options = tuple(sorted(dict(options).items()))
-    scene = preset(preset_name, **dict(options)).replaced(disk_model=disk)   # checks them
     c_wall = scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
     points = []
 
