@@ -81,7 +81,8 @@ def lane_sum(u):
 def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy, gx, gy, es):
     """Springs ``lo .. hi-1`` of one body (one material): add forces, return the energy
     (0 unless ``want_energy``).  ``x``, ``f``: flat positions and forces; ``gx``, ``gy``
-    and, with ``want_energy``, ``es`` (the bond energies): scratch of at least ``hi - lo`` each.
+    and, with ``want_energy``, ``es`` (the bond energies): scratch of at least ``hi - lo``
+    each.
 
     Three passes: gather the bond vectors ``d``, compute the bond forces ``g d`` (one
     contiguous loop, which LLVM vectorises: its square root and division are most of a
@@ -90,8 +91,9 @@ def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy, gx, 
     measured at K = 1 and 4.  With ``want_energy`` the second pass keeps every bond's
     energy and :func:`lane_sum` adds them up (a running sum inside the second pass would
     keep its square roots scalar).  Every bond's force is the same operations on the same
-    numbers, added in the same order, as in one fused loop, so the same bits.  The loops run from 0 over slices: from a run-time start numba checks
-    every index for wraparound."""
+    numbers, added in the same order, as in one fused loop, so the same bits.  The loops
+    run from 0 over slices: from a run-time start numba checks every index for
+    wraparound."""
     e = 0.0
     if not quartic:
         kb = 0.0
