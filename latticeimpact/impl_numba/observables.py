@@ -50,9 +50,9 @@ def measure(t, pos, vel, bodies, rb, surf_w, pairs, npairs, rc, tally, row, touc
         cy = rb[1]
         vx = rb[3]
         vy = rb[4]
-        ang = inertia * rb[5]
+        omega = rb[5]
         e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
-        e_rot = 0.5 * inertia * rb[5] * rb[5]
+        e_rot = 0.5 * inertia * omega * omega
         ke_disk = e_trans + e_rot
     else:
         m_tot = 0.0
@@ -83,6 +83,7 @@ def measure(t, pos, vel, bodies, rb, surf_w, pairs, npairs, rc, tally, row, touc
             inertia += m * (rx * rx + ry * ry)
         e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
         e_rot = 0.5 * ang * ang / inertia
+        omega = ang / inertia
     ke = np.empty(n_mobile - nd)
     for i in range(nd, n_mobile):
         ke[i - nd] = 0.5 * mass[i] * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
@@ -142,7 +143,7 @@ def measure(t, pos, vel, bodies, rb, surf_w, pairs, npairs, rc, tally, row, touc
     row["t"] = t
     row["vx"] = vx
     row["vy"] = vy
-    row["omega"] = ang / inertia
+    row["omega"] = omega
     row["fx"] = s["fx"]
     row["fy"] = s["fy"]
     row["pairs"] = s["pairs"]
