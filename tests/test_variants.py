@@ -1,13 +1,15 @@
 """The seed's unstated choices as options: bond-bending springs and the random surface."""
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from latticeimpact import Numerics, build_system, evaluate, preset, run_impact
+from latticeimpact import Numerics, build_system, evaluate, physics, preset, run_impact
 from latticeimpact.runs.bench import pressed_configuration
 from latticeimpact.model.lattice import SURFACES, disk_lattice, rect_lattice, roughness
-from latticeimpact.impl_numba import reference_bending, reference_forces
+from latticeimpact.impl_numba import formulae, reference_bending, reference_forces
 from latticeimpact.runs.statics import angular_ratio_for_nu, body_band
 
 from .strategies import jitters, press_depths, small_seeds
@@ -184,3 +186,32 @@ def test_a_variant_follows_the_bounce_by_the_median_of_its_angles():
     assert not bounce_verdict([fit(0.99, 1.0), fit(0.5, 0.5), fit(0.6, 0.7)])["follows"]
     assert not bounce_verdict([fit(0.99, 1.3), fit(0.99, 1.25)])["follows"]   # slope off
     assert bounce_verdict([{"testable": False}]) == {}
+
+
+@given(y=st.floats(-1e6, 1e6), x=st.floats(-1e6, 1e6))
+def test_atan2_is_numpys_within_one_ulp_of_pi(y, x):
+    """The bending angle's arctan2 (arithmetic alone, :func:`latticeimpact.physics.atan2`),
+    compiled and on NumPy arrays, against NumPy's, and the two agree bit for bit (the natural
+    angles are computed with NumPy, the forces with the kernels)."""
+    want = np.arctan2(y, x)
+    got = formulae.atan2(y, x)
+    assert abs(got - want) <= np.spacing(np.pi)
+    assert got == physics.atan2(np.array([y]), np.array([x]))[0]
+    assert np.sign(got) == np.sign(want) or want == 0.0
+
+
+def test_atan2_keeps_the_quadrants_signed_zeros_and_nan():
+    cases = [(0.0, 1.0), (0.0, -1.0), (-0.0, -1.0), (1.0, 0.0), (-1.0, 0.0), (0.0, 0.0),
+             (1.0, 1.0), (-1.0, -1.0), (1e-300, -1.0), (3.0, 1e-300)]
+    for y, x in cases:
+        assert formulae.atan2(y, x) == pytest.approx(np.arctan2(y, x), abs=4.5e-16)
+        assert math.copysign(1.0, formulae.atan2(y, x)) == math.copysign(1.0, np.arctan2(y, x))
+    assert math.isnan(formulae.atan2(math.nan, 1.0)) and math.isnan(formulae.atan2(1.0, math.nan))
+
+
+def test_a_bent_lattice_at_rest_has_no_bending_force_at_all():
+    """The natural angles (NumPy, at build) and the kernels' angles are the same bits."""
+    system = build_system(preset("small", **BENT))
+    frc = np.zeros_like(system.pos0)
+    e = reference_bending(system.pos0, frc, system.angles, system.theta0, system.kt)
+    assert e == 0.0 and not frc.any()

@@ -132,37 +132,61 @@ def _spring_range(x, f, bi, bj, rest, lo, hi, ka, kb, quartic, want_energy, gx, 
 
 
 @kernel
-def _bend_range(x, f, ai, aj, ak, theta0, lo, hi, kt, want_energy):
-    """Bond-bending springs ``lo .. hi-1`` of one body: add forces, return the energy."""
+def _bend_range(x, f, ai, aj, ak, theta0, lo, hi, kt, want_energy, sx, sy, tx, ty, es):
+    """Bond-bending springs ``lo .. hi-1`` of one body: add forces, return the energy (0
+    unless ``want_energy``).  ``sx, sy, tx, ty`` and, with ``want_energy``, ``es``: scratch
+    of at least ``hi - lo`` each.
+
+    Three passes, as :func:`_spring_range`: gather the edges ``u``, ``v``; compute the
+    forces on the edges' ends in one contiguous loop, which vectorises (its angle is
+    :func:`latticeimpact.physics.atan2`, arithmetic alone); scatter them in the angles'
+    order."""
     e = 0.0
+    n = hi - lo
     ai = ai[lo:hi]
     aj = aj[lo:hi]
     ak = ak[lo:hi]
     theta0 = theta0[lo:hi]
-    for a in range(hi - lo):
+    sx = sx[:n]
+    sy = sy[:n]
+    tx = tx[:n]
+    ty = ty[:n]
+    es = es[:n]
+    for a in range(n):
         i = ai[a]
         j = aj[a]
         k = ak[a]
-        ux = x[i] - x[k]
-        uy = x[i + 1] - x[k + 1]
-        vx = x[j] - x[k]
-        vy = x[j + 1] - x[k + 1]
+        sx[a] = x[i] - x[k]
+        sy[a] = x[i + 1] - x[k + 1]
+        tx[a] = x[j] - x[k]
+        ty[a] = x[j + 1] - x[k + 1]
+    for a in range(n):
+        ux = sx[a]
+        uy = sy[a]
+        vx = tx[a]
+        vy = ty[a]
         d = bend_angle(ux, uy, vx, vy) - theta0[a]
         if want_energy:
-            e += bend_energy(d, kt)
+            es[a] = bend_energy(d, kt)
         g = kt * d
         guu = g / (ux * ux + uy * uy)
         gvv = g / (vx * vx + vy * vy)
-        fix = -guu * uy
-        fiy = guu * ux
-        fjx = gvv * vy
-        fjy = -gvv * vx
-        f[i] += fix
-        f[i + 1] += fiy
-        f[j] += fjx
-        f[j + 1] += fjy
-        f[k] -= fix + fjx
-        f[k + 1] -= fiy + fjy
+        sx[a] = -guu * uy              # the force on i, then on j
+        sy[a] = guu * ux
+        tx[a] = gvv * vy
+        ty[a] = -gvv * vx
+    if want_energy:
+        e = lane_sum(es)
+    for a in range(n):
+        i = ai[a]
+        j = aj[a]
+        k = ak[a]
+        f[i] += sx[a]
+        f[i + 1] += sy[a]
+        f[j] += tx[a]
+        f[j + 1] += ty[a]
+        f[k] -= sx[a] + tx[a]
+        f[k + 1] -= sy[a] + ty[a]
     return e
 
 
@@ -180,11 +204,17 @@ def spring_forces(pos, frc, bonds, want_energy):
                            b.quartic, want_energy, gx, gy, es)
     e_wall = _spring_range(x, f, b.bi, b.bj, b.rest, b.n_disk, nb, b.ka_wall,
                            b.kb_wall, b.quartic, want_energy, gx, gy, es)
-    if b.ak.shape[0]:
+    nt = b.ak.shape[0]
+    if nt:
+        sx = np.empty(nt)
+        sy = np.empty(nt)
+        tx = np.empty(nt)
+        ty = np.empty(nt)
+        es = np.empty(nt if want_energy else 0)
         e_disk += _bend_range(x, f, b.ai, b.aj, b.ak, b.theta0, 0, b.nt_disk, b.kt_disk,
-                              want_energy)
-        e_wall += _bend_range(x, f, b.ai, b.aj, b.ak, b.theta0, b.nt_disk, b.ak.shape[0],
-                              b.kt_wall, want_energy)
+                              want_energy, sx, sy, tx, ty, es)
+        e_wall += _bend_range(x, f, b.ai, b.aj, b.ak, b.theta0, b.nt_disk, nt, b.kt_wall,
+                              want_energy, sx, sy, tx, ty, es)
     return e_disk, e_wall
 
 
