@@ -36,15 +36,18 @@ _ATAN_G = (-0.3333333333333335, 0.2000000000000812, -0.14285714286724638, 0.1111
            -0.090909059817232, 0.07692055471928588, -0.06658502958608642, 0.05744793185599907,
            -0.040515964018795286)
 """``(atan(t) - t) / t^3`` as a polynomial in ``z = t^2`` on ``|t| <= tan(pi/12)``: a least-
-squares fit on 400 Chebyshev nodes of its Taylor series, relative error 8e-18 in atan
-(``tests/test_forces.py`` checks :func:`atan2` against NumPy's)."""
+squares fit of degree 8 to that function (its Taylor series summed in extended precision) on
+400 Chebyshev nodes; the polynomial's own error in atan is 8e-18 relative, below the
+rounding of the operations around it (``tests/test_variants.py`` checks :func:`atan2`
+against NumPy's)."""
 
 
 def atan2(y, x):
     """``arctan2(y, x)`` in arithmetic alone: ``|y/x|`` is reduced to ``[0, 1]`` by symmetry
     and to ``|t| <= tan(pi/12)`` by ``atan t = pi/6 + atan((sqrt(3) t - 1) / (t + sqrt(3)))``,
-    then a polynomial (:data:`_ATAN_G`).  Within one ulp of pi of NumPy's ``arctan2``
-    (measured on 2e6 random inputs; it is not correctly rounded).  The C library's ``atan2``
+    then a polynomial (:data:`_ATAN_G`).  Within one ulp of pi (4.4e-16) of NumPy's
+    ``arctan2`` in absolute terms (measured on 2e6 random inputs; it is not correctly
+    rounded, and for small angles it can be 4 ulps off relative to the angle).  The C library's ``atan2``
     is a scalar call of about 35 ns here; this is the same operations on every input, which
     the compiler runs four at a time in a contiguous loop.
 
@@ -63,7 +66,7 @@ def atan2(y, x):
         c[6] + z * (c[7] + z * c[8])))))))
     a = t + t * z * g + big * (math.pi / 6.0)
     a = (1.0 - steep) * a + steep * (0.5 * math.pi - a)
-    back = 1.0 * (x < 0.0)
+    back = 1.0 * (np.copysign(1.0, x) < 0.0)          # x = -0.0 too, as arctan2
     a = (1.0 - back) * a + back * (math.pi - a)
     return np.copysign(a, y)
 

@@ -202,6 +202,7 @@ def test_atan2_is_numpys_within_one_ulp_of_pi(y, x):
 
 def test_atan2_keeps_the_quadrants_signed_zeros_and_nan():
     cases = [(0.0, 1.0), (0.0, -1.0), (-0.0, -1.0), (1.0, 0.0), (-1.0, 0.0), (0.0, 0.0),
+             (0.0, -0.0), (-0.0, -0.0), (-0.0, 0.0),
              (1.0, 1.0), (-1.0, -1.0), (1e-300, -1.0), (3.0, 1e-300)]
     for y, x in cases:
         assert formulae.atan2(y, x) == pytest.approx(np.arctan2(y, x), abs=4.5e-16)
