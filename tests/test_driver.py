@@ -74,7 +74,7 @@ def rigid_kick(state, bodies, b):
     rb[5] += b * tau / bodies.inertia[1]
 
 
-def driver_steps(system, numerics, pos, vel, nsteps, record_every):
+def driver_steps(system, numerics, pos, vel, nsteps, record_every, keep_every=1):
     state = D.State(pos.copy(), vel.copy(), np.zeros_like(pos), system.rigid_state(pos, vel))
     if system.rigid:
         D.rigid_place(state, system.bodies)
@@ -85,7 +85,8 @@ def driver_steps(system, numerics, pos, vel, nsteps, record_every):
     rule = D.StopRule(0.0, 1.0, 1e300, False, -np.inf)
     status, done = D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
                              D.Coefficients(*SCHEMES[numerics.integrator].arrays),
-                             D.Clock(numerics.dt, 0, nsteps, record_every), log, rule)
+                             D.Clock(numerics.dt, 0, nsteps, record_every, keep_every), log,
+                             rule)
     assert (status, done) == (D.RUNNING, nsteps)
     return state
 
@@ -93,9 +94,11 @@ def driver_steps(system, numerics, pos, vel, nsteps, record_every):
 @pytest.mark.parametrize("disk", ["elastic", "rigid"])
 @pytest.mark.parametrize("integrator", sorted(SCHEMES))
 @settings(max_examples=3, deadline=None)
-@given(nsteps=st.integers(1, 40), record_every=st.integers(1, 9))
-def test_the_driver_gives_the_textbook_loops_bits(disk, integrator, nsteps, record_every):
-    """Through a contact (the disk starts inside the contact range), at any record clock."""
+@given(nsteps=st.integers(1, 40), record_every=st.integers(1, 9), keep_every=st.integers(1, 3))
+def test_the_driver_gives_the_textbook_loops_bits(disk, integrator, nsteps, record_every,
+                                                  keep_every):
+    """Through a contact (the disk starts inside the contact range), at any record clock,
+    keeping every record or thinning them."""
     system = build_system(preset("tiny", disk_model=disk, speed=0.05))
     sch = SCHEMES[integrator]        # a step the pressed start is stable at, for both disks
     numerics = Numerics(integrator=integrator, dt=0.5 * sch.stability_limit
@@ -103,8 +106,33 @@ def test_the_driver_gives_the_textbook_loops_bits(disk, integrator, nsteps, reco
     pos, vel = system.pos0.copy(), system.vel0.copy()
     pos[: system.nd, 1] -= system.scene.impact.gap - 0.5 * system.scene.contact.rc
     a = textbook_steps(system, numerics, pos, vel, nsteps)
-    b = driver_steps(system, numerics, pos, vel, nsteps, record_every)
+    b = driver_steps(system, numerics, pos, vel, nsteps, record_every, keep_every)
     np.testing.assert_array_equal(b.pos, a.pos)
     np.testing.assert_array_equal(b.vel, a.vel)
     if system.rigid:
         np.testing.assert_array_equal(b.rb, a.rb)
+
+
+@pytest.mark.parametrize("integrator", ["verlet", "forest-ruth"])
+@settings(max_examples=4, deadline=None)
+@given(seed=st.integers(0, 4), psi1=st.sampled_from([0.0, 2.0, 5.0, 8.0]))
+def test_a_rigid_disks_thinned_records_change_none_of_what_it_measures(integrator, seed, psi1):
+    """With its records thinned (the default), a rigid disk's run ends at the same step as
+    with every record kept, and e, mu, the spin, the contact duration and the impulses are
+    the same bits; its last record is the last step's."""
+    import math
+    from latticeimpact import run_impact
+    from latticeimpact.model.scene import speed_for
+    scene = preset("kuninaka2004", seed=seed, disk_model="rigid",      # its dt: 0.63 R/c
+                   speed=speed_for("kuninaka2004", regime="calibrated"),
+                   angle_deg=math.degrees(math.atan(psi1)))
+    num = Numerics(integrator=integrator).resolved(build_system(scene))
+    kept = run_impact(scene, Numerics(integrator=integrator, record_dt=0.5))
+    thinned = run_impact(scene, Numerics(integrator=integrator))
+    assert num.thinning(True) > 1
+    assert thinned.separated and kept.separated
+    for name in ("cor", "mu", "spin_after", "contact_duration", "steps", "J_n", "J_t",
+                 "tan_alpha_lattice", "x_a", "x_c"):
+        assert getattr(thinned, name) == getattr(kept, name), name
+    assert len(thinned.history["t"]) < len(kept.history["t"])
+    assert thinned.history["t"][-1] == kept.history["t"][-1]

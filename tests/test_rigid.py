@@ -10,7 +10,7 @@ from hypothesis import given, strategies as st
 from latticeimpact import Numerics, build_system, integrate, preset, run_impact
 from latticeimpact.impl_numba import C
 from latticeimpact.model.scene import Material, speed_for
-from latticeimpact.model.numerics import dt_limit
+from latticeimpact.model.numerics import RIGID_RECORD_DT, dt_limit
 
 from .tolerances import (MOMENTUM_ATOL, RIGID_APPROACH_FACTOR, RIGID_DISTANCE_ATOL,
                          RIGID_ENERGY_ERROR)
@@ -182,3 +182,21 @@ def test_the_weyl_shortcut_bounds_the_lanczos_frequency(push):
     law = system.contact_set().law
     exact = hessian_omega(system, (push + law.f_cut) / law.lam)
     assert system.contact_omega(push) >= exact * (1 - 1e-6)
+
+
+def test_the_rigid_disk_keeps_a_record_about_every_two_r_over_c_by_default():
+    """The default record clock thinned to about RIGID_RECORD_DT for a rigid disk and a
+    scheme that ends in a kick; kept whole for the elastic disk, for PEFRL, and for a given
+    record_dt."""
+    scene = preset("kuninaka2004", speed=speed_for("kuninaka2004", regime="calibrated"),
+                   disk_model="rigid")                     # its dt: 0.63 R/c
+    rigid, elastic = build_system(scene), build_system(preset("tiny"))
+    num = Numerics().resolved(rigid)
+    keep = num.thinning(True)
+    assert keep == max(1, round(RIGID_RECORD_DT / (num.record_every * num.dt))) > 1
+    assert Numerics().resolved(elastic).thinning(False) == 1
+    assert Numerics(integrator="pefrl").resolved(rigid).thinning(True) == 1
+    assert Numerics(record_dt=0.5).resolved(rigid).thinning(True) == 1
+    t = run_impact(scene, num).history["t"]
+    assert np.allclose(np.diff(t[:-1]), keep * num.record_every * num.dt)
+    assert Numerics().resolved(build_system(_rigid())).thinning(True) == 1   # dt > 2 R/c

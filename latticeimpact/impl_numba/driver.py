@@ -36,7 +36,11 @@ State = namedtuple("State", "pos vel frc rb")
 """Particle positions, velocities and forces (n, 2); ``rb`` = (X, Y, theta, V_x, V_y, omega),
 the rigid disk's coordinates and velocities (unused for an elastic disk)."""
 Coefficients = namedtuple("Coefficients", "drift kick")
-Clock = namedtuple("Clock", "dt step0 nsteps record_every")
+Clock = namedtuple("Clock", "dt step0 nsteps record_every keep_every")
+"""The step ``dt``, the first global step ``step0`` and how many to take; the record clock
+ticks every ``record_every`` global steps, and every ``keep_every``-th tick a record is kept
+(:meth:`latticeimpact.model.numerics.Numerics.thinning`): at the other ticks only the
+collision's end is tested, and recorded where found."""
 StopRule = namedtuple("StopRule", "e0 ke0 energy_bound on_separation floor")
 """Stop when the energy error passes ``energy_bound * ke0``, when the collision has ended (if
 ``on_separation``), or when the disk's centre of mass falls below ``floor`` (it punched
@@ -250,6 +254,28 @@ def stop_status(row, state, contact, tally, log, rule):
 
 
 @kernel
+def moving_away(state, bodies):
+    """Whether the disk's centre of mass moves up (away from the wall): a rigid disk's
+    ``V_y``, an elastic disk's momentum summed over its particles."""
+    if bodies.rigid:
+        return state.rb[4] > 0.0
+    p = 0.0
+    for i in range(bodies.nd):
+        p += bodies.mass[i] * state.vel[i, 1]
+    return p > 0.0
+
+
+@kernel
+def settle(state, bodies, pending):
+    """Apply the kick ``pending`` (times dt) that :func:`step` left with ``defer``: the step's
+    velocities are then current, the same bits as a step that did not defer it."""
+    n = 2 * bodies.n_mobile
+    lo = 2 * bodies.nd if bodies.rigid else 0
+    flush(state, bodies, state.pos.reshape(-1)[lo:n], state.vel.reshape(-1)[lo:n],
+          state.frc.reshape(-1)[lo:n], bodies.inv_mass_dof[lo:n], pending, 0.0)
+
+
+@kernel
 def keep_peak(state, bodies, contact, log):
     """Copy what the peak's record needs: the disk's positions (a rigid disk's ``rb``), then
     the wall surface's."""
@@ -275,6 +301,11 @@ def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rul
     hold those of the final positions on return, and every particle's position and velocity
     is current (a rigid disk's too).  Between records a step's last kick is deferred to the
     next step's first pass (:func:`step`).  Returns ``(status, steps_done)``.
+
+    The stop rule is tested at every kept record.  At a tick between them (``keep_every >
+    1``, for a scheme that ends in a kick) the collision's end alone is tested: with no pair
+    inside rc after a contact and the disk moving away, that step is recorded and the stop
+    rule ends the run there, as if every tick had kept its record.
     """
     nstage = scheme.kick.shape[0]
     # a scheme ending in a kick evaluates its last force at the step's final positions: on a
@@ -284,7 +315,8 @@ def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rul
     pending = 0.0
     for s in range(clock.nsteps):
         n = clock.step0 + s + 1
-        recording = n % clock.record_every == 0
+        tick = n % clock.record_every == 0
+        recording = tick and (n // clock.record_every) % clock.keep_every == 0
         defer = not recording and s < clock.nsteps - 1
         valid, fresh, pending = step(state, bodies, bonds, contact, nlist, tally, scheme,
                                      clock.dt, valid, recording and kick_last, pending, defer)
@@ -292,6 +324,13 @@ def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rul
             if log.contact_steps[0] < 0:
                 log.contact_steps[0] = n
             log.contact_steps[1] = n
+        elif (tick and not recording and valid and rule.on_separation
+              and log.contact_steps[0] >= 0 and moving_away(state, bodies)):
+            if pending != 0.0:
+                settle(state, bodies, pending)
+                pending = 0.0
+            recording = True              # the collision has ended: record, then stop
+            fresh = False
         if recording:
             row = record(n * clock.dt, state, bodies, bonds, contact, nlist, tally, log,
                          valid and fresh)

@@ -84,9 +84,11 @@ def measure(t, pos, vel, bodies, rb, surf_w, pairs, npairs, rc, tally, row, touc
         e_trans = 0.5 * m_tot * (vx * vx + vy * vy)
         e_rot = 0.5 * ang * ang / inertia
         omega = ang / inertia
+    m_wall = mass[nd:n_mobile]             # from 0 over slices: no wraparound checks, and
+    v_wall = vel.reshape(-1)[2 * nd:2 * n_mobile]              # half the time (measured)
     ke = np.empty(n_mobile - nd)
-    for i in range(nd, n_mobile):
-        ke[i - nd] = 0.5 * mass[i] * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
+    for q in range(n_mobile - nd):
+        ke[q] = 0.5 * m_wall[q] * (v_wall[2 * q] ** 2 + v_wall[2 * q + 1] ** 2)
     ke_wall = lane_sum(ke)
     # wall surface particles in contact: the x-range, the chord and a least-squares line
     rc2 = rc * rc

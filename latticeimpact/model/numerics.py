@@ -38,7 +38,9 @@ class Numerics:
         the energies, the stop tests and the contact range are taken on this clock.  ``None``
         (default): 0.5 for a scheme that ends in a kick, whose state of maximum normal force
         (x_a, x_c, the tilts) is found at every step regardless; 0.05 for one that does not
-        (PEFRL), where that state is found on the record clock only
+        (PEFRL), where that state is found on the record clock only.  With the default, a
+        rigid disk keeps a record about every :data:`RIGID_RECORD_DT` R/c only, and tests
+        the collision's end on this clock (:meth:`thinning`)
     energy_bound : a relative energy error |E - E0| / KE0 above this stops the run as diverged
     skin : neighbour-list skin, R; ``None`` = 0.3 rc
     step_budget : the most steps a run may be planned for (its step cap, from ``t_max`` or
@@ -82,6 +84,16 @@ class Numerics:
             record_dt = 0.5 if get_scheme(self.integrator).ends_in_kick else 0.05
         return max(1, int(round(record_dt / self.dt)))
 
+    def thinning(self, rigid: bool) -> int:
+        """Ticks of the record clock per record kept: 1, except for a rigid disk at the default
+        record clock of a scheme that ends in a kick, which keeps one record per about
+        :data:`RIGID_RECORD_DT` R/c of ticks; the collision's end is still tested at every
+        tick, and recorded where it is found (needs a resolved ``dt``)."""
+        if not rigid or self.record_dt is not None or \
+                not get_scheme(self.integrator).ends_in_kick:
+            return 1
+        return max(1, int(round(RIGID_RECORD_DT / (self.record_every * self.dt))))
+
     def time_cap(self, scene: Scene) -> float:
         """The simulated time cap, R/c: ``t_max``, or the free flight to the wall +
         ``contact_time_cap``."""
@@ -110,6 +122,15 @@ class Numerics:
         return replace(self, dt=default_dt(system, self.integrator))
 
 
+RIGID_RECORD_DT = 2.0
+"""About how often a rigid disk keeps a record by default, R/c (:meth:`Numerics.thinning`).
+Its step is long (0.63 R/c at K = 1, 0.15 at K = 4), so the 0.5 R/c clock records at every
+step, every other or every third, and a record (the energies, the wall's kinetic energy,
+the contact range) costs about a quarter of its force evaluation at K = 1.  Where its runs
+end, and so e, mu, the spin, the contact duration and the step count, are the same bits as
+with every record kept: the collision's end is still tested on the 0.5 R/c clock.  Only the
+extremes over records (penetration, contact range, energy error) are sampled more coarsely,
+about 50 times in a contact of 100 R/c (measured: docs/conventions.md)."""
 STEP_BUDGET = Numerics.step_budget
 """The default step budget: 10^7 steps, about 10 min of a kuninaka2004 impact here."""
 CHUNK_BOND_STEPS = 2e7

@@ -370,7 +370,7 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
         log.count[0] = 0
         t = time.perf_counter()
         D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
-                  D.Coefficients(drift, kick), D.Clock(num.dt, 0, n, 10), log, free_run)
+                  D.Coefficients(drift, kick), D.Clock(num.dt, 0, n, 10, 1), log, free_run)
         return (time.perf_counter() - t) / n * 1e6
 
     time_steps(*drift_kick["verlet"], 10)      # loads the driver before the first timing

@@ -205,6 +205,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     numerics = numerics.resolved(system)
     sch = get_scheme(numerics.integrator)
     every = numerics.record_every
+    keep = numerics.thinning(system.rigid)
     state = D.State(np.array(system.pos0 if pos is None else pos, dtype=np.float64, order="C"),
                     np.array(system.vel0 if vel is None else vel, dtype=np.float64, order="C"),
                     np.zeros_like(system.pos0, dtype=np.float64),
@@ -214,7 +215,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     tally = new_tally()
     nlist = system.neighbour_list()
     contact = system.contact_set(numerics.skin)
-    log = D.new_log(min(max_steps // every + 2, LOG_CHUNK), system.n,
+    log = D.new_log(min(max_steps // (every * keep) + 3, LOG_CHUNK), system.n,
                     system.nd + len(system.surf_w))
     scheme = D.Coefficients(*sch.arrays)
 
@@ -236,8 +237,8 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     step, status = 0, D.RUNNING
     try:
         while step < max_steps and status == D.RUNNING:
-            clock = D.Clock(numerics.dt, step, min(chunk, max_steps - step), every)
-            log = _room(log, clock.nsteps // every + 1)
+            clock = D.Clock(numerics.dt, step, min(chunk, max_steps - step), every, keep)
+            log = _room(log, clock.nsteps // (every * keep) + 2)   # + the collision's end
             status, done = D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
                                      scheme, clock, log, rule)
             step += done
