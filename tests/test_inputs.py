@@ -119,3 +119,14 @@ def test_calibrate_has_the_sweep_size_limit(tmp_path_factory, value):
     out = tmp_path_factory.mktemp("cal")
     assert _bounded_or_refused(["calibrate", "--preset", "tiny", "--samples", str(value),
                                 "--out", str(out)]) == 2
+
+
+def test_refusals_of_an_overlarge_bending_ratio_name_what_set_the_step():
+    """An angular ratio whose stiffness overflows names itself; one that only makes the
+    step tiny is refused by the step budget, which then names omega_max."""
+    code, _, err, _ = _run(["impact", "--preset", "tiny", "--angular-ratio", "1e308"])
+    assert code == 2 and "angular_ratio = 1e+308 is too large" in err
+    code, _, err, _ = _run(["impact", "--preset", "tiny", "--angular-ratio", "1e30"])
+    assert code == 2 and "step budget" in err and "omega_max" in err
+    code, _, err, _ = _run(["impact", "--preset", "tiny", "--dt", "1e-12"])
+    assert code == 2 and "step budget" in err and "omega_max" not in err   # dt was given

@@ -166,6 +166,7 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
     if frame_dt is not None:
         check_positive("frame_dt", frame_dt)
     system = system or build_system(scene)
+    given_dt = numerics.dt is not None
     numerics = numerics.resolved(system)
     sch = get_scheme(numerics.integrator)
     limit = dt_limit(system, numerics.integrator)
@@ -189,7 +190,10 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
             f"the run would take up to {steps:.3g} steps of dt = {numerics.dt:.3g} R/c "
             f"({t_cap:.3g} R/c: {why}), more than the step budget {numerics.step_budget:.3g}; "
             "raise the speed or lower the angle or t_max, or raise the budget "
-            "(--max-steps on the command line)")
+            "(--max-steps on the command line)" + ("" if given_dt else
+            f"; this dt is {sch.dt_fraction:g} of the stability limit at omega_max = "
+            f"{system.omega_max:.3g} c/R, set by the stiffest spring, bending spring or "
+            "contact"))
     steps = math.ceil(steps)
     records = steps // numerics.record_every + 2
     memory = records * RECORD.itemsize

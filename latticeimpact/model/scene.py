@@ -451,7 +451,11 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
     def material(ratio, spacing):        # the products in the order they always had
         k = ka if ratio is None else ratio * ka
         kb = QUARTIC_RATIO * ka if ratio is None else QUARTIC_RATIO * ratio * ka
-        return Material(ka=k, kb=kb, k_theta=angular_ratio * k * spacing**2)
+        k_theta = angular_ratio * k * spacing**2
+        if not math.isfinite(k_theta):
+            raise ValueError(f"angular_ratio = {angular_ratio:g} is too large: the bending "
+                             f"stiffness angular_ratio k_a l^2 overflows")
+        return Material(ka=k, kb=kb, k_theta=k_theta)
 
     disk = dataclasses.replace(disk, material=material(None, units.spacing_disk))
     wall = dataclasses.replace(wall, material=material(wall_ratio, units.spacing_wall))
