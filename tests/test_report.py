@@ -5,7 +5,7 @@ import re
 
 import pytest
 
-VERDICTS = {"reproduced", "not reproduced", "untestable", "calibrated"}
+VERDICTS = {"reproduced", "not reproduced", "untestable", "not run", "calibrated"}
 
 
 @pytest.fixture(scope="module")

@@ -2,8 +2,9 @@
 judges it, its threshold and the report section that shows it.
 
 A judge takes the report's results and returns ``(verdict, measured, test)``: the verdict
-(``reproduced``, ``not reproduced``, ``untestable`` or ``calibrated``), one plain sentence of
-rounded numbers, and the :class:`validation.stats.Test` (or a dict) behind it.
+(``reproduced``, ``not reproduced``, ``untestable``, ``not run`` in this profile, or
+``calibrated``), one plain sentence of rounded numbers, and the
+:class:`validation.stats.Test` (or a dict) behind it.
 """
 
 from __future__ import annotations
@@ -129,7 +130,7 @@ def slow_root(r):
     """e > 1 and a peak near 5 at the other speed where e(0) = 0.95 (section 2's study)."""
     v = next((v for v in r.get("variants") or [] if v.name == SLOW_ROOT), None)
     if v is None:
-        return "untestable", "measured in the paper profile's study only (§2)", None
+        return "not run", "measured in the paper profile's study only (§2)", None
     both = v.exceeds_one_verdict == v.peak_verdict == "reproduced"
     if "untestable" in (v.exceeds_one_verdict, v.peak_verdict):
         verdict = "untestable"
@@ -150,7 +151,7 @@ def _continuum_test(r, name, what):
     run in this profile, or untestable), else None."""
     c = r.get("continuum")
     if c is None:
-        return None, None, ("untestable", "not run in this profile (§9)", None)
+        return None, None, ("not run", "not run in this profile (§9)", None)
     t = c.tests[name]
     return c, t, (None if t.testable else _untestable(t, what))
 

@@ -91,7 +91,7 @@ def section(anchor, title, *parts) -> tuple:
 
 
 def verdict(text) -> str:
-    return f'<span class="v-{text.split()[0]}">{html.escape(text)}</span>'
+    return f'<span class="v-{text.replace(" ", "-")}">{html.escape(text)}</span>'
 
 
 def page(title, header, summary, sections) -> str:

@@ -408,7 +408,8 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
 def summary(r) -> str:
     lines = [
         f"bench   preset={r['preset']} ({r['particles']} particles, {r['mobile']} mobile, "
-        f"{r['bonds']} bonds), median of {r['repeats']} repeats",
+        f"{r['bonds']} bonds), " + (f"median of {r['repeats']} repeats" if r['repeats'] > 1
+                                      else "one repeat"),
         f"force   {r['force_eval_us']:.2f} us per evaluation (springs + contact)",
         f"        straightforward numba: {r['reference_numba_us']:.2f} us "
         f"(x{r['speedup_vs_reference']:.2f}),  NumPy: {r['numpy_us']:.1f} us "
