@@ -21,7 +21,7 @@ from collections import namedtuple
 import numpy as np
 
 from .conf import kernel
-from .kernels import compute_forces
+from .kernels import build_pairs, compute_forces
 from .observables import RECORD, beyond_the_wall, measure
 
 Bodies = namedtuple("Bodies", "mass inv_mass_dof n_mobile nd rigid body inertia loaded")
@@ -290,6 +290,34 @@ def keep_peak(state, bodies, contact, log):
         j = contact.surf_w[b]
         log.peak_pos[nd + b, 0] = state.pos[j, 0]
         log.peak_pos[nd + b, 1] = state.pos[j, 1]
+
+
+@kernel
+def peak_record(pos, vel, bodies, contact, nlist, tally, log, row):
+    """Fill ``row`` with the record of the state of maximum normal force (its geometry: the
+    contact ends and tilts; its energies mean nothing): the disk's and the contact surface's
+    positions then are set in ``pos`` (any positions elsewhere; a rigid disk's placed from
+    its ``peak_rb``), the pairs found again in ``nlist``.  ``vel`` (n, 2) zeros (a rigid
+    disk's record reads its body's velocities), ``tally`` a new one: scratch."""
+    nd = bodies.nd
+    surf_w = contact.surf_w
+    for b in range(surf_w.shape[0]):
+        j = surf_w[b]
+        pos[j, 0] = log.peak_pos[nd + b, 0]
+        pos[j, 1] = log.peak_pos[nd + b, 1]
+    if bodies.rigid:
+        rigid_place(State(pos, vel, vel, log.peak_rb), bodies, True)
+    else:
+        for i in range(nd):
+            pos[i, 0] = log.peak_pos[i, 0]
+            pos[i, 1] = log.peak_pos[i, 1]
+    npairs = build_pairs(pos, contact.surf_d, surf_w, contact.law.rc, nlist.pairs, nlist.ref)
+    t = tally[0]
+    t["fx"] = log.peak[1]
+    t["fy"] = log.peak[2]
+    t["pairs"] = npairs
+    measure(log.peak[0], pos, vel, bodies, log.peak_rb, surf_w, nlist.pairs, npairs,
+            contact.law.rc, tally, row, log.touched)
 
 
 @kernel

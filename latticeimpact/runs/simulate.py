@@ -54,8 +54,8 @@ import numpy as np
 from tqdm import tqdm
 
 from latticeimpact import impl_numba as D
-from latticeimpact.impl_numba import COLUMNS, RECORD, C, as_table, build_pairs, compute_forces, \
-    measure, new_tally, scheme as get_scheme
+from latticeimpact.impl_numba import COLUMNS, RECORD, C, as_table, compute_forces, measure, \
+    new_tally, scheme as get_scheme
 from latticeimpact.model.numerics import Numerics, dt_limit, plan
 from latticeimpact.model.scene import EDGE_MARGIN_MIN, Scene
 from latticeimpact.model.system import System
@@ -254,7 +254,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
         _raise_divergence(status, step, numerics, system, records[-1], e0, ke0)
     return Trajectory(state.pos, state.vel, records, log.contact_steps, step,
                       status == D.SEPARATED, frames, status == D.SLID_OFF,
-                      status == D.PUNCHED_THROUGH, _peak_row(system, contact, log),
+                      status == D.PUNCHED_THROUGH, _peak_row(system, contact, nlist, log),
                       float(tally[0]["push_max"]))
 
 
@@ -272,26 +272,16 @@ def _room(log, more):
     return log._replace(rec=rec)
 
 
-def _peak_row(system, contact, log):
+def _peak_row(system, contact, nlist, log):
     """The record of the state of maximum normal force (its geometry: the contact ends and
-    tilts, from the positions then), or None if the disk never touched."""
+    tilts, from the positions then), or None if the disk never touched; ``nlist``: the run's,
+    now scratch."""
     if not np.isfinite(log.peak[2]):
         return None
-    pos = np.array(system.pos0)              # the peak's disk and wall surface; the rest
-    pos[system.surf_w] = log.peak_pos[system.nd:]            # is not read by its record
-    rb = log.peak_rb.copy()
-    if system.rigid:
-        D.rigid_place(D.State(pos, np.zeros_like(pos), np.zeros_like(pos), rb), system.bodies)
-    else:
-        pos[: system.nd] = log.peak_pos[: system.nd]
-    nl = system.neighbour_list()
-    pairs = nl.pairs
-    npairs = build_pairs(pos, system.surf_d, system.surf_w, contact.law.rc, pairs, nl.ref)
-    tally = new_tally()
-    tally[0]["fx"], tally[0]["fy"], tally[0]["pairs"] = log.peak[1], log.peak[2], npairs
+    pos = np.array(system.pos0)
     row = np.zeros(1, dtype=RECORD)
-    measure(log.peak[0], pos, np.zeros_like(pos), system.bodies, rb, system.surf_w, pairs,
-            npairs, contact.law.rc, tally, row[0], log.touched)
+    D.peak_record(pos, np.zeros_like(pos), system.bodies, contact, nlist, new_tally(), log,
+                  row[0])
     return as_table(row)[0]
 
 
