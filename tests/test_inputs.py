@@ -130,3 +130,8 @@ def test_refusals_of_an_overlarge_bending_ratio_name_what_set_the_step():
     assert code == 2 and "step budget" in err and "omega_max" in err
     code, _, err, _ = _run(["impact", "--preset", "tiny", "--dt", "1e-12"])
     assert code == 2 and "step budget" in err and "omega_max" not in err   # dt was given
+
+
+def test_an_overflowing_wall_ratio_is_refused_by_its_own_name():
+    code, _, err, _ = _run(["impact", "--preset", "tiny", "--wall-ratio", "1e308"])
+    assert code == 2 and "wall_ratio = 1e+308 is too large" in err

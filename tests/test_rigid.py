@@ -200,3 +200,21 @@ def test_the_rigid_disk_keeps_a_record_about_every_two_r_over_c_by_default():
     t = run_impact(scene, num).history["t"]
     assert np.allclose(np.diff(t[:-1]), keep * num.record_every * num.dt)
     assert Numerics().resolved(build_system(_rigid())).thinning(True) == 1   # dt > 2 R/c
+
+
+def test_a_capped_rigid_run_with_thinned_records_records_its_last_step():
+    """Stopped by its time cap, a thinned run's last record (its energy budget) is its last
+    step's, as with every record kept."""
+    scene = preset("kuninaka2004", speed=speed_for("kuninaka2004", regime="calibrated"),
+                   disk_model="rigid", angle_deg=math.degrees(math.atan(2.0)))
+    a, b = (run_impact(scene, Numerics(t_max=59.8, record_dt=r)) for r in (None, 0.5))
+    assert not a.separated and a.steps == b.steps
+    assert a.history["t"][-1] == pytest.approx(a.steps * a.dt) == b.history["t"][-1]
+    assert a.energy_budget == b.energy_budget
+
+
+def test_a_record_clock_longer_than_any_run_runs_to_its_cap():
+    """record_dt past the run (its ticks past int64): the run has only its first record and
+    is never tested, so it ends at its cap, unseparated (no crash)."""
+    r = run_impact(_rigid(), Numerics(record_dt=1e308, t_max=50.0))
+    assert not r.separated and r.cor is None

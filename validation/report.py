@@ -56,7 +56,8 @@ def _summary(r):
             H.Col("measured", "this report's measurement and its test",
                   lambda q: f'{q["measured"]} (<a href="#{q["section"]}">§</a>)'),
             H.Col("verdict", "reproduced, not reproduced, untestable (too few samples for "
-                  "the test), not run (in this profile), or calibrated (used to fix the speed)",
+                  "the test, or no test possible), not run (in this profile), or calibrated "
+                  "(used to fix the speed)",
                   lambda q: H.verdict(q["verdict"]))]
     return H.table(r["claims"], cols).replace("<table>", '<table class="summary">', 1)
 

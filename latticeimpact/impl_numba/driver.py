@@ -323,7 +323,7 @@ def peak_record(pos, vel, bodies, contact, nlist, tally, log, row):
 @kernel
 def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rule):
     """Advance ``clock.nsteps`` steps from global step ``clock.step0``, recording every
-    ``clock.record_every`` global steps.
+    ``clock.record_every * clock.keep_every`` global steps (and where the collision ends).
 
     ``state.frc`` and ``tally`` must hold the forces of the current positions on entry; they
     hold those of the final positions on return, and every particle's position and velocity

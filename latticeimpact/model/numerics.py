@@ -82,7 +82,7 @@ class Numerics:
         record_dt = self.record_dt
         if record_dt is None:
             record_dt = 0.5 if get_scheme(self.integrator).ends_in_kick else 0.05
-        return max(1, int(round(record_dt / self.dt)))
+        return max(1, min(int(round(record_dt / self.dt)), 2**62))  # a record_dt past any run
 
     def thinning(self, rigid: bool) -> int:
         """Ticks of the record clock per record kept: 1, except for a rigid disk at the default
@@ -192,8 +192,8 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
             "raise the speed or lower the angle or t_max, or raise the budget "
             "(--max-steps on the command line)" + ("" if given_dt else
             f"; this dt is {sch.dt_fraction:g} of the stability limit at omega_max = "
-            f"{system.omega_max:.3g} c/R, set by the stiffest spring, bending spring or "
-            "contact"))
+            f"{system.omega_max:.3g} c/R (the stiffest spring, bending spring or contact; "
+            "docs/conventions.md, the time step)"))
     steps = math.ceil(steps)
     records = steps // numerics.record_every + 2
     memory = records * RECORD.itemsize

@@ -451,6 +451,9 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
     def material(ratio, spacing):        # the products in the order they always had
         k = ka if ratio is None else ratio * ka
         kb = QUARTIC_RATIO * ka if ratio is None else QUARTIC_RATIO * ratio * ka
+        if not (math.isfinite(k) and math.isfinite(kb)):
+            raise ValueError(f"wall_ratio = {wall_ratio:g} is too large: the wall's spring "
+                             f"stiffness wall_ratio k_a overflows")
         k_theta = angular_ratio * k * spacing**2
         if not math.isfinite(k_theta):
             raise ValueError(f"angular_ratio = {angular_ratio:g} is too large: the bending "

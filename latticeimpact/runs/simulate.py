@@ -249,6 +249,10 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     finally:
         if bar is not None:
             bar.close()
+    if status == D.RUNNING and keep > 1 and step % (every * keep):
+        log = _room(log, 1)          # thinned records, stopped by the cap: keep the last step
+        D.record(step * numerics.dt, state, system.bodies, system.bonds, contact, nlist, tally,
+                 log, False)
     records = as_table(log.rec[: log.count[0]])
     if status in (D.NONFINITE, D.ENERGY_DRIFT):
         _raise_divergence(status, step, numerics, system, records[-1], e0, ke0)
