@@ -82,7 +82,8 @@ class Numerics:
         record_dt = self.record_dt
         if record_dt is None:
             record_dt = 0.5 if get_scheme(self.integrator).ends_in_kick else 0.05
-        return max(1, min(int(round(record_dt / self.dt)), 2**62))  # a record_dt past any run
+        ticks = min(record_dt / self.dt, 2.0**62)     # a record_dt past any run: finite
+        return max(1, int(round(ticks)))
 
     def thinning(self, rigid: bool) -> int:
         """Ticks of the record clock per record kept: 1, except for a rigid disk at the default
