@@ -85,8 +85,9 @@ def test_a_huge_sweep_is_refused_at_once(tmp_path):
 def test_ctrl_c_on_a_sweep_prints_one_line_and_the_sweep_resumes(tmp_path):
     out = tmp_path / "s"
     cmd = [sys.executable, "-m", "latticeimpact", "sweep", "--preset", "tiny", "--angles",
-           "0,25,50", "--samples", "2", "--out", str(out), "--dt", "4e-3", "--workers", "2",
-           "--speed", "0.1"]      # the paper's literal speed: impacts long enough to interrupt
+           "0,25,50", "--samples", "6", "--out", str(out), "--dt", "4e-3", "--workers", "2",
+           "--speed", "0.1"]      # the paper's literal speed: impacts long enough to interrupt,
+    # and 18 of them: on a loaded machine the rest cannot all finish before the signal lands
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     jsonl = out / "results.jsonl"
     deadline = time.time() + 300
@@ -100,7 +101,7 @@ def test_ctrl_c_on_a_sweep_prints_one_line_and_the_sweep_resumes(tmp_path):
     assert "resume with: python -m latticeimpact sweep" in last
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0
-    assert len(jsonl.read_text().splitlines()) == 6
+    assert len(jsonl.read_text().splitlines()) == 18
 
 
 @pytest.mark.slow
