@@ -88,7 +88,12 @@ def test_ctrl_c_on_a_sweep_prints_one_line_and_the_sweep_resumes(tmp_path):
            "0,25,50", "--samples", "6", "--out", str(out), "--dt", "4e-3", "--workers", "2",
            "--speed", "0.1"]      # the paper's literal speed: impacts long enough to interrupt,
     # and 18 of them: on a loaded machine the rest cannot all finish before the signal lands
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # as from a terminal: Ctrl-C not ignored, whatever this test process inherited (a process
+    # started with SIGINT ignored keeps ignoring it, and Python then never raises
+    # KeyboardInterrupt; the whole suite failed here three times, the test alone never)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    assert proc.poll() is None
     jsonl = out / "results.jsonl"
     deadline = time.time() + 300
     while time.time() < deadline and not (jsonl.exists() and jsonl.read_text().count("\n")):
