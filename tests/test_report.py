@@ -55,6 +55,8 @@ def test_report_json_carries_the_calibrated_regime_and_every_test(report):
     for c in on_disk["claims"]:
         assert c["verdict"] in VERDICTS, c
         assert "test" in c and c["measured"]
+        if c["verdict"] in ("reproduced", "not reproduced"):     # a verdict needs a test
+            assert c["test"] and c["test"].get("n"), c
     tests = cal["tests"]
     assert {"trend", "exceeds_one", "peak"} <= set(tests)
     assert all({"name", "statistic", "n", "testable"} <= set(t) for t in tests.values())
@@ -124,3 +126,20 @@ def test_a_bad_study_cap_is_refused_in_one_line(capsys, tmp_path):
     err = capsys.readouterr().err
     assert "--variant-max-samples must be at least the profile's first batch, 5" in err
     assert not (tmp_path / "report.json").exists()
+
+
+def test_ctrl_c_in_the_report_says_what_is_saved_and_how_to_resume(monkeypatch, capsys, tmp_path):
+    from latticeimpact.runs.sweep import Store
+    from validation import report
+
+    def interrupted(profile, out, *args, **kwargs):
+        Store(f"{out}/store").append({"key": "a", "status": "ok"})   # one impact finished
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(report, "build", interrupted)
+    argv = ["--profile", "smoke", "--out", str(tmp_path)]
+    assert report.main(argv) == 130
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert f"interrupted: 1 impacts are saved in {tmp_path / 'store'}" in err
+    assert err.strip().endswith("python -m validation.report " + " ".join(argv))

@@ -79,6 +79,24 @@ def test_claims_are_untestable_below_the_sample_size_the_tests_need():
     assert edge["peak"] == "untestable" and edge["exceeds"] == "not reproduced"
 
 
+def test_the_literal_e0_is_judged_by_its_standard_error_and_untestable_below_5_impacts():
+    from types import SimpleNamespace
+
+    from validation import claims
+
+    def judged(mean, se, n):
+        lit = SimpleNamespace(curve=[{"psi1": 0.0, "cor": mean, "cor_se": se, "count": n}],
+                              v0_over_c_wall=1.01)
+        return claims.literal({"literal": lit})
+
+    verdict, text, t = judged(0.21, 0.007, 10)
+    assert verdict == "not reproduced" and t.n == 10 and t.p_value < 1e-10
+    assert "n = 10 impacts" in text and "106 se below 0.95" in text
+    assert judged(0.945, 0.004, 10)[0] == "reproduced"         # 1.25 se: within Z_MAX
+    assert judged(0.21, 0.007, 4)[0] == "untestable"
+    assert judged(None, None, 0)[0] == "untestable"
+
+
 def test_holm_rejects_stepwise():
     from validation.stats import holm
     assert holm([0.01, 0.04, 0.03], 0.05).tolist() == [True, False, False]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+from . import stats
 from .cases.common import PAPER
 from .html import unc
 
@@ -74,11 +75,13 @@ def eq2(r):
         return "untestable", "Eq. (2) could not be fitted: " + str(
             (fit or {}).get("fit_error", "too few angles")), fit
     ok = abs(fit["zeta_z"]) <= Z_MAX and abs(fit["eta_rho_z"]) <= Z_MAX
+    n = r["calibrated"].eq2["points"]
     return ("reproduced" if ok else "not reproduced",
             f"in the paper's units ζ = {unc(fit['zeta'], fit['zeta_err'])} "
-            f"({fit['zeta'] / PAPER['zeta']:.2g} × the paper's), ηρ = "
+            f"({fit['zeta'] / PAPER['zeta']:.2g} × the paper's, z = {fit['zeta_z']:.1f}), ηρ = "
             f"{unc(fit['eta_rho'], fit['eta_rho_err'])} "
-            f"({fit['eta_rho'] / PAPER['eta_rho']:.2g} ×)", fit)
+            f"({fit['eta_rho'] / PAPER['eta_rho']:.2g} ×, z = {fit['eta_rho_z']:.1f}); "
+            f"a fit to the mean μ at n = {n} angles", {**fit, "n": n})
 
 
 def eq1(r):
@@ -91,16 +94,18 @@ def eq1(r):
     parts = ", ".join(f"{k}: rms {v['rms_residual']:.3f}, χ²/n {v['reduced_chi2']:.2g}"
                       for k, v in ways.items() if v["rms_residual"] is not None)
     return ("reproduced" if ok else "not reproduced",
-            f"residuals of e − Eq. (1): {parts}; closest: {best}", ways)
+            f"residuals of e − Eq. (1): {parts}; closest: {best} (n = {len(seed['points'])} "
+            f"angles)", {"n": len(seed["points"]), **ways})
 
 
 def nu(r):
     el = r["elastic"]
     z = abs(el.nu_disk - PAPER["nu"]) / math.hypot(el.nu_disk_sd, PAPER["nu_sd"])
+    n = el.lattice["disk_clamped"]["seeds"]
     return ("reproduced" if z <= Z_MAX else "not reproduced",
-            f"ν2D = {unc(el.nu_disk, el.nu_disk_sd)} (sd, disk lattice), "
-            f"{el.nu_ratio_to_paper:.1f} × the paper's (z = {z:.1f})",
-            {"z": z, "nu2D": el.nu_disk, "sd": el.nu_disk_sd})
+            f"ν2D = {unc(el.nu_disk, el.nu_disk_sd)} (sd over n = {n} disk lattices), "
+            f"{el.nu_ratio_to_paper:.1f} × the paper's (z = {z:.1f}, a lattice against the "
+            f"paper's lattices)", {"z": z, "nu2D": el.nu_disk, "sd": el.nu_disk_sd, "n": n})
 
 
 def tilt_sign(r):
@@ -112,15 +117,20 @@ def tilt_sign(r):
     return (verdict, f"quasi-static tilt at μ = {q.mu:g}: lattice "
                      f"{unc(q.lattice, q.lattice_se)} (se), FEM {q.fem_linear:.3f}, "
                      f"seed formula {q.seed_formula:+.3f}",
-            {"z": z, **q.to_dict()})
+            {"z": z, "n": q.seeds, **q.to_dict()})
 
 
 def literal(r):
-    e0 = r["literal"].e_normal
-    sd = next((a["cor_sd"] for a in r["literal"].curve if a["psi1"] == 0.0), None)
-    return ("not reproduced" if e0 is None or abs(e0 - PAPER["e_normal"]) > 0.05 else
-            "reproduced", f"e(0) = {unc(e0, sd)}{' (sd)' if sd is not None else ''} at "
-                          f"v0/c_wall = {r['literal'].v0_over_c_wall:.2f}", None)
+    lit = r["literal"]
+    a = next((a for a in lit.curve if a["psi1"] == 0.0), None) or {}
+    t = stats.against(a.get("cor"), a.get("cor_se"), a.get("count", 0), PAPER["e_normal"],
+                      "the mean e(0)")
+    if not t.testable:
+        return _untestable(t, "e(0) at the literal speed")
+    return ("reproduced" if abs(t.detail["t"]) <= Z_MAX else "not reproduced",
+            f"e(0) = {unc(t.value, t.detail['se'])} (se, n = {t.n} impacts) at v0/c_wall = "
+            f"{lit.v0_over_c_wall:.2f}: {abs(t.detail['t']):.0f} se "
+            f"{'below' if t.detail['t'] < 0 else 'above'} 0.95", t)
 
 
 SLOW_ROOT = "seed's reading, slow crossing"
@@ -143,7 +153,7 @@ def slow_root(r):
             f"angle): largest mean e = {v.cor_max:.3f} at Ψ1 = {v.cor_max_psi1:g} (e > 1: "
             f"{v.exceeds_one_verdict}, Holm 5 %); peak interval {lo:g}–{hi:g} (90 %)"
             if v.cor_max is not None and lo is not None else "no valid impacts",
-            {"exceeds_one": v.exceeds_one, "peak": v.peak})
+            {"n": sum(v.n or ()), "exceeds_one": v.exceeds_one, "peak": v.peak})
 
 
 def _continuum_test(r, name, what):

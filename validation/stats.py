@@ -74,6 +74,20 @@ def samples_needed(values, target):
     return None if sd is None else math.ceil((sd / target) ** 2)
 
 
+def against(mean, se, n, target, what="the mean") -> Test:
+    """Is ``mean`` (with standard error ``se``, over ``n`` samples) the paper's ``target``?
+    Two-sided t test (H0: the population mean is ``target``); ``detail["t"]`` is the
+    difference in standard errors.  Below :data:`MIN_PER_ANGLE` samples (or without an se)
+    it is untestable."""
+    name = f"two-sided t test of {what} against {target:g}"
+    if mean is None or n < MIN_PER_ANGLE or not se:
+        return Test(name, what, mean, n, testable=False,
+                    detail={"needed": f">= {MIN_PER_ANGLE} valid impacts, got {n}"})
+    t = (mean - target) / se
+    return Test(name, what, float(mean), int(n), p_value=float(2.0 * sps.t.sf(abs(t), n - 1)),
+                detail={"se": float(se), "t": float(t), "target": target})
+
+
 def trend(groups, upto=5.0) -> Test:
     """Does e grow with Psi1 up to ``upto``?  Least-squares slope of e on Psi1 over the
     individual impacts of the angles with at least ``MIN_PER_ANGLE`` lattices, one-sided t
