@@ -241,6 +241,13 @@ def main(argv=None):
     except ValueError as exc:
         sys.stderr.write(f"python -m validation.report: error: {exc}\n")
         return 2
+    except KeyboardInterrupt:
+        store = Path(args.out) / "store"
+        saved = len(Store(store).load()) if store.is_dir() else 0
+        sys.stderr.write(f"interrupted: {saved} impacts are saved in {store}; the same "
+                         f"command resumes from them: python -m validation.report "
+                         f"{' '.join(argv if argv is not None else sys.argv[1:])}\n")
+        return 130
     page = (Path(args.out) / "index.html").resolve()
     print(f"wrote {Path(args.out) / 'index.html'} and {Path(args.out) / 'report.json'} in "
           f"{rep['wall_time_s']:.0f} s; open {page.as_uri()}")

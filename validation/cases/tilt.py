@@ -70,7 +70,9 @@ def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6),
                 slide = lattice_tilt(lat, w.material.ka, mu, force, **kw)
                 still = lattice_tilt(lat, w.material.ka, 0.0, force, **kw)
             except ValueError as exc:                # a wall too coarse for this contact
-                log.warning("quasi-static tilt left out (mu = %g, seed %d): %s", mu, seed, exc)
+                log.warning("quasi-static tilt of the %s wall left out (mu = %g, seed %d): %s",
+                            scene.name + "".join(f", {k} = {v}" for k, v in options), mu,
+                            seed, exc)
                 continue
             paired.append(slide.tan_alpha - still.tan_alpha)
             paired_fit.append(slide.tan_alpha_fit - still.tan_alpha_fit)
