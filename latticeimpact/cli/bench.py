@@ -16,7 +16,8 @@ def add_parser(sub):
                    help="scene preset (default kuninaka2004)")
     c.add_argument("--repeats", type=int, default=7, metavar="N",
                    help="repeats of each timing: the medians of the kernel and step "
-                        "timings are printed, the fastest of the loops (default 7)")
+                        "timings are printed, the fastest of the loops; a resolution's "
+                        "short loop runs more rounds, 2 s in all (default 7)")
     c.add_argument("--no-impact", action="store_true", help="skip the whole-impact timing")
     c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
     c.add_argument("--against", metavar="CODE",
@@ -43,7 +44,7 @@ def run(args) -> int:
         # comparison then comes from one run
         r["resolutions"] = resolutions_costs(args.preset, ks, args.repeats)
         print(json.dumps(r) if args.json else
-              against_summary(r) + "\n" + resolutions_summary(r["resolutions"], args.repeats))
+              against_summary(r) + "\n" + resolutions_summary(r["resolutions"]))
         return 0
     r = run_bench(args.preset, args.repeats, impact=not args.no_impact,
                   compile_times=not args.no_compile, resolutions=_refines(args.resolutions))

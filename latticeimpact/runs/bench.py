@@ -137,14 +137,22 @@ RESOLUTIONS = (1, 2, 4)
 """The refinements :func:`run_bench` times (``preset(..., refine=K)``)."""
 
 
+MIN_TIMED_S = 2.0
+"""A resolution's loop is timed in at least ``--repeats`` rounds, and in as many more (up to
+:data:`MAX_ROUNDS`) as take this long in all, s: a K = 1 loop is 7-80 ms, and its fastest of 3
+moved by 10-20 % between runs on this VM (the loop and the force batch alike)."""
+MAX_ROUNDS = 400
+
+
 def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> dict:
     """One impact of ``preset_name`` refined ``refine`` times, at its calibrated speed with
     the default numerics, its parts timed apart: building the system from nothing (lattices
     and arrays), the estimate of ``omega_max``, and the integration loop (fastest of
     ``repeats``), the loop's cost per bond and step (``loop_ns_per_bond_step``) beside one
     force evaluation's per bond over the same arrays, with the disk pressed into the wall
-    (``force_ns_per_bond``, fastest of ``repeats`` batches of as many evaluations as the loop
-    has steps, interleaved with the loop's repeats), and their ratio."""
+    (``force_ns_per_bond``, fastest of as many batches of as many evaluations as the loop has
+    steps, interleaved with the loop's rounds: ``repeats``, or more for a short loop,
+    :data:`MIN_TIMED_S`), and their ratio."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
     scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk)
     for f in (build_system, disk_lattice, rect_lattice):
@@ -163,15 +171,16 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
     nlist, contact = system.neighbour_list(), system.contact_set(num.skin)
     n = r.steps          # a batch as long as the loop: a noisy spell weighs on both alike
     repeat_forces(pos, frc, system.bonds, contact, nlist, tally, 2)
-    loop_s, force_us = math.inf, math.inf
-    for _ in range(repeats):             # interleaved: a noisy spell slows both
+    loop_s, force_us = _timed(lambda: integrate(system, num, r.steps)), math.inf
+    rounds = max(repeats, min(MAX_ROUNDS, math.ceil(MIN_TIMED_S / loop_s)))
+    for _ in range(rounds):              # interleaved: a noisy spell slows both
         loop_s = min(loop_s, _timed(lambda: integrate(system, num, r.steps)))
         force_us = min(force_us, _time(lambda k: repeat_forces(pos, frc, system.bonds, contact,
                                                                nlist, tally, k), n))
     loop_ns = loop_s / (r.steps * bonds) * 1e9
     force_ns = force_us / bonds * 1e3
     return {"refine": refine, "disk": disk, "particles": system.n, "bonds": bonds,
-            "steps": r.steps, "dt": r.dt, "cor": r.cor, "build_s": build_s,
+            "steps": r.steps, "dt": r.dt, "cor": r.cor, "build_s": build_s, "rounds": rounds,
             "omega_max_s": omega_s, "loop_s": loop_s, "loop_ns_per_bond_step": loop_ns,
             "force_ns_per_bond": force_ns, "loop_over_force": loop_ns / force_ns}
 
@@ -182,12 +191,12 @@ def resolutions_costs(preset_name, resolutions=RESOLUTIONS, repeats=3) -> list:
             for k in resolutions for disk in ("elastic", "rigid")]
 
 
-def resolutions_summary(rows, repeats) -> str:
+def resolutions_summary(rows) -> str:
     return "\n".join(
         f"refine  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles "
         f"{q['bonds']:6d} bonds: build {q['build_s']:.3f} s, omega_max "
         f"{q['omega_max_s']:.3f} s, loop {q['loop_s']:.3f} s ({q['steps']} steps, "
-        f"fastest of {repeats}): {q['loop_ns_per_bond_step']:.2f} ns per bond-step against "
+        f"fastest of {q['rounds']}): {q['loop_ns_per_bond_step']:.2f} ns per bond-step against "
         f"{q['force_ns_per_bond']:.2f} ns per bond for one force evaluation "
         f"(x{q['loop_over_force']:.2f})" for q in rows)
 
@@ -418,7 +427,7 @@ def summary(r) -> str:
                                for k, v in r["step_us"].items()),
     ]
     if r.get("resolutions"):
-        lines.append(resolutions_summary(r["resolutions"], r["repeats"]))
+        lines.append(resolutions_summary(r["resolutions"]))
     for regime, imp in r.get("impacts_by_regime", {}).items():
         ref = imp["reference"]
         label = regime if regime == "calibrated" else "at"
