@@ -118,3 +118,26 @@ def test_parse_angles_and_bad_sweep_input():
     for bad in ("", "a,b", "0:90:3", "0:10:0", "nan"):
         with pytest.raises(ValueError, match="angles"):
             parse_angles(bad)
+
+
+def test_an_interrupted_pool_ends_its_running_workers_at_once():
+    """The workers ignore Ctrl-C: on an interrupt the pool is stopped and the impacts still
+    running are ended (their rows would be lost anyway), instead of the exit waiting for them,
+    where a second Ctrl-C hung it."""
+    import time
+    from concurrent.futures import ProcessPoolExecutor
+
+    from latticeimpact.runs.sweep import _initialise_worker, _stop
+
+    pool = ProcessPoolExecutor(max_workers=2, initializer=_initialise_worker)
+    futures = [pool.submit(time.sleep, 120) for _ in range(3)]
+    deadline = time.time() + 60
+    while not all(f.running() for f in futures[:2]) and time.time() < deadline:
+        time.sleep(0.05)
+    processes = list(pool._processes.values())
+    assert len(processes) == 2 and all(p.is_alive() for p in processes)
+    t = time.perf_counter()
+    _stop(pool)
+    assert time.perf_counter() - t < 10
+    assert not any(p.is_alive() for p in processes)
+    assert all(f.done() for f in futures)        # cancelled, or broken with its worker

@@ -233,9 +233,22 @@ def _finished(todo, workers, scheduler):
             for fut in as_completed([pool.submit(run_task, t) for t in todo]):
                 yield fut.result()
         except BaseException:          # Ctrl-C or a failure: drop the queue, keep the store
-            pool.shutdown(wait=False, cancel_futures=True)
+            _stop(pool)
             raise
         pool.shutdown()
+
+
+def _stop(pool):
+    """Cancel the queued tasks and end the workers at once: they ignore Ctrl-C, so the ones
+    running would finish their impacts (seconds to minutes) before the interpreter can exit,
+    their rows lost all the same, and a second Ctrl-C during that wait would hang the exit."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in processes:
+        if proc.is_alive():
+            proc.terminate()
+    for proc in processes:
+        proc.join(timeout=5)
 
 
 def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
