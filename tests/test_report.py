@@ -143,3 +143,19 @@ def test_ctrl_c_in_the_report_says_what_is_saved_and_how_to_resume(monkeypatch, 
     assert err.count("\n") == 1 and "Traceback" not in err
     assert f"interrupted: 1 impacts are saved in {tmp_path / 'store'}" in err
     assert err.strip().endswith("python -m validation.report " + " ".join(argv))
+
+
+def test_bad_workers_and_an_unwritable_out_are_refused_in_one_line_before_any_work(
+        capsys, tmp_path):
+    from validation.report import main
+
+    a_file = tmp_path / "a_file"
+    a_file.write_text("")
+    for argv, words in ((["--workers", "0"], "--workers must be at least 1"),
+                        (["--workers", "-1"], "--workers must be at least 1"),
+                        (["--out", str(a_file)], "--out")):
+        out = ["--out", str(tmp_path / "r")] if "--out" not in argv else []
+        assert main(["--profile", "smoke", *out, *argv]) == 2, argv
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and words in err and "Traceback" not in err, err
+    assert not (tmp_path / "r").exists()

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from latticeimpact.interop.io import check_writable
 from latticeimpact.runs.sweep import Store, run_tasks
 
 from . import claims as C
@@ -228,7 +229,9 @@ def main(argv=None):
     logging.basicConfig(level=logging.WARNING)
     p = argparse.ArgumentParser(prog="python -m validation.report",
                                 description="Write the validation report (HTML + JSON).")
-    p.add_argument("--profile", default="quick", help="quick (default) or paper")
+    p.add_argument("--profile", default="quick",
+                   help="quick (default, minutes), paper (the paper's sample sizes, about an "
+                        "hour on 2 cores) or smoke (a check that everything runs)")
     p.add_argument("--out", default="report", help="output directory (default ./report)")
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
     p.add_argument("--variant-max-samples", type=int, default=None, metavar="N",
@@ -236,6 +239,10 @@ def main(argv=None):
                         "each angle stops earlier once its se of e is 0.005)")
     args = p.parse_args(argv)
     try:
+        if args.workers is not None and args.workers < 1:
+            raise ValueError(f"--workers must be at least 1 (omit it for all cores), got "
+                             f"{args.workers}")
+        check_writable(args.out, "--out")
         rep = build(args.profile, args.out, args.workers, progress=True,
                     variant_max_samples=args.variant_max_samples)
     except ValueError as exc:
