@@ -39,7 +39,7 @@ def trend(r):
         return _untestable(t, "trend")
     grows = t.value > 0 and t.p_value < P_MAX
     return ("reproduced" if grows else "not reproduced",
-            f"slope de/dΨ1 = {unc(t.value, t.detail['se'])} up to Ψ1 = 5 "
+            f"slope de/dΨ1 = {unc(t.value, t.detail['se'])} up to Ψ1 = {t.detail['psi1_max']:g} "
             f"(one-sided p = {t.p_value:.2g}, n = {t.n} impacts)", t)
 
 
@@ -126,7 +126,9 @@ def literal(r):
     t = stats.against(a.get("cor"), a.get("cor_se"), a.get("count", 0), PAPER["e_normal"],
                       "the mean e(0)")
     if not t.testable:
-        return _untestable(t, "e(0) at the literal speed")
+        verdict, text, t = _untestable(t, "e(0) at the literal speed")
+        return verdict, text + (f" (measured e(0) = {t.value:.3f} at v0/c_wall = "
+                                f"{lit.v0_over_c_wall:.2f})" if t.value is not None else ""), t
     return ("reproduced" if abs(t.detail["t"]) <= Z_MAX else "not reproduced",
             f"e(0) = {unc(t.value, t.detail['se'])} (se, n = {t.n} impacts) at v0/c_wall = "
             f"{lit.v0_over_c_wall:.2f}: {abs(t.detail['t']):.0f} se "
@@ -140,7 +142,7 @@ def slow_root(r):
     """e > 1 and a peak near 5 at the other speed where e(0) = 0.95 (section 2's study)."""
     v = next((v for v in r.get("variants") or [] if v.name == SLOW_ROOT), None)
     if v is None:
-        return "not run", "measured in the paper profile's study only (§2)", None
+        return "not run", "measured in the paper profile's study only", None
     both = v.exceeds_one_verdict == v.peak_verdict == "reproduced"
     if "untestable" in (v.exceeds_one_verdict, v.peak_verdict):
         verdict = "untestable"

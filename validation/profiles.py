@@ -3,7 +3,8 @@
 ``quick`` finishes in minutes on 2 cores; ``paper`` uses the seed's 100 samples per angle at
 the calibrated regime. ``samples`` is the literal reading's count per angle: that section is
 kept short (sonic impacts cost ~10x a calibrated one, and every e(Psi1) claim there is
-untestable: the disk slides off the wall), and the rigid disk's v0/c_wall = 0.1 pairing.
+untestable: the disk slides off the wall), and the rigid disk's v0/c_wall = 0.1 pairing; at
+least 5 (:data:`validation.stats.MIN_PER_ANGLE`) for the literal e(0)'s t test.
 """
 
 from __future__ import annotations
@@ -75,7 +76,7 @@ QUICK_VARIANTS = ("seed's reading", "bending springs, ν = 0.075")
 
 PROFILES = {
     "quick": Profile(
-        name="quick", preset="kuninaka2004", samples=2,
+        name="quick", preset="kuninaka2004", samples=5,     # the literal e(0)'s t test: 5
         psis=(0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0), speeds=(0.1,),
         regime_speeds=(0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=4,
         wp_preset="kuninaka2004", wp_chaos_samples=2, wp_fractions=(0.9, 0.6, 0.3),

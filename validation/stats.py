@@ -104,7 +104,8 @@ def trend(groups, upto=5.0) -> Test:
     t = fit.slope / fit.stderr if fit.stderr > 0 else math.inf
     p = float(sps.t.sf(t, n - 2))
     return Test("linear trend of e in Psi1", "slope de/dPsi1", float(fit.slope), n, p_value=p,
-                detail={"se": float(fit.stderr), "t": float(t), "psi1_max": upto})
+                detail={"se": float(fit.stderr), "t": float(t), "psi1_max": float(psi.max()),
+                        "psi1_cap": upto})
 
 
 def exceeds_one(groups) -> Test:
