@@ -260,3 +260,11 @@ def test_a_meeting_splits_a_difference_into_the_speeds_part_and_the_lattices_par
         found, lambda s: 0.965 + spread(s), slope=0.01))
     page = meeting_table(SimpleNamespace(meetings=same), c)
     assert "agree within their se" in page and "differ by their lattices" not in page
+
+
+def test_the_pages_numbers_are_plain_below_a_million():
+    from validation.html import num
+    assert [num(180.4, 2), num(99.96, 2), num(1234.5, 3), num(-2345.0, 2)] == [
+        "180", "100", "1230", "-2300"]
+    assert [num(0.0123, 2), num(3.1e-5, 2), num(5e6, 2), num(None)] == [
+        "0.012", "3.1e-05", "5e+06", "–"]

@@ -21,7 +21,10 @@ def num(x, digits=3) -> str:
     if isinstance(x, int):
         return str(x)
     if isinstance(x, float):
-        return f"{x:.{digits}g}"
+        text = f"{x:.{digits}g}"
+        if "e+" in text and abs(x) < 1e6:          # 180, not 1.8e+02
+            return str(int(float(text)))
+        return text
     return html.escape(str(x))
 
 
