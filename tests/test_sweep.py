@@ -127,9 +127,9 @@ def test_an_interrupted_pool_ends_its_running_workers_at_once():
     import time
     from concurrent.futures import ProcessPoolExecutor
 
-    from latticeimpact.runs.sweep import _initialise_worker, _stop
+    from latticeimpact.runs.sweep import initialise_worker, stop_pool
 
-    pool = ProcessPoolExecutor(max_workers=2, initializer=_initialise_worker)
+    pool = ProcessPoolExecutor(max_workers=2, initializer=initialise_worker)
     futures = [pool.submit(time.sleep, 120) for _ in range(3)]
     deadline = time.time() + 60
     while not all(f.running() for f in futures[:2]) and time.time() < deadline:
@@ -137,7 +137,7 @@ def test_an_interrupted_pool_ends_its_running_workers_at_once():
     processes = list(pool._processes.values())
     assert len(processes) == 2 and all(p.is_alive() for p in processes)
     t = time.perf_counter()
-    _stop(pool)
+    stop_pool(pool)
     assert time.perf_counter() - t < 10
     assert not any(p.is_alive() for p in processes)
     assert all(f.done() for f in futures)        # cancelled, or broken with its worker

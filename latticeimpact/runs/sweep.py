@@ -169,7 +169,7 @@ class Store:
                 fh.flush()
 
 
-def _initialise_worker():
+def initialise_worker():
     """Workers run serial kernels and leave Ctrl-C to the parent, which stops the sweep."""
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -228,17 +228,17 @@ def _finished(todo, workers, scheduler):
             yield run_task(t)
     else:
         pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)),
-                                   initializer=_initialise_worker)
+                                   initializer=initialise_worker)
         try:
             for fut in as_completed([pool.submit(run_task, t) for t in todo]):
                 yield fut.result()
         except BaseException:          # Ctrl-C or a failure: drop the queue, keep the store
-            _stop(pool)
+            stop_pool(pool)
             raise
         pool.shutdown()
 
 
-def _stop(pool):
+def stop_pool(pool):
     """Cancel the queued tasks and end the workers at once: they ignore Ctrl-C, so the ones
     running would finish their impacts (seconds to minutes) before the interpreter can exit,
     their rows lost all the same, and a second Ctrl-C during that wait would hang the exit."""
