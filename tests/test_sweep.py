@@ -141,3 +141,11 @@ def test_an_interrupted_pool_ends_its_running_workers_at_once():
     assert time.perf_counter() - t < 10
     assert not any(p.is_alive() for p in processes)
     assert all(f.done() for f in futures)        # cancelled, or broken with its worker
+
+
+def test_no_workers_is_refused_not_read_as_all_cores():
+    import pytest
+
+    for workers in (0, -2):
+        with pytest.raises(ValueError, match=f"workers must be >= 1, got {workers}"):
+            run_tasks([], workers=workers)

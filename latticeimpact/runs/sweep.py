@@ -259,10 +259,12 @@ def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
     cluster when ``scheduler`` is an address (``tcp://...``) or a ``distributed.Client``.
     Each row is stored as soon as its impact finishes.
     """
+    if workers is not None and workers < 1:       # 0 is not "all cores": None is
+        raise ValueError(f"workers must be >= 1, got {workers}")
     tasks = list(tasks)
     done = store.load() if store is not None else {}
     todo = [t for t in {t.key: t for t in tasks}.values() if t.key not in done]
-    workers = workers or os.cpu_count() or 1
+    workers = workers if workers is not None else os.cpu_count() or 1
     bar = None
     if progress and todo:
         bar = tqdm(total=len(todo), desc=desc, unit="impact")
