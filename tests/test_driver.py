@@ -10,6 +10,8 @@ record and at the end, for every scheme and both disk models.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -91,15 +93,26 @@ def driver_steps(system, numerics, pos, vel, nsteps, record_every, keep_every=1)
     return state
 
 
-@pytest.mark.parametrize("disk", ["elastic", "rigid"])
+def _heavier_disk(scene, ratio=2.0):
+    """``scene`` with the disk's particles ``ratio`` times heavier than the wall's: the
+    kicks' inverse masses differ, so the driver loads them (``Bodies.inv_mass_common`` 0)."""
+    material = dataclasses.replace(scene.disk.material,
+                                   mass=ratio * scene.disk.material.mass)
+    return dataclasses.replace(scene, disk=dataclasses.replace(scene.disk, material=material))
+
+
+@pytest.mark.parametrize("disk", ["elastic", "rigid", "elastic-heavier"])
 @pytest.mark.parametrize("integrator", sorted(SCHEMES))
 @settings(max_examples=3, deadline=None)
 @given(nsteps=st.integers(1, 40), record_every=st.integers(1, 9), keep_every=st.integers(1, 3))
 def test_the_driver_gives_the_textbook_loops_bits(disk, integrator, nsteps, record_every,
                                                   keep_every):
     """Through a contact (the disk starts inside the contact range), at any record clock,
-    keeping every record or thinning them."""
-    system = build_system(preset("tiny", disk_model=disk, speed=0.05))
+    keeping every record or thinning them; with one mass for every particle (the kicks'
+    shared inverse mass) and with a heavier disk (the inverse mass of each)."""
+    scene = preset("tiny", disk_model=disk.split("-")[0], speed=0.05)
+    system = build_system(_heavier_disk(scene) if disk.endswith("heavier") else scene)
+    assert (system.bodies.inv_mass_common == 0.0) == disk.endswith("heavier")
     sch = SCHEMES[integrator]        # a step the pressed start is stable at, for both disks
     numerics = Numerics(integrator=integrator, dt=0.5 * sch.stability_limit
                         / system.omega_bound).resolved(system)

@@ -21,7 +21,7 @@ below, its interface; the modules behind it are:
 from .conf import JIT_OPTIONS, drop_stale_cache, kernel
 from .driver import (ENERGY_DRIFT, NONFINITE, PUNCHED_THROUGH, RUNNING, SEPARATED, SLID_OFF,
                      Bodies, Clock, Coefficients, Log, State, StopRule, advance, new_log,
-                     peak_record, record, rigid_place, step)
+                     peak_record, record, rigid_place, start, step)
 from .integrators import DEFAULT_INTEGRATOR, SCHEMES, Scheme, cost_per_time, scheme
 from .kernels import (TALLY, Bonds, ContactSet, NeighbourList, build_pairs, compute_forces,
                       new_tally)
@@ -34,7 +34,7 @@ __all__ = [
     "JIT_OPTIONS", "drop_stale_cache", "kernel",
     "ENERGY_DRIFT", "NONFINITE", "PUNCHED_THROUGH", "RUNNING", "SEPARATED", "SLID_OFF",
     "Bodies", "Clock", "Coefficients", "Log", "State", "StopRule", "advance", "new_log",
-    "peak_record", "record", "rigid_place", "step",
+    "peak_record", "record", "rigid_place", "start", "step",
     "DEFAULT_INTEGRATOR", "SCHEMES", "Scheme", "cost_per_time", "scheme",
     "TALLY", "Bonds", "ContactSet", "NeighbourList", "build_pairs", "compute_forces", "new_tally",
     "COLUMNS", "RECORD", "C", "as_table", "beyond_the_wall", "measure",

@@ -24,9 +24,13 @@ from .conf import kernel
 from .kernels import build_pairs, compute_forces
 from .observables import RECORD, beyond_the_wall, measure
 
-Bodies = namedtuple("Bodies", "mass inv_mass_dof n_mobile nd rigid body inertia loaded")
-"""Masses (n,), inverse masses per mobile degree of freedom (2 n_mobile,), the number of
-mobile particles (they come first) and of disk particles; for a ``rigid`` disk, its particles'
+Bodies = namedtuple("Bodies", "mass inv_mass_dof inv_mass_common n_mobile nd rigid body "
+                    "inertia loaded")
+"""Masses (n,), inverse masses per mobile degree of freedom (2 n_mobile,),
+``inv_mass_common``, the inverse mass that every particle-kicked degree of freedom shares
+(an elastic disk's and the wall's mobile ones; a rigid disk's wall's), or 0 where they
+differ (:func:`kick_drift` then loads no inverse-mass array), the number of mobile particles
+(they come first) and of disk particles; for a ``rigid`` disk, its particles'
 offsets ``body`` (nd, 2) from its centre of mass at ``theta = 0``, ``inertia`` = (M, I), and
 ``loaded``, the disk particles that any force acts on (its surface: a rigid disk has no
 springs).  Only those are placed at every drift and summed at every kick; the others are
@@ -89,6 +93,7 @@ def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_
     v = state.vel.reshape(-1)[lo:n]
     f = state.frc.reshape(-1)[lo:n]
     w = bodies.inv_mass_dof[lo:n]
+    wc = bodies.inv_mass_common
     nstage = scheme.kick.shape[0]
     fresh = False
     p1 = pending                                   # kicks not applied yet, in their order
@@ -96,12 +101,10 @@ def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_
     for k in range(nstage + 1):
         a = scheme.drift[k] * dt
         if a != 0.0:
-            kick_drift(x, v, f, w, p1, p2, a)
+            kick_drift(x, v, f, w, wc, p1, p2, a)
             if bodies.rigid:
                 if p1 != 0.0:
-                    rigid_kick(state, bodies, p1)
-                if p2 != 0.0:
-                    rigid_kick(state, bodies, p2)
+                    rigid_kick(state, bodies, p1, p2)
                 rigid_drift(state, bodies, a)
             p1 = 0.0
             p2 = 0.0
@@ -109,7 +112,7 @@ def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_
         if k < nstage and scheme.kick[k] != 0.0:
             if not valid:
                 if p1 != 0.0:          # pending kicks use the old forces: apply them first
-                    flush(state, bodies, x, v, f, w, p1, p2)
+                    flush(state, bodies, x, v, f, w, wc, p1, p2)
                     p1 = 0.0
                     p2 = 0.0
                 fresh = energy_at_end and k == nstage - 1
@@ -121,25 +124,46 @@ def step(state, bodies, bonds, contact, nlist, tally, scheme, dt, valid, energy_
             elif p2 == 0.0:
                 p2 = b
             else:
-                flush(state, bodies, x, v, f, w, p1, p2)
+                flush(state, bodies, x, v, f, w, wc, p1, p2)
                 p1 = b
                 p2 = 0.0
     if p2 != 0.0 or (p1 != 0.0 and not defer):
-        flush(state, bodies, x, v, f, w, p1, p2)
+        flush(state, bodies, x, v, f, w, wc, p1, p2)
         p1 = 0.0
     return valid, fresh, p1
 
 
 @kernel
-def kick_drift(x, v, f, w, b1, b2, a):
+def kick_drift(x, v, f, w, wc, b1, b2, a):
     """``v += b1 w f``, then ``v += b2 w f`` (if ``b2`` is non-zero), then ``x += a v`` (if
-    ``a`` is), element by element in one pass; ``b1 = 0``: the drift alone.  The loops start
-    at 0 (the caller slices): from a run-time start numba keeps its negative-index check in
-    the loop, which then does not vectorise and costs about twice as much."""
+    ``a`` is), element by element in one pass; ``b1 = 0``: the drift alone.  Where every
+    mass is alike (``wc``, the common inverse mass, non-zero), ``b w f`` is ``(b wc) f``:
+    the same bits, without loading ``w`` (20 % less time, measured at K = 1).  The loops
+    start at 0 (the caller slices): from a run-time start numba keeps its negative-index
+    check in the loop, which then does not vectorise and costs about twice as much."""
     m = x.shape[0]
     if b1 == 0.0:
         for q in range(m):
             x[q] += a * v[q]
+    elif wc != 0.0:
+        c1 = b1 * wc
+        c2 = b2 * wc
+        if b2 != 0.0 and a != 0.0:
+            for q in range(m):
+                v[q] += c1 * f[q]
+                v[q] += c2 * f[q]
+                x[q] += a * v[q]
+        elif b2 != 0.0:
+            for q in range(m):
+                v[q] += c1 * f[q]
+                v[q] += c2 * f[q]
+        elif a != 0.0:
+            for q in range(m):
+                v[q] += c1 * f[q]
+                x[q] += a * v[q]
+        else:
+            for q in range(m):
+                v[q] += c1 * f[q]
     elif b2 != 0.0 and a != 0.0:
         for q in range(m):
             v[q] += b1 * w[q] * f[q]
@@ -159,13 +183,11 @@ def kick_drift(x, v, f, w, b1, b2, a):
 
 
 @kernel
-def flush(state, bodies, x, v, f, w, b1, b2):
+def flush(state, bodies, x, v, f, w, wc, b1, b2):
     """Apply the pending kicks ``b1`` (then ``b2``, if non-zero) with the current forces."""
-    kick_drift(x, v, f, w, b1, b2, 0.0)
+    kick_drift(x, v, f, w, wc, b1, b2, 0.0)
     if bodies.rigid:
-        rigid_kick(state, bodies, b1)
-        if b2 != 0.0:
-            rigid_kick(state, bodies, b2)
+        rigid_kick(state, bodies, b1, b2)
 
 
 @kernel
@@ -199,9 +221,10 @@ def rigid_drift(state, bodies, a):
 
 
 @kernel
-def rigid_kick(state, bodies, b):
-    """``(P, L) += b (F, tau)``: the total force and torque (about the centre of mass) of the
-    forces on the disk particles (the loaded ones: on the others they are 0)."""
+def rigid_kick(state, bodies, b, b2=0.0):
+    """``(P, L) += b (F, tau)``, then ``+= b2 (F, tau)`` if ``b2`` is non-zero (two kicks
+    with the same forces, summed once): the total force and torque (about the centre of
+    mass) of the forces on the disk particles (the loaded ones: on the others they are 0)."""
     rb = state.rb
     fx = 0.0
     fy = 0.0
@@ -216,6 +239,10 @@ def rigid_kick(state, bodies, b):
     rb[3] += b * fx / bodies.inertia[0]
     rb[4] += b * fy / bodies.inertia[0]
     rb[5] += b * tau / bodies.inertia[1]
+    if b2 != 0.0:
+        rb[3] += b2 * fx / bodies.inertia[0]
+        rb[4] += b2 * fy / bodies.inertia[0]
+        rb[5] += b2 * tau / bodies.inertia[1]
 
 
 @kernel
@@ -230,6 +257,17 @@ def record(t, state, bodies, bonds, contact, nlist, tally, log, fresh):
             nlist.count[0], contact.law.rc, tally, row, log.touched)
     log.count[0] += 1
     return row
+
+
+@kernel
+def start(state, bodies, bonds, contact, nlist, tally, log):
+    """Make a run's first record, at t = 0, into an empty ``log``: a rigid disk's particles
+    placed from its ``rb`` first, then the forces of the initial positions with their
+    energies (:func:`advance` needs them on entry).  One call for what a run does before
+    its steps (each call from Python costs tens of microseconds in unpacking its tuples)."""
+    if bodies.rigid:
+        rigid_place(state, bodies, True)
+    return record(0.0, state, bodies, bonds, contact, nlist, tally, log, False)
 
 
 @kernel
@@ -272,7 +310,8 @@ def settle(state, bodies, pending):
     n = 2 * bodies.n_mobile
     lo = 2 * bodies.nd if bodies.rigid else 0
     flush(state, bodies, state.pos.reshape(-1)[lo:n], state.vel.reshape(-1)[lo:n],
-          state.frc.reshape(-1)[lo:n], bodies.inv_mass_dof[lo:n], pending, 0.0)
+          state.frc.reshape(-1)[lo:n], bodies.inv_mass_dof[lo:n], bodies.inv_mass_common,
+          pending, 0.0)
 
 
 @kernel

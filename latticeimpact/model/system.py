@@ -107,9 +107,11 @@ class System:
             loaded = np.unique(self.surf_d).astype(np.int64)
         else:
             body = np.zeros((0, 2))
+        kicked = self.inv_mass[self.nd if self.rigid else 0: self.n_mobile]
+        common = float(kicked[0]) if len(kicked) and (kicked == kicked[0]).all() else 0.0
         _readonly(inv_dof, body, inertia, loaded)
-        return Bodies(self.mass, inv_dof, self.n_mobile, self.nd, self.rigid, body, inertia,
-                      loaded)
+        return Bodies(self.mass, inv_dof, common, self.n_mobile, self.nd, self.rigid, body,
+                      inertia, loaded)
 
     @property
     def disk_centre_of_mass(self) -> np.ndarray:

@@ -54,8 +54,8 @@ import numpy as np
 from tqdm import tqdm
 
 from latticeimpact import impl_numba as D
-from latticeimpact.impl_numba import COLUMNS, RECORD, C, as_table, compute_forces, measure, \
-    new_tally, scheme as get_scheme
+from latticeimpact.impl_numba import COLUMNS, RECORD, C, as_table, compute_forces, new_tally, \
+    scheme as get_scheme
 from latticeimpact.model.numerics import Numerics, dt_limit, plan
 from latticeimpact.model.scene import EDGE_MARGIN_MIN, Scene
 from latticeimpact.model.system import System
@@ -159,7 +159,9 @@ class Trajectory:
     pair (-1 if none); ``frames`` is a list of ``(t, pos, vel)``; ``peak`` is the record row
     (len(COLUMNS),) of the state of maximum normal force, checked at every step (see
     :data:`latticeimpact.impl_numba.driver.Log`; only its time, force and geometry are filled), or
-    None if the disk never touched.
+    None if the disk never touched.  ``loop_s`` is the wall time spent in the driver's
+    steps, s (as LAMMPS's "Loop time": the run's set-up, its first forces and record, and
+    the peak's record after it are not in it).
     """
 
     pos: np.ndarray
@@ -173,6 +175,7 @@ class Trajectory:
     punched_through: bool = False
     peak: np.ndarray | None = None
     push_max: float = 0.0
+    loop_s: float = 0.0
 
 
 def evaluate(system: System, pos: np.ndarray) -> tuple[np.ndarray, dict]:
@@ -210,8 +213,6 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
                     np.array(system.vel0 if vel is None else vel, dtype=np.float64, order="C"),
                     np.zeros_like(system.pos0, dtype=np.float64),
                     system.rigid_state(pos, vel) if system.rigid else np.zeros(6))
-    if system.rigid:
-        D.rigid_place(state, system.bodies)
     tally = new_tally()
     nlist = system.neighbour_list()
     contact = system.contact_set(numerics.skin)
@@ -219,10 +220,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
                     system.nd + len(system.surf_w))
     scheme = D.Coefficients(*sch.arrays)
 
-    compute_forces(state.pos, state.frc, system.bonds, contact, nlist, tally)
-    measure(0.0, state.pos, state.vel, system.bodies, state.rb, system.surf_w, nlist.pairs,
-            nlist.count[0], contact.law.rc, tally, log.rec[0], log.touched)
-    log.count[0] = 1
+    D.start(state, system.bodies, system.bonds, contact, nlist, tally, log)
     e0 = float(log.rec[0]["e_total"])
     ke0 = system.kinetic_energy0 if vel is None else kinetic_energy(system.mass, state.vel)
     floor = -scene.disk.radius if system.wall is not None else -np.inf   # wall bottom: y = 0
@@ -234,13 +232,15 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     if progress:
         bar = tqdm(total=round(max_steps * numerics.dt, 3), unit="R/c", leave=False,
                    desc=f"{scene.name} {scene.impact.angle_deg:g} deg")
-    step, status = 0, D.RUNNING
+    step, status, loop_s = 0, D.RUNNING, 0.0
     try:
         while step < max_steps and status == D.RUNNING:
             clock = D.Clock(numerics.dt, step, min(chunk, max_steps - step), every, keep)
             log = _room(log, clock.nsteps // (every * keep) + 2)   # + the collision's end
+            t = time.perf_counter()
             status, done = D.advance(state, system.bodies, system.bonds, contact, nlist, tally,
                                      scheme, clock, log, rule)
+            loop_s += time.perf_counter() - t
             step += done
             if bar is not None:
                 bar.update(round(done * numerics.dt, 3))
@@ -259,7 +259,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
     return Trajectory(state.pos, state.vel, records, log.contact_steps, step,
                       status == D.SEPARATED, frames, status == D.SLID_OFF,
                       status == D.PUNCHED_THROUGH, _peak_row(system, contact, nlist, log),
-                      float(tally[0]["push_max"]))
+                      float(tally[0]["push_max"]), loop_s)
 
 
 LOG_CHUNK = 4096
