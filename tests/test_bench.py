@@ -28,8 +28,28 @@ def test_bench_times_each_resolution_with_its_loop_and_force_apart():
     for q in rows:
         assert q["loop_ns_per_bond_step"] > 0 and q["force_ns_per_bond"] > 0
         assert q["build_s"] > 0 and q["omega_max_s"] > 0 and q["steps"] > 0
+        assert 0 < q["loop_s"] < q["run_s"] and q["run_setup_s"] > 0
+        assert q["run_over_force"] > q["loop_over_force"]
     assert rows[2]["particles"] == 4 * rows[0]["particles"]
-    assert "ns per bond-step" in summary(r)
+    assert "ns per bond-step" in summary(r) and "set-up and end" in summary(r)
+
+
+def test_a_trajectory_times_the_drivers_steps_alone():
+    """``Trajectory.loop_s`` is the time inside the driver's steps: more than nothing, less
+    than the whole call, and it grows with the steps (chunked runs add their chunks)."""
+    import time
+    from latticeimpact import integrate
+    from latticeimpact.model.numerics import Numerics
+    from latticeimpact.model.scene import preset
+    from latticeimpact.model.system import build_system
+    system = build_system(preset("tiny"))
+    num = Numerics(dt=4e-3, t_max=2.0).resolved(system)
+    t = time.perf_counter()
+    short = integrate(system, num, 50, stop_on_separation=False)
+    whole = time.perf_counter() - t
+    assert 0 < short.loop_s < whole
+    long = integrate(system, num, 500, stop_on_separation=False, frame_dt=0.2)
+    assert long.steps == 500 and long.loop_s > short.loop_s
 
 
 def test_the_stable_step_scan_brackets_the_threshold_from_either_side():

@@ -147,8 +147,10 @@ MAX_ROUNDS = 400
 def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> dict:
     """One impact of ``preset_name`` refined ``refine`` times, at its calibrated speed with
     the default numerics, its parts timed apart: building the system from nothing (lattices
-    and arrays), the estimate of ``omega_max``, and the integration loop (fastest of
-    ``repeats``), the loop's cost per bond and step (``loop_ns_per_bond_step``) beside one
+    and arrays), the estimate of ``omega_max``, the integration loop (the driver's steps,
+    ``loop_s``) and the whole :func:`integrate` call (``run_s``: the loop and the run's
+    set-up and end, ``run_setup_s``), each the fastest of ``repeats``; the loop's cost per
+    bond and step (``loop_ns_per_bond_step``; the whole call's: ``run_over_force``) beside one
     force evaluation's per bond over the same arrays, with the disk pressed into the wall
     (``force_ns_per_bond``, fastest of as many batches of as many evaluations as the loop has
     steps, interleaved with the loop's rounds: ``repeats``, or more for a short loop,
@@ -171,18 +173,23 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
     nlist, contact = system.neighbour_list(), system.contact_set(num.skin)
     n = r.steps          # a batch as long as the loop: a noisy spell weighs on both alike
     repeat_forces(pos, frc, system.bonds, contact, nlist, tally, 2)
-    loop_s, force_us = _timed(lambda: integrate(system, num, r.steps)), math.inf
-    rounds = max(repeats, min(MAX_ROUNDS, math.ceil(MIN_TIMED_S / loop_s)))
+    loop_s, run_s = _timed_run(system, num, r.steps)
+    force_us = math.inf
+    rounds = max(repeats, min(MAX_ROUNDS, math.ceil(MIN_TIMED_S / run_s)))
     for _ in range(rounds):              # interleaved: a noisy spell slows both
-        loop_s = min(loop_s, _timed(lambda: integrate(system, num, r.steps)))
+        loop, run = _timed_run(system, num, r.steps)
+        loop_s, run_s = min(loop_s, loop), min(run_s, run)
         force_us = min(force_us, _time(lambda k: repeat_forces(pos, frc, system.bonds, contact,
                                                                nlist, tally, k), n))
     loop_ns = loop_s / (r.steps * bonds) * 1e9
+    run_ns = run_s / (r.steps * bonds) * 1e9
     force_ns = force_us / bonds * 1e3
     return {"refine": refine, "disk": disk, "particles": system.n, "bonds": bonds,
             "steps": r.steps, "dt": r.dt, "cor": r.cor, "build_s": build_s, "rounds": rounds,
-            "omega_max_s": omega_s, "loop_s": loop_s, "loop_ns_per_bond_step": loop_ns,
-            "force_ns_per_bond": force_ns, "loop_over_force": loop_ns / force_ns}
+            "omega_max_s": omega_s, "loop_s": loop_s, "run_s": run_s,
+            "run_setup_s": run_s - loop_s, "loop_ns_per_bond_step": loop_ns,
+            "force_ns_per_bond": force_ns, "loop_over_force": loop_ns / force_ns,
+            "run_over_force": run_ns / force_ns}
 
 
 def resolutions_costs(preset_name, resolutions=RESOLUTIONS, repeats=3) -> list:
@@ -198,13 +205,23 @@ def resolutions_summary(rows) -> str:
         f"{q['omega_max_s']:.3f} s, loop {q['loop_s']:.3f} s ({q['steps']} steps, "
         f"fastest of {q['rounds']}): {q['loop_ns_per_bond_step']:.2f} ns per bond-step against "
         f"{q['force_ns_per_bond']:.2f} ns per bond for one force evaluation "
-        f"(x{q['loop_over_force']:.2f})" for q in rows)
+        f"(x{q['loop_over_force']:.2f}); with the run's set-up and end "
+        f"({q['run_setup_s'] * 1e3:.2f} ms) x{q['run_over_force']:.2f}" for q in rows)
 
 
 def _timed(fn):
     t = time.perf_counter()
     fn()
     return time.perf_counter() - t
+
+
+def _timed_run(system, numerics, steps) -> tuple:
+    """``(loop_s, run_s)`` of one :func:`integrate` call: the time in the driver's steps
+    (:attr:`Trajectory.loop_s`, as LAMMPS's "Loop time") and the whole call's (the run's
+    set-up, first forces and record, and the peak's record after it, too)."""
+    t = time.perf_counter()
+    loop_s = integrate(system, numerics, steps).loop_s
+    return loop_s, time.perf_counter() - t
 
 
 LAMMPS_PSI1 = 2.0
@@ -294,7 +311,9 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
     compares it.  LAMMPS's loop is timed bare
     (:func:`latticeimpact.interop.lammps.bare_script`: the stop step of its own stop-rule run
     known in advance, no per-step compute, thermo off, its default atom sorting); this
-    project's loop is :func:`integrate` with its records and stop tests.  Loop times are the
+    project's loop is :func:`integrate`'s steps with their records and stop tests
+    (:attr:`Trajectory.loop_s`: as LAMMPS's "Loop time", without the set-up before the
+    first step).  Loop times are the
     fastest of ``repeats``, the codes' runs interleaved; a ratio is LAMMPS's loop time over
     this project's for the same simulated time."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
@@ -313,8 +332,8 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
                bare_steps=stable["steps"])
         default_s, loop_s, lammps_loop, bare = math.inf, math.inf, math.inf, None
         for _ in range(repeats):          # interleaved: a noisy spell slows every code
-            loop_s = min(loop_s, _timed(lambda: integrate(system, own_num, own["steps"])))
-            default_s = min(default_s, _timed(lambda: integrate(system, num, r.steps)))
+            loop_s = min(loop_s, _timed_run(system, own_num, own["steps"])[0])
+            default_s = min(default_s, _timed_run(system, num, r.steps)[0])
             bare = run_lammps(d)
             lammps_loop = min(lammps_loop, _lammps_loop(d))
     lammps_per_time = lammps_loop / (stable["steps"] * stable["dt"])
