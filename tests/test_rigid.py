@@ -184,7 +184,7 @@ def test_the_weyl_shortcut_bounds_the_lanczos_frequency(push):
     assert system.contact_omega(push) >= exact * (1 - 1e-6)
 
 
-def test_the_rigid_disk_keeps_a_record_about_every_two_r_over_c_by_default():
+def test_the_rigid_disk_keeps_a_record_about_every_four_r_over_c_by_default():
     """The default record clock thinned to about RIGID_RECORD_DT for a rigid disk and a
     scheme that ends in a kick; kept whole for the elastic disk, for PEFRL, and for a given
     record_dt."""
@@ -199,7 +199,7 @@ def test_the_rigid_disk_keeps_a_record_about_every_two_r_over_c_by_default():
     assert Numerics(record_dt=0.5).resolved(rigid).thinning(True) == 1
     t = run_impact(scene, num).history["t"]
     assert np.allclose(np.diff(t[:-1]), keep * num.record_every * num.dt)
-    assert Numerics().resolved(build_system(_rigid())).thinning(True) == 1   # dt > 2 R/c
+    assert Numerics(dt=2.5 * RIGID_RECORD_DT).thinning(True) == 1    # a tick past it: keep all
 
 
 def test_a_capped_rigid_run_with_thinned_records_records_its_last_step():
