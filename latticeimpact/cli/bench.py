@@ -26,7 +26,8 @@ def add_parser(sub):
                         "at most 3 repeats), and each K's loop against its forces")
     c.add_argument("--resolutions", default=",".join(map(str, RESOLUTIONS)), metavar="LIST",
                    help="refinements K to time, elastic and rigid disk, each with its build, "
-                        "omega_max estimate and loop apart (default 1,2,4; '' for none)")
+                        "omega_max estimate, loop (the driver's steps) and whole run (the "
+                        "loop with its set-up and end) apart (default 1,2,4; '' for none)")
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=run)
 
@@ -56,10 +57,18 @@ def run(args) -> int:
 
 
 def _refines(text):
+    """``--resolutions``: distinct integers >= 1, comma-separated; '' for none."""
+    if not text.strip():
+        return ()
+    parts = [k.strip() for k in text.split(",")]
     try:
-        ks = [int(k) for k in text.split(",") if k.strip()]
+        ks = [int(k) for k in parts]
     except ValueError:
         raise ValueError(f"resolutions must be a list of integers like 1,2,4, got {text!r}")
-    if any(k < 1 for k in ks):
-        raise ValueError(f"resolutions must be integers >= 1, got {text!r}")
+    bad = [k for k in ks if k < 1]
+    if bad:
+        raise ValueError(f"resolutions must be integers >= 1, got {bad[0]} in {text!r}")
+    repeated = sorted({k for k in ks if ks.count(k) > 1})
+    if repeated:
+        raise ValueError(f"resolutions must differ, got K = {repeated[0]} twice in {text!r}")
     return tuple(ks)

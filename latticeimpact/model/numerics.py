@@ -128,8 +128,8 @@ RIGID_RECORD_DT = 4.0
 Its step is long (0.63 R/c at K = 1, 0.15 at K = 4), so the 0.5 R/c clock ticks at every
 step, every other or every third, and a record (the energies, the wall's kinetic energy,
 the contact range, the kick not deferred) costs about a fifth of its force evaluation at
-K = 1 (5-6 us against 27).  One record per 2 R/c was 7 % of its loop at K = 1; one per
-4 R/c is 3.5 % (measured).  Where its runs end, and so e, mu, the spin, the contact
+K = 1 (5-6 us against 27).  One record per 2 R/c was 6 % of its loop at K = 1; one per
+4 R/c is 3 % (measured).  Where its runs end, and so e, mu, the spin, the contact
 duration and the step count, are the same bits as with every record kept: the collision's
 end is still tested on the 0.5 R/c clock.  Only the extremes over records (penetration,
 contact range, energy error) are sampled more coarsely, about 25 times in a contact of

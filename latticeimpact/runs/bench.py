@@ -91,7 +91,8 @@ def _fresh_impact(scene, numerics):
 
 def impact_costs(preset_name, v0_over_c_wall=None, regime=None, seed=0, repeats=3,
                  reference_fraction=0.03) -> dict:
-    """``{default, rigid, pefrl_old_default}``: each with ``loop_s`` (the integration alone),
+    """``{default, rigid, pefrl_old_default}``: each with ``loop_s`` (the driver's steps,
+    :attr:`Trajectory.loop_s`),
     ``total_s`` (one impact from nothing: lattices, assembly, frequency estimate and loop),
     ``steps``, ``dt``, ``integrator``, ``cor`` and ``cor_error`` (against the same model at
     ``reference_fraction`` of PEFRL's limit); the rigid disk also has ``cor_minus_elastic``,
@@ -114,9 +115,8 @@ def impact_costs(preset_name, v0_over_c_wall=None, regime=None, seed=0, repeats=
     for _ in range(repeats):
         for name, (scene, num) in runs.items():
             r, total = _fresh_impact(scene, num)
-            t = time.perf_counter()
-            integrate(build_system(scene), num, r.steps)
-            best[name] = [min(best[name][0], time.perf_counter() - t), min(best[name][1], total)]
+            loop_s = _timed_run(build_system(scene), num, r.steps)[0]
+            best[name] = [min(best[name][0], loop_s), min(best[name][1], total)]
             results[name] = r
     for name, (scene, _) in runs.items():
         r = results[name]
@@ -202,7 +202,7 @@ def resolutions_summary(rows) -> str:
     return "\n".join(
         f"refine  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles "
         f"{q['bonds']:6d} bonds: build {q['build_s']:.3f} s, omega_max "
-        f"{q['omega_max_s']:.3f} s, loop {q['loop_s']:.3f} s ({q['steps']} steps, "
+        f"{q['omega_max_s']:.3f} s, loop {q['loop_s'] * 1e3:.3g} ms ({q['steps']} steps, "
         f"fastest of {q['rounds']}): {q['loop_ns_per_bond_step']:.2f} ns per bond-step against "
         f"{q['force_ns_per_bond']:.2f} ns per bond for one force evaluation "
         f"(x{q['loop_over_force']:.2f}); with the run's set-up and end "
