@@ -17,7 +17,7 @@ def add_parser(sub):
     c.add_argument("--repeats", type=int, default=7, metavar="N",
                    help="repeats of each timing: the medians of the kernel and step "
                         "timings are printed, the fastest of the loops; a resolution's "
-                        "short loop runs more rounds, 2 s in all (default 7)")
+                        "short loop runs more rounds, 20 s in all (default 7)")
     c.add_argument("--no-impact", action="store_true", help="skip the whole-impact timing")
     c.add_argument("--no-compile", action="store_true", help="skip the compile timings")
     c.add_argument("--against", metavar="CODE",

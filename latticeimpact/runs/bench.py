@@ -137,10 +137,11 @@ RESOLUTIONS = (1, 2, 4)
 """The refinements :func:`run_bench` times (``preset(..., refine=K)``)."""
 
 
-MIN_TIMED_S = 2.0
+MIN_TIMED_S = 20.0
 """A resolution's loop is timed in at least ``--repeats`` rounds, and in as many more (up to
-:data:`MAX_ROUNDS`) as take this long in all, s: a K = 1 loop is 7-80 ms, and its fastest of 3
-moved by 10-20 % between runs on this VM (the loop and the force batch alike)."""
+:data:`MAX_ROUNDS`) as take this long in all, s: a K = 1 loop is 6-60 ms, and its fastest of 3
+moved by 10-20 % between runs on this VM (the loop and the force batch alike); at 2 s in all
+a K = 4 loop had 3-7 rounds, and its ratio moved from 0.99 to 1.22 between two runs."""
 MAX_ROUNDS = 400
 
 
