@@ -20,7 +20,9 @@ def test_bench_times_one_impact_three_ways_with_their_cor_errors():
     assert abs(r["rigid"]["cor_minus_elastic"]) < 0.01
 
 
-def test_bench_times_each_resolution_with_its_loop_and_force_apart():
+def test_bench_times_each_resolution_with_its_loop_and_force_apart(monkeypatch):
+    import latticeimpact.runs.bench as bench
+    monkeypatch.setattr(bench, "MIN_TIMED_S", 1.0)      # rounds enough for a test, not 20 s
     r = run_bench("tiny", repeats=1, impact=False, compile_times=False, resolutions=(1, 2))
     rows = r["resolutions"]
     assert [(q["refine"], q["disk"]) for q in rows] == [

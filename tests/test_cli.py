@@ -51,6 +51,7 @@ def test_save_writes_a_paraview_series_and_histories(tmp_path):
     (["--speed", "0"], "speed"), (["--preset", "nope"], "preset"),
     (["--integrator", "euler"], "integrator"), (["--dt", "0"], "dt"),
     (["--dt", "1.0"], "dt"), (["--seed", "-3"], "seed"), (["--angle", "abc"], "angle"),
+    (["--record-dt", "0"], "record_dt"), (["--record-dt", "-1"], "record_dt"),
 ])
 def test_bad_input_exits_2_with_one_line(args, name):
     p = _run("impact", "--preset", "tiny", *args)
@@ -58,6 +59,20 @@ def test_bad_input_exits_2_with_one_line(args, name):
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and name in lines[0] and "Traceback" not in p.stderr
     assert p.stdout == ""
+
+
+def test_record_dt_keeps_a_rigid_disks_every_record_and_changes_no_result(tmp_path):
+    """A rigid disk keeps one record per about 4 R/c by default; --record-dt 0.5 keeps them
+    all (a finer history.csv), with the same e."""
+    rows, cor = {}, {}
+    for name, extra in (("thinned", []), ("every", ["--record-dt", "0.5"])):
+        out = tmp_path / name
+        p = _run("impact", "--preset", "tiny", "--disk", "rigid", "--save", str(out),
+                 "--frame-dt", "50", *extra)
+        assert p.returncode == 0, p.stderr
+        rows[name] = len(np.genfromtxt(out / "history.csv", delimiter=",", names=True))
+        cor[name] = json.loads((out / "result.json").read_text())["cor"]
+    assert rows["every"] > 1.5 * rows["thinned"] and cor["every"] == cor["thinned"]
 
 
 def test_divergence_exits_3_with_one_line():

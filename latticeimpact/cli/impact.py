@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -34,6 +35,10 @@ def add_parser(sub):
     add_numerics_options(p)
     p.add_argument("--t-max", type=float, metavar="T",
                    help="time cap, R/c (default: the free flight + 400 R/c)")
+    p.add_argument("--record-dt", type=float, metavar="T",
+                   help="interval of the recorded histories (history.csv), R/c (default 0.5; "
+                        "0.05 for pefrl; a rigid disk keeps one record per about 4 R/c "
+                        "unless this is given)")
     add_run_options(p)
     p.add_argument("--json", action="store_true", help="print exactly one JSON object")
     p.add_argument("--save", metavar="PATH",
@@ -48,7 +53,8 @@ def run(args) -> int:
     if args.save:
         check_positive("frame_dt", args.frame_dt)      # before the directory is made
         check_writable(args.save, "save")
-    numerics = numerics_from_args(args, t_max=args.t_max)
+    numerics = dataclasses.replace(numerics_from_args(args, t_max=args.t_max),
+                                   record_dt=args.record_dt)
     progress = sys.stderr.isatty()
     if progress:
         sys.stderr.write("impact: building the scene (the numba kernels compile on the first "
