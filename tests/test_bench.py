@@ -108,10 +108,11 @@ def test_resolutions_are_distinct_integers_and_a_bad_one_is_named():
     """``--resolutions``: '' is none; an empty entry, a K below 1 or a K twice is refused by
     name (``1,,2`` and ``,`` used to pass silently, ``1,1`` to time K = 1 twice)."""
     import pytest
-    from latticeimpact.cli.bench import _refines
-    assert _refines("1,2,4") == (1, 2, 4) and _refines(" 2 ") == (2,) and _refines("") == ()
+    from latticeimpact.cli.bench import parse_resolutions
+    assert parse_resolutions("1,2,4") == (1, 2, 4) and parse_resolutions(" 2 ") == (2,)
+    assert parse_resolutions("") == ()
     for text, message in (("1,,2", "list of integers"), (",", "list of integers"),
                           ("abc", "list of integers"), ("1,0", "got 0 in '1,0'"),
                           ("-1", "got -1 in"), ("1,1", "K = 1 twice")):
         with pytest.raises(ValueError, match=message):
-            _refines(text)
+            parse_resolutions(text)

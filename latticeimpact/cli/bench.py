@@ -38,7 +38,7 @@ def run(args) -> int:
     if args.against is not None:
         if args.against != "lammps":
             raise ValueError(f"--against must be lammps, got {args.against!r}")
-        ks = _refines(args.resolutions)
+        ks = parse_resolutions(args.resolutions)
         r = against_lammps(args.preset, resolutions=ks, repeats=min(args.repeats, 3),
                            progress=not args.json)
         # the same run also times each K's loop against its forces: every figure of the
@@ -48,7 +48,8 @@ def run(args) -> int:
               against_summary(r) + "\n" + resolutions_summary(r["resolutions"]))
         return 0
     r = run_bench(args.preset, args.repeats, impact=not args.no_impact,
-                  compile_times=not args.no_compile, resolutions=_refines(args.resolutions))
+                  compile_times=not args.no_compile,
+                  resolutions=parse_resolutions(args.resolutions))
     if args.json:
         sys.stdout.write(json.dumps(r) + "\n")
     else:
@@ -56,7 +57,7 @@ def run(args) -> int:
     return 0
 
 
-def _refines(text):
+def parse_resolutions(text):
     """``--resolutions``: distinct integers >= 1, comma-separated; '' for none."""
     if not text.strip():
         return ()
