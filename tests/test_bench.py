@@ -1,6 +1,15 @@
 """The bench command runs (its numbers are measurements, not asserted), on the tiny preset."""
 
+import pytest
+
+import latticeimpact.runs.bench as bench
 from latticeimpact.runs.bench import impact_costs, run_bench, summary
+
+
+@pytest.fixture(autouse=True)
+def short_rounds(monkeypatch):
+    """A resolution's rounds fill 1 s here, not the bench's 20."""
+    monkeypatch.setattr(bench, "MIN_TIMED_S", 1.0)
 
 
 def test_bench_measures_the_kernels_and_the_steps():
@@ -20,9 +29,7 @@ def test_bench_times_one_impact_three_ways_with_their_cor_errors():
     assert abs(r["rigid"]["cor_minus_elastic"]) < 0.01
 
 
-def test_bench_times_each_resolution_with_its_loop_and_force_apart(monkeypatch):
-    import latticeimpact.runs.bench as bench
-    monkeypatch.setattr(bench, "MIN_TIMED_S", 1.0)      # rounds enough for a test, not 20 s
+def test_bench_times_each_resolution_with_its_loop_and_force_apart():
     r = run_bench("tiny", repeats=1, impact=False, compile_times=False, resolutions=(1, 2))
     rows = r["resolutions"]
     assert [(q["refine"], q["disk"]) for q in rows] == [
@@ -57,7 +64,6 @@ def test_a_trajectory_times_the_drivers_steps_alone():
 def test_the_stable_step_scan_brackets_the_threshold_from_either_side():
     """The scan behind both codes' largest stable dt: from 1 up where 1 is stable, halving
     down where it is not, then bisection to the resolution."""
-    import pytest
     from latticeimpact.runs.bench import largest_stable_factor
     for threshold in (1.37, 1.0, 0.3):
         tried = []
@@ -107,7 +113,6 @@ def test_against_lammps_refuses_no_refinement_and_an_unknown_preset_in_one_line(
 def test_resolutions_are_distinct_integers_and_a_bad_one_is_named():
     """``--resolutions``: '' is none; an empty entry, a K below 1 or a K twice is refused by
     name (``1,,2`` and ``,`` used to pass silently, ``1,1`` to time K = 1 twice)."""
-    import pytest
     from latticeimpact.cli.bench import parse_resolutions
     assert parse_resolutions("1,2,4") == (1, 2, 4) and parse_resolutions(" 2 ") == (2,)
     assert parse_resolutions("") == ()

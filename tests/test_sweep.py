@@ -1,6 +1,7 @@
 """The result store and the task runner: nothing lost, nothing duplicated, deterministic."""
 
 import json
+from pathlib import Path
 
 from latticeimpact.runs.sweep import Store, Task, run_tasks, sample_seed
 
@@ -139,8 +140,27 @@ def test_an_interrupted_pool_ends_its_running_workers_at_once():
     t = time.perf_counter()
     stop_pool(pool)
     assert time.perf_counter() - t < 10
-    assert not any(p.is_alive() for p in processes)
+    assert all(_ended(p.pid) for p in processes)
     assert all(f.done() for f in futures)        # cancelled, or broken with its worker
+
+
+def _ended(pid):
+    """Whether the process ``pid`` has exited (gone, or a zombie not yet reaped).  Asked of
+    the OS, not of ``Process.is_alive``: a child that another thread or handler reaped with
+    its own ``waitpid`` (the executor's manager thread, a SIGCHLD handler left by an earlier
+    test's event loop) stays "alive" to its ``Process`` object forever (seen once in CI)."""
+    import os
+    stat = Path(f"/proc/{pid}/stat")
+    if Path("/proc/self/stat").exists():
+        try:
+            return stat.read_text().rsplit(")", 1)[1].split()[0] in ("Z", "X")
+        except FileNotFoundError:
+            return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    return False
 
 
 def test_no_workers_is_refused_not_read_as_all_cores():
