@@ -150,7 +150,8 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
     the default numerics, its parts timed apart: building the system from nothing (lattices
     and arrays), the estimate of ``omega_max``, the integration loop (the driver's steps,
     ``loop_s``) and the whole :func:`integrate` call (``run_s``: the loop and the run's
-    set-up and end, ``run_setup_s``), each the fastest of ``repeats``; the loop's cost per
+    set-up and end; ``run_setup_s`` is the difference of the two fastest), each the fastest
+    of ``repeats``; the loop's cost per
     bond and step (``loop_ns_per_bond_step``; the whole call's: ``run_over_force``) beside one
     force evaluation's per bond over the same arrays, with the disk pressed into the wall
     (``force_ns_per_bond``, fastest of as many batches of as many evaluations as the loop has
@@ -208,12 +209,6 @@ def resolutions_summary(rows) -> str:
         f"{q['force_ns_per_bond']:.2f} ns per bond for one force evaluation "
         f"(x{q['loop_over_force']:.2f}); with the run's set-up and end "
         f"({q['run_setup_s'] * 1e3:.2f} ms) x{q['run_over_force']:.2f}" for q in rows)
-
-
-def _timed(fn):
-    t = time.perf_counter()
-    fn()
-    return time.perf_counter() - t
 
 
 def _timed_run(system, numerics, steps) -> tuple:
