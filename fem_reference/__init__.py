@@ -1,9 +1,9 @@
 """fem_reference: what continuum elasticity predicts, independently of the lattice.
 
-``fem_reference.theory`` holds the closed-form theory (the seed's Eqs. (1)-(2), Walton's
-branches, Johnson's sliding cylinder) as plain functions.
+``fem_reference.theory`` holds the closed-form theory (the paper's Eqs. (1)-(2), Walton's
+branches, Johnson's sliding cylinder) as plain functions; ``python -m fem_reference`` runs
+the continuum models from the command line (:mod:`fem_reference.cli`).  The package imports
+nothing at its start, so that a command's imports can be interrupted cleanly.
 """
-
-from . import theory
 
 __all__ = ["theory"]

@@ -1,5 +1,19 @@
+import os
+import signal
 import sys
 
-from .cli import main
+
+def _end(signum, frame):
+    """Ctrl-C at any moment: one line and exit code 130, at once (no exception that an
+    import could swallow, no half-built object finalized on the way out)."""
+    kept = ("the --save file may be incomplete" if "--save" in sys.argv
+            else "nothing was written")
+    os.write(2, f"interrupted: {kept}\n".encode())
+    os._exit(130)
+
+
+if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+    signal.signal(signal.SIGINT, _end)
+from .cli import main  # noqa: E402  (SciPy and scikit-fem, with Ctrl-C handled)
 
 sys.exit(main())

@@ -7,20 +7,36 @@ arXiv:cond-mat/0310094 (Phys. Rev. Lett. 93, 154301 (2004)), under the conventio
 >>> from latticeimpact import preset, run_impact, Numerics
 >>> result = run_impact(preset("tiny", angle_deg=30.0), Numerics(dt=2e-3))  # doctest: +SKIP
 >>> result.cor  # doctest: +SKIP
+
+The public names are loaded on first use (PEP 562), so that ``import latticeimpact`` (and
+every command's start, which Ctrl-C may interrupt) does not load numba.
 """
 
-from .impl_numba import DEFAULT_INTEGRATOR, SCHEMES, Scheme
-from .model.numerics import Numerics, default_dt, dt_limit, plan
-from .model.scene import (PRESET_SIZES, Contact, Disk, Impact, Material, Scene, Seeds, Wall,
-                          preset, speed_for)
-from .model.system import build_system
-from .runs.simulate import (DivergenceError, ImpactResult, Trajectory, evaluate, integrate,
-                            run_impact)
+from importlib import import_module
 
-__all__ = [
-    "DEFAULT_INTEGRATOR", "Contact", "Disk", "DivergenceError", "Impact", "ImpactResult",
-    "Material", "Numerics",
-    "PRESET_SIZES", "SCHEMES", "Scene", "Scheme", "Seeds", "Wall", "build_system", "default_dt",
-    "dt_limit", "evaluate", "integrate", "plan", "preset", "run_impact", "speed_for",
-    "Trajectory",
-]
+_HOMES = {
+    "latticeimpact.impl_numba": ("DEFAULT_INTEGRATOR", "SCHEMES", "Scheme"),
+    "latticeimpact.model.numerics": ("Numerics", "default_dt", "dt_limit", "plan"),
+    "latticeimpact.model.scene": ("PRESET_SIZES", "Contact", "Disk", "Impact", "Material",
+                                  "Scene", "Seeds", "Wall", "preset", "speed_for"),
+    "latticeimpact.model.system": ("build_system",),
+    "latticeimpact.runs.simulate": ("DivergenceError", "ImpactResult", "Trajectory",
+                                    "evaluate", "integrate", "run_impact"),
+}
+_HOME = {name: module for module, names in _HOMES.items() for name in names}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name):
+    try:
+        module = _HOME[name]
+    except KeyError:
+        raise AttributeError(f"module 'latticeimpact' has no attribute {name!r}") from None
+    value = getattr(import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

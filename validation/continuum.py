@@ -11,14 +11,19 @@ FEM's observables.  Bad input exits with code 2 and one line.
 
 from __future__ import annotations
 
+from latticeimpact.cli import interrupt
+
+interrupt.install(__name__)     # Ctrl-C from here on, the imports below too: one line, 130
+
 import json
 import sys
 
 from latticeimpact.cli.options import OneLineParser, add_lattice_options, scene_keywords
 from latticeimpact.model.scene import PRESET_SIZES, speed_for
+from latticeimpact.runs.statics import MAX_BAND_SEEDS
 from latticeimpact.runs.sweep import parse_psi1, psi1_of
 
-from .cases.continuum import BAND_SEEDS, twin_impacts, twin_material
+from .cases.continuum import BAND_SEEDS, plan_twin, twin_impacts, twin_material
 
 FIELDS = ("psi1", "cor", "mu", "contact_duration", "h", "dt")
 
@@ -52,11 +57,16 @@ def _parser():
 
 def run(args) -> dict:
     """The twin's material and its impacts, as one JSON-ready object."""
+    if not 2 <= args.band_seeds <= MAX_BAND_SEEDS:
+        raise ValueError(f"band-seeds must be an integer in [2, {MAX_BAND_SEEDS}], got "
+                         f"{args.band_seeds}")
     psi1s = list(dict.fromkeys(psi1_of(a) for a in parse_psi1(args.psi1_list)))
     options = scene_keywords(args)
-    material = twin_material(args.preset, band_seeds=args.band_seeds, **options)
     speed = speed_for(args.preset, args.v0_over_c_wall, **options)
     numerics = {k: v for k, v in (("h", args.h), ("dt", args.dt)) if v is not None}
+    plan_twin(args.preset, speed, psi1s, band_seeds=args.band_seeds, friction=args.friction,
+              disk=args.disk, refine=options.get("refine", 1), **numerics)   # before any work
+    material = twin_material(args.preset, band_seeds=args.band_seeds, **options)
     impacts = twin_impacts(material, speed, psi1s, friction=args.friction, disk=args.disk,
                            **numerics)
     return {"preset": args.preset, "v0_over_c_wall": args.v0_over_c_wall, "speed": speed,
@@ -65,11 +75,15 @@ def run(args) -> dict:
 
 
 def main(argv=None) -> int:
+    """Run the command with ``argv``; returns the exit code (2: refused before any work, one
+    line; 130: Ctrl-C, one line)."""
+    return interrupt.run(_main, argv)
+
+
+def _main(argv) -> int:
     p = _parser()
     args = p.parse_args(argv)
     try:
-        if not args.band_seeds >= 2:
-            raise ValueError(f"band-seeds must be >= 2, got {args.band_seeds}")
         out = run(args)
     except ValueError as exc:
         sys.stderr.write(f"{p.prog}: error: {exc}\n")
@@ -97,4 +111,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    interrupt.exit(main())

@@ -12,6 +12,10 @@ t ~ 40 R/c): there it prints the differences and exits 0.
 
 from __future__ import annotations
 
+from latticeimpact.cli import interrupt
+
+interrupt.install(__name__)     # Ctrl-C from here on, the imports below too: one line, 130
+
 import dataclasses
 import json
 import sys
@@ -51,6 +55,12 @@ def compare(scene, numerics=None, directory=None) -> dict:
 
 
 def main(argv=None) -> int:
+    """Run the comparison with ``argv``; returns the exit code (0 agree, 1 disagree, 2 bad
+    input or no LAMMPS, 130 Ctrl-C)."""
+    return interrupt.run(_main, argv)
+
+
+def _main(argv) -> int:
     p = OneLineParser(prog="python -m validation.lammps",
                       description="One impact here and in LAMMPS, from the same export.")
     add_scene_options(p)
@@ -84,4 +94,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    interrupt.exit(main())

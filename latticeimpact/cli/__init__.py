@@ -3,53 +3,31 @@
 Each command is a module of this package with its parser (``add_parser``) and its main
 (``run``): :mod:`.impact`, :mod:`.band`, :mod:`.bench`, :mod:`.sweep`, :mod:`.export` and
 :mod:`.calibrate`; :mod:`.options` holds the shared options and the one mapping from options
-to a scene.  The libraries below know nothing of argparse.
+to a scene, :mod:`.commands` the parser and the dispatch.  The libraries below know nothing
+of argparse.
 
-Bad input exits with code 2 and one line naming the parameter and its allowed range; a run
-that diverges exits with code 3 and one line naming the step and the likely cause; a Dask
-cluster that cannot be reached or fails exits with code 4 and one line.
+Exit codes: 0 done; 2 bad input, or a run refused before it starts (one line naming the
+parameter and its bound), a missing optional extra included; 3 a run that diverged (one line
+naming the step); 4 a Dask cluster that cannot be reached or fails; 130 Ctrl-C (one line
+saying what is kept, :mod:`.interrupt`).
+
+This module imports nothing heavy, so that :func:`entry` handles Ctrl-C before the commands
+(numba, SciPy) are loaded.
 """
 
 from __future__ import annotations
 
-import argparse
-import logging
-import sys
-
-from latticeimpact.runs.simulate import DivergenceError
-from latticeimpact.runs.sweep import ClusterError
-
-from . import band, bench, calibrate, export, impact, sweep
-from .options import EXIT_BAD_INPUT, OneLineParser
-
-EXIT_DIVERGED = 3
-EXIT_CLUSTER = 4
-COMMANDS = (impact, band, bench, sweep, export, calibrate)
-
-
-def build_parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog="python -m latticeimpact",
-                           description="Random-lattice simulation of an inelastic oblique impact.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
-    for command in COMMANDS:
-        command.add_parser(sub)
-    return parser
-
-
-def dispatch(parser, argv=None) -> int:
-    """Parse ``argv`` and run the chosen subcommand; bad input (ValueError) and divergence
-    become one line on stderr and exit codes 2 and 3, a failed cluster exit code 4.
-    (``fem_reference`` has its own, smaller one: it imports nothing of this package.)"""
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    args = parser.parse_args(argv)
-    codes = ((ValueError, EXIT_BAD_INPUT), (DivergenceError, EXIT_DIVERGED),
-             (ClusterError, EXIT_CLUSTER))
-    try:
-        return args.func(args)
-    except tuple(kind for kind, _ in codes) as exc:
-        sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
-        return next(code for kind, code in codes if isinstance(exc, kind))
+from . import interrupt
 
 
 def main(argv=None) -> int:
-    return dispatch(build_parser(), argv)
+    """Run ``latticeimpact`` with ``argv`` (default ``sys.argv[1:]``); returns the exit code."""
+    from .commands import build_parser, dispatch
+    return interrupt.run(lambda args: dispatch(build_parser(), args), argv)
+
+
+def entry():
+    """The ``latticeimpact`` command (and ``python -m latticeimpact``): Ctrl-C handled from
+    the first import on (:func:`.interrupt.install`), :func:`main`, the process's end."""
+    interrupt.install()
+    interrupt.exit(main())
