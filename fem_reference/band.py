@@ -17,7 +17,7 @@ import numpy as np
 from scipy.sparse.linalg import spsolve
 
 from .elasticity import assemble, check_nu
-from .protocol import GRIPS, STRAIN, gauge_mask, strain_fit
+from .protocol import GRIPS, STRAIN, check_aspect, gauge_mask, strain_fit
 
 
 @dataclass(frozen=True)
@@ -41,8 +41,7 @@ def band_fem(nu, grips="clamped", aspect=4.0, E=1.0, h=1 / 24) -> FemBand:
     check_nu(nu)
     if grips not in GRIPS:
         raise ValueError(f"grips must be one of {', '.join(GRIPS)}, got {grips!r}")
-    if not (np.isfinite(aspect) and 0.25 <= aspect <= 100):
-        raise ValueError(f"aspect must be in [0.25, 100], got {aspect}")
+    check_aspect(aspect)
     width, length = 1.0, aspect
     xs = np.linspace(0.0, length, int(np.ceil(length / h)) + 1)
     ys = np.linspace(-width / 2, width / 2, int(np.ceil(width / h)) + 1)

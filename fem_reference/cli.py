@@ -1,6 +1,7 @@
 """``python -m fem_reference tilt|band|impact``: the continuum reference from the command line.
 
-Bad input exits with code 2 and one line naming the parameter.
+Bad input, or a run too large to be worth starting, exits with code 2 and one line naming the
+parameter (and its bound); Ctrl-C at any moment exits with code 130 and one line.
 """
 
 from __future__ import annotations
@@ -8,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
 
 from .band import band_fem
@@ -16,6 +18,7 @@ from .dynamics import DISK_MODELS, SIDES, FemNumerics, impact
 from .elasticity import save_vtu
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -136,11 +139,14 @@ def build_parser():
     a = i.add_mutually_exclusive_group()
     a.add_argument("--psi1", type=float, default=0.0, help="tan(gamma) (default 0)")
     a.add_argument("--angle", type=float, help="gamma in degrees, from the wall's normal")
-    i.add_argument("--friction", type=float, default=0.0, help="Coulomb mu >= 0 (default 0; the elastic disk only takes 0: "
-                        "with friction it is not validated, docs/continuum.md)")
+    i.add_argument("--friction", type=float, default=0.0,
+                   help="Coulomb mu >= 0 (default 0; the elastic disk only takes 0: with "
+                        "friction it is not validated, docs/continuum.md)")
     i.add_argument("--disk", default="rigid", help=f"{' | '.join(DISK_MODELS)} (default rigid)")
-    i.add_argument("--disk-E", type=float, help="the elastic disk's 2D Young's modulus (required with --disk elastic)")
-    i.add_argument("--disk-nu", type=float, help="the elastic disk's 2D Poisson ratio in (-1, 1) (required with --disk "
+    i.add_argument("--disk-E", type=float,
+                   help="the elastic disk's 2D Young's modulus (required with --disk elastic)")
+    i.add_argument("--disk-nu", type=float,
+                   help="the elastic disk's 2D Poisson ratio in (-1, 1) (required with --disk "
                         "elastic)")
     i.add_argument("--radius", type=float, default=1.0, help="disk radius R (default 1)")
     i.add_argument("--x0", type=float, default=0.0, help="impact point (default 0)")
@@ -157,10 +163,20 @@ def build_parser():
 
 
 def main(argv=None):
+    """Run ``python -m fem_reference`` with ``argv``; returns the exit code (2: bad input,
+    one line; 130: Ctrl-C, one line)."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = None
     try:
+        args = parser.parse_args(argv)
         return args.func(args)
     except ValueError as exc:
         sys.stderr.write(f"{parser.prog} {args.command}: error: {exc}\n")
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)   # a second Ctrl-C waits
+        kept = (f"{args.save} may be incomplete" if getattr(args, "save", None)
+                else "nothing was written")
+        sys.stderr.write(f"interrupted: {kept}\n")
+        signal.signal(signal.SIGINT, previous)
+        return EXIT_INTERRUPTED

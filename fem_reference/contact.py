@@ -39,6 +39,17 @@ from .elasticity import assemble, check_nu, graded_nodes
 
 BLOCKS = {"seed": (8.0, 2.0), "halfplane": (400.0, 200.0)}
 """Width and depth of each block, in R."""
+MAX_RESOLUTION = 400
+"""The most elements across the contact's half-width: the tilt converges long before (the
+default is 40), and the influence matrices grow as its square."""
+MAX_DOFS = 2e6
+"""The most degrees of freedom of the mesh's uniform zone (about 2 GB with its factors)."""
+MU_MAX = 2.0
+"""The largest friction coefficient: Eq. (1) is a first-order theory in mu, and above about 2
+the active-set iteration of the sliding contact need not converge."""
+MAX_CANDIDATES = 2000
+"""The most top-surface nodes that may touch: each costs a solve of the factorised stiffness
+and a row and column of the influence matrices."""
 
 def _mesh_for(a_est, block, h, R):
     width, depth = BLOCKS[block]
@@ -87,8 +98,8 @@ class TiltResult:
 
 def _check(nu, mu, load, indent, block):
     check_nu(nu)
-    if not (math.isfinite(mu) and mu >= 0):
-        raise ValueError(f"mu must be >= 0, got {mu}")
+    if not (math.isfinite(mu) and 0 <= mu <= MU_MAX):
+        raise ValueError(f"mu must be in [0, {MU_MAX:g}], got {mu}")
     if block not in BLOCKS:
         raise ValueError(f"block must be one of {', '.join(BLOCKS)}, got {block!r}")
     if (load is None) == (indent is None):
@@ -123,9 +134,21 @@ def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.
     """
     _check(nu, mu, load, indent, block)
     a_est = hertz_half_width(load, E, R) if load is not None else math.sqrt(2 * R * indent)
-    h = h if h is not None else a_est / resolution
+    if h is None:
+        if not (math.isfinite(resolution) and resolution > 0):
+            raise ValueError(f"resolution must be a finite number > 0, got {resolution}")
+        h = a_est / resolution
     if not (h > 0 and math.isfinite(h)):
         raise ValueError(f"h must be > 0, got {h}")
+    across = 2 * min(1.8 * a_est + 0.1 * R, BLOCKS[block][0] / 2) / h   # the fine zone's
+    dofs = 2 * across * min(1.2 * a_est, BLOCKS[block][1]) / h            # nodes, about
+    if a_est / h > MAX_RESOLUTION or dofs > MAX_DOFS or across > MAX_CANDIDATES:
+        raise ValueError(f"h = {h:.3g} R is {a_est / h:.3g} elements across the contact's "
+                         f"half-width (the bound is {MAX_RESOLUTION}) and would need about "
+                         f"{dofs:.3g} degrees of freedom (the bound is {MAX_DOFS:.3g}) and "
+                         f"{across:.3g} contact candidates (the bound is {MAX_CANDIDATES}), "
+                         f"with {16 * across * across / 2**30:.3g} GiB of influence matrices; use "
+                         "a coarser mesh or a larger load")
     t0 = time.perf_counter()
     xs, ys, reach = _mesh_for(a_est, block, h, R)
     if np.count_nonzero(np.abs(xs) < a_est) < MIN_CONTACT_NODES:

@@ -86,6 +86,32 @@ SIDES = ("fixed", "free")
 H_MAX_FRACTION = 0.1
 """The finest element may be at most this fraction of R: a coarser mesh puts too few nodes
 in the contact for the contact to be resolved (and is refused)."""
+H_MIN_FRACTION = 1e-3
+"""The finest element must be at least this fraction of R (or of the wall's height, where
+that is smaller): a million wall nodes in the uniform strip, and hours of steps."""
+MASS_RATIO_RANGE = (1e-3, 1e3)
+"""The disk's mass over the wall's, ``M / (rho width height)``: outside it, the disk's and
+the wall nodes' accelerations differ by so much that the contact's Newton iteration is ill
+conditioned (the paper's scene has about 1)."""
+INERTIA_RATIO_RANGE = (1e-3, 10.0)
+"""A rigid disk's ``I / (M R^2)`` under friction: 1/2 for a uniform disk, 1 for a ring; the
+bounds refuse a point mass and a disk whose spin could not follow its contact (without
+friction the spin is not driven and any ``I`` is allowed)."""
+MACH_RANGE = (1e-6, 1.0)
+"""The impact speed over the wall's P-wave speed: a faster impact drives a shock, outside
+linear elasticity; a slower one deposits an energy lost in the solver's round-off."""
+MEMORY_BUDGET = 4 << 30
+"""The most memory (bytes) an impact may be planned to take (:func:`plan`)."""
+WORK_BUDGET = 2e11
+"""The most degree-of-freedom steps an impact may be planned to take up to its time cap
+(:func:`plan`): hours of a single core."""
+BYTES_PER_DOF = 3e3
+SECONDS_PER_DOF_STEP = {"rigid": 4e-8, "elastic": 9e-8}
+OMEGA_H_OVER_C = 3.0
+"""About what a degree of freedom costs (its share of the mesh, K and the assembly; of a
+step, with the contact), and the highest frequency of a P1 mesh of size h, ``omega_max h /
+c_L``: for :func:`plan`'s estimates only, which the run itself replaces by its measured
+``omega_max``."""
 EDGE_MARGIN = 1.0
 """A contact that comes within this many R of a fixed side is ``edge_limited`` (the
 lattice's ``EDGE_MARGIN_MIN``)."""
@@ -230,6 +256,116 @@ class FemNumerics:
         if self.t_max is not None:
             _positive("t_max", self.t_max)
         _positive("disk_reach", self.disk_reach)
+
+
+# --------------------------------------------------------------------------------- the plan
+@dataclass(frozen=True)
+class FemPlan:
+    """An impact sized before it is built: about its ``dofs``, its step cap ``steps``, the
+    ``memory`` (bytes) it needs and the ``seconds`` its steps to the cap would take (an impact
+    usually ends well before)."""
+
+    dofs: float
+    steps: float
+    memory: float
+    seconds: float
+
+    def describe(self) -> str:
+        return (f"about {self.dofs:.3g} degrees of freedom, up to {self.steps:.3g} steps, "
+                f"{self.memory / 2**30:.3g} GiB and {self.seconds / 3600:.3g} h")
+
+
+def graded_count(length, h, reach, growth, hmax) -> float:
+    """About how many intervals :func:`graded_offsets` makes, without making them."""
+    uniform = min(reach, length) / h
+    rest = max(length - reach, 0.0)
+    if growth == 1.0 or hmax <= h:
+        return uniform + rest / h
+    ramp_steps = math.log(hmax / h) / math.log(growth)
+    ramp_length = h * growth * (growth**ramp_steps - 1.0) / (growth - 1.0)
+    if ramp_length >= rest:
+        return uniform + math.log(1.0 + rest * (growth - 1.0) / (h * growth)) / math.log(growth)
+    return uniform + ramp_steps + (rest - ramp_length) / hmax
+
+
+def plan(wall: WallSpec, disk: DiskSpec, shot: ShotSpec, numerics: FemNumerics) -> FemPlan:
+    """Check an impact's mesh and size before anything is built.
+
+    Raises ``ValueError``, naming the bound, for a disk's mass or moment of inertia outside
+    :data:`MASS_RATIO_RANGE` or :data:`INERTIA_RATIO_RANGE`, a speed over the wall's
+    P-wave speed outside :data:`MACH_RANGE`; and naming the bound and the
+    estimate, for ``h`` outside
+    ``[H_MIN_FRACTION R, H_MAX_FRACTION R]`` (the floor of the wall's height, where smaller)
+    or above a quarter of the wall's height or half its width, and for
+    an impact that would need more than :data:`MEMORY_BUDGET` or :data:`WORK_BUDGET`.
+    """
+    R, h = disk.radius, numerics.h
+    _in_range("the disk's mass over the wall's, M / (rho width height)",
+              disk.mass / (wall.rho * wall.width * wall.height), MASS_RATIO_RANGE)
+    c = wall.c_longitudinal
+    _in_range("the speed over the wall's P-wave speed", shot.speed / c if c > 0 else math.inf,
+              MACH_RANGE)
+    if disk.model == "rigid" and shot.friction > 0:
+        _in_range("the disk's I / (M R^2) under friction", disk.inertia / (disk.mass * R * R),
+                  INERTIA_RATIO_RANGE)
+    if h > H_MAX_FRACTION * R:
+        raise ValueError(f"h = {h:g} is too coarse for the contact: it must be at most "
+                         f"{H_MAX_FRACTION:g} R = {H_MAX_FRACTION * R:g}")
+    if h > wall.height / 4:
+        raise ValueError(f"h = {h:g} is too coarse for the wall of height {wall.height:g}: it "
+                         "must be at most a quarter of it")
+    if h > wall.width / 2:
+        raise ValueError(f"h = {h:g} is too coarse for the wall of width {wall.width:g}: it "
+                         "must be at most half of it")
+    size = _estimate(wall, disk, shot, numerics)
+    scale, name = min((R, "R"), (wall.height, "the wall's height"))
+    if h < H_MIN_FRACTION * scale:
+        raise ValueError(f"h = {h:g} is too fine: it must be at least {H_MIN_FRACTION:g} of "
+                         f"{name}, {H_MIN_FRACTION * scale:g} (it would need {size.describe()})")
+    work = size.dofs * size.steps
+    if size.memory > MEMORY_BUDGET or work > WORK_BUDGET:
+        raise ValueError(f"the impact at h = {h:g} would need {size.describe()}: more than "
+                         f"{MEMORY_BUDGET / 2**30:g} GiB or {WORK_BUDGET:.3g} degree-of-freedom "
+                         "steps; raise h or dt, or lower t_max")
+    return size
+
+
+def _in_range(name, value, bounds):
+    low, high = bounds
+    if not low <= value <= high:
+        raise ValueError(f"{name} is {value:.3g}: it must be in [{low:g}, {high:g}]")
+
+
+def _estimate(wall, disk, shot, numerics) -> FemPlan:
+    """The wall's nodes from its graded rows and columns; the elastic disk's from its uniform
+    half disk about its lowest point and the rest at the coarsest size."""
+    h, R = numerics.h, disk.radius
+    hmax = numerics.coarsest * h
+    across = sum(graded_count(wall.width / 2 + side, h, numerics.reach, numerics.growth, hmax)
+                 for side in (-shot.x0, shot.x0)) + 1
+    down = graded_count(wall.height, h, numerics.fine_depth, numerics.growth, hmax) + 1
+    dofs = 2.0 * across * down
+    omega = OMEGA_H_OVER_C * wall.c_longitudinal / h
+    if disk.model == "elastic":
+        reach = min(numerics.disk_reach, 2 * R)
+        dofs += 2.0 * (0.5 * math.pi * reach**2 / h**2 + math.pi * R * R / hmax**2)
+        c_disk = math.sqrt(disk.E / (disk.mass / (math.pi * R * R) * (1.0 - disk.nu**2)))
+        omega = max(omega, OMEGA_H_OVER_C * c_disk / h)
+    dt = numerics.dt or numerics.dt_fraction * 2.0 / omega
+    steps = time_cap(wall, disk, numerics) / dt if dt > 0 else math.inf
+    per_step = SECONDS_PER_DOF_STEP[disk.model]
+    return FemPlan(dofs=dofs, steps=steps,
+                   memory=dofs * BYTES_PER_DOF + steps * len(HISTORY) * 8.0,
+                   seconds=dofs * steps * per_step)
+
+
+def time_cap(wall: WallSpec, disk: DiskSpec, numerics: FemNumerics) -> float:
+    """``numerics.t_max``, or by default 20 times the larger of ``pi sqrt(M / E)`` (the
+    contact's time scale) and ``2 H / c_L`` (a wave's return through the wall)."""
+    if numerics.t_max is not None:
+        return numerics.t_max
+    return 20.0 * max(math.pi * math.sqrt(disk.mass / wall.E),
+                      2.0 * wall.height / wall.c_longitudinal)
 
 
 # --------------------------------------------------------------------------------- the mesh
@@ -562,12 +698,7 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
     if disk.model == "elastic" and shot.friction > 0 and not unvalidated:
         raise ValueError(UNVALIDATED)
     R = disk.radius
-    if numerics.h > H_MAX_FRACTION * R:
-        raise ValueError(f"h = {numerics.h:g} is too coarse for the contact: it must be at "
-                         f"most {H_MAX_FRACTION:g} R = {H_MAX_FRACTION * R:g}")
-    if numerics.h > wall.height / 4:
-        raise ValueError(f"h = {numerics.h:g} is too coarse for the wall of height "
-                         f"{wall.height:g}: it must be at most a quarter of it")
+    plan(wall, disk, shot, numerics)
     model = model if model is not None else wall_model(wall, numerics, shot.x0)
     w_wall = omega_max(model)
     body = None
@@ -580,10 +711,7 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         raise ValueError(f"dt = {numerics.dt:g} exceeds the stability limit 2/omega_max = "
                          f"{limit:.6g}")
     dt = numerics.dt if numerics.dt is not None else numerics.dt_fraction * limit
-    t_max = numerics.t_max
-    if t_max is None:
-        t_max = 20.0 * max(math.pi * math.sqrt(disk.mass / wall.E),
-                           2.0 * wall.height / wall.c_longitudinal)
+    t_max = time_cap(wall, disk, numerics)
     n_max = math.ceil(t_max / dt)
     hist = {key: np.full(n_max, np.nan) for key in HISTORY}
     V0 = shot.velocity

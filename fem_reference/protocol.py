@@ -16,6 +16,17 @@ import numpy as np
 
 GRIPS = ("clamped", "sliding")
 STRAIN = 1e-3
+ASPECT_RANGE = (0.25, 100.0)
+"""The band's length over width that both band tests take: a band shorter than a quarter of
+its width has no gauge section away from its grips, one longer than 100 widths nothing the
+protocol's bias needs."""
+
+
+def check_aspect(aspect):
+    """``ValueError`` unless ``aspect`` lies in :data:`ASPECT_RANGE`."""
+    lo, hi = ASPECT_RANGE
+    if not (isinstance(aspect, (int, float)) and np.isfinite(aspect) and lo <= aspect <= hi):
+        raise ValueError(f"aspect must be in [{lo:g}, {hi:g}] (length over width), got {aspect}")
 
 
 def strain_fit(x, u):

@@ -114,4 +114,4 @@ def test_a_missing_dist_extra_is_reported_before_any_progress_bar(tmp_path, monk
     monkeypatch.setitem(sys.modules, "distributed", None)       # import fails
     code, out, err = _sweep("--psi1", "0", "--out", str(tmp_path), "--scheduler",
                             "tcp://127.0.0.1:1")
-    assert code == 4 and out == "" and err.count("\n") == 1 and "dist" in err
+    assert code == 2 and out == "" and err.count("\n") == 1 and "dist" in err

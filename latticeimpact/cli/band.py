@@ -27,8 +27,10 @@ def add_parser(sub):
 def run(args) -> int:
     # start-up: the band test needs scikit-fem (the shared protocol) and scipy.optimize,
     # which no other command loads
-    from latticeimpact.runs.statics import body_band
+    from latticeimpact.runs.statics import body_band, check_aspect, check_band_seeds
 
+    check_aspect(args.aspect)                      # before the preset's lattices are built
+    check_band_seeds(args.seeds)
     scene = preset(args.preset, **scene_keywords(args))
     r = body_band(scene, args.body, seeds=args.seeds, grips=args.grips, aspect=args.aspect)
     if args.json:

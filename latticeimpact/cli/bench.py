@@ -5,9 +5,13 @@ from __future__ import annotations
 import json
 import sys
 
+from latticeimpact.model.scene import check_preset
 from latticeimpact.runs.bench import (RESOLUTIONS, against_lammps, against_summary,
-                                      resolutions_costs, resolutions_summary, run_bench,
-                                      summary)
+                                      check_resolutions, resolutions_costs,
+                                      resolutions_summary, run_bench, summary)
+
+MAX_REPEATS = 1000
+"""The most repeats of each timing (the kernels' medians settle within a few dozen)."""
 
 
 def add_parser(sub):
@@ -33,12 +37,14 @@ def add_parser(sub):
 
 
 def run(args) -> int:
-    if args.repeats < 1:
-        raise ValueError(f"repeats must be >= 1, got {args.repeats}")
+    if not 1 <= args.repeats <= MAX_REPEATS:
+        raise ValueError(f"repeats must be in [1, {MAX_REPEATS}], got {args.repeats}")
+    check_preset(args.preset)
+    ks = parse_resolutions(args.resolutions)
+    check_resolutions(args.preset, ks)                   # before any timing
     if args.against is not None:
         if args.against != "lammps":
             raise ValueError(f"--against must be lammps, got {args.against!r}")
-        ks = parse_resolutions(args.resolutions)
         r = against_lammps(args.preset, resolutions=ks, repeats=min(args.repeats, 3),
                            progress=not args.json)
         # the same run also times each K's loop against its forces: every figure of the
@@ -49,7 +55,7 @@ def run(args) -> int:
         return 0
     r = run_bench(args.preset, args.repeats, impact=not args.no_impact,
                   compile_times=not args.no_compile,
-                  resolutions=parse_resolutions(args.resolutions))
+                  resolutions=ks)
     if args.json:
         sys.stdout.write(json.dumps(r) + "\n")
     else:

@@ -14,7 +14,9 @@ from latticeimpact.runs.sweep import (MAX_SWEEP, OUTCOMES, ROW_COLUMNS, SWEEP_PA
                                       parse_psi1, require_distributed, run_tasks,
                                       sweep_parameters, sweep_tasks, write_outputs)
 
-from .options import add_numerics_options, add_run_options, add_scene_options, scene_keywords
+from .interrupt import keeping
+from .options import (add_numerics_options, add_run_options, add_scene_options, duration,
+                      scene_keywords, speed_source)
 
 
 def add_parser(sub):
@@ -69,23 +71,11 @@ def run(args) -> int:
     tasks = tasks_from_args(args)
     if args.scheduler is not None:
         require_distributed()                     # before any work or progress bar
-    check_tasks(tasks)                            # an unstable dt or a huge run, at once
+    worst = check_tasks(tasks)                    # an unstable dt or a huge run, at once
     check_writable(args.out, "out")
-    check_parameters(args.out, sweep_parameters(tasks, args.seed), args.merge)
-    store = Store(args.out, csv_columns=ROW_COLUMNS)
-    have = len(set(store.load()) & {t.key for t in tasks})
     client = connect(args.scheduler) if args.scheduler is not None else None
-    print(f"sweep   {len(tasks)} impacts of {args.preset} ({len(tasks) // args.samples} angles "
-          f"x {args.samples} samples): {have} already in {args.out}, {len(tasks) - have} to "
-          "run", flush=True)
     try:
-        run_tasks(tasks, store, workers=args.workers, progress=True,
-                  desc=f"sweep {args.preset}", scheduler=client)
-    except KeyboardInterrupt:
-        saved = len(set(store.load()) & {t.key for t in tasks})
-        print(f"interrupted: {saved} of {len(tasks)} impacts are saved in {args.out}; resume "
-              f"with: python -m latticeimpact {' '.join(sys.argv[1:])}", file=sys.stderr)
-        return 130
+        store, have = _sweep(args, tasks, worst, client)
     finally:
         if client is not None:
             client.close()
@@ -96,6 +86,31 @@ def run(args) -> int:
                             if len(stored) > len(tasks) else ""))
     print_summary(out["summary"])
     return 0
+
+
+def _sweep(args, tasks, worst, client):
+    """Record the sweep's parameters, run its missing impacts into its store (Ctrl-C says
+    how many are saved), and return the store and how many were there before."""
+    check_parameters(args.out, sweep_parameters(tasks, args.seed), args.merge)
+    store = Store(args.out, csv_columns=ROW_COLUMNS)
+    keys = {t.key for t in tasks}
+    have = len(set(store.load()) & keys)
+    print(f"sweep   {len(tasks)} impacts of {args.preset} ({len(tasks) // args.samples} angles "
+          f"x {args.samples} samples): {have} already in {args.out}, {len(tasks) - have} to "
+          f"run, each at most {worst.max_steps} steps (up to about "
+          f"{duration(worst.seconds)} of one core at that cap)", flush=True)
+    note = speed_source(args)["regime_note"]
+    if note:
+        print(f"note    {note}", flush=True)
+
+    def saved():
+        return (f"{len(set(store.load()) & keys)} of {len(tasks)} impacts are saved in "
+                f"{args.out}; resume with: python -m latticeimpact {' '.join(sys.argv[1:])}")
+
+    with keeping(saved):
+        run_tasks(tasks, store, workers=args.workers, progress=True,
+                  desc=f"sweep {args.preset}", scheduler=client)
+    return store, have
 
 
 def print_summary(summary):

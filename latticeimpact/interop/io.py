@@ -14,6 +14,7 @@ atomic writes, one CSV line of numbers).
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import html
 import io
@@ -37,17 +38,27 @@ def write_atomic(path, text: str):
 
 
 def check_writable(path, name="path"):
-    """Create directory ``path`` if needed and check that files can be written there;
-    ``ValueError`` naming the path and the reason otherwise (before any work starts)."""
+    """Check, before any work starts, that ``path`` is a directory where files can be
+    written (or can be made one); ``ValueError`` naming the path and the reason otherwise.
+    It leaves nothing behind: the directories it makes to try are removed again, so that a
+    command refused later has written nothing."""
     directory = Path(path)
+    made = []
     try:
-        directory.mkdir(parents=True, exist_ok=True)
+        for parent in reversed([directory, *directory.parents]):
+            if not parent.exists():
+                parent.mkdir()
+                made.append(parent)
         probe = directory / ".write-test"
         probe.write_text("")
         probe.unlink()
     except OSError as exc:
         raise ValueError(f"{name} {str(path)!r} is not a writable directory: "
                          f"{exc.strerror or exc}") from None
+    finally:
+        for d in reversed(made):
+            with contextlib.suppress(OSError):
+                d.rmdir()
 
 
 def csv_line(values) -> str:

@@ -141,19 +141,28 @@ CHUNK_BOND_STEPS = 2e7
 several times a second, and the calls' own cost is negligible."""
 MEMORY_BUDGET = 4 << 30
 """The most memory (bytes) a run's records and frames may be planned to take."""
+BOND_FORCE_S = 6e-9
+"""About what one bond costs in one force evaluation with its share of the step, in s: of
+the order of ``latticeimpact bench``'s loop per bond-step, for the plans' estimates only."""
+BUILD_PARTICLE_S = 2e-5
+"""About what building a scene's lattices, arrays and ``omega_max`` costs per particle, in s
+(``latticeimpact bench``'s build and omega_max), for the plans' estimates only."""
 
 
 @dataclass(frozen=True, eq=False)
 class Plan:
     """A run checked before it starts: the ``system``, the resolved ``numerics``, the
-    stability ``limit`` of its ``dt``, the step cap ``max_steps``, and the memory its records
-    and frames would take at that cap (``memory``, bytes)."""
+    stability ``limit`` of its ``dt``, the step cap ``max_steps``, the memory its records
+    and frames would take at that cap (``memory``, bytes) and about how long the steps to
+    that cap would take with the scene's build (``seconds``, from :data:`BOND_FORCE_S` and
+    :data:`BUILD_PARTICLE_S`; a run usually ends well before its cap)."""
 
     system: System
     numerics: Numerics
     limit: float
     max_steps: int
     memory: int
+    seconds: float
 
 
 def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None = None,
@@ -208,7 +217,10 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
             f"the run's records and frames would take up to {memory / 2**30:.3g} GiB "
             f"({steps:.3g} steps), more than {MEMORY_BUDGET / 2**30:g} GiB; "
             "raise frame_dt, or lower t_max")
-    return Plan(system, numerics, limit, steps, memory)
+    forces = len(system.bi) + 3 * len(system.angles) + len(system.surf_d)
+    seconds = (system.n * BUILD_PARTICLE_S
+               + steps * sch.force_evaluations * forces * BOND_FORCE_S)
+    return Plan(system, numerics, limit, steps, memory, seconds)
 
 
 def dt_limit(system: System, integrator: str) -> float:

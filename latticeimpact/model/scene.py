@@ -353,7 +353,8 @@ MAX_PARTICLES = 1_000_000
 """The most particles a scene may hold (its lattices are built before any other check)."""
 
 
-def _check_preset(name):
+def check_preset(name):
+    """``ValueError`` unless ``name`` is a preset (:data:`PRESET_SIZES`); builds nothing."""
     if name not in PRESET_SIZES:
         raise ValueError(f"unknown preset {name!r}; choose one of {', '.join(PRESET_SIZES)}")
 
@@ -363,7 +364,7 @@ def speed_for(name: str, v0_over_c_wall: float | None = None, regime: str | None
     """The impact speed (c) of preset ``name`` at ``v0_over_c_wall``, or at a named
     ``regime`` of :data:`REGIMES` (e.g. ``"calibrated"``); ``options`` are the preset's
     other choices (:func:`preset`), which can change the wall's nominal sound speed."""
-    _check_preset(name)
+    check_preset(name)
     if regime is not None:
         known = REGIMES.get(name, {})
         if regime not in known:
@@ -425,7 +426,7 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
 
     ``changes`` go to :meth:`Scene.replaced`.
     """
-    _check_preset(name)
+    check_preset(name)
     _count("refine", refine, 1)
     n_disk, n_wall = (n * refine**2 for n in PRESET_SIZES[name])
     if (n_disk + n_wall * wall_scale**2) > MAX_PARTICLES:

@@ -35,7 +35,7 @@ from latticeimpact.impl_numba import (SCHEMES, compute_forces, new_tally, numpy_
 from latticeimpact.interop.lammps import export, lammps_module, run_lammps
 from latticeimpact.model.lattice import disk_lattice, rect_lattice
 from latticeimpact.model.numerics import Numerics, dt_limit
-from latticeimpact.model.scene import REGIMES, preset, speed_for
+from latticeimpact.model.scene import PRESET_SIZES, REGIMES, preset, speed_for
 from latticeimpact.model.system import build_system
 
 from .simulate import DivergenceError, integrate, run_impact
@@ -135,6 +135,22 @@ def impact_costs(preset_name, v0_over_c_wall=None, regime=None, seed=0, repeats=
 
 RESOLUTIONS = (1, 2, 4)
 """The refinements :func:`run_bench` times (``preset(..., refine=K)``)."""
+MAX_RESOLUTION = 8
+"""The finest refinement the bench times: kuninaka2004 at K = 8 has 153 600 particles, and its
+elastic impact alone some 10^4 steps of 4.6e5 bonds."""
+
+
+def check_resolutions(preset_name, resolutions):
+    """``ValueError`` for a refinement beyond :data:`MAX_RESOLUTION`, naming the bound and
+    the size it would time, before any work."""
+    sizes = PRESET_SIZES[preset_name]
+    for k in resolutions:
+        if k > MAX_RESOLUTION:
+            raise ValueError(f"resolutions: K = {k} would time {preset_name} with "
+                             f"{k * k * sum(sizes):.3g} particles and about "
+                             f"{3 * k * k * sum(sizes):.2g} bonds, each impact some {k} times "
+                             f"the steps of K = 1; the bound is K <= {MAX_RESOLUTION} "
+                             f"({MAX_RESOLUTION**2 * sum(sizes)} particles)")
 
 
 MIN_TIMED_S = 20.0

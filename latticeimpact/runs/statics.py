@@ -21,7 +21,7 @@ from scipy.optimize import brentq
 from scipy.sparse.linalg import spsolve
 
 from fem_reference.active_set import influence, solve_active_set
-from fem_reference.protocol import GRIPS, STRAIN, gauge_mask, strain_fit
+from fem_reference.protocol import GRIPS, STRAIN, check_aspect, gauge_mask, strain_fit
 
 from latticeimpact.model.lattice import rect_lattice, triangle_angles
 from latticeimpact.model.scene import preset
@@ -48,19 +48,52 @@ def _solve(K, fixed_dofs, fixed_values, ndof):
     return u
 
 
+BAND_MAX_PARTICLES = 200_000
+"""The most particles a band test's strip may hold: about a gigabyte and 20 s to solve."""
+BAND_BYTES_PER_PARTICLE = 5e3
+BAND_SECONDS_PER_PARTICLE = 8e-5
+"""About what a band test costs per particle of its strip (lattice, stiffness, sparse
+solve), for the up-front estimates only."""
+MAX_BAND_SEEDS = 1000
+
+
+@dataclass(frozen=True)
+class BandPlan:
+    """A band test sized before it runs: ``particles`` per strip, and about the ``memory``
+    (bytes) and ``seconds`` of one strip's test."""
+
+    particles: int
+    memory: float
+    seconds: float
+
+
+def plan_band(density, aspect, width=2.0, grips="clamped") -> BandPlan:
+    """Check a band test before any lattice is built: its grips, its aspect
+    (:data:`fem_reference.protocol.ASPECT_RANGE`) and its particle count
+    (:data:`BAND_MAX_PARTICLES`); ``ValueError`` naming the bound and the estimate."""
+    if grips not in GRIPS:
+        raise ValueError(f"grips must be one of {', '.join(GRIPS)}, got {grips!r}")
+    check_aspect(aspect)
+    n = int(round(density * aspect * width * width))
+    size = BandPlan(n, n * BAND_BYTES_PER_PARTICLE, n * BAND_SECONDS_PER_PARTICLE)
+    if n > BAND_MAX_PARTICLES:
+        raise ValueError(f"the band at aspect {aspect:g} would hold {n} particles (about "
+                         f"{size.memory / 2**30:.2g} GiB and {size.seconds:.0f} s per seed); the "
+                         f"bound is {BAND_MAX_PARTICLES} particles: lower the aspect or the "
+                         "refinement")
+    return size
+
+
 def band_test(density, ka, seed, *, aspect=4.0, width=2.0, grips="clamped",
               min_distance=0.6, k_theta=0.0) -> BandResult:
     """Band test of a random-lattice strip ``aspect * width`` long.
 
     ``density`` is the body's particles per unit area (R^-2), ``ka`` its spring constant,
     ``k_theta`` its bond-bending stiffness (on every triangle angle; 0: central springs).
+    Sized first by :func:`plan_band` (``ValueError`` beyond its bounds).
     """
-    if grips not in GRIPS:
-        raise ValueError(f"grips must be one of {', '.join(GRIPS)}, got {grips!r}")
-    if not aspect > 0:
-        raise ValueError(f"aspect must be > 0, got {aspect}")
+    n = plan_band(density, aspect, width, grips).particles
     length = aspect * width
-    n = int(round(density * length * width))
     lat = rect_lattice(n, length, width, seed, min_distance)
     pts = lat.points + [length / 2, -width / 2]          # [0, L] x [-w/2, w/2]
     K = stiffness_matrix(pts, lat.bonds, ka, triangle_angles(lat.triangles) if k_theta else None,
@@ -97,8 +130,8 @@ def body_band(scene, body, seeds=10, **kwargs) -> dict:
         mat, md = scene.wall.material, scene.wall.min_distance
     else:
         raise ValueError(f"body must be disk or wall, got {body!r}")
-    if not (isinstance(seeds, int) and seeds >= 2):
-        raise ValueError(f"seeds must be an integer >= 2, got {seeds!r}")
+    check_band_seeds(seeds)
+    plan_band(density, kwargs.get("aspect", 4.0), grips=kwargs.get("grips", "clamped"))
     res = [band_test(density, mat.ka, s, min_distance=md, k_theta=mat.k_theta, **kwargs)
            for s in range(seeds)]
     out = {"body": body, "seeds": seeds, "ka": mat.ka, "density": density,
@@ -109,6 +142,13 @@ def body_band(scene, body, seeds=10, **kwargs) -> dict:
     out["nu_mean"], out["nu_sd"] = out["nu_gauge_mean"], out["nu_gauge_sd"]
     out["E_mean"], out["E_sd"] = out["E_gauge_mean"], out["E_gauge_sd"]
     return out
+
+
+def check_band_seeds(seeds):
+    """``ValueError`` unless ``seeds`` is an integer in ``[2, MAX_BAND_SEEDS]`` (a spread
+    needs two)."""
+    if not (isinstance(seeds, int) and 2 <= seeds <= MAX_BAND_SEEDS):
+        raise ValueError(f"seeds must be an integer in [2, {MAX_BAND_SEEDS}], got {seeds!r}")
 
 
 @dataclass(frozen=True)

@@ -182,18 +182,22 @@ class ClusterError(RuntimeError):
 CONNECT_TIMEOUT_S = 10
 
 
+class MissingExtra(ValueError):
+    """An optional extra the command needs is not installed: a refusal like bad input."""
+
+
 def require_distributed():
-    """``ClusterError`` unless dask.distributed can be imported (the 'dist' extra)."""
+    """:class:`MissingExtra` unless dask.distributed can be imported (the 'dist' extra)."""
     try:
         import distributed  # noqa: F401  (an optional extra: imported only when asked for)
-    except ImportError as exc:
-        raise ClusterError("--scheduler needs dask.distributed: install the 'dist' extra "
-                           "(pip install 'latticeimpact[dist]')") from exc
+    except ImportError:
+        raise MissingExtra("--scheduler needs dask.distributed: install the 'dist' extra "
+                           "(pip install 'latticeimpact[dist]')") from None
 
 
 def connect(address):
-    """A ``distributed.Client`` of the scheduler at ``address``; ``ClusterError`` (one line)
-    if the extra is missing or the scheduler cannot be reached within
+    """A ``distributed.Client`` of the scheduler at ``address``; :class:`MissingExtra` if the
+    extra is missing, ``ClusterError`` (one line) if the scheduler cannot be reached within
     :data:`CONNECT_TIMEOUT_S`."""
     require_distributed()
     from distributed import Client       # the optional 'dist' extra, checked above
@@ -305,13 +309,14 @@ def _parse_values(text: str, name: str, example: str) -> list[float]:
         if ":" in text:
             start, stop, n = text.split(":")
             n = int(n)
-            if n < 1:
+            if not 1 <= n <= MAX_SWEEP:
                 raise ValueError
             values = list(np.linspace(float(start), float(stop), n)) if n > 1 else [float(start)]
         else:
             values = [float(a) for a in text.split(",") if a.strip()]
     except ValueError:
-        raise ValueError(f"{name} must be a list like {example} or START:STOP:N, got {text!r}")
+        raise ValueError(f"{name} must be a list like {example} or START:STOP:N with "
+                         f"1 <= N <= {MAX_SWEEP}, got {text!r}")
     if not values:
         raise ValueError(f"{name} must name at least one value")
     return values
@@ -481,9 +486,10 @@ def check_parameters(directory, parameters: dict, merge: bool) -> None:
     write_atomic(path, json.dumps({"sweeps": known + [parameters]}, indent=1) + "\n")
 
 
-def check_tasks(tasks) -> None:
+def check_tasks(tasks):
     """Plan the task with the longest free flight (the largest angle) as
     :func:`latticeimpact.model.numerics.plan` does, so that a sweep refuses at once (an
-    unstable dt, a run past its step budget) what each of its impacts would refuse."""
+    unstable dt, a run past its step budget) what each of its impacts would refuse; returns
+    that :class:`~latticeimpact.model.numerics.Plan` (the sweep's estimate per impact)."""
     worst = max(tasks, key=lambda t: t.angle_deg)
-    plan(worst.scene(), worst.numerics())
+    return plan(worst.scene(), worst.numerics())

@@ -24,10 +24,12 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy import stats as sps
 
+from fem_reference.dynamics import DiskSpec, FemNumerics, ShotSpec, WallSpec
 from fem_reference.dynamics import impact as fem_impact
+from fem_reference.dynamics import plan as fem_plan
 from latticeimpact.model.scene import REGIMES, preset, speed_for
 from latticeimpact.model.system import build_system
-from latticeimpact.runs.statics import body_band
+from latticeimpact.runs.statics import body_band, check_band_seeds, plan_band
 from latticeimpact.runs.sweep import Task, outcome, sample_seed
 
 from .. import html as H
@@ -98,6 +100,37 @@ def twin_material(preset_name: str, refine: int = 1, band_seeds: int = BAND_SEED
         disk_E_sd=disk_band["E_sd"], disk_nu=disk_band["nu_mean"],
         disk_nu_sd=disk_band["nu_sd"],
         disk_rho=scene.disk.n * scene.disk.material.mass / (math.pi * scene.disk.radius**2))
+
+
+MAX_TWIN_ANGLES = 200
+"""The most angles one twin command runs (each is one FEM impact)."""
+
+
+def plan_twin(preset_name: str, speed: float, psi1s, band_seeds: int = BAND_SEEDS,
+              friction: float = 0.0, disk: str = "rigid", refine: int = 1, **numerics) -> dict:
+    """Size a twin before its band tests run: the band tests (:func:`plan_band`) and one
+    FEM impact (:func:`fem_reference.dynamics.plan`) per angle, the FEM planned on the
+    scene's nominal continuum (an ideal triangular lattice of its springs: ``E2D = 2 k /
+    sqrt 3``, ``nu = 1/3``), which the band tests then replace.  ``ValueError`` (naming the
+    bound and the estimate) for too many angles, band seeds or particles, or an FEM mesh
+    beyond its bounds.  Returns ``{"band": BandPlan, "fem": FemPlan, "angles": n}``."""
+    if not 1 <= len(psi1s) <= MAX_TWIN_ANGLES:
+        raise ValueError(f"the twin runs 1 to {MAX_TWIN_ANGLES} angles (one FEM impact each), "
+                         f"got {len(psi1s)}")
+    check_band_seeds(band_seeds)
+    scene = preset(preset_name, refine=refine)
+    wall, body = scene.wall, scene.disk
+    bands = [plan_band(b.n / area, 4.0) for b, area in
+             ((wall, wall.width * wall.height), (body, math.pi * body.radius**2))]
+    mass = body.n * body.material.mass
+    nominal = dict(E=2 * wall.material.ka / math.sqrt(3), nu=1 / 3,
+                   rho=wall.n * wall.material.mass / (wall.width * wall.height))
+    own = (dict(E=2 * body.material.ka / math.sqrt(3), nu=1 / 3) if disk == "elastic" else {})
+    fem = fem_plan(WallSpec(width=wall.width, height=wall.height, **nominal),
+                   DiskSpec(mass, 0.5 * mass * body.radius**2 if disk == "rigid" else None,
+                            body.radius, disk, **own),
+                   ShotSpec(speed, max(psi1s), 0.0, friction), FemNumerics(**numerics))
+    return {"band": max(bands, key=lambda b: b.particles), "fem": fem, "angles": len(psi1s)}
 
 
 def twin_impacts(material: TwinMaterial, speed: float, psi1s, friction: float = 0.0,
