@@ -151,3 +151,43 @@ def test_the_console_script_runs():
     script = os.path.join(os.path.dirname(sys.executable), "latticeimpact")
     p = subprocess.run([script, "--help"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0 and "impact" in p.stdout
+
+
+def test_a_variant_scene_at_the_default_speed_says_whose_calibration_it_is():
+    p = _run("impact", "--preset", "tiny", "--wall-ratio", "0.02", "--json")
+    assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout)
+    assert r["speed_from"] == "default" and r["regime_of_this_scene"] is False
+    assert "preset tiny's calibrated regime" in r["regime_provenance"]
+    assert "preset's own scene" in r["regime_provenance"]
+    assert "wall_ratio=0.02" in r["regime_provenance"]
+    assert "latticeimpact calibrate --preset tiny --wall-ratio 0.02" in r["regime_note"]
+    p = _run("impact", "--preset", "tiny", "--json")
+    r = json.loads(p.stdout)
+    assert r["regime_of_this_scene"] is True and r["regime_note"] is None
+
+
+def _calibration_file(directory, v0_over_c_wall, **options):
+    directory.mkdir(parents=True)
+    (directory / "calibration.json").write_text(json.dumps({
+        "preset": "tiny", "target_cor": 0.95, "samples": 4, "seed": 2004,
+        "v0_over_c_wall": v0_over_c_wall, "v0_over_c_disk": 0.0, "ci": [0.05, 0.07],
+        "slope_per_log_speed": -0.03, "points": [], "disk": "elastic", "options": options}))
+
+
+def test_a_stored_calibration_of_the_scene_is_offered_and_used(tmp_path):
+    _calibration_file(tmp_path / "calibration", 0.06, wall_ratio=0.02)
+
+    def run(*args):
+        return subprocess.run([sys.executable, "-m", "latticeimpact", "impact", "--preset",
+                               "tiny", *args], capture_output=True, text=True, cwd=tmp_path,
+                              timeout=600)
+
+    r = json.loads(run("--wall-ratio", "0.02", "--json").stdout)
+    assert "--calibration calibration/calibration.json" in r["regime_note"]
+    r = json.loads(run("--wall-ratio", "0.02", "--calibration", "calibration", "--json").stdout)
+    assert r["speed_from"] == "--calibration" and r["regime_of_this_scene"] is True
+    assert r["v0_over_c_wall"] == pytest.approx(0.06, rel=0.02)   # this lattice's own c_wall
+    assert "this scene's own calibration" in r["regime_provenance"]
+    p = run("--calibration", "calibration")                  # of wall_ratio 0.02, not 0.01
+    _one_line_error(p, "is of tiny (elastic disk, wall_ratio=0.02), not of this scene")

@@ -9,7 +9,9 @@ A judge takes the report's results and returns ``(verdict, measured, test)``: th
 
 from __future__ import annotations
 
+import html
 import math
+import re
 
 from . import stats
 from .cases.common import PAPER
@@ -230,12 +232,61 @@ CLAIMS = [
 """``(claim, paper, regime, judge, section)`` for each claim, in the report's order."""
 
 
+UNDECIDED = ("untestable", "not run")
+"""The verdicts that leave a claim open in the profile that was run."""
+DECIDING_PROFILE = "paper"
+"""The profile with the paper's sample sizes, every section and the whole study: the one that
+decides the claims a smaller profile leaves open (the README's claims table is its run)."""
+
+
 def judge(results) -> list[dict]:
+    """Every claim of :data:`CLAIMS` judged on ``results``: its verdict, the measured
+    sentence, the test, and ``decided_by``, the profile that would decide a claim this
+    profile left open (None where it was decided, or where no profile decides it)."""
     out = []
     for claim, paper, regime, fn, section in CLAIMS:
         verdict, measured, test = fn(results)
         if hasattr(test, "to_dict"):
             test = test.to_dict()
+        open_here = verdict in UNDECIDED and results.get("profile") != DECIDING_PROFILE
         out.append({"claim": claim, "paper": paper, "regime": regime, "verdict": verdict,
-                    "measured": measured, "test": test, "section": section})
+                    "measured": measured, "test": test, "section": section,
+                    "decided_by": DECIDING_PROFILE if open_here else None})
     return out
+
+
+def profile_note(profile: str, claims: list[dict]) -> str:
+    """What this profile decides, and the command that decides the rest (plain text)."""
+    left = [c for c in claims if c["verdict"] in UNDECIDED]
+    decided = len(claims) - len(left)
+    text = f"The {profile} profile decides {decided} of the {len(claims)} claims."
+    if not left:
+        return text
+    later = [c for c in left if c["decided_by"]]
+    if later:
+        text += (f" {len(later)} of them it leaves open (untestable at its sample sizes, or "
+                 f"not run) are decided by the {DECIDING_PROFILE} profile, the README's table: "
+                 f"python -m validation.report --profile {DECIDING_PROFILE} --out DIR.")
+    if len(later) < len(left):
+        text += (f" {len(left) - len(later)} stay open even there; each row says what its "
+                 "test would need.")
+    return text
+
+
+_TAG = re.compile(r"<[^>]+>")
+
+
+def plain(text: str) -> str:
+    """``text`` without its HTML: ``(ℓ/R)<sup>p</sup>`` becomes ``(ℓ/R)^p``."""
+    return html.unescape(_TAG.sub("", text.replace("<sup>", "^")))
+
+
+def terminal_summary(report: dict) -> str:
+    """The verdicts as plain lines, and :func:`profile_note`."""
+    lines = []
+    for c in report["claims"]:
+        later = (f" [decided by --profile {c['decided_by']}]" if c["decided_by"] else "")
+        lines.append(f"  {c['verdict']:>15}: {c['claim']} ({c['regime']}): "
+                     f"{plain(c['measured'])}{later}")
+    lines.append(profile_note(report["profile"], report["claims"]))
+    return "\n".join(lines)

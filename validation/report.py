@@ -10,8 +10,12 @@ tasks, orders the sections (:data:`SECTIONS`), writes the summary of the verdict
 
 from __future__ import annotations
 
-import argparse
+from latticeimpact.cli import interrupt
+
+interrupt.install(__name__)     # Ctrl-C from here on, the imports below too: one line, 130
+
 import dataclasses
+import html
 import json
 import logging
 import math
@@ -21,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from latticeimpact.cli.options import OneLineParser
 from latticeimpact.interop.io import check_writable
 from latticeimpact.runs.sweep import Store, run_tasks
 
@@ -40,10 +45,12 @@ log = logging.getLogger("validation.report")
 
 def _header(r):
     c, s = r["calibrated"], r["setup"]
+    groups, (width, height) = s["dimensionless_groups"], s["wall_size"]
     return (f"<p>Profile <b>{r['profile']}</b>, commit <code>{r['commit']}</code>, "
             f"{r['wall_time_s']:.0f} s on {s['machine']['cpus']} cores. Preset "
-            f"<b>{s['preset']}</b>: a 400-particle random-lattice disk on a 2000-particle wall "
-            "8R × 2R, sides and bottom fixed (Kuninaka &amp; Hayakawa, arXiv:cond-mat/0310094).</p>"
+            f"<b>{s['preset']}</b>: a {groups['n_disk']}-particle random-lattice disk on a "
+            f"{groups['n_wall']}-particle wall {width:g}R × {height:g}R, sides and bottom fixed "
+            "(Kuninaka &amp; Hayakawa, arXiv:cond-mat/0310094).</p>"
             f'<p class="note"><b>Regime.</b> The impact speed is <b>calibrated</b> on the '
             f"paper's one number for its regime, the normal-impact COR e(0) = 0.95: "
             f"v0/c_wall = {c.v0_over_c_wall:.4f} (95 % interval {c.ci[0]:.4f}–{c.ci[1]:.4f}), "
@@ -59,8 +66,11 @@ def _summary(r):
             H.Col("verdict", "reproduced, not reproduced, untestable (too few samples for "
                   "the test, or no test possible), not run (in this profile), or calibrated "
                   "(used to fix the speed)",
-                  lambda q: H.verdict(q["verdict"]))]
-    return H.table(r["claims"], cols).replace("<table>", '<table class="summary">', 1)
+                  lambda q: H.verdict(q["verdict"]) + (
+                      f' <span class="legend">(decided by <code>--profile '
+                      f'{q["decided_by"]}</code>)</span>' if q["decided_by"] else ""))]
+    return (f'<p class="note">{html.escape(C.profile_note(r["profile"], r["claims"]))}</p>'
+            + H.table(r["claims"], cols).replace("<table>", '<table class="summary">', 1))
 
 
 # the study's two tables (section 2): each variant's set-up, and the claims at its speed
@@ -152,6 +162,7 @@ def _profile(name, variant_max_samples):
     if variant_max_samples < prof.variant_samples:
         raise ValueError(f"--variant-max-samples must be at least the profile's first "
                          f"batch, {prof.variant_samples}; got {variant_max_samples}")
+    _check_study_cap(prof, variant_max_samples)
     return dataclasses.replace(prof, variant_max_samples=variant_max_samples)
 
 
@@ -225,10 +236,25 @@ def _json(x):
     raise TypeError(f"not JSON: {type(x).__name__}")
 
 
-def main(argv=None):
-    logging.basicConfig(level=logging.WARNING)
-    p = argparse.ArgumentParser(prog="python -m validation.report",
-                                description="Write the validation report (HTML + JSON).")
+def _check_study_cap(prof, variant_max_samples):
+    """``--variant-max-samples`` within (the profile's first batch, :data:`STUDY_CAP_MAX`),
+    with the study's size at that cap in the refusal."""
+    impacts = lambda n: 2 * len(prof.variant_names) * len(prof.variant_psis) * n  # noqa: E731
+    if variant_max_samples > STUDY_CAP_MAX:
+        raise ValueError(f"--variant-max-samples {variant_max_samples} would let the study run "
+                         f"up to {impacts(variant_max_samples):.3g} impacts; the bound is "
+                         f"{STUDY_CAP_MAX} lattices per angle ({impacts(STUDY_CAP_MAX):.3g} "
+                         "impacts)")
+
+
+STUDY_CAP_MAX = 20_000
+"""The most lattices per angle ``--variant-max-samples`` may allow the study (the se target
+of 0.005 needs about 11 000 at the widest variant's worst angle)."""
+
+
+def _parser():
+    p = OneLineParser(prog="python -m validation.report",
+                      description="Write the validation report (HTML + JSON).")
     p.add_argument("--profile", default="quick",
                    help="quick (default, minutes), paper (the paper's sample sizes, about an "
                         "hour on 2 cores) or smoke (a check that everything runs)")
@@ -237,31 +263,44 @@ def main(argv=None):
     p.add_argument("--variant-max-samples", type=int, default=None, metavar="N",
                    help="the study's cap on lattices per angle (default: the profile's; "
                         "each angle stops earlier once its se of e is 0.005)")
-    args = p.parse_args(argv)
+    return p
+
+
+def main(argv=None):
+    """Write the report from the command line; returns the exit code (2: refused before any
+    work, with nothing written; 130: Ctrl-C, with what the store keeps)."""
+    return interrupt.run(_main, argv)
+
+
+def _main(argv):
+    logging.basicConfig(level=logging.WARNING)
+    args = _parser().parse_args(argv)
+    store = Path(args.out) / "store"
+
+    def saved():
+        n = len(Store(store).load()) if store.is_dir() else 0
+        return (f"{n} impacts are saved in {store}; the same command resumes from them: "
+                f"python -m validation.report "
+                f"{' '.join(argv if argv is not None else sys.argv[1:])}")
+
     try:
         if args.workers is not None and args.workers < 1:
             raise ValueError(f"--workers must be at least 1 (omit it for all cores), got "
                              f"{args.workers}")
+        prof = _profile(args.profile, args.variant_max_samples)     # before --out is made
         check_writable(args.out, "--out")
-        rep = build(args.profile, args.out, args.workers, progress=True,
-                    variant_max_samples=args.variant_max_samples)
+        with interrupt.keeping(saved):
+            rep = build(prof.name, args.out, args.workers, progress=True,
+                        variant_max_samples=args.variant_max_samples)
     except ValueError as exc:
         sys.stderr.write(f"python -m validation.report: error: {exc}\n")
         return 2
-    except KeyboardInterrupt:
-        store = Path(args.out) / "store"
-        saved = len(Store(store).load()) if store.is_dir() else 0
-        sys.stderr.write(f"interrupted: {saved} impacts are saved in {store}; the same "
-                         f"command resumes from them: python -m validation.report "
-                         f"{' '.join(argv if argv is not None else sys.argv[1:])}\n")
-        return 130
     page = (Path(args.out) / "index.html").resolve()
     print(f"wrote {Path(args.out) / 'index.html'} and {Path(args.out) / 'report.json'} in "
           f"{rep['wall_time_s']:.0f} s; open {page.as_uri()}")
-    for c in rep["claims"]:
-        print(f"  {c['verdict']:>15}: {c['claim']} ({c['regime']}): {c['measured']}")
+    print(C.terminal_summary(rep))
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    interrupt.exit(main())

@@ -7,18 +7,23 @@ import json
 import sys
 
 from latticeimpact.interop.io import check_writable, write_atomic
-from latticeimpact.runs.calibrate import calibrate, check_calibration
+from latticeimpact.model.scene import WALL_TO_DISK_STIFFNESS
+from latticeimpact.model.numerics import plan
+from latticeimpact.runs.calibrate import (CALIBRATION_FILE, MAX_POINTS, PAPER_NORMAL_COR,
+                                          calibrate, check_calibration)
 from latticeimpact.runs.sweep import Store
 
-from .options import add_disk_option, add_lattice_options, scene_keywords
+from .interrupt import keeping
+from .options import add_disk_option, add_lattice_options, duration, scene_keywords
 
 
 def add_parser(sub):
     k = sub.add_parser("calibrate", help="find the speed at which the mean normal-impact COR "
                                          "equals a target (the paper's 0.95)")
     k.add_argument("--preset", default="kuninaka2004", metavar="NAME")
-    k.add_argument("--target-cor", type=float, default=0.95, metavar="E",
-                   help="mean e(0) to reach, in (0, 1) (default 0.95, the paper's)")
+    k.add_argument("--target-cor", type=float, default=PAPER_NORMAL_COR, metavar="E",
+                   help=f"mean e(0) to reach, in (0, 1) (default {PAPER_NORMAL_COR:g}, the "
+                        "paper's)")
     k.add_argument("--samples", type=int, default=30, metavar="N",
                    help="lattices per speed (default 30)")
     k.add_argument("--seed", type=int, default=2004, metavar="S",
@@ -28,6 +33,8 @@ def add_parser(sub):
     k.add_argument("--out", default="calibration", metavar="DIR",
                    help="result store, resumable (default ./calibration)")
     k.add_argument("--workers", type=int, metavar="N", help="local processes (default: all cores)")
+    k.add_argument("--wall-ratio", type=float, default=WALL_TO_DISK_STIFFNESS, metavar="R",
+                   help=f"k_wall / k_disk (default {WALL_TO_DISK_STIFFNESS:g}, the paper's)")
     add_disk_option(k, "the disk model to calibrate (default elastic)")
     add_lattice_options(k)
     k.add_argument("--json", action="store_true", help="print exactly one JSON object")
@@ -37,15 +44,28 @@ def add_parser(sub):
 def run(args) -> int:
     options = scene_keywords(args)
     disk = options.pop("disk_model", "elastic")
-    check_calibration(args.preset, args.target_cor, samples=args.samples, start=args.start,
-                      disk=disk, options=options)      # a refusal leaves no directory behind
-    check_writable(args.out, "out")
+    scene = check_calibration(args.preset, args.target_cor, samples=args.samples,
+                              start=args.start, disk=disk, options=options)
+    check_writable(args.out, "out")                # a refusal leaves no directory behind
+    c_wall = scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
+    first = plan(scene.replaced(speed=args.start * c_wall))
+    print(f"calibrate  {args.preset}: up to {MAX_POINTS} speeds x {args.samples} lattices "
+          f"({MAX_POINTS * args.samples} normal impacts); at v0/c_wall = {args.start:g} each "
+          f"is at most {first.max_steps} steps (up to about {duration(first.seconds)} of one "
+          "core), slower speeds take longer", file=sys.stderr if args.json else sys.stdout,
+          flush=True)
     store = Store(args.out)
-    cal = calibrate(args.preset, args.target_cor, samples=args.samples, seed=args.seed,
-                    store=store, workers=args.workers, progress=sys.stderr.isatty(),
-                    start=args.start, disk=disk, options=options)
+
+    def saved():
+        return (f"{len(store.load())} impacts are saved in {store.directory}; resume with "
+                f"the same command: python -m latticeimpact {' '.join(sys.argv[1:])}")
+
+    with keeping(saved):
+        cal = calibrate(args.preset, args.target_cor, samples=args.samples, seed=args.seed,
+                        store=store, workers=args.workers, progress=sys.stderr.isatty(),
+                        start=args.start, disk=disk, options=options)
     out = cal.to_dict()
-    write_atomic(store.directory / "calibration.json", json.dumps(out, indent=1) + "\n")
+    write_atomic(store.directory / CALIBRATION_FILE, json.dumps(out, indent=1) + "\n")
     if args.json:
         sys.stdout.write(json.dumps(out) + "\n")
         return 0

@@ -11,6 +11,7 @@ from latticeimpact.interop.io import check_writable, save_run
 from latticeimpact.model.scene import EDGE_MARGIN_MIN, check_positive
 from latticeimpact.runs.simulate import run_impact
 
+from .interrupt import keeping
 from .options import (add_numerics_options, add_run_options, add_scene_options,
                       numerics_from_args, scene_from_args, speed_source)
 
@@ -59,23 +60,36 @@ def run(args) -> int:
     if progress:
         sys.stderr.write("impact: building the scene (the numba kernels compile on the first "
                          "run only)\n")
+    source = speed_source(args)
     result = run_impact(scene, numerics, progress=progress,
                         frame_dt=args.frame_dt if args.save else None)
     if args.save:
-        save_run(result, scene, args.save)
-    source = speed_source(args)
+        with keeping(lambda: f"the impact ran, but {args.save} holds only part of its files; "
+                             "rerun the command to write them"):
+            save_run(result, scene, args.save)
     if args.json:
         sys.stdout.write(json.dumps({**result.to_dict(), **source, "refine": args.refine})
                          + "\n")
         return 0
     print(summary(result))
-    if source["regime"]:
-        print(f"speed   the {source['regime']} regime"
-              f"{' (the default)' if source['speed_from'] == 'default' else ''}: "
-              f"{source['regime_provenance'].split(';')[0]}")
+    print(speed_line(source))
     if args.save:
         print(f"saved   {Path(args.save) / 'trajectory.pvd'}, history.csv, result.json")
     return 0
+
+
+def speed_line(source) -> str:
+    """The summary's line on the speed: which option gave it, and whose calibration it is."""
+    if not source["regime"]:
+        return f"speed   given by {source['speed_from']}"
+    default = " (the default)" if source["speed_from"] == "default" else ""
+    whose = ("this scene's own calibration" if source["regime_of_this_scene"] and
+             source["speed_from"] == "--calibration" else source["regime_provenance"]
+             .split(":")[0])
+    line = f"speed   the {source['regime']} regime{default}: {whose}"
+    if source["regime_note"]:
+        line += f"\nnote    {source['regime_note']}"
+    return line
 
 
 def summary(r) -> str:

@@ -16,6 +16,8 @@ from latticeimpact.model.lattice import SURFACES
 from latticeimpact.model.numerics import STEP_BUDGET, Numerics
 from latticeimpact.model.scene import (DEFAULT_REGIME, DISK_MODELS, PRESET_SIZES, REGIMES,
                                        WALL_TO_DISK_STIFFNESS, preset, speed_for)
+from latticeimpact.runs.calibrate import (PAPER_NORMAL_COR, find_calibration,
+                                          load_calibration, scene_options)
 
 EXIT_BAD_INPUT = 2
 DT_HELP = ("time step, R/c (default: "
@@ -24,6 +26,16 @@ DT_HELP = ("time step, R/c (default: "
            "for 1.1 times the wall springs' frequency and checked after the run against its "
            "stiffest contact pair: a default run that passed it is run again at the contact's "
            "energy bound, a given dt beyond it is refused)")
+
+
+def duration(seconds: float) -> str:
+    """``seconds`` as a rounded duration: ``40 s``, ``12 min``, ``3.2 h``, ``5 days``."""
+    if not math.isfinite(seconds):
+        return "forever"
+    for unit, size in (("days", 86400.0), ("h", 3600.0), ("min", 60.0)):
+        if seconds >= 2 * size:
+            return f"{seconds / size:.2g} {unit}"
+    return f"{seconds:.2g} s"
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -59,8 +71,12 @@ def add_scene_options(p, angles=True):
                    help="impact speed over the wall's nominal sound speed")
     v.add_argument("--regime", metavar="NAME",
                    help=f"a named speed of the preset (default {DEFAULT_REGIME}: the speed "
-                        "calibrated on the paper's e(0) = 0.95, a calibration of the speed "
-                        "alone; every preset has one)")
+                        "calibrated on the paper's e(0) = 0.95 on the preset's own scene, a "
+                        "calibration of the speed alone; every preset has one)")
+    v.add_argument("--calibration", metavar="PATH",
+                   help="the speed of a calibration of this very scene: the calibration.json "
+                        "(or the store holding it) that 'latticeimpact calibrate' with the "
+                        "same preset, --disk and lattice options wrote")
     p.add_argument("--wall-ratio", type=float, default=WALL_TO_DISK_STIFFNESS, metavar="R",
                    help=f"k_wall / k_disk (default {WALL_TO_DISK_STIFFNESS:g}, the paper's)")
     add_disk_option(p)
@@ -145,9 +161,33 @@ def scene_from_args(args):
 def _speed(args, lattice):
     if args.speed is not None:
         return args.speed
+    if getattr(args, "calibration", None) is not None:
+        return speed_for(args.preset, _own_calibration(args).v0_over_c_wall,
+                         **_scene_choices(args))
     regime = None if args.v0_over_c_wall is not None else args.regime or DEFAULT_REGIME
     wall_ratio = lattice.pop("wall_ratio", WALL_TO_DISK_STIFFNESS)
     return speed_for(args.preset, args.v0_over_c_wall, regime, wall_ratio, **lattice)
+
+
+def _scene_choices(args) -> dict:
+    """The scene's preset choices other than the disk (``wall_ratio``, ``surface``,
+    ``angular_ratio``, ``refine``) where they differ from the preset's own."""
+    kw = scene_keywords(argparse.Namespace(**{k: v for k, v in vars(args).items()
+                                              if k not in ("speed", "psi1", "angle",
+                                                           "temperature")}))
+    kw.pop("disk_model", None)
+    return kw
+
+
+def _own_calibration(args):
+    """The calibration of ``--calibration``, checked to be of this scene."""
+    cal = load_calibration(args.calibration)
+    options = _scene_choices(args)
+    if not cal.is_of(args.preset, args.disk, options):
+        here = ", ".join([f"{args.disk} disk", *scene_options(options)])
+        raise ValueError(f"calibration {args.calibration!r} is of {cal.describe()}, not of "
+                         f"this scene, {args.preset} ({here})")
+    return cal
 
 
 def _angle(args):
@@ -161,14 +201,52 @@ def _angle(args):
 
 def speed_source(args) -> dict:
     """Where the impact speed of the scene options came from, for the result JSON:
-    ``speed_from`` (``default``, ``--regime``, ``--v0-over-c-wall`` or ``--speed``), the
-    ``regime`` used (or None) and its provenance (it says that it is a calibration)."""
+    ``speed_from`` (``default``, ``--regime``, ``--calibration``, ``--v0-over-c-wall`` or
+    ``--speed``), the ``regime`` used (or None), its provenance (whose calibration it is: of
+    which preset's scene, or of this scene's own), ``regime_of_this_scene`` (whether that
+    calibration was made on this very scene) and ``regime_note`` (None, or what to do for
+    this scene's own calibration)."""
+    none = {"regime": None, "regime_provenance": None, "regime_of_this_scene": None,
+            "regime_note": None}
     if args.speed is not None or args.v0_over_c_wall is not None:
-        flag = "--speed" if args.speed is not None else "--v0-over-c-wall"
-        return {"speed_from": flag, "regime": None, "regime_provenance": None}
+        return {"speed_from": "--speed" if args.speed is not None else "--v0-over-c-wall",
+                **none}
+    if getattr(args, "calibration", None) is not None:
+        cal = _own_calibration(args)
+        return {"speed_from": "--calibration", "regime": "calibrated",
+                "regime_provenance": f"this scene's own calibration, {cal.describe()}, in "
+                                     f"{args.calibration}: v0/c_wall = "
+                                     f"{cal.v0_over_c_wall:.4g} (95 % interval "
+                                     f"{cal.ci[0]:.4g}-{cal.ci[1]:.4g}) at which the mean e(0) "
+                                     f"over {cal.samples} lattices is {cal.target_cor:g}",
+                "regime_of_this_scene": True, "regime_note": None}
     name = args.regime or DEFAULT_REGIME
+    choices = _scene_choices(args)
+    variant = [*(["disk=rigid"] if args.disk != "elastic" else []),
+               *scene_options(choices)]
+    provenance = (f"preset {args.preset}'s {name} regime, made on the preset's own scene "
+                  f"(elastic disk, the paper's choices): {REGIMES[args.preset][name].provenance}")
+    note = None
+    if variant:
+        note = (f"this scene ({', '.join(variant)}) is not the one {args.preset}'s {name} "
+                "speed was calibrated on; " + _calibration_hint(args, choices))
+        provenance += f"; applied here to a variant of that scene ({', '.join(variant)})"
     return {"speed_from": "--regime" if args.regime else "default", "regime": name,
-            "regime_provenance": REGIMES[args.preset][name].provenance}
+            "regime_provenance": provenance, "regime_of_this_scene": not variant,
+            "regime_note": note}
+
+
+def _calibration_hint(args, choices) -> str:
+    """A stored calibration of this scene to use, or the command that makes one."""
+    path, cal = find_calibration(args.preset, args.disk, choices, PAPER_NORMAL_COR)
+    if cal is not None:
+        return (f"its own calibration is in {path} (v0/c_wall = {cal.v0_over_c_wall:.4g}): "
+                f"pass --calibration {path}")
+    flags = "".join(f" --{k.replace('_', '-')} {v:g}" if isinstance(v, float) else
+                    f" --{k.replace('_', '-')} {v}" for k, v in sorted(choices.items()))
+    disk = f" --disk {args.disk}" if args.disk != "elastic" else ""
+    return (f"calibrate it with: latticeimpact calibrate --preset {args.preset}{disk}{flags} "
+            "--out DIR, then pass --calibration DIR")
 
 
 def numerics_from_args(args, t_max=None) -> Numerics:

@@ -21,9 +21,11 @@ Every impact goes through the sweep's store, so an interrupted calibration resum
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 from latticeimpact.model.scene import preset
 
@@ -31,9 +33,13 @@ from .sweep import MAX_SWEEP, Store, Task, aggregate, run_tasks, sample_seed
 
 log = logging.getLogger(__name__)
 
+PAPER_NORMAL_COR = 0.95
+"""The paper's normal-impact COR e(0), the one number the speed is calibrated on."""
 SPEED_RANGE = (1e-3, 3.0)
 """The v0/c_wall range searched for a bracket."""
 Z_95 = 1.959963984540054
+MAX_POINTS = 12
+"""The most speeds a calibration tries (its bracket and its regula falsi together)."""
 
 
 class Unreachable(ValueError):
@@ -83,6 +89,66 @@ class Calibration:
         d["options"] = dict(self.options)
         return d
 
+    @classmethod
+    def from_dict(cls, d: dict) -> "Calibration":
+        """The inverse of :meth:`to_dict` (a ``calibration.json``)."""
+        fields = dict(d)
+        fields["ci"] = tuple(fields["ci"])
+        fields["points"] = tuple(Point(**p) for p in fields.get("points", ()))
+        fields["options"] = tuple(sorted(dict(fields.get("options") or {}).items()))
+        return cls(**fields)
+
+    def is_of(self, preset_name: str, disk: str, options) -> bool:
+        """Whether this calibration is of that scene: the preset, the disk model and the
+        preset's other choices (``options``, name -> value) all the same."""
+        return (self.preset == preset_name and self.disk == disk
+                and dict(self.options) == dict(options))
+
+    def describe(self) -> str:
+        """``kuninaka2004 (elastic disk, wall_ratio=0.02)``: whose calibration it is."""
+        return f"{self.preset} ({', '.join([f'{self.disk} disk', *scene_options(self.options)])})"
+
+
+CALIBRATION_FILE = "calibration.json"
+"""The file :func:`calibrate`'s command writes into its store (``--out``)."""
+KNOWN_CALIBRATIONS = ("calibration", "report/calibrations")
+"""Where :func:`find_calibration` looks, relative to the working directory: ``calibrate``'s
+default store, and the default report's calibrations of its study's variants."""
+
+
+def scene_options(options) -> list[str]:
+    """``["wall_ratio=0.02", ...]``: the preset choices of a scene, as the CLI names them."""
+    return [f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+            for k, v in sorted(dict(options).items())]
+
+
+def load_calibration(path) -> Calibration:
+    """The calibration in ``path`` (a ``calibration.json``, or the store holding one);
+    ``ValueError`` if it is missing or is not one."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / CALIBRATION_FILE
+    try:
+        return Calibration.from_dict(json.loads(path.read_text()))
+    except (OSError, ValueError, TypeError, KeyError) as exc:
+        raise ValueError(f"calibration {str(path)!r} is not a calibration file of "
+                         f"'latticeimpact calibrate': {exc}") from None
+
+
+def find_calibration(preset_name: str, disk: str, options, target_cor: float,
+                     places=KNOWN_CALIBRATIONS) -> tuple:
+    """``(path, Calibration)`` of a stored calibration of exactly that scene on
+    ``target_cor``, in ``places`` (:data:`KNOWN_CALIBRATIONS`), or ``(None, None)``."""
+    for place in places:
+        for path in sorted(Path(place).glob("*.json")) if Path(place).is_dir() else ():
+            try:
+                cal = load_calibration(path)
+            except ValueError:
+                continue
+            if cal.is_of(preset_name, disk, options) and cal.target_cor == target_cor:
+                return path, cal
+    return None, None
+
 
 def normal_tasks(preset_name, speed, samples, seed, disk="elastic", options=()):
     """``samples`` normal impacts at ``speed`` (c), on the lattices of sweep seed ``seed``,
@@ -94,7 +160,7 @@ def normal_tasks(preset_name, speed, samples, seed, disk="elastic", options=()):
 
 
 def check_calibration(preset_name: str, target_cor: float, samples: int = 30,
-                      start: float = 0.1, max_points: int = 12, disk: str = "elastic",
+                      start: float = 0.1, max_points: int = MAX_POINTS, disk: str = "elastic",
                       options=(), speed_range: tuple = SPEED_RANGE):
     """The scene :func:`calibrate` would calibrate, or its ``ValueError`` for bad input,
     before any impact runs or anything is written."""
@@ -115,7 +181,7 @@ def check_calibration(preset_name: str, target_cor: float, samples: int = 30,
 def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int = 2004,
               store: Store | None = None, workers: int | None = None, progress: bool = False,
               start: float = 0.1, factor: float = 3.0, rtol: float = 0.02,
-              max_points: int = 12, disk: str = "elastic", options=(),
+              max_points: int = MAX_POINTS, disk: str = "elastic", options=(),
               speed_range: tuple = SPEED_RANGE) -> Calibration:
     """Find the v0/c_wall at which the mean e(0) over ``samples`` lattices is ``target_cor``.
 

@@ -14,6 +14,8 @@ import numpy as np
 import scipy
 import skfem
 
+from latticeimpact.model.scene import preset
+
 from .. import html as H
 
 
@@ -41,7 +43,9 @@ def versions() -> dict:
 def setup(prof, first, section_time):
     """The run's set-up: the profile's sizes, versions, machine, the dimensionless groups of
     the first calibrated impact, and each section's compute time."""
+    wall = preset(prof.preset).wall
     return {"preset": prof.preset, "samples": prof.cal_samples,
+            "wall_size": [wall.width, wall.height],
             "regime_samples": prof.regime_samples, "psi1": list(prof.cal_psis),
             "versions": versions(),
             "machine": {"platform": platform.platform(), "cpus": os.cpu_count()},

@@ -10,14 +10,17 @@ measured against Psi1 with its normal controls at ``v0 cos(gamma)``.  Nothing el
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 import numpy as np
 import scipy.sparse.linalg as sla
 from scipy import stats as sps
 
 from fem_reference.band import band_fem
+from latticeimpact.interop.io import write_atomic
 from latticeimpact.runs.calibrate import Calibration, Unreachable, calibrate
 from latticeimpact.model.lattice import disk_lattice, rect_lattice, roughness, triangle_angles
 from latticeimpact.model.scene import REGIMES, preset, speed_for
@@ -149,10 +152,16 @@ def bending_check(preset_name, ratio, seeds):
     return out
 
 
-def run(profile, store, workers, progress, ratio, nus=None):
+CALIBRATIONS = "calibrations"
+"""The report's folder of its variants' calibration files (``latticeimpact calibrate``'s
+format), where the commands find a variant scene's own calibrated speed."""
+
+
+def run(profile, store, workers, progress, ratio, nus=None, calibrations=None):
     """Calibrate each of the profile's variants, run its sweep, and analyse it.  ``nus``:
     ``{angular_ratio: {"disk": nu, "wall": nu}}`` already measured (band tests at
-    ``profile.variant_band_seeds`` seeds)."""
+    ``profile.variant_band_seeds`` seeds).  ``calibrations``: a folder to write each new
+    calibration into, as ``latticeimpact calibrate`` writes its own."""
     chosen = [v for v in variants(ratio) if v.name in profile.variant_names]
     seed_start = REGIMES[profile.preset]["calibrated"].v0_over_c_wall
     cals, failed = {}, {}
@@ -168,6 +177,10 @@ def run(profile, store, workers, progress, ratio, nus=None):
                                      progress=progress, start=start, factor=CAL_FACTOR,
                                      options=v.options,
                                      speed_range=(start / CAL_SPAN, start * CAL_SPAN))
+            if calibrations is not None:
+                Path(calibrations).mkdir(parents=True, exist_ok=True)
+                write_atomic(Path(calibrations) / f"{_slug(v.name)}.json",
+                             json.dumps(cals[v.name].to_dict(), indent=1) + "\n")
         except Unreachable as exc:      # e(0) = 0.95 is out of this variant's reach: measure
             best = max(exc.points, key=lambda p: p.cor)       # it where e(0) comes closest
             failed[v.name] = (f"{exc}; measured instead at its largest e(0) = "
@@ -188,6 +201,12 @@ def run(profile, store, workers, progress, ratio, nus=None):
                      nus[dict(v.options).get("angular_ratio", 0.0)], failed.get(v.name))
             for v in chosen]
 
+
+
+def _slug(name) -> str:
+    """A file name for a variant: its letters and digits, the rest as ``-``."""
+    return "".join(c if c.isascii() and (c.isalnum() or c in "._") else "-"
+                   for c in name).strip("-")
 
 
 def _stored(preset_name) -> Calibration:
@@ -448,7 +467,8 @@ def study(prof, store, workers, progress, out):
                                               prof.variant_band_seeds)
     check = bending["check"]
     study = run(prof, store, workers, progress, bending["ratio"],
-                         {bending["ratio"]: {b: check[b]["nu"] for b in ("disk", "wall")}})
+                         {bending["ratio"]: {b: check[b]["nu"] for b in ("disk", "wall")}},
+                calibrations=out / CALIBRATIONS)
     figure(study, out / "variants.png")
     bounce_figure(study, out / "variants_bounce.png")
     return bending, study
