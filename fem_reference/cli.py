@@ -140,8 +140,7 @@ def build_parser():
     a.add_argument("--psi1", type=float, default=0.0, help="tan(gamma) (default 0)")
     a.add_argument("--angle", type=float, help="gamma in degrees, from the wall's normal")
     i.add_argument("--friction", type=float, default=0.0,
-                   help="Coulomb mu >= 0 (default 0; the elastic disk only takes 0: with "
-                        "friction it is not validated, docs/continuum.md)")
+                   help="Coulomb mu >= 0 (default 0)")
     i.add_argument("--disk", default="rigid", help=f"{' | '.join(DISK_MODELS)} (default rigid)")
     i.add_argument("--disk-E", type=float,
                    help="the elastic disk's 2D Young's modulus (required with --disk elastic)")

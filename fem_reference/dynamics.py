@@ -549,13 +549,15 @@ PEAK_WINDOW = 0.01
 contact duration: each node's arrival on the circle is an impulse (the method's inelastic
 node collisions), so the step-by-step force carries spikes that grow as ``1/dt``."""
 
-HISTORY = ("t", "fx", "fy", "wfx", "wfy", "vx", "vy", "omega", "energy", "dissipated", "x_a",
-           "x_c", "nodes")
+HISTORY = ("t", "fx", "fy", "wfx", "wfy", "vx", "vy", "omega", "torque", "fn", "ft", "energy",
+           "dissipated", "x_a", "x_c", "nodes")
 """Per-step records: time t_n, contact force on the disk at t_n and on the wall's nodes, the
-disk's (centre-of-mass) velocity and spin at t_n, the total energy (kinetic + elastic of both
-bodies) and the friction's dissipated work up to t_n, the contact ends from the disk centre's
-abscissa and the number of nodes in contact (the wall's top nodes for the rigid disk, the
-disk's boundary nodes for the elastic one)."""
+disk's (centre-of-mass) velocity and spin at t_n, the contact forces' moment about the disk's
+centre of mass, the sums of the contact's normal and tangential multipliers (each along its
+own contact normal; the tangential one on the disk, toward +x), the total energy (kinetic +
+elastic of both bodies) and the friction's dissipated work up to t_n, the contact ends from
+the disk centre's abscissa and the number of nodes in contact (the wall's top nodes for the
+rigid disk, the disk's boundary nodes for the elastic one)."""
 
 
 @dataclass(frozen=True)
@@ -566,7 +568,11 @@ class FemImpact:
     mesh's for the elastic one (then ``disk_inertia_given`` is the input, if any, for
     comparison).  ``disk_share``: the elastic disk's internal (vibrational and elastic)
     energy after the contact over the initial kinetic energy, its own loss channel (None for
-    the rigid disk)."""
+    the rigid disk).  ``mu_contact``: the tangential over the normal impulse in the contact's
+    own frame (each multiplier along its node's normal), ``mu_c`` in gross slip where ``mu``,
+    in the lab frame, is moved by the surface's tilt; ``contact_moment``: the contact
+    forces' angular impulse about the disk's centre of mass, equal to
+    ``disk_inertia * spin_after`` by the balance of angular momentum."""
 
     E: float
     nu: float
@@ -622,6 +628,8 @@ class FemImpact:
     omega_max_wall: float | None = None
     omega_max_disk: float | None = None
     disk_share: float | None = None
+    mu_contact: float | None = None
+    contact_moment: float | None = None
     history: dict = field(repr=False, compare=False, default_factory=dict)
 
     @property
@@ -668,16 +676,9 @@ def disk_model_for(disk: DiskSpec, numerics: FemNumerics) -> DiskModel:
     return disk_model(disk.radius, disk.E, disk.nu, disk.mass, layers)
 
 
-UNVALIDATED = ("the elastic FEM disk with Coulomb friction is not validated: converged in h "
-               "and dt, it disagrees with the rigid disk by 0.019 in e on a test case, for a "
-               "reason not yet found (docs/continuum.md, 'Not done'); use friction 0 with the "
-               "elastic disk, or the rigid disk")
-"""Why :func:`simulate` refuses an elastic disk with friction unless told otherwise."""
-
-
 def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
              numerics: FemNumerics = FemNumerics(), model: WallModel | None = None,
-             disk_body: DiskModel | None = None, unvalidated: bool = False) -> FemImpact:
+             disk_body: DiskModel | None = None) -> FemImpact:
     """Integrate one impact until the disk leaves the wall (or ``t_max``) and measure it.
 
     ``model`` reuses an assembled wall (from :func:`wall_model` with the same ``wall``,
@@ -685,8 +686,7 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
     :func:`disk_model_for` with the same ``disk`` and ``numerics``).  Raises ``ValueError``
     for a mesh too coarse for the contact (``h > H_MAX_FRACTION R`` or more than a quarter
     of the wall's height), a step beyond the stability limit ``2 / omega_max`` (of both
-    bodies: the contact couples them without stiffness), or an elastic disk with friction
-    unless ``unvalidated`` (:data:`UNVALIDATED`: the tests study it with that switch).
+    bodies: the contact couples them without stiffness).
 
     The step (see the module docstring): the internal forces at ``t_n`` give the predicted
     ``v_{n+1/2}``, hence predicted positions at ``t_{n+1}``; the contact's multipliers
@@ -695,8 +695,6 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
     crossed at ``t_{n+1}``; both bodies are kicked by them and drift.
     """
     t_start, cpu_start = time.perf_counter(), time.process_time()
-    if disk.model == "elastic" and shot.friction > 0 and not unvalidated:
-        raise ValueError(UNVALIDATED)
     R = disk.radius
     plan(wall, disk, shot, numerics)
     model = model if model is not None else wall_model(wall, numerics, shot.x0)
@@ -776,7 +774,11 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         disk_dofs=body.ndofs if elastic else 0,
         disk_min_angle_deg=body.min_angle_deg if elastic else None,
         omega_max_wall=w_wall, omega_max_disk=w_disk,
-        disk_share=float(run["disk_internal"] / ke0) if elastic else None, history=hist)
+        disk_share=float(run["disk_internal"] / ke0) if elastic else None,
+        mu_contact=(float(abs(np.nansum(hist["ft"])) / np.nansum(hist["fn"]))
+                    if separated else None),
+        contact_moment=float(np.nansum(hist["torque"]) * dt) if separated else None,
+        history=hist)
 
 
 def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
@@ -811,7 +813,7 @@ def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
         r = np.hypot(d[:, 0], d[:, 1])
         near = np.flatnonzero(r < R + 4.0 * model.h)
         F_disk = np.zeros(2)
-        torque = 0.0
+        torque = f_n = f_t = 0.0
         on = near[:0]
         if len(near):
             d_now = x_now[near] - X                 # the circle's normal at t_n
@@ -829,6 +831,7 @@ def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
                 v_new[ty[near]] += dt * F[:, 1] / mk
                 F_disk = -F.sum(0)
                 torque = -R * lt.sum()
+                f_n, f_t = float(ln.sum()), -float(lt.sum())
                 if mu_f > 0:                        # the friction's work on the final slip
                     s_final = slip + dt2 * lt / mk - (tvec @ c[:2] + R * c[2])
                     dissipated -= float(lt @ s_final)
@@ -841,6 +844,7 @@ def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
         hist["wfx"][step], hist["wfy"][step] = -F_disk
         hist["vx"][step], hist["vy"][step] = Vn
         hist["omega"][step] = wn
+        hist["torque"][step], hist["fn"][step], hist["ft"][step] = torque, f_n, f_t
         hist["energy"][step] = 0.5 * (vn * vn) @ m + elastic + 0.5 * M * Vn @ Vn \
             + 0.5 * I * wn * wn
         hist["dissipated"][step] = dissipated
@@ -868,13 +872,12 @@ def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
 
 def impact(E, nu, rho, disk_mass, disk_inertia=None, speed=None, psi1=0.0, *, friction=0.0,
            disk="rigid", disk_E=None, disk_nu=None, radius=1.0, x0=0.0, width=8.0,
-           height=2.0, sides="fixed", unvalidated=False, **numerics) -> FemImpact:
+           height=2.0, sides="fixed", **numerics) -> FemImpact:
     """One impact from plain numbers: :func:`simulate` on ``WallSpec(E, nu, rho, width,
     height, sides)``, ``DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu)``,
     ``ShotSpec(speed, psi1, x0, friction)`` and ``FemNumerics(**numerics)`` (``h``, ``dt``,
     ``dt_fraction``, ``reach``, ``fine_depth``, ``growth``, ``coarsest``, ``t_max``,
-    ``disk_reach``); ``unvalidated``: see :func:`simulate`."""
+    ``disk_reach``)."""
     return simulate(WallSpec(E, nu, rho, width, height, sides),
                     DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu),
-                    ShotSpec(speed, psi1, x0, friction), FemNumerics(**numerics),
-                    unvalidated=unvalidated)
+                    ShotSpec(speed, psi1, x0, friction), FemNumerics(**numerics))

@@ -8,6 +8,9 @@ along each arc by the local layer spacing, plus boundary nodes on the circle at 
 same spacing; the right half ``x >= 0`` is triangulated by Delaunay (scipy) and mirrored, so
 the mesh is exactly its own mirror image about ``x = 0``.
 
+The body (:class:`Corotated`) is linear elastic in its own rotating frame, so that a spin
+driven by friction is not read as a strain.
+
 Contact (:func:`segment_contact_forces`): node-to-segment, one pass.  The disk's boundary
 nodes are the slaves, the wall's top polyline the master.  The forward-increment Lagrange
 multipliers of N. J. Carpenter, R. L. Taylor and M. G. Katona, "Lagrange constraints for
@@ -307,6 +310,68 @@ def segment_contact_forces(gap, slip, n, t, m_slave, a, b, xi, m_master, dt2, fr
                        f"{NEWTON_MAX_ITER} iterations")
 
 
+# ---------------------------------------------------------------- the corotational body
+class Corotated:
+    """The disk's elastic energy in its own rotating frame (corotational small strain).
+
+    Small-strain elasticity is not invariant under rotation: a disk spun by friction through
+    an angle ``theta`` reads the rigid rotation as a strain of order ``theta`` and answers with
+    spurious internal forces, whose moment breaks the balance of angular momentum (the disk's
+    spin then no longer follows the contact's moment, and its COR moves by 0.02-0.04 at the
+    paper's scene).  Here the strain is measured after removing one best-fit rotation of the
+    whole body, as in C. A. Felippa and B. Haugen, "A unified formulation of small-strain
+    corotational finite elements: I. Theory", CMAME 194 (2005) 2285-2335, with a single
+    body frame instead of one per element (the disk's deformation is small; its rotation is
+    not):
+
+        x' = x - x_c,   theta = atan2(sum m X0 x x', sum m X0 . x'),
+        d = R(theta)^T x' - X0,   E = d^T K d / 2,
+
+    ``X0`` the nodes about their centre of mass in the reference, ``x_c`` the current centre
+    of mass, ``m`` the lumped masses.  The force is the exact gradient of ``E``:
+
+        f_i = -dE/dx_i = R g_i - tau m_i J R X0_i / rho,   g = -K d,
+
+    with ``tau = sum d_i x g_i``, ``rho = sum m X0 . R^T x'`` and ``J`` the rotation by 90
+    degrees, so that the internal forces sum to zero and have no moment about ``x_c`` at any
+    rotation; at ``theta = 0`` and small ``d`` it is the linear force ``-K u``.
+    """
+
+    def __init__(self, disk: DiskModel, reference: np.ndarray):
+        self.K = disk.K
+        self.dx, self.dy = disk.nodal
+        self.m = disk.mass[self.dx]
+        self.ref = reference                                 # (n, 2)
+        self.X0 = reference - self.m @ reference / self.m.sum()
+        self.d = np.zeros(disk.ndofs)
+        self.theta = 0.0
+        self.center = self.m @ reference / self.m.sum()
+
+    def forces(self, u):
+        """The internal forces ``(2n,)`` at the displacement ``u`` and the elastic energy;
+        sets ``theta`` and ``center`` (the centre of mass) at ``u``."""
+        dx, dy, X0, m = self.dx, self.dy, self.X0, self.m
+        x = self.ref + np.column_stack([u[dx], u[dy]])
+        self.center = m @ x / m.sum()
+        x -= self.center
+        S = m @ (X0[:, 0] * x[:, 1] - X0[:, 1] * x[:, 0])
+        C = m @ (X0[:, 0] * x[:, 0] + X0[:, 1] * x[:, 1])
+        self.theta = theta = math.atan2(S, C)
+        c, s = math.cos(theta), math.sin(theta)
+        qx, qy = c * x[:, 0] + s * x[:, 1], -s * x[:, 0] + c * x[:, 1]     # R^T x'
+        d = self.d
+        d[dx], d[dy] = qx - X0[:, 0], qy - X0[:, 1]
+        g = -(self.K @ d)
+        gx, gy = g[dx], g[dy]
+        tau = float((d[dx] * gy - d[dy] * gx).sum())
+        rho = float(m @ (X0[:, 0] * qx + X0[:, 1] * qy))
+        rx, ry = c * X0[:, 0] - s * X0[:, 1], s * X0[:, 0] + c * X0[:, 1]   # R X0
+        f = np.empty_like(g)
+        f[dx] = c * gx - s * gy + tau * m * ry / rho                          # -tau m J R X0
+        f[dy] = s * gx + c * gy - tau * m * rx / rho
+        return f, -0.5 * float(d @ g)
+
+
 # ---------------------------------------------------------------------------- the stepper
 def nodal_normals(line):
     """Unit normals (k, 2) at the nodes of the polyline ``line`` (k, 2), ordered by x with
@@ -344,8 +409,10 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
     its circle's centre at ``origin`` (2,) and moving rigidly at ``velocity`` (2,).  ``hist``:
     the driver's per-step arrays (``t``, ``fx``, ``fy`` the contact force on the disk,
     ``wfx``, ``wfy`` the one on the wall's nodes, ``vx``, ``vy``, ``omega`` of the disk's
-    centre of mass, ``energy``, ``dissipated``, ``x_a``, ``x_c``, ``nodes``), filled here.
+    centre of mass, ``torque``, ``fn``, ``ft``, ``energy``, ``dissipated``, ``x_a``, ``x_c``,
+    ``nodes``: :data:`fem_reference.dynamics.HISTORY`), filled here.
 
+    The disk's internal forces are corotational (:class:`Corotated`), the wall's linear.
     The step, as for the rigid disk: internal forces at ``t_n`` give the predicted
     ``v_{n+1/2}`` of both bodies, hence the predicted positions; the slaves near the wall get
     their segment, gap and slip, :func:`segment_contact_forces` the multipliers; both bodies
@@ -364,11 +431,12 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
     tx, ty = wall.top_dofs[:, 0], wall.top_dofs[:, 1]
     x_top = wall.xy[wall.top]
     m_top = mw[ty]
-    Kd, md = disk.K, disk.mass
+    md = disk.mass
     dx, dy = disk.nodal
     node_m = md[dx]
     M, I = float(node_m.sum()), disk.inertia
     ref = disk.p.T + np.asarray(origin)            # (n, 2) the disk's nodes, undeformed
+    body = Corotated(disk, ref)
     bnd = disk.boundary
     sx, sy = dx[bnd], dy[bnd]
     x_bnd = ref[bnd]
@@ -395,8 +463,9 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
         return V, L / I, xc
 
     for step in range(n_max):
-        fw, fd = -(Kw @ uw), -(Kd @ ud)
-        elastic = -0.5 * (uw @ fw) - 0.5 * (ud @ fd)
+        fw = -(Kw @ uw)
+        fd, disk_elastic = body.forces(ud)
+        elastic = -0.5 * (uw @ fw) + disk_elastic
         vw_new = vw + dt * fw / mw
         vd_new = vd + dt * fd / md
         top_now = x_top + np.column_stack([uw[tx], uw[ty]])
@@ -406,6 +475,7 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
         near = np.flatnonzero(s_pred[:, 1] < top_level + float(uw[ty].max())
                               + SEARCH_LAYERS * h)
         F_disk, F_wall = np.zeros(2), np.zeros(2)
+        torque = f_n = f_t = 0.0
         on = near[:0]
         if len(near):
             j = np.clip(np.searchsorted(top_now[:, 0], s_now[near, 0]) - 1, 0, len(tx) - 2)
@@ -445,6 +515,9 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
                     vw_new[tx[masters]] += dt * Fm[:, 0] / m_top[masters]
                     vw_new[ty[masters]] += dt * Fm[:, 1] / m_top[masters]
                     F_disk, F_wall = F.sum(0), Fm.sum(0)
+                    arm = s_now[sel] - body.center
+                    torque = float((arm[:, 0] * F[:, 1] - arm[:, 1] * F[:, 0]).sum())
+                    f_n, f_t = float(ln.sum()), float(lt.sum())
                     if friction > 0:                # the friction's work on the final slip
                         W = (1 - xi_) * c[a_loc] + xi_ * c[b_loc]
                         s_final = slip + dt2 * lt / m_bnd[sel] - (W * tvec).sum(1)
@@ -457,6 +530,7 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
         hist["wfx"][step], hist["wfy"][step] = F_wall
         hist["vx"][step], hist["vy"][step] = V_mid
         hist["omega"][step] = w_mid
+        hist["torque"][step], hist["fn"][step], hist["ft"][step] = torque, f_n, f_t
         hist["energy"][step] = 0.5 * (vwm * vwm) @ mw + 0.5 * (vdm * vdm) @ md + elastic
         hist["dissipated"][step] = dissipated
         uw += dt * vw_new
@@ -476,7 +550,7 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
             break
     wall_energy = 0.5 * (vw * vw) @ mw + 0.5 * (uw @ (Kw @ uw))
     V, omega, _ = rigid(vd, ud)
-    disk_energy = 0.5 * (vd * vd) @ md + 0.5 * (ud @ (Kd @ ud))
+    disk_energy = 0.5 * (vd * vd) @ md + body.forces(ud)[1]
     return {"steps": step + 1, "separated": separated, "first": first, "last": last,
             "V": V, "omega": float(omega), "lab_lo": lab_lo, "lab_hi": lab_hi,
             "depth_max": depth_max, "wall_energy": float(wall_energy),

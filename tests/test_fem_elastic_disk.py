@@ -21,7 +21,12 @@ from fem_reference.dynamics import (
     graded_offsets,
     impact,
 )
-from fem_reference.elastic_disk import disk_mesh, min_angle_deg, segment_contact_forces
+from fem_reference.elastic_disk import (
+    Corotated,
+    disk_mesh,
+    min_angle_deg,
+    segment_contact_forces,
+)
 
 # ------------------------------------------------------------------ tolerances, with reasons
 # The stiff-disk limit: at E_disk = 1e2, 1e3, 3e3, 1e4, 1e5 (the wall: 1.07; h = 0.1, 4 x 1,
@@ -46,6 +51,17 @@ FRICTIONLESS_MU_ATOL = 3e-3
 # functions sum to 1): measured 2e-20 of J_n; the disk's internal forces sum to zero, so its
 # centre of mass moves by the contact's impulse alone: measured 1.6e-13 of J_n.
 MOMENTUM_RTOL = 1e-11
+# The balance of angular momentum: the corotational internal forces have no moment about the
+# centre of mass at any rotation, and the central differences' discrete angular momentum
+# changes by exactly the contact's moment at t_n: measured 1e-16-2e-15 relative.
+ANGULAR_RTOL = 1e-11
+# The stiff-disk limit with friction, 4 x 1 wall at h = 0.025 (E_disk = 100x and 1000x the
+# wall's): |e - e_rigid| <= 6.8e-4, |mu - mu_rigid| <= 4.6e-4 and |spin - spin_rigid| <=
+# 5.1e-6 (I |d spin| <= 5e-4 J_n R) at Psi1 = 0.5 (stick) and 5 (slip), mu = 0.3 and 0.1;
+# the discretisations of the two contacts differ by this much (at h = 0.05 by up to 2.3e-3
+# in e).
+STIFF_FRICTION_H = 0.025
+STIFF_FRICTION_ATOL = 1e-3
 # The disk's mesh: the smallest angle was 22.1-22.7 deg at h = 0.1 ... 0.005.
 MIN_ANGLE_DEG = 20.0
 
@@ -55,9 +71,7 @@ DISK = {"disk": "elastic", "disk_E": 107.0, "disk_nu": 0.28}
 
 
 def run(**kw):
-    """The elastic disk; with friction behind the ``unvalidated`` switch (it is studied here,
-    and refused elsewhere: fem_reference.dynamics.UNVALIDATED)."""
-    return impact(**{**SCENE, **DISK, "unvalidated": kw.get("friction", 0.0) > 0, **kw})
+    return impact(**{**SCENE, **DISK, **kw})
 
 
 # --------------------------------------------------------------------------------- the mesh
@@ -130,6 +144,60 @@ def test_slaves_sharing_a_master_are_solved_together():
             assert abs(stuck) < 1e-15 and lt[1] == pytest.approx(0.4 * ln[1], rel=1e-12)
 
 
+# --------------------------------------------------------------------- the corotational body
+@pytest.fixture(scope="module")
+def body():
+    disk = disk_model_for(DiskSpec(400.0, radius=1.0, model="elastic", E=107.0, nu=0.28),
+                          FemNumerics(h=0.1))
+    return disk, Corotated(disk, disk.p.T.copy())
+
+
+def _displacement(disk, theta, shift, strain):
+    """The displacement that rotates the disk by ``theta`` about its centre of mass, moves
+    it by ``shift`` and adds the field ``strain`` (n, 2)."""
+    X = disk.p.T - disk.com
+    c, s = math.cos(theta), math.sin(theta)
+    moved = X @ np.array([[c, s], [-s, c]]) + strain + disk.com + shift
+    u = np.empty(disk.ndofs)
+    u[disk.nodal[0]], u[disk.nodal[1]] = (moved - disk.p.T).T
+    return u
+
+
+@settings(max_examples=20, deadline=None)
+@given(theta=st.floats(-3.1, 3.1), sx=st.floats(-2, 2), sy=st.floats(-2, 2))
+def test_a_rigid_motion_of_the_corotational_disk_costs_nothing(body, theta, sx, sy):
+    disk, cor = body
+    f, energy = cor.forces(_displacement(disk, theta, (sx, sy), 0.0))
+    assert np.abs(f).max() <= 1e-9 * disk.E and abs(energy) <= 1e-12 * disk.E
+    assert cor.theta == pytest.approx(theta, abs=1e-12)
+
+
+@settings(max_examples=10, deadline=None)
+@given(theta=st.floats(-3.1, 3.1), seed=st.integers(0, 2**16))
+def test_corotational_forces_are_the_energys_gradient_with_no_net_force_or_moment(
+        body, theta, seed):
+    disk, cor = body
+    strain = 1e-3 * np.random.default_rng(seed).standard_normal((disk.p.shape[1], 2))
+    u = _displacement(disk, theta, (0.3, -0.2), strain)
+    f, energy = cor.forces(u)
+    x = disk.p.T + np.column_stack([u[disk.nodal[0]], u[disk.nodal[1]]]) - cor.center
+    fx, fy = f[disk.nodal[0]], f[disk.nodal[1]]
+    scale = np.abs(f).max()
+    assert abs(fx.sum()) <= 1e-11 * scale * len(fx) and abs(fy.sum()) <= 1e-11 * scale * len(fy)
+    assert abs((x[:, 0] * fy - x[:, 1] * fx).sum()) <= 1e-11 * scale * len(fx)
+    du = 1e-7 * np.random.default_rng(seed + 1).standard_normal(disk.ndofs)
+    e_plus, e_minus = cor.forces(u + du)[1], cor.forces(u - du)[1]
+    assert (e_plus - e_minus) / 2 == pytest.approx(-(f @ du), rel=1e-5)
+
+
+def test_the_corotational_force_is_the_linear_one_at_no_rotation(body):
+    disk, cor = body
+    u = 1e-6 * np.random.default_rng(1).standard_normal(disk.ndofs)
+    f, _ = cor.forces(u)
+    linear = -(disk.K @ u)
+    assert np.abs(f - linear).max() <= 1e-5 * np.abs(linear).max()
+
+
 # ------------------------------------------------------------------------------- the impact
 @pytest.fixture(scope="module")
 def normal():
@@ -188,6 +256,47 @@ def test_mirrored_incidence_mirrors_the_impulse(psi1, friction):
     assert b.J_n == pytest.approx(a.J_n, abs=MIRROR_RTOL * scale)
     assert b.spin_after * a.disk_inertia == pytest.approx(
         -a.spin_after * a.disk_inertia, abs=MIRROR_RTOL * scale * a.radius)
+
+
+@pytest.mark.parametrize("psi1, friction", [(5.0, 0.1), (1.0, 0.3), (3.0, 0.3)])
+def test_the_spin_follows_the_contacts_moment(psi1, friction):
+    """Angular momentum: the disk's spin after the contact is the contact forces' angular
+    impulse about its centre of mass (the test the small-strain disk failed by 8 %, its
+    rigid rotation read as a strain); in gross slip the friction ratio in the contact's own
+    frame is mu."""
+    r = run(psi1=psi1, friction=friction)
+    assert r.disk_inertia * r.spin_after == pytest.approx(r.contact_moment, rel=ANGULAR_RTOL)
+    assert r.spin_after < 0                                       # friction spins it back
+    if psi1 == 5.0:
+        assert r.mu_contact == pytest.approx(friction, abs=1e-3)   # gross slip
+
+
+@pytest.mark.parametrize("ratio", [100.0, 1000.0])
+@pytest.mark.parametrize("psi1, friction", [(0.5, 0.3), (5.0, 0.1)])
+def test_the_stiff_disk_with_friction_is_the_rigid_disk(ratio, psi1, friction):
+    kw = {**SCENE, "h": STIFF_FRICTION_H, "psi1": psi1, "friction": friction}
+    stiff = impact(**kw, **{**DISK, "disk_E": ratio * SCENE["E"]})
+    rigid = impact(**kw, disk_inertia=stiff.disk_inertia)
+    assert abs(stiff.cor - rigid.cor) <= STIFF_FRICTION_ATOL
+    assert abs(stiff.mu - rigid.mu) <= STIFF_FRICTION_ATOL
+    # the spin as the angular impulse over J_n R: the friction ratio of the moment
+    assert abs(stiff.spin_after - rigid.spin_after) * stiff.disk_inertia \
+        <= STIFF_FRICTION_ATOL * rigid.J_n * rigid.radius
+
+
+def test_at_dundurs_beta_zero_friction_leaves_e_alone_as_the_contact_shrinks():
+    """A disk of the wall's own E and nu (Dundurs beta = 0): the normal and tangential contact
+    problems of two half-planes decouple, so mu cannot move e beyond the contact's finite
+    size.  On the 4 x 1 wall at h = 0.025, Psi1 = 1, e(0.3) - e(0) was 1.58e-3 at v = 0.0026
+    (a = 0.24 R) and 2.7e-4 at v / 4 (a = 0.105 R; 2.4e-4 at h = 0.0125): it falls about as
+    (a / R)^2, the order of the disk's curvature over the contact."""
+    kw = {**SCENE, "h": 0.025, "psi1": 1.0, "disk_E": SCENE["E"]}
+    gap = {}
+    for v in (SCENE["speed"], SCENE["speed"] / 4):
+        e0, e3 = (run(**{**kw, "speed": v, "friction": mu}).cor for mu in (0.0, 0.3))
+        gap[v] = abs(e3 - e0)
+    big, small = gap[SCENE["speed"]], gap[SCENE["speed"] / 4]
+    assert small <= 4e-4 and small <= big / 4
 
 
 def test_friction_work_closes_the_energy_balance():
@@ -265,9 +374,3 @@ def test_the_twin_runs_an_elastic_disk_of_the_disk_lattices_material():
     (i,) = r["impacts"]
     assert i["disk_model"] == "elastic" and i["disk_E"] == m["disk_E"]
     assert {"psi1", "cor", "mu", "contact_duration", "h", "dt"} <= set(i)
-
-
-def test_the_elastic_disk_with_friction_is_refused_unless_asked_for():
-    with pytest.raises(ValueError, match="not validated") as e:
-        impact(**SCENE, **DISK, psi1=3.0, friction=0.3)
-    assert "\n" not in str(e.value)

@@ -611,8 +611,7 @@ def _disk_check(c):
             f"), frictionless, against its rigid disk on one mesh (h = {rows[0]['h']:g} R): "
             f"{cells}. The disk's compliance moves the continuum's e by "
             f"{worst:.1e} at most, against the gap {gap:+.4f} between the lattice at K = "
-            f"{kmin} and the FEM at Ψ1 = 0: {verdict} (The elastic disk with friction is not "
-            "validated and not used: docs/continuum.md.)</p>")
+            f"{kmin} and the FEM at Ψ1 = 0: {verdict}</p>")
 
 
 def _verdicts(c):
