@@ -6,7 +6,8 @@ import sys
 def _end(signum, frame):
     """Ctrl-C at any moment: one line and exit code 130, at once (no exception that an
     import could swallow, no half-built object finalized on the way out)."""
-    kept = ("the --save file may be incomplete" if "--save" in sys.argv
+    path = sys.argv[sys.argv.index("--save") + 1] if "--save" in sys.argv[:-1] else None
+    kept = (f"{path} may be incomplete" if path and os.path.exists(path)
             else "nothing was written")
     os.write(2, f"interrupted: {kept}\n".encode())
     os._exit(130)

@@ -69,6 +69,16 @@ def fit_tilt(x, y):
     return float(np.polyfit(x, y, 1)[0])
 
 
+def surface_slopes(x, y):
+    """The least-squares slope and the end-to-end chord's slope of surface points ``(x, y)``
+    (at least two, any order): the lattice's ``tan_alpha_lattice`` and ``tan_alpha_chord``
+    of the deformed surface in contact, unsigned (dy/dx in the lab frame)."""
+    dx = x - x.mean()
+    lo, hi = np.argmin(x), np.argmax(x)
+    return (float(dx @ (y - y.mean()) / (dx @ dx)),
+            float((y[hi] - y[lo]) / (x[hi] - x[lo])))
+
+
 def hertz_half_width(load, E=1.0, R=1.0):
     """2D Hertz: ``a = sqrt(4 P R / (pi E*))``, with E* = E in plane stress (rigid indenter)."""
     return math.sqrt(4.0 * load * R / (math.pi * E))
@@ -132,7 +142,8 @@ def solve_active_set(Gx, Gy, xt, dx, load, indent, R, E, h, gap, mu, max_iter=20
         raise RuntimeError(f"active set did not converge in {max_iter} iterations")
     if active.sum() < MIN_CONTACT_NODES:
         raise ValueError(f"mesh too coarse to resolve the contact: {int(active.sum())} nodes in "
-                         f"contact (need {MIN_CONTACT_NODES}); use a smaller h")
+                         f"contact (need {MIN_CONTACT_NODES}); use a finer mesh (a larger "
+                         "resolution, a smaller h)")
     if active[0] or active[-1]:
         raise ValueError("the contact reached the end of the refined zone; use a smaller load")
     x = xt + ux if gap == "geometric" else xt

@@ -28,8 +28,42 @@ class OneLineParser(argparse.ArgumentParser):
         sys.stderr.write(f"{self.prog}: error: {message}\n")
         sys.exit(EXIT_BAD_INPUT)
 
+    def parse_args(self, args=None, namespace=None):
+        """As argparse's, but an unknown option is named with the subcommand that refused
+        it (``prog impact: error: ...``), not the top-level program."""
+        namespace, extras = self.parse_known_args(args, namespace)
+        if extras:
+            command = getattr(namespace, "command", None)
+            prog = f"{self.prog} {command}" if command else self.prog
+            sys.stderr.write(f"{prog}: error: unrecognized arguments: {' '.join(extras)}\n")
+            sys.exit(EXIT_BAD_INPUT)
+        return namespace
+
+
+def check_vtu_path(path):
+    """``ValueError`` (one line) unless ``path`` names a ``.vtu`` file that can be written:
+    checked before the solve, so that a bad path costs no work and loses no result."""
+    import os
+    if not path.endswith(".vtu"):
+        raise ValueError(f"--save must name a .vtu file, got {path!r}")
+    if os.path.isdir(path):
+        raise ValueError(f"--save {path!r} is a directory; give a file name ending in .vtu")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"--save {path!r}: the directory {folder!r} does not exist")
+    existed = os.path.exists(path)
+    try:                                    # a probe: permissions alone miss /proc and others
+        with open(path, "a"):
+            pass
+        if not existed:
+            os.remove(path)
+    except OSError as exc:
+        raise ValueError(f"--save {path!r} cannot be written: {exc.strerror}") from None
+
 
 def _tilt(args):
+    if args.save:
+        check_vtu_path(args.save)
     r = solve_tilt(args.nu, args.mu, load=args.load, indent=args.indent, block=args.block,
                    resolution=args.resolution, keep_field=bool(args.save))
     if args.save:
@@ -111,7 +145,7 @@ def build_parser():
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     t = sub.add_parser("tilt", help="sliding contact of a rigid circle: contact ends and tilt")
     t.add_argument("--nu", type=float, required=True, help="2D Poisson ratio in (-1, 1)")
-    t.add_argument("--mu", type=float, required=True, help="friction coefficient >= 0")
+    t.add_argument("--mu", type=float, required=True, help="friction coefficient in [0, 2]")
     g = t.add_mutually_exclusive_group(required=True)
     g.add_argument("--load", type=float, help="normal load per unit thickness, in E R")
     g.add_argument("--indent", type=float, help="indentation depth, in R")
@@ -161,6 +195,14 @@ def build_parser():
     return parser
 
 
+def _kept(path):
+    """What an interrupted command leaves: a ``--save`` file begun, or nothing."""
+    import os
+    if path and os.path.exists(path):
+        return f"{path} may be incomplete"
+    return "nothing was written"
+
+
 def main(argv=None):
     """Run ``python -m fem_reference`` with ``argv``; returns the exit code (2: bad input,
     one line; 130: Ctrl-C, one line)."""
@@ -174,8 +216,7 @@ def main(argv=None):
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         previous = signal.signal(signal.SIGINT, signal.SIG_IGN)   # a second Ctrl-C waits
-        kept = (f"{args.save} may be incomplete" if getattr(args, "save", None)
-                else "nothing was written")
+        kept = _kept(getattr(args, "save", None))
         sys.stderr.write(f"interrupted: {kept}\n")
         signal.signal(signal.SIGINT, previous)
         return EXIT_INTERRUPTED

@@ -148,12 +148,14 @@ def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.
                          f"{dofs:.3g} degrees of freedom (the bound is {MAX_DOFS:.3g}) and "
                          f"{across:.3g} contact candidates (the bound is {MAX_CANDIDATES}), "
                          f"with {16 * across * across / 2**30:.3g} GiB of influence matrices; use "
-                         "a coarser mesh or a larger load")
+                         "a coarser mesh (a smaller resolution, a larger h) or a larger "
+                         f"{'load' if load is not None else 'indent'}")
     t0 = time.perf_counter()
     xs, ys, reach = _mesh_for(a_est, block, h, R)
     if np.count_nonzero(np.abs(xs) < a_est) < MIN_CONTACT_NODES:
         raise ValueError(f"mesh too coarse to resolve the contact: h = {h:.3g} R leaves fewer "
-                         f"than {MIN_CONTACT_NODES} nodes across the contact; use a smaller h")
+                         f"than {MIN_CONTACT_NODES} nodes across the contact; use a finer mesh "
+                         "(a larger resolution, a smaller h)")
     model = assemble(xs, ys, E, nu)
     width, depth = BLOCKS[block]
     p = model.mesh.p

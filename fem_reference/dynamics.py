@@ -73,7 +73,7 @@ from scipy.sparse.linalg import eigsh
 from skfem import Basis, ElementTriP1, ElementVector, MeshTri, asm
 from skfem.models.elasticity import linear_elasticity
 
-from .active_set import MIN_CONTACT_NODES
+from .active_set import MIN_CONTACT_NODES, surface_slopes
 from .elastic_disk import DiskModel, disk_model, integrate
 from .elasticity import check_nu, lame_plane_stress
 
@@ -272,7 +272,7 @@ class FemPlan:
 
     def describe(self) -> str:
         return (f"about {self.dofs:.3g} degrees of freedom, up to {self.steps:.3g} steps, "
-                f"{self.memory / 2**30:.3g} GiB and {self.seconds / 3600:.3g} h")
+                f"{self.memory / 2**30:.3g} GiB and {self.seconds / 3600:.3g} hours of one core")
 
 
 def graded_count(length, h, reach, growth, hmax) -> float:
@@ -550,14 +550,15 @@ contact duration: each node's arrival on the circle is an impulse (the method's 
 node collisions), so the step-by-step force carries spikes that grow as ``1/dt``."""
 
 HISTORY = ("t", "fx", "fy", "wfx", "wfy", "vx", "vy", "omega", "torque", "fn", "ft", "energy",
-           "dissipated", "x_a", "x_c", "nodes")
+           "dissipated", "x_a", "x_c", "slope", "chord", "nodes")
 """Per-step records: time t_n, contact force on the disk at t_n and on the wall's nodes, the
 disk's (centre-of-mass) velocity and spin at t_n, the contact forces' moment about the disk's
 centre of mass, the sums of the contact's normal and tangential multipliers (each along its
 own contact normal; the tangential one on the disk, toward +x), the total energy (kinetic +
 elastic of both bodies) and the friction's dissipated work up to t_n, the contact ends from
-the disk centre's abscissa and the number of nodes in contact (the wall's top nodes for the
-rigid disk, the disk's boundary nodes for the elastic one)."""
+the disk centre's abscissa, the wall's top in contact (its nodes under the disk, deformed, at
+t_{n+1}): its least-squares slope and its chord's, dy/dx, and the number of nodes in contact
+(the wall's top nodes for the rigid disk, the disk's boundary nodes for the elastic one)."""
 
 
 @dataclass(frozen=True)
@@ -572,7 +573,11 @@ class FemImpact:
     own frame (each multiplier along its node's normal), ``mu_c`` in gross slip where ``mu``,
     in the lab frame, is moved by the surface's tilt; ``contact_moment``: the contact
     forces' angular impulse about the disk's centre of mass, equal to
-    ``disk_inertia * spin_after`` by the balance of angular momentum."""
+    ``disk_inertia * spin_after`` by the balance of angular momentum.  ``tan_alpha_surface``
+    and ``tan_alpha_chord``: the tilt of the wall's top in contact at the maximum normal
+    force (the least-squares line through its deformed nodes, and the chord between its end
+    nodes), the lattice's ``tan_alpha_lattice`` and ``tan_alpha_chord``: > 0 turns the
+    normal toward the incoming disk."""
 
     E: float
     nu: float
@@ -630,6 +635,8 @@ class FemImpact:
     disk_share: float | None = None
     mu_contact: float | None = None
     contact_moment: float | None = None
+    tan_alpha_surface: float | None = None
+    tan_alpha_chord: float | None = None
     history: dict = field(repr=False, compare=False, default_factory=dict)
 
     @property
@@ -738,7 +745,11 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         if not hist["nodes"][i] > 0:                # a gap in the contact: take the nearest
             on_steps = np.flatnonzero(hist["nodes"] > 0)
             i = int(on_steps[np.argmin(np.abs(on_steps - i))])
+        sign = 1.0 if V0[0] >= 0 else -1.0
+        slopes = {k: float(sign * hist[k][i]) if np.isfinite(hist[k][i]) else None
+                  for k in ("slope", "chord")}
         peak = {"x_a": float(hist["x_a"][i]), "x_c": float(hist["x_c"][i]), "fy": fmax,
+                **slopes,
                 "fx": float(hist["fx"][i]), "t": float(hist["t"][i]),
                 "nodes": int(hist["nodes"][i])}
     balance = hist["energy"] + hist["dissipated"]
@@ -778,6 +789,7 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
         mu_contact=(float(abs(np.nansum(hist["ft"])) / np.nansum(hist["fn"]))
                     if separated else None),
         contact_moment=float(np.nansum(hist["torque"]) * dt) if separated else None,
+        tan_alpha_surface=peak.get("slope"), tan_alpha_chord=peak.get("chord"),
         history=hist)
 
 
@@ -859,6 +871,9 @@ def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
             last = step
             xc = x_ref[on, 0] + u[tx[on]]          # at t_{n+1}, where the nodes touch
             hist["x_a"][step], hist["x_c"][step] = xc.min() - X[0], xc.max() - X[0]
+            if len(on) > 1:
+                hist["slope"][step], hist["chord"][step] = surface_slopes(
+                    xc, x_ref[on, 1] + u[ty[on]])
             lab_lo, lab_hi = min(lab_lo, xc.min()), max(lab_hi, xc.max())
         elif first is not None and V[1] > 0:
             separated = True

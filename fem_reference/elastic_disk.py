@@ -51,6 +51,7 @@ from scipy.spatial import Delaunay
 from skfem import Basis, BilinearForm, ElementTriP1, ElementVector, MeshTri, asm
 from skfem.models.elasticity import linear_elasticity
 
+from .active_set import surface_slopes
 from .elasticity import lame_plane_stress
 
 NEWTON_MAX_ITER = 60
@@ -410,7 +411,7 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
     the driver's per-step arrays (``t``, ``fx``, ``fy`` the contact force on the disk,
     ``wfx``, ``wfy`` the one on the wall's nodes, ``vx``, ``vy``, ``omega`` of the disk's
     centre of mass, ``torque``, ``fn``, ``ft``, ``energy``, ``dissipated``, ``x_a``, ``x_c``,
-    ``nodes``: :data:`fem_reference.dynamics.HISTORY`), filled here.
+    ``slope``, ``chord``, ``nodes``: :data:`fem_reference.dynamics.HISTORY`), filled here.
 
     The disk's internal forces are corotational (:class:`Corotated`), the wall's linear.
     The step, as for the rigid disk: internal forces at ``t_n`` give the predicted
@@ -523,6 +524,8 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
                         s_final = slip + dt2 * lt / m_bnd[sel] - (W * tvec).sum(1)
                         dissipated -= float(lt @ s_final)
                     on = sel[active]
+                    touched = masters[np.unique(np.concatenate([a_loc[active],
+                                                                b_loc[active]]))]
         vwm, vdm = 0.5 * (vw + vw_new), 0.5 * (vd + vd_new)
         V_mid, w_mid, _ = rigid(vdm, ud)
         hist["t"][step] = step * dt
@@ -544,6 +547,8 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
             last = step
             xs = x_bnd[on, 0] + ud[sx[on]]          # at t_{n+1}, where the slaves touch
             hist["x_a"][step], hist["x_c"][step] = xs.min() - xc[0], xs.max() - xc[0]
+            hist["slope"][step], hist["chord"][step] = surface_slopes(
+                x_top[touched, 0] + uw[tx[touched]], x_top[touched, 1] + uw[ty[touched]])
             lab_lo, lab_hi = min(lab_lo, xs.min()), max(lab_hi, xs.max())
         elif first is not None and V[1] > 0 and (step - last) * dt > clear_time(last - first):
             separated = True

@@ -99,6 +99,25 @@ def test_fem_tilt_json_and_vtu(tmp_path):
     assert mesh.point_data["displacement"].shape[1] == 3 and "stress_xx" in mesh.cell_data
 
 
+@pytest.mark.parametrize("where", ["nodir/t.vtu", "t.txt", "."])
+def test_fem_tilt_refuses_an_unwritable_save_path_before_the_solve(tmp_path, where):
+    target = tmp_path / where
+    p = _module("fem_reference", "tilt", "--nu", "0.28", "--mu", "0.3", "--load", "0.05",
+                "--save", str(target))
+    assert p.returncode == 2 and p.stdout == "" and p.stderr.count("\n") == 1
+    assert "--save" in p.stderr and "Traceback" not in p.stderr
+    assert sorted(x.name for x in tmp_path.iterdir()) == []          # nothing written
+
+
+@pytest.mark.parametrize("module, argv", [
+    ("latticeimpact", ["impact", "--foo"]),
+    ("fem_reference", ["tilt", "--nu", "0.28", "--mu", "0.3", "--load", "0.05", "--foo"])])
+def test_an_unknown_option_is_named_with_its_subcommand(module, argv):
+    p = _module(module, *argv)
+    assert p.returncode == 2 and p.stderr.count("\n") == 1
+    assert f"{module} {argv[0]}: error: unrecognized arguments: --foo" in p.stderr
+
+
 def test_fem_band_and_lattice_band_json():
     p = _module("fem_reference", "band", "--nu", "0.3", "--grips", "sliding", "--json")
     assert p.returncode == 0, p.stderr

@@ -328,3 +328,18 @@ def test_cli_summary_is_readable(capsys):
     assert main(CLI + ["--psi1", "1"]) == 0
     out = capsys.readouterr().out
     assert "e=" in out and "wall share" in out and "dt=" in out
+
+
+@pytest.mark.parametrize("disk", [{"disk_inertia": 200.0},
+                                  {"disk": "elastic", "disk_E": 107.0, "disk_nu": 0.28}])
+def test_the_surface_tilt_is_signed_toward_the_incoming_disk(disk):
+    """The wall's top under the disk at the peak: flat under a normal impact, and the same
+    signed tilt (> 0: the normal turns toward the incoming disk) under mirrored incidence."""
+    scene = dict(E=1.07, nu=0.28, rho=125.0, disk_mass=400.0, speed=0.0026, width=4.0,
+                 height=1.0, h=0.1, **disk)
+    flat = impact(**scene)
+    assert abs(flat.tan_alpha_surface) < 1e-9 and abs(flat.tan_alpha_chord) < 1e-9   # round-off
+    right, left = (impact(**scene, psi1=p, friction=0.3) for p in (3.0, -3.0))
+    assert right.tan_alpha_surface == pytest.approx(left.tan_alpha_surface, rel=1e-8)
+    assert right.tan_alpha_chord == pytest.approx(left.tan_alpha_chord, rel=1e-8)
+    assert right.tan_alpha_surface != 0.0
