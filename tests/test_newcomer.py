@@ -12,7 +12,7 @@ import time
 import pytest
 
 from latticeimpact import Numerics, run_impact
-from latticeimpact.model.scene import speed_for
+from latticeimpact.model.scene import REGIMES, speed_for
 
 
 def _run(*args, timeout=600):
@@ -120,7 +120,7 @@ def test_with_no_speed_given_an_impact_runs_at_the_calibrated_regime():
 
 
 def test_every_preset_has_a_calibrated_regime_and_speed_0_1_is_the_literal_reading():
-    from latticeimpact.model.scene import PRESET_SIZES, REGIMES
+    from latticeimpact.model.scene import PRESET_SIZES
     for name in PRESET_SIZES:
         regime = REGIMES[name]["calibrated"]
         assert regime.ci[0] < regime.v0_over_c_wall < regime.ci[1]
@@ -191,3 +191,15 @@ def test_a_stored_calibration_of_the_scene_is_offered_and_used(tmp_path):
     assert "this scene's own calibration" in r["regime_provenance"]
     p = run("--calibration", "calibration")                  # of wall_ratio 0.02, not 0.01
     _one_line_error(p, "is of tiny (elastic disk, wall_ratio=0.02), not of this scene")
+    p = run("--calibration", "nowhere")
+    _one_line_error(p, "no such file")
+
+
+def test_the_slow_root_is_a_regime_of_its_own():
+    p = _run("impact", "--regime", "slow", "--psi1", "0", "--json")
+    assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout)
+    slow = REGIMES["kuninaka2004"]["slow"]
+    assert r["regime"] == "slow" and "slow root" in r["regime_provenance"]
+    assert r["v0_over_c_wall"] == pytest.approx(slow.v0_over_c_wall, rel=1e-3)   # own c_wall
+    assert slow.v0_over_c_wall < 0.5 * REGIMES["kuninaka2004"]["calibrated"].v0_over_c_wall

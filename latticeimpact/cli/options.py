@@ -45,6 +45,17 @@ class OneLineParser(argparse.ArgumentParser):
         sys.stderr.write(f"{self.prog}: error: {message}\n")
         sys.exit(EXIT_BAD_INPUT)
 
+    def parse_args(self, args=None, namespace=None):
+        """As argparse's, but an unknown option is named with the subcommand that refused
+        it (``prog impact: error: ...``), not the top-level program."""
+        namespace, extras = self.parse_known_args(args, namespace)
+        if extras:
+            command = getattr(namespace, "command", None)
+            prog = f"{self.prog} {command}" if command else self.prog
+            sys.stderr.write(f"{prog}: error: unrecognized arguments: {' '.join(extras)}\n")
+            sys.exit(EXIT_BAD_INPUT)
+        return namespace
+
 
 # ---------------------------------------------------------------------------------------------
 # the options

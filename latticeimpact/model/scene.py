@@ -329,7 +329,15 @@ REGIMES = {"kuninaka2004": {"calibrated": Regime(
                "40 lattices equals the paper's e(0) = 0.95; python -m latticeimpact calibrate "
                "--preset kuninaka2004 --target-cor 0.95 --samples 40 --seed 2004 (6 speeds, "
                "3.1 min on 2 cores; 95 % interval from the se and the local slope "
-               "de(0)/dln v0 = -0.032)")},
+               "de(0)/dln v0 = -0.032)"),
+    "slow": Regime(
+    v0_over_c_wall=0.005598131607680472, ci=(0.0041025103773326054, 0.007639000176591235),
+    provenance="a calibration, not a fit: the other, slow root of the same criterion (the "
+               "mean normal-impact COR over 100 lattices equals the paper's e(0) = 0.95, here "
+               "on a branch where e(0) rises with the speed); python -m latticeimpact "
+               "calibrate --preset kuninaka2004 --target-cor 0.95 --samples 100 --seed 2004 "
+               "--start 0.0039 (5 speeds, 37 s on 2 cores; 95 % interval from the se and the "
+               "local slope de(0)/dln v0 = +0.026)")},
            "small": {"calibrated": Regime(
     v0_over_c_wall=0.04214599276748191, ci=(0.038332487344639475, 0.04633888457032356),
     provenance="a calibration, not a fit: the speed at which the mean normal-impact COR over "
@@ -340,9 +348,11 @@ REGIMES = {"kuninaka2004": {"calibrated": Regime(
     v0_over_c_wall=0.05463929941738887, ci=(0.04992860219383356, 0.05979444465985451),
     provenance="a calibration, for the tests' smoke report: python -m latticeimpact calibrate "
                "--preset tiny --target-cor 0.95 --samples 20 --seed 2004")}}
-"""``{preset: {name: Regime}}``; see :func:`speed_for`.  ``calibrated`` is the one speed
+"""``{preset: {name: Regime}}``; see :func:`speed_for`.  ``calibrated`` is the speed
 calibrated on the paper's normal COR; nothing else in the scene is adjusted.  Every preset
-has one, and it is the commands' default speed (:data:`DEFAULT_REGIME`)."""
+has one, and it is the commands' default speed (:data:`DEFAULT_REGIME`).  ``slow`` (the paper's
+preset only) is the other speed where e(0) = 0.95, by the same criterion, where the paper's
+e > 1 is seen."""
 
 DEFAULT_REGIME = "calibrated"
 """The regime of the commands (``impact``, ``sweep``, ``export``) when no speed is given.

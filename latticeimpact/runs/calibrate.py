@@ -128,6 +128,9 @@ def load_calibration(path) -> Calibration:
     path = Path(path)
     if path.is_dir():
         path = path / CALIBRATION_FILE
+    if not path.exists():
+        raise ValueError(f"calibration {str(path)!r}: no such file (give the calibration.json "
+                         "of 'latticeimpact calibrate', or the --out directory holding it)")
     try:
         return Calibration.from_dict(json.loads(path.read_text()))
     except (OSError, ValueError, TypeError, KeyError) as exc:

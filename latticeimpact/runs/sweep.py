@@ -192,7 +192,7 @@ def require_distributed():
         import distributed  # noqa: F401  (an optional extra: imported only when asked for)
     except ImportError:
         raise MissingExtra("--scheduler needs dask.distributed: install the 'dist' extra "
-                           "(pip install 'latticeimpact[dist]')") from None
+                           "(pip install -e '.[dist]' in the project)") from None
 
 
 def connect(address):
@@ -303,7 +303,7 @@ SUMMARY_FIELDS = ("cor", "mu", "J_n", "J_t", "spin_after", "contact_duration", "
                   "wall_time_s")
 
 
-def _parse_values(text: str, name: str, example: str) -> list[float]:
+def parse_values(text: str, name: str, example: str) -> list[float]:
     """``"a,b,c"`` or ``"START:STOP:N"`` (N evenly spaced values, both ends included)."""
     try:
         if ":" in text:
@@ -328,7 +328,7 @@ MAX_SWEEP = 10_000_000
 
 def parse_angles(text: str) -> list[float]:
     """Angles in degrees, ``"0,30,45"`` or ``"START:STOP:N"``, each in [0, 90)."""
-    angles = _parse_values(text, "angles", "0,30,45")
+    angles = parse_values(text, "angles", "0,30,45")
     for a in angles:
         if not (np.isfinite(a) and 0.0 <= a < 90.0):
             raise ValueError(f"angles must be in [0, 90) degrees, got {a}")
@@ -338,7 +338,7 @@ def parse_angles(text: str) -> list[float]:
 def parse_psi1(text: str) -> list[float]:
     """Angles given as Psi1 = tan(angle), ``"0,1,5"`` or ``"START:STOP:N"``, each finite and
     >= 0; returns the angles in degrees."""
-    values = _parse_values(text, "psi1", "0,1,5")
+    values = parse_values(text, "psi1", "0,1,5")
     for p in values:
         if not (np.isfinite(p) and p >= 0.0):
             raise ValueError(f"psi1 values must be finite and >= 0, got {p}")
