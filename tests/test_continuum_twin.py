@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from latticeimpact import preset
-from validation.cases.continuum import twin_material
+from validation.cases.twin import twin_material
 from validation.continuum import main
 
 COARSE = ["--h", "0.05"]      # a coarse mesh: the twin's plumbing, not its convergence
@@ -51,9 +51,62 @@ def test_the_twin_prints_one_object_with_an_impact_per_angle():
     assert r["material"]["band_seeds"] == 2 and r["speed"] > 0
 
 
+def test_the_twin_with_friction_gives_a_row_per_coefficient_and_angle():
+    code, out, err = _run("--preset", "tiny", "--v0-over-c-wall", "0.0546", "--psi1", "0,2",
+                          "--friction", "0,0.3", "--band-seeds", "2", "--json", *COARSE)
+    assert code == 0, err
+    r = json.loads(out)
+    assert r["friction"] == [0.0, 0.3]
+    assert [(i["friction"], i["psi1"]) for i in r["impacts"]] == [
+        (0.0, 0.0), (0.0, 2.0), (0.3, 0.0), (0.3, 2.0)]
+    assert [(q["friction"], q["psi1"]) for q in r["rows"]] == [(0.0, 2.0), (0.3, 2.0)]
+    for q in r["rows"]:
+        assert q["h"] == 0.05 and q["h_coarse"] == 0.1 and q["delta_gain"] > 0
+        assert q["gain"] == pytest.approx(q["cor"] - q["control"], abs=1e-15)
+        oblique = next(i for i in r["impacts"] if (i["friction"], i["psi1"]) ==
+                       (q["friction"], 2.0))
+        assert q["cor"] == oblique["cor"] and q["mu"] == oblique["mu"]
+    rough = r["rows"][1]
+    assert rough["mu"] > 0.2 and rough["spin"] < 0 and rough["mu_contact"] >= rough["mu"] - 0.05
+
+
+def test_eq1_without_a_tilt_is_the_control_and_its_residual_the_gain():
+    from types import SimpleNamespace
+
+    from validation.cases.twin_friction import measure
+    hit = SimpleNamespace(cor=0.93, mu=0.2, x_a=-0.1, x_c=0.1, tan_alpha_surface=0.0,
+                          tan_alpha_chord=0.0, mu_contact=0.2, spin_after=-1e-3)
+    row = measure(hit, SimpleNamespace(cor=0.91), 2.0, 0.28)
+    assert row["eq1_surface"] == pytest.approx(0.91, abs=1e-15)
+    assert row["residual_surface"] == pytest.approx(row["gain"], abs=1e-15)
+    assert row["tan_alpha_seed"] > 0 > row["tan_alpha_johnson"]       # opposite signs
+
+
+def test_the_friction_verdicts_count_only_what_exceeds_the_mesh_error():
+    from validation.cases.twin_friction import tests
+    base = {"disk": "rigid", "regime": "calibrated", "level": 0.3, "psi1": 2.0,
+            **{f"residual_{t}": 0.001 for t in ("seed", "johnson", "surface")},
+            **{f"delta_residual_{t}": 0.001 for t in ("seed", "johnson", "surface")},
+            "tan_alpha_surface": -0.004, "tan_alpha_seed": 0.05, "tan_alpha_johnson": -0.003}
+    rows = [{**base, "gain": 0.01, "delta_gain": 0.001, "cor": 1.01, "delta_cor": 0.001},
+            {**base, "gain": 0.01, "delta_gain": 0.01, "cor": 0.99, "delta_cor": 0.001}]
+    t = tests(rows)
+    assert t["gain"].testable and t["gain"].value == 1.0
+    assert [q["cor"] for q in t["gain"].detail["exceeds_one_at"]] == [1.01]
+    assert t["eq1"].detail["fits"]["seed"]["reduced_chi2"] == pytest.approx(1.0)
+    assert t["eq1"].value == 3.0
+    tilt = t["eq1"].detail["tilt"]
+    assert tilt["johnson"]["same_sign"] == 2 and tilt["seed"]["same_sign"] == 0
+    assert tilt["johnson"]["rms_difference"] == pytest.approx(0.001)
+    untestable = tests([{**rows[0], "delta_gain": None}])
+    assert not untestable["gain"].testable
+
+
 @pytest.mark.parametrize("bad, word", [
     (["--h", "0"], "h"), (["--h", "5"], "coarse"), (["--dt", "-1"], "dt"),
-    (["--friction", "-0.1"], "friction"), (["--disk", "soft"], "disk"),
+    (["--friction", "-0.1"], "friction"), (["--friction", "0,5"], "friction"),
+    (["--friction", "x"], "friction"), (["--friction", "0:1:100"], "friction"),
+    (["--friction", "nan"], "friction"), (["--disk", "soft"], "disk"),
     (["--refine", "0"], "refine"), (["--psi1", "x"], "psi1"),
     (["--band-seeds", "1"], "band-seeds"), (["--v0-over-c-wall", "-1"], "v0/c_wall")])
 def test_bad_input_exits_2_with_one_line(bad, word):

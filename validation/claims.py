@@ -19,8 +19,6 @@ from .html import unc
 
 Z_MAX = 2.0
 """A measured value within this many standard errors of the paper's reproduces it."""
-CHI2_MAX = 2.0
-"""Eq. (1) follows the data when the reduced chi^2 of its residuals (in se) is at most this."""
 P_MAX = 0.05
 """Significance level of the one-sided tests."""
 
@@ -92,7 +90,7 @@ def eq1(r):
         return "untestable", "no normal-impact COR to use as e^α", None
     seed = ways["seed formula"]
     best = min(ways, key=lambda k: ways[k]["reduced_chi2"] or math.inf)
-    ok = seed["reduced_chi2"] is not None and seed["reduced_chi2"] <= CHI2_MAX
+    ok = seed["reduced_chi2"] is not None and seed["reduced_chi2"] <= stats.CHI2_MAX
     parts = ", ".join(f"{k}: rms {v['rms_residual']:.3f}, χ²/n {v['reduced_chi2']:.2g}"
                       for k, v in ways.items() if v["rms_residual"] is not None)
     return ("reproduced" if ok else "not reproduced",
@@ -204,6 +202,46 @@ def gain_survives(r):
                 f"{len(falls)} of {len(t.detail['verdicts'])} angles"), t)
 
 
+def _row_place(q):
+    return f"{q['disk']} disk, {q['regime']} speed, μ_c = {q['level']}, Ψ1 = {q['psi1']:g}"
+
+
+def friction_gain(r):
+    """The FEM twin with Coulomb friction: a gain over its own normal control (section 9)."""
+    c, t, early = _continuum_test(r, "friction_gain", "the gain with friction")
+    if early:
+        return early
+    d = t.detail
+    at, above = d["gain_at"], d["exceeds_one_at"]
+    best = max(at, key=lambda q: q["value"]) if at else None
+    return ("reproduced" if at else "not reproduced",
+            f"{int(t.value)} of {t.n} rows (disk, speed, μ_c, Ψ1) gain more than 2δ over the "
+            "twin's own normal control at v0 cos γ (δ: the change on a mesh twice as coarse)"
+            + (f"; the largest, {best['value']:+.4f} (δ = {best['delta']:.1e}), at "
+               f"{_row_place(best)}" if best else
+               f"; the largest gain is {d['largest']:+.4f}" if d["largest"] is not None else "")
+            + "; a continuum e exceeds 1 by 2δ "
+            + (f"at {'; '.join(_row_place(q) for q in above)}" if above else "in no row")
+            + (f" (largest e {d['largest_cor']:.4f})" if d["largest_cor"] is not None else ""),
+            t)
+
+
+def eq1_fem(r):
+    """The paper's Eq. (1) with the FEM impact's own x_a, x_c and mu (section 9)."""
+    c, t, early = _continuum_test(r, "friction_eq1", "Eq. (1) on the FEM")
+    if early:
+        return early
+    fits = t.detail["fits"]
+    names = {"seed": "the paper's tilt", "johnson": "Johnson's tilt",
+             "surface": "the FEM surface's own tilt"}
+    parts = "; ".join(f"{names[k]}: χ²/n = {f['reduced_chi2']:.3g}, rms {f['rms_residual']:.2g}"
+                      for k, f in fits.items() if f["reduced_chi2"] is not None)
+    return ("reproduced" if fits["seed"]["follows"] else "not reproduced",
+            f"e_FEM − Eq. (1), e^α the twin's normal control, in units of δ (the change on a "
+            f"mesh twice as coarse), over {t.n} rows: {parts} (it follows where χ²/n ≤ "
+            f"{stats.CHI2_MAX:g})", t)
+
+
 CLAIMS = [
     ("normal-impact COR e(0) = 0.95", "0.95", "calibrated regime", calibration, "calibrated"),
     ("the COR grows with Ψ1 = tan γ", "grows up to Ψ1 ≈ 5", "calibrated regime", trend,
@@ -228,6 +266,11 @@ CLAIMS = [
     ("the oblique gain survives the continuum limit",
      "the rise is elastic: a tilt of the wall's surface (Eq. (1))", "continuum limit",
      gain_survives, "continuum"),
+    ("Coulomb friction gives an oblique gain in the continuum",
+     "the rise comes from the tilt of a sliding contact", "continuum twin with friction",
+     friction_gain, "continuum"),
+    ("Eq. (1) predicts the continuum's e", "the tilt estimated 'by the theory of elasticity'",
+     "continuum twin with friction", eq1_fem, "continuum"),
 ]
 """``(claim, paper, regime, judge, section)`` for each claim, in the report's order."""
 

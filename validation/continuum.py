@@ -4,9 +4,13 @@ It measures the scene's wall lattice (the band test: E2D and nu2D), its areal de
 disk's mass and moment of inertia and the disk lattice's own E2D and nu2D (the same band
 test, for ``--disk elastic``) (:mod:`validation.cases.continuum`), and runs the same
 impact in plane-stress elastodynamics (:mod:`fem_reference.dynamics`) at each Psi1.  With
-``--json`` it prints one object: the material and a list ``impacts``, one per angle, each with
-``psi1``, ``cor``, ``mu``, ``contact_duration``, the ``h`` and ``dt`` used, and the rest of the
-FEM's observables.  Bad input exits with code 2 and one line.
+``--json`` it prints one object: the material, a list ``impacts``, one per friction
+coefficient and angle, each with ``psi1``, ``friction``, ``cor``, ``mu``, ``contact_duration``,
+the ``h`` and ``dt`` used, and the rest of the FEM's observables; and a list ``rows``, one
+per friction coefficient and angle ``Psi1 > 0``: the gain over the twin's own normal control
+at ``v0 cos(gamma)``, the surface's tilt and the paper's Eq. (1) on the impact, each with its
+``delta`` (the change on a mesh twice as coarse) (:mod:`validation.cases.twin_friction`).
+Bad input exits with code 2 and one line.
 """
 
 from __future__ import annotations
@@ -16,14 +20,28 @@ from latticeimpact.cli import interrupt
 interrupt.install(__name__)     # Ctrl-C from here on, the imports below too: one line, 130
 
 import json
+import math
+import os
 import sys
+
+from fem_reference.contact import MU_MAX
+from fem_reference.dynamics import FemNumerics
 
 from latticeimpact.cli.options import OneLineParser, add_lattice_options, scene_keywords
 from latticeimpact.model.scene import PRESET_SIZES, speed_for
 from latticeimpact.runs.statics import MAX_BAND_SEEDS
-from latticeimpact.runs.sweep import parse_psi1, psi1_of
+from latticeimpact.runs.sweep import parse_psi1, parse_values, psi1_of
 
-from .cases.continuum import BAND_SEEDS, plan_twin, twin_impacts, twin_material
+from .cases.twin import (BAND_SEEDS, MAX_TWIN_ANGLES, plan_twin, twin_impacts,
+                         twin_material)
+from .cases.twin_friction import friction_rows
+
+MAX_WORKERS = 256
+MAX_FRICTIONS = 20
+"""The most friction coefficients one command runs."""
+FEM_H = FemNumerics().h
+ROW_FIELDS = ("friction", "psi1", "cor", "control", "gain", "mu", "spin", "tan_alpha_surface",
+              "eq1_seed", "eq1_johnson", "eq1_surface")
 
 FIELDS = ("psi1", "cor", "mu", "contact_duration", "h", "dt")
 
@@ -38,8 +56,9 @@ def _parser():
                    help="impact speed over the wall lattice's nominal sound speed")
     p.add_argument("--psi1", dest="psi1_list", required=True, metavar="LIST",
                    help="Psi1 = tan(angle) values: 0,5 or START:STOP:N")
-    p.add_argument("--friction", type=float, default=0.0, metavar="MU",
-                   help="Coulomb friction coefficient of the contact (default 0)")
+    p.add_argument("--friction", default="0", metavar="LIST",
+                   help="Coulomb friction coefficients of the contact, each in [0, 2]: 0.3 "
+                        "or 0,0.1,0.3 or START:STOP:N (default 0)")
     p.add_argument("--disk", default="rigid", metavar="MODEL",
                    help="the FEM disk: rigid (default) or elastic (the disk lattice's "
                         "band-test E2D and nu2D)")
@@ -50,6 +69,8 @@ def _parser():
     p.add_argument("--band-seeds", type=int, default=BAND_SEEDS, metavar="N",
                    help=f"wall lattices whose band test gives E2D and nu2D (default "
                         f"{BAND_SEEDS})")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="processes for the rows (default: all cores)")
     add_lattice_options(p)
     p.add_argument("--json", action="store_true", help="print exactly one JSON object")
     return p
@@ -60,18 +81,41 @@ def run(args) -> dict:
     if not 2 <= args.band_seeds <= MAX_BAND_SEEDS:
         raise ValueError(f"band-seeds must be an integer in [2, {MAX_BAND_SEEDS}], got "
                          f"{args.band_seeds}")
+    if args.workers is not None and not 1 <= args.workers <= MAX_WORKERS:
+        raise ValueError(f"--workers must be an integer in [1, {MAX_WORKERS}], got "
+                         f"{args.workers}")
     psi1s = list(dict.fromkeys(psi1_of(a) for a in parse_psi1(args.psi1_list)))
+    frictions = parse_frictions(args.friction)
+    if len(psi1s) * len(frictions) > MAX_TWIN_ANGLES:
+        raise ValueError(f"the twin runs at most {MAX_TWIN_ANGLES} impacts (angles times "
+                         f"friction coefficients), got {len(psi1s) * len(frictions)}")
     options = scene_keywords(args)
     speed = speed_for(args.preset, args.v0_over_c_wall, **options)
     numerics = {k: v for k, v in (("h", args.h), ("dt", args.dt)) if v is not None}
-    plan_twin(args.preset, speed, psi1s, band_seeds=args.band_seeds, friction=args.friction,
+    plan_twin(args.preset, speed, psi1s, band_seeds=args.band_seeds, friction=max(frictions),
               disk=args.disk, refine=options.get("refine", 1), **numerics)   # before any work
     material = twin_material(args.preset, band_seeds=args.band_seeds, **options)
-    impacts = twin_impacts(material, speed, psi1s, friction=args.friction, disk=args.disk,
-                           **numerics)
+    impacts = [r.to_dict() for mu in frictions
+               for r in twin_impacts(material, speed, psi1s, friction=mu, disk=args.disk,
+                                     **numerics)]
+    rows = ([] if args.dt is not None else
+            friction_rows(material, speed, psi1s, {}, args.disk, numerics.get("h", FEM_H),
+                          levels=frictions, workers=args.workers or os.cpu_count() or 1))
     return {"preset": args.preset, "v0_over_c_wall": args.v0_over_c_wall, "speed": speed,
-            "friction": args.friction, "disk": args.disk, "material": material.to_dict(),
-            "impacts": [r.to_dict() for r in impacts]}
+            "friction": frictions, "disk": args.disk, "material": material.to_dict(),
+            "impacts": impacts, "rows": rows}
+
+
+def parse_frictions(text: str) -> list[float]:
+    """Friction coefficients ``"0.3"``, ``"0,0.1,0.3"`` or ``"START:STOP:N"``, each in
+    ``[0, MU_MAX]``, without repeats."""
+    values = list(dict.fromkeys(parse_values(text, "friction", "0,0.1,0.3")))
+    if len(values) > MAX_FRICTIONS:
+        raise ValueError(f"at most {MAX_FRICTIONS} friction coefficients, got {len(values)}")
+    for mu in values:
+        if not (math.isfinite(mu) and 0.0 <= mu <= MU_MAX):
+            raise ValueError(f"friction must be in [0, {MU_MAX:g}], got {mu}")
+    return values
 
 
 def main(argv=None) -> int:
@@ -96,7 +140,8 @@ def _main(argv) -> int:
           f"+- {m['E_sd']:.2g}, nu2D = {m['nu']:.3f} +- {m['nu_sd']:.3f} (sd over "
           f"{m['band_seeds']} band tests), rho = {m['rho']:.4g} m/R^2, disk M = "
           f"{m['disk_mass']:.4g}, I = {m['disk_inertia']:.4g}; v0/c_wall = "
-          f"{out['v0_over_c_wall']:g}, friction {out['friction']:g}, {out['disk']} disk")
+          f"{out['v0_over_c_wall']:g}, friction {', '.join(map('{:g}'.format, out['friction']))}"
+          f", {out['disk']} disk")
     if out["disk"] == "elastic" and out["impacts"]:
         own = out["impacts"][0]["disk_inertia"]
         print(f"  elastic disk: E2D = {m['disk_E']:.4g} +- {m['disk_E_sd']:.2g}, nu2D = "
@@ -104,10 +149,24 @@ def _main(argv) -> int:
               f"rho = {m['disk_rho']:.4g} m/R^2; its own I = {own:.4g} m R^2, "
               f"{own / m['disk_inertia'] - 1:+.1%} from the lattice disk's")
     for r in out["impacts"]:
-        cells = "  ".join(f"{k}={r[k]:.6g}" if isinstance(r[k], float) else f"{k}={r[k]}"
-                          for k in FIELDS)
+        cells = "  ".join(_cell(k, r[k]) for k in ("friction",) + FIELDS)
         print(f"  {cells}" + (f"  [{', '.join(r['warnings'])}]" if r["warnings"] else ""))
+    if out["rows"]:
+        print(f"  the gain over the normal control at v0 cos(gamma), and Eq. (1) with e^alpha "
+              f"the control's e (h = {out['rows'][0]['h']:g}; delta: the change at "
+              f"h = {out['rows'][0]['h_coarse']:g})")
+    for r in out["rows"]:
+        cells = "  ".join(_cell(k, r[k]) for k in ROW_FIELDS)
+        print(f"  {cells}  delta_gain={_num(r['delta_gain'])}")
     return 0
+
+
+def _num(v):
+    return "None" if v is None else f"{v:.6g}" if isinstance(v, float) else str(v)
+
+
+def _cell(k, v):
+    return f"{k}={_num(v)}"
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ from latticeimpact.runs.sweep import Store, run_tasks
 from . import claims as C
 from . import html as H
 from .cases import (calibrated, continuum, contact_law, elastic, hard_cases, normal_regime,
-                    rigid, seed_fig2, setup, tilt, variants, work_precision)
+                    rigid, seed_fig2, setup, tilt, twin, variants, work_precision)
 from .cases.common import PAPER, angle_tasks
 from .profiles import profile as get_profile
 
@@ -135,7 +135,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     section_time = {name: float(sum(r.get("wall_time_s") or 0.0 for r in
                                     {t.key: by_key[t.key] for t in ts}.values()))
                     for name, ts in sections.items()}
-    results = _analyse(prof, sections, parts, by_key, section_time, stage, out)
+    results = _analyse(prof, sections, parts, by_key, section_time, stage, out, workers)
     stage(f"the unstated choices: {len(prof.variant_names)} variants, each calibrated on "
           "e(0) = 0.95 and swept over Psi1")
     t = time.perf_counter()
@@ -166,7 +166,7 @@ def _profile(name, variant_max_samples):
     return dataclasses.replace(prof, variant_max_samples=variant_max_samples)
 
 
-def _analyse(prof, sections, parts, by_key, section_time, stage, out):
+def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=None):
     """Every case's analysis of its impacts (and the band tests and FEM solves it needs),
     and the figures; ``section_time`` gains the band tests' and the FEM's wall time."""
     oblique, control, hard, contact_scan, paired, meet, refined = parts
@@ -192,8 +192,8 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out):
     wp = work_precision.analyse(prof, rows(sections["work_precision"]))
     pairings = rigid.analyse(paired, rows)
     _figures(out, cal, el, aspects, regime, wp, pairings)
-    twin = _continuum(prof, refined, rows, stage, out) if refined else None
-    section_time["continuum FEM"] = twin.time_s["fem_and_analysis"] if twin else 0.0
+    limit = _continuum(prof, refined, rows, stage, out, workers) if refined else None
+    section_time["continuum FEM"] = limit.time_s["fem_and_analysis"] if limit else 0.0
     return {
         "calibrated": cal, "elastic": el, "aspect_scan": aspects, "tilt_quasi_static": quasi,
         "literal": seed_fig2.analyse(rows(sections["literal"]), PAPER["speed"], el.nu_disk,
@@ -201,18 +201,18 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out):
         "normal_regime": regime, "work_precision": wp,
         "hard_cases": hard_cases.analyse([(n, by_key[t.key]) for n, t in hard]),
         "contact_law": contact_law.analyse([(n, by_key[t.key]) for n, t in contact_scan]),
-        "rigid": pairings, "continuum": twin}
+        "rigid": pairings, "continuum": limit}
 
 
-def _continuum(prof, refined, rows, stage, out):
+def _continuum(prof, refined, rows, stage, out, workers=None):
     """The continuum limit: the FEM twin's material, its impacts, and the comparison."""
     stage(f"the continuum limit: the FEM twin (band tests, then elastodynamic impacts at "
           f"h = {prof.continuum_h:g} R) against the lattice at K = "
           f"{', '.join(map(str, prof.continuum_refines))}")
-    material = continuum.twin_material(prof.preset, band_seeds=prof.continuum_band_seeds)
-    twin = continuum.analyse(prof, refined, rows, material)
-    continuum.figure(twin, out / "continuum.png")
-    return twin
+    material = twin.twin_material(prof.preset, band_seeds=prof.continuum_band_seeds)
+    result = continuum.analyse(prof, refined, rows, material, workers)
+    continuum.figure(result, out / "continuum.png")
+    return result
 
 
 def _figures(out, cal, el, aspects, regime, wp, pairings):

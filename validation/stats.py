@@ -15,6 +15,9 @@ from scipy import stats as sps
 
 MIN_PER_ANGLE = 5
 """Fewer valid lattices than this at an angle: its mean and se are not used in a verdict."""
+CHI2_MAX = 2.0
+"""A model (Eq. (1)) follows data when the mean of its squared residuals in se is at most
+this."""
 BOOTSTRAP = 2000
 ALPHA = 0.05
 

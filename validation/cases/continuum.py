@@ -1,151 +1,26 @@
-"""The continuum twin of a lattice scene: the same impact in elastodynamics.
-
-The twin (:func:`twin_material`) takes from a lattice scene only what a continuum has: the
-wall's geometry, its own measured 2D modulus and Poisson ratio (the band test of its wall
-lattice, :func:`latticeimpact.runs.statics.body_band`), the wall's areal density (its
-particles' mass over its area), the disk's mass and moment of inertia (its particles', about
-their centre of mass), and the disk's own 2D modulus and Poisson ratio, measured by the same
-band test on a band of the disk's lattice (its density, spacing and springs), and its areal
-density ``M / (pi R^2)``.  :func:`twin_impacts` then runs
-:func:`fem_reference.dynamics.impact` at the lattice's speed and angles, frictionless or with
-Coulomb friction, with a rigid disk (M, I) or an elastic one (M, disk E, disk nu; its I is
-its own, ``M R^2 / 2``).
-
-Units are the lattice's (R, m, c): E2D in m c^2 / R^2, rho in m / R^2, the disk's mass in m
-and its inertia in m R^2, the speed in c.
+"""The report's continuum case: the lattice refined toward its FEM twin (:mod:`.twin`), and
+the twin with friction (:mod:`.twin_friction`).
 """
 
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import asdict, dataclass
 
 import numpy as np
 from scipy import stats as sps
 
-from fem_reference.dynamics import DiskSpec, FemNumerics, ShotSpec, WallSpec
-from fem_reference.dynamics import impact as fem_impact
-from fem_reference.dynamics import plan as fem_plan
 from latticeimpact.model.scene import REGIMES, preset, speed_for
-from latticeimpact.model.system import build_system
-from latticeimpact.runs.statics import body_band, check_band_seeds, plan_band
 from latticeimpact.runs.sweep import Task, outcome, sample_seed
 
 from .. import html as H
 from .. import stats
 from ..profiles import angles_for_psi
+from . import twin_friction
 from .common import psi_of, style
-
-BAND_SEEDS = 4
-"""Band tests per twin: the wall's E2D and nu2D are means over this many lattices."""
-INERTIA_SEEDS = 4
-"""Disk lattices over which the twin's mass and moment of inertia are averaged."""
-
-
-@dataclass(frozen=True)
-class TwinMaterial:
-    """What the continuum twin of a lattice scene is made of (the lattice's units)."""
-
-    preset: str
-    refine: int
-    E: float
-    E_sd: float
-    nu: float
-    nu_sd: float
-    rho: float
-    disk_mass: float
-    disk_inertia: float
-    width: float
-    height: float
-    radius: float
-    band_seeds: int
-    spacing_wall: float
-    disk_E: float
-    disk_E_sd: float
-    disk_nu: float
-    disk_nu_sd: float
-    disk_rho: float
-
-    @property
-    def c_longitudinal(self) -> float:
-        """The plane-stress P-wave speed ``sqrt(E / (rho (1 - nu^2)))``, in c."""
-        return float(np.sqrt(self.E / (self.rho * (1.0 - self.nu**2))))
-
-    def to_dict(self) -> dict:
-        return {**asdict(self), "c_longitudinal": self.c_longitudinal}
-
-
-def twin_material(preset_name: str, refine: int = 1, band_seeds: int = BAND_SEEDS,
-                  **options) -> TwinMaterial:
-    """The continuum twin of preset ``preset_name`` (refined ``refine`` times, with the
-    preset's other ``options``): the wall lattice's band-test E2D and nu2D (mean and sd over
-    ``band_seeds`` lattices), its areal density, the disk lattices' mean mass and moment of
-    inertia, and the band-test E2D and nu2D of the disk's lattice (the same test on a band of
-    the disk's density, spacing and springs) with the disk's areal density."""
-    scene = preset(preset_name, refine=refine, **options)
-    band = body_band(scene, "wall", seeds=band_seeds)
-    disk_band = body_band(scene, "disk", seeds=band_seeds)
-    wall = scene.wall
-    inertia = [build_system(scene.replaced(seed=s)).bodies.inertia
-               for s in range(INERTIA_SEEDS)]
-    mass, moment = np.mean(inertia, axis=0)
-    return TwinMaterial(
-        preset=preset_name, refine=refine, E=band["E_mean"], E_sd=band["E_sd"],
-        nu=band["nu_mean"], nu_sd=band["nu_sd"],
-        rho=wall.n * wall.material.mass / (wall.width * wall.height),
-        disk_mass=float(mass), disk_inertia=float(moment), width=wall.width,
-        height=wall.height, radius=scene.disk.radius, band_seeds=band_seeds,
-        spacing_wall=scene.units.spacing_wall, disk_E=disk_band["E_mean"],
-        disk_E_sd=disk_band["E_sd"], disk_nu=disk_band["nu_mean"],
-        disk_nu_sd=disk_band["nu_sd"],
-        disk_rho=scene.disk.n * scene.disk.material.mass / (math.pi * scene.disk.radius**2))
-
-
-MAX_TWIN_ANGLES = 200
-"""The most angles one twin command runs (each is one FEM impact)."""
-
-
-def plan_twin(preset_name: str, speed: float, psi1s, band_seeds: int = BAND_SEEDS,
-              friction: float = 0.0, disk: str = "rigid", refine: int = 1, **numerics) -> dict:
-    """Size a twin before its band tests run: the band tests (:func:`plan_band`) and one
-    FEM impact (:func:`fem_reference.dynamics.plan`) per angle, the FEM planned on the
-    scene's nominal continuum (an ideal triangular lattice of its springs: ``E2D = 2 k /
-    sqrt 3``, ``nu = 1/3``), which the band tests then replace.  ``ValueError`` (naming the
-    bound and the estimate) for too many angles, band seeds or particles, or an FEM mesh
-    beyond its bounds.  Returns ``{"band": BandPlan, "fem": FemPlan, "angles": n}``."""
-    if not 1 <= len(psi1s) <= MAX_TWIN_ANGLES:
-        raise ValueError(f"the twin runs 1 to {MAX_TWIN_ANGLES} angles (one FEM impact each), "
-                         f"got {len(psi1s)}")
-    check_band_seeds(band_seeds)
-    scene = preset(preset_name, refine=refine)
-    wall, body = scene.wall, scene.disk
-    bands = [plan_band(b.n / area, 4.0) for b, area in
-             ((wall, wall.width * wall.height), (body, math.pi * body.radius**2))]
-    mass = body.n * body.material.mass
-    nominal = dict(E=2 * wall.material.ka / math.sqrt(3), nu=1 / 3,
-                   rho=wall.n * wall.material.mass / (wall.width * wall.height))
-    own = (dict(E=2 * body.material.ka / math.sqrt(3), nu=1 / 3) if disk == "elastic" else {})
-    fem = fem_plan(WallSpec(width=wall.width, height=wall.height, **nominal),
-                   DiskSpec(mass, 0.5 * mass * body.radius**2 if disk == "rigid" else None,
-                            body.radius, disk, **own),
-                   ShotSpec(speed, max(psi1s), 0.0, friction), FemNumerics(**numerics))
-    return {"band": max(bands, key=lambda b: b.particles), "fem": fem, "angles": len(psi1s)}
-
-
-def twin_impacts(material: TwinMaterial, speed: float, psi1s, friction: float = 0.0,
-                 disk: str = "rigid", **numerics) -> list:
-    """The FEM impact of ``material``'s twin at ``speed`` (c) for each ``Psi1`` in
-    ``psi1s``: a list of :class:`fem_reference.dynamics.FemImpact` (``numerics``: the FEM's
-    ``h``, ``dt``, ...).  An ``elastic`` disk is made of the disk lattice's band-test E2D and
-    nu2D and has the lattice disk's mass (its own I, which the FEM reports beside the
-    lattice's)."""
-    own = {"disk_E": material.disk_E, "disk_nu": material.disk_nu} if disk == "elastic" else {}
-    return [fem_impact(material.E, material.nu, material.rho, material.disk_mass,
-                       material.disk_inertia, speed, float(p), friction=friction, disk=disk,
-                       radius=material.radius, width=material.width, height=material.height,
-                       **own, **numerics)
-            for p in psi1s]
+from .twin import twin_impacts
 
 
 # ---------------------------------------------------------------------------------------------
@@ -322,6 +197,38 @@ def _disk_models(material, speed, psis, h):
             for p, a, b in zip(psis, rigid, elastic)]
 
 
+def friction_runs(profile, material, mu_lattice, workers=None) -> list:
+    """The twin with Coulomb friction (:mod:`.twin_friction`) at each of the profile's
+    ``continuum_friction_regimes`` (a speed of :data:`REGIMES`) and disks: one entry per
+    regime and disk, ``{"regime", "disk", "v0_over_c_wall", "rows", "note"}``.  The level
+    ``"lattice"`` is the finest lattice's |J_t/J_n| at the calibrated speed, where the
+    lattice runs; at another speed it is left out."""
+    out = []
+    regimes = REGIMES.get(profile.preset, {})
+    for name in profile.continuum_friction_regimes:
+        regime = regimes.get(name)
+        for disk in profile.continuum_friction_disks:
+            entry = {"regime": name, "disk": disk, "rows": [], "note": None,
+                     "v0_over_c_wall": regime.v0_over_c_wall if regime else None}
+            out.append(entry)
+            if regime is None:
+                entry["note"] = f"preset {profile.preset} has no {name!r} speed"
+                continue
+            psis = (profile.continuum_psis if disk == "rigid"
+                    else profile.continuum_friction_elastic_psis)
+            levels = twin_friction.FRICTION_LEVELS
+            if name != SPEED_REGIME:
+                levels = tuple(v for v in levels if v != "lattice")
+                entry["note"] = "the lattice's own mu is measured at the calibrated speed only"
+            speed = regime.v0_over_c_wall * _c_wall(material)
+            rows = twin_friction.friction_rows(material, speed, psis, mu_lattice, disk,
+                                               twin_friction.section_h(profile.continuum_h,
+                                                                       disk), levels,
+                                               workers=workers or os.cpu_count() or 1)
+            entry["rows"] = [{**r, "regime": name, "speed_v0": speed} for r in rows]
+    return out
+
+
 def _c_wall(material):
     """The wall lattice's nominal sound speed in c, from its spacing and k_a (the units of
     v0/c_wall): sqrt(k_wall/k_disk) l_w / l_d, through the twin's preset."""
@@ -347,9 +254,12 @@ def extrapolate_gap(spacing, gaps):
                                  [q[2] for q in pts])
     out.update(g0=g0, g0_se=math.sqrt(g0_var), chi2_linear=chi2 if len(pts) > 2 else None)
     if len({np.sign(q[1]) for q in pts}) == 1 and all(q[1] != 0.0 for q in pts):
-        (_, slope), _, chi2 = _wls([(1.0, math.log(q[0])) for q in pts],
-                                   [math.log(abs(q[1])) for q in pts],
-                                   [q[2] / abs(q[1]) for q in pts], slope_var=True)
+        try:
+            (_, slope), _, chi2 = _wls([(1.0, math.log(q[0])) for q in pts],
+                                       [math.log(abs(q[1])) for q in pts],
+                                       [q[2] / abs(q[1]) for q in pts], slope_var=True)
+        except np.linalg.LinAlgError:       # gaps so small against their se that the
+            return out                      # weights underflow: no power law to fit
         out.update(exponent=slope[0], exponent_se=math.sqrt(slope[1]),
                    chi2_power=chi2 if len(pts) > 2 else None)
     return out
@@ -437,9 +347,10 @@ def _tests(refines, lattice, fem, gaps, gains):
     return {"converges": converge, "gain_survives": gain, "exceeds_one": above}
 
 
-def analyse(profile, by_refine, rows_of, material) -> ContinuumResult:
+def analyse(profile, by_refine, rows_of, material, workers=None) -> ContinuumResult:
     """The lattice at each refinement (``by_refine`` from :func:`tasks`, ``rows_of`` maps
-    tasks to their rows) against the FEM twin of ``material`` (:func:`twin_material`)."""
+    tasks to their rows) against the FEM twin of ``material`` (:func:`.twin.twin_material`), and
+    the twin with friction (:func:`friction_runs`, over ``workers`` processes)."""
     v0 = REGIMES[profile.preset][SPEED_REGIME].v0_over_c_wall
     t = time.perf_counter()
     lattice, normal, spacing, cost = {}, {}, {}, {}
@@ -452,6 +363,10 @@ def analyse(profile, by_refine, rows_of, material) -> ContinuumResult:
     finest = lattice[max(by_refine)]
     mu = {r["psi1"]: r["mu"] for r in finest}
     fem = _fem_runs(material, v0, list(profile.continuum_psis), mu, profile.continuum_h)
+    lattice_tilt = {r["psi1"]: r["tilt_mean"] for r in finest}
+    fem["friction"] = friction_runs(profile, material,
+                                    {p: abs(t) for p, t in lattice_tilt.items()
+                                     if t is not None}, workers)
     fem_s = time.perf_counter() - t
     gaps = _gaps(spacing, lattice, fem)
     gains = gain_extrapolation(spacing, lattice, fem)
@@ -472,7 +387,9 @@ def analyse(profile, by_refine, rows_of, material) -> ContinuumResult:
         samples=profile.continuum_samples, lattice=lattice, normal=normal, fem=fem, gaps=gaps,
         gains=gains, tilt_exponent=tilt,
         calibrated_speed=speeds,
-        tests=_tests(tuple(by_refine), lattice, fem, gaps, gains),
+        tests={**_tests(tuple(by_refine), lattice, fem, gaps, gains),
+               **{f"friction_{k}": v for k, v in
+                  twin_friction.tests([r for q in fem["friction"] for r in q["rows"]]).items()}},
         time_s={"lattice_per_impact": {str(k): v for k, v in cost.items()},
                 "fem_and_analysis": fem_s, "fem_impacts": fem["impacts"]})
 
@@ -534,7 +451,7 @@ def section(r):
                  "normal speeds v0 cos γ."),
         H.table(_rows(c), _COLUMNS, caption="e, μ and J_t/J_n at each refinement, the "
                 "gap to the FEM and its extrapolation to ℓ → 0"),
-        _verdicts(c))
+        _verdicts(c), _friction(c))
 
 
 _COLUMNS = [
@@ -549,6 +466,73 @@ _COLUMNS = [
     H.col_unc("e − e_FEM", "gap", "gap_se", "the gap to the frictionless FEM twin ± se; on the "
               "FEM's row, the lattice's gap extrapolated linearly in ℓ/R to ℓ = 0"),
 ]
+
+
+_FRICTION_COLUMNS = [
+    H.col("disk", "disk", "the FEM disk: rigid (M, I of the lattice disk) or elastic (the "
+          "disk lattice's band-test E2D, ν2D)"),
+    H.col("speed", "regime", "the calibrated speed, or the slow root of e(0) = 0.95"),
+    H.col("μ_c", "mu_c", "the Coulomb coefficient: the finest lattice's |J_t/J_n| at the angle, "
+          "or a fixed value", 3),
+    H.col("Ψ1", "psi1", "tan γ"),
+    H.col_unc("e", "cor", "delta_cor", "the twin's COR ± δ, δ its change on a mesh twice as "
+              "coarse"),
+    H.col_unc("gain", "gain", "delta_gain", "e − e(0) of the twin's own normal control at "
+              "v0 cos γ (same disk and μ_c) ± δ"),
+    H.col_unc("μ", "mu", "delta_mu", "|J_t|/|J_n| ± δ"),
+    H.col("Rω/v0", "spin_v", "the spin after the contact, as the rim's speed over v0", 3),
+    H.col("tan α (FEM)", "tan_alpha_surface", "the tilt of the wall's top under the disk at "
+          "the peak force (least squares; > 0: the normal turns toward the disk)", 3),
+    H.col("tan α (paper)", "tan_alpha_seed", "the paper's tilt formula with the FEM's x_a, "
+          "x_c, μ", 3),
+    H.col("tan α (Johnson)", "tan_alpha_johnson", "Johnson's sliding cylinder, plane stress", 3),
+    H.col("e − Eq. (1)", "residual_seed", "the FEM's e less Eq. (1) with the paper's tilt, "
+          "e^α the control's e", 3),
+    H.col("e − Eq. (1), FEM tilt", "residual_surface", "the same with the FEM surface's own "
+          "tilt", 3),
+]
+
+
+def _friction(c):
+    """The twin with friction: its rows and the verdicts of :mod:`.twin_friction`."""
+    entries = c.fem.get("friction") or []
+    rows = [{**r, "mu_c": r["friction"],
+             "spin_v": (r["spin"] * c.fem["material"]["radius"] / r["speed_v0"]
+                        if r.get("speed_v0") and r["spin"] is not None else None)}
+            for e in entries for r in e["rows"]]
+    notes = "; ".join(f"{e['disk']} disk at the {e['regime']} speed: {e['note']}"
+                      for e in entries if e["note"])
+    if not rows:
+        return ("<p><b>The twin with Coulomb friction</b>: not run in this profile"
+                + (f" ({notes})" if notes else "") + ".</p>")
+    gain, eq1 = c.tests["friction_gain"], c.tests["friction_eq1"]
+    fits = eq1.detail["fits"]
+    text = (f"<p><b>The twin with Coulomb friction</b> ({len(rows)} rows; "
+            f"{', '.join(sorted({e['disk'] for e in entries if e['rows']}))} disk; μ_c the "
+            "finest lattice's own |J_t/J_n| at each angle, 0.1 and 0.3). Each row runs twice, "
+            f"at h = {rows[0]['h']:g} (the elastic disk at {twin_friction.ELASTIC_H_FACTOR:g} "
+            f"times the section's h) and on a mesh {twin_friction.COARSE_FACTOR:g} times "
+            "coarser; δ, their difference, is the FEM's error and the se of the verdicts. "
+            f"{int(gain.value)} of {gain.n} rows gain more than 2δ over the twin's own normal "
+            f"control (largest gain {H.num(gain.detail['largest'], 3)}); a continuum e exceeds "
+            "1 by 2δ in " + (f"{len(gain.detail['exceeds_one_at'])} rows"
+                             if gain.detail["exceeds_one_at"] else "no row")
+            + f" (largest e {H.num(gain.detail['largest_cor'], 5)}). <b>Eq. (1) on the "
+            "FEM</b>, with the FEM impact's own x_a, x_c and μ and e^α its normal control's e: "
+            + "; ".join(f"{name}: χ²/n = {H.num(fits[k]['reduced_chi2'], 3)}, rms residual "
+                        f"{H.num(fits[k]['rms_residual'], 2)}" for k, name in
+                        (("seed", "the paper's tilt"), ("johnson", "Johnson's"),
+                         ("surface", "the FEM surface's own tilt")))
+            + f" (it follows where χ²/n ≤ {stats.CHI2_MAX:g}). The FEM surface's own tilt "
+            "under the disk at the peak force against the formulas': "
+            + "; ".join(f"{name}'s has its sign in {q['same_sign']} of {q['n']} rows, rms "
+                        f"difference {H.num(q['rms_difference'], 2)} (the FEM's rms tilt "
+                        f"{H.num(q['rms_surface'], 2)})" for k, name in
+                        (("seed", "the paper's"), ("johnson", "Johnson's"))
+                        for q in [eq1.detail["tilt"][k]]) + "."
+            + (f" Not run: {notes}." if notes else "") + "</p>")
+    return text + H.table(rows, _FRICTION_COLUMNS, caption="the FEM twin with Coulomb "
+                          "friction, and Eq. (1) on it")
 
 
 def _rows(c):
