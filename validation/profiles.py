@@ -53,9 +53,10 @@ class Profile:
     continuum_psis: tuple = (0.0, 2.0, 5.0)  # the first must be 0
     continuum_h: float = 0.01                # the FEM twin's mesh size at the contact, R
     continuum_band_seeds: int = 4            # band tests for the twin's E2D and nu2D
-    continuum_friction_regimes: tuple = ("calibrated",)   # the twin with friction: speeds ...
-    continuum_friction_disks: tuple = ("rigid",)          # ... and FEM disks
-    continuum_friction_elastic_psis: tuple = (1.0, 3.0, 5.0)   # the elastic disk's angles
+    continuum_friction: tuple = (("calibrated", "rigid"),)   # the twin with friction: (speed,
+    continuum_friction_elastic_psis: tuple = (1.0, 3.0, 5.0)   # disk); the elastic's angles
+    continuum_wall_sizes: tuple = ()         # the normal impact's wall: (W, H) in R ...
+    continuum_wall_speeds: tuple = (0.003, 0.01, 0.03, 0.1)   # ... at these v0/c_wall
 
     @property
     def variant_cap(self):
@@ -93,8 +94,9 @@ PROFILES = {
         cal_samples=100, variant_names=ALL_VARIANTS, variant_max_samples=100,
         continuum_refines=(1, 2, 4), continuum_samples=30,
         continuum_psis=(0.0, 1.0, 2.0, 3.0, 5.0, 8.0), continuum_band_seeds=10,
-        continuum_friction_regimes=("calibrated", "slow"),
-        continuum_friction_disks=("rigid", "elastic")),
+        continuum_friction=(("calibrated", "rigid"), ("calibrated", "elastic"),
+                            ("slow", "rigid")),
+        continuum_wall_sizes=((8.0, 2.0), (16.0, 4.0), (32.0, 8.0))),
 }
 
 
@@ -106,7 +108,7 @@ PROFILES["smoke"] = Profile(
     variant_names=("seed's reading", "random surface"), variant_samples=5, variant_cal_samples=5,
     variant_max_samples=8, variant_psis=(0.0, 2.0), variant_band_seeds=2,
     continuum_refines=(1, 2), continuum_samples=2, continuum_psis=(0.0, 2.0), continuum_h=0.05,
-    continuum_band_seeds=2, continuum_friction_elastic_psis=(2.0,))
+    continuum_band_seeds=2)
 """A minute on the tiny preset: the whole report end to end, for the tests."""
 
 

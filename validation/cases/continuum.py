@@ -20,7 +20,7 @@ from .. import stats
 from ..profiles import angles_for_psi
 from . import twin_friction
 from .common import psi_of, style
-from .twin import twin_impacts
+from .twin import twin_impacts, wall_size_scan
 
 
 # ---------------------------------------------------------------------------------------------
@@ -198,34 +198,32 @@ def _disk_models(material, speed, psis, h):
 
 
 def friction_runs(profile, material, mu_lattice, workers=None) -> list:
-    """The twin with Coulomb friction (:mod:`.twin_friction`) at each of the profile's
-    ``continuum_friction_regimes`` (a speed of :data:`REGIMES`) and disks: one entry per
-    regime and disk, ``{"regime", "disk", "v0_over_c_wall", "rows", "note"}``.  The level
+    """The twin with Coulomb friction (:mod:`.twin_friction`) for each ``(regime, disk)``
+    of the profile's ``continuum_friction`` (a speed of :data:`REGIMES`, a FEM disk): one
+    entry each, ``{"regime", "disk", "v0_over_c_wall", "rows", "note"}``.  The level
     ``"lattice"`` is the finest lattice's |J_t/J_n| at the calibrated speed, where the
     lattice runs; at another speed it is left out."""
     out = []
     regimes = REGIMES.get(profile.preset, {})
-    for name in profile.continuum_friction_regimes:
+    for name, disk in profile.continuum_friction:
         regime = regimes.get(name)
-        for disk in profile.continuum_friction_disks:
-            entry = {"regime": name, "disk": disk, "rows": [], "note": None,
-                     "v0_over_c_wall": regime.v0_over_c_wall if regime else None}
-            out.append(entry)
-            if regime is None:
-                entry["note"] = f"preset {profile.preset} has no {name!r} speed"
-                continue
-            psis = (profile.continuum_psis if disk == "rigid"
-                    else profile.continuum_friction_elastic_psis)
-            levels = twin_friction.FRICTION_LEVELS
-            if name != SPEED_REGIME:
-                levels = tuple(v for v in levels if v != "lattice")
-                entry["note"] = "the lattice's own mu is measured at the calibrated speed only"
-            speed = regime.v0_over_c_wall * _c_wall(material)
-            rows = twin_friction.friction_rows(material, speed, psis, mu_lattice, disk,
-                                               twin_friction.section_h(profile.continuum_h,
-                                                                       disk), levels,
-                                               workers=workers or os.cpu_count() or 1)
-            entry["rows"] = [{**r, "regime": name, "speed_v0": speed} for r in rows]
+        entry = {"regime": name, "disk": disk, "rows": [], "note": None,
+                 "v0_over_c_wall": regime.v0_over_c_wall if regime else None}
+        out.append(entry)
+        if regime is None:
+            entry["note"] = f"preset {profile.preset} has no {name!r} speed"
+            continue
+        psis = (profile.continuum_psis if disk == "rigid"
+                else profile.continuum_friction_elastic_psis)
+        levels = twin_friction.FRICTION_LEVELS
+        if name != SPEED_REGIME:
+            levels = tuple(v for v in levels if v != "lattice")
+            entry["note"] = "the lattice's own mu is measured at the calibrated speed only"
+        speed = regime.v0_over_c_wall * _c_wall(material)
+        rows = twin_friction.friction_rows(material, speed, psis, mu_lattice, disk,
+                                           twin_friction.section_h(profile.continuum_h, disk),
+                                           levels, workers=workers or os.cpu_count() or 1)
+        entry["rows"] = [{**r, "regime": name, "speed_v0": speed} for r in rows]
     return out
 
 
@@ -367,6 +365,10 @@ def analyse(profile, by_refine, rows_of, material, workers=None) -> ContinuumRes
     fem["friction"] = friction_runs(profile, material,
                                     {p: abs(t) for p, t in lattice_tilt.items()
                                      if t is not None}, workers)
+    fem["wall_size"] = (wall_size_scan(material, profile.continuum_wall_speeds,
+                                       profile.continuum_wall_sizes, profile.continuum_h,
+                                       _c_wall(material), workers or os.cpu_count() or 1)
+                        if profile.continuum_wall_sizes else [])
     fem_s = time.perf_counter() - t
     gaps = _gaps(spacing, lattice, fem)
     gains = gain_extrapolation(spacing, lattice, fem)
@@ -451,7 +453,7 @@ def section(r):
                  "normal speeds v0 cos γ."),
         H.table(_rows(c), _COLUMNS, caption="e, μ and J_t/J_n at each refinement, the "
                 "gap to the FEM and its extrapolation to ℓ → 0"),
-        _verdicts(c), _friction(c))
+        _verdicts(c), _friction(c), _wall_size(c))
 
 
 _COLUMNS = [
@@ -533,6 +535,36 @@ def _friction(c):
             + (f" Not run: {notes}." if notes else "") + "</p>")
     return text + H.table(rows, _FRICTION_COLUMNS, caption="the FEM twin with Coulomb "
                           "friction, and Eq. (1) on it")
+
+
+_WALL_COLUMNS = [
+    H.col("wall W × H", "size", "the twin's wall, in R (the paper's: 8 × 2)"),
+    H.col("v0/c_wall", "v0_over_c_wall", "the normal impact's speed"),
+    H.col("e(0)", "cor", "the twin's normal COR (rigid disk, frictionless)", 4),
+    H.col("wall share", "wall_share", "the energy the wall keeps in its modes after the "
+          "contact, over KE0", 3),
+    H.col("contact", "contact_duration", "the contact's duration, R/c", 4),
+]
+
+
+def _wall_size(c):
+    """The twin's normal impact on walls of three sizes: what the paper's wall does to e."""
+    rows = c.fem.get("wall_size") or []
+    if not rows:
+        return ""
+    rows = [{**r, "size": f"{r['width']:g} × {r['height']:g}"} for r in rows]
+    small = [r for r in rows if (r["width"], r["height"]) == (c.fem["material"]["width"],
+                                                               c.fem["material"]["height"])]
+    big = max(rows, key=lambda r: r["height"])
+    large = [r for r in rows if r["height"] == big["height"]]
+    pairs = "; ".join(f"v0/c_wall = {a['v0_over_c_wall']:g}: e(0) = {H.num(a['cor'], 3)} "
+                      f"against {H.num(b['cor'], 3)}" for a, b in zip(small, large))
+    return (f"<p><b>The wall's size.</b> The twin's normal impact on the paper's wall and on "
+            f"larger ones, all with fixed sides and bottom (h = {c.fem['h']:g}). A wall "
+            "deeper than the waves travel during the contact acts as a half-plane and keeps "
+            "what it is given; a shallow one sends it back to the disk. The paper's wall "
+            f"against the {big['size']} one: {pairs}.</p>"
+            + H.table(rows, _WALL_COLUMNS, caption="the twin's e(0) against its wall's size"))
 
 
 def _rows(c):

@@ -138,3 +138,29 @@ def twin_impacts(material: TwinMaterial, speed: float, psi1s, friction: float = 
                        radius=material.radius, width=material.width, height=material.height,
                        **own, **numerics)
             for p in psi1s]
+
+
+def wall_size_scan(material: TwinMaterial, v0s, sizes, h: float, c_wall: float,
+                   workers: int = 1) -> list:
+    """The twin's normal impact (rigid disk, frictionless) at each ``v0/c_wall`` of ``v0s``
+    on each wall ``(width, height)`` of ``sizes`` (in R), ``c_wall`` the lattice's nominal
+    sound speed in c: one row per pair, ``width``, ``height``, ``v0_over_c_wall``, ``cor``,
+    ``wall_share`` (the energy the wall keeps in its modes after the contact, over KE0),
+    ``contact_duration``, ``warnings``.  A deeper wall returns its waves to the disk later,
+    so what a wall keeps, and e, depend on its size (docs/continuum.md)."""
+    jobs = [(material, float(w), float(d), float(v), h, c_wall)
+            for w, d in sizes for v in v0s]
+    if workers > 1 and len(jobs) > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(min(workers, len(jobs))) as pool:
+            return list(pool.map(_wall_size_row, jobs))
+    return [_wall_size_row(j) for j in jobs]
+
+
+def _wall_size_row(job) -> dict:
+    from dataclasses import replace
+    material, width, height, v, h, c_wall = job
+    r = twin_impacts(replace(material, width=width, height=height), v * c_wall, [0.0], h=h)[0]
+    return {"width": width, "height": height, "v0_over_c_wall": v, "cor": r.cor,
+            "wall_share": r.wall_share, "contact_duration": r.contact_duration,
+            "warnings": r.warnings, "wall_time_s": r.wall_time_s}
