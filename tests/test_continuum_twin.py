@@ -166,13 +166,13 @@ def test_the_convergence_verdict_follows_the_model_that_fits():
 def test_a_deeper_wall_keeps_more_of_the_impact():
     from types import SimpleNamespace
 
-    from validation.cases.continuum import _c_wall, _wall_size
-    from validation.cases.twin import wall_size_scan
+    from validation.cases.continuum import wall_size_text
+    from validation.cases.twin import c_wall, wall_size_scan
     m = twin_material("tiny", band_seeds=2)
     rows = wall_size_scan(m, [0.05], [(m.width, m.height), (2 * m.width, 2 * m.height)], 0.05,
-                          _c_wall(m))
+                          c_wall(m))
     small, deep = rows
     assert deep["wall_share"] > small["wall_share"] and deep["cor"] < small["cor"]
-    html = _wall_size(SimpleNamespace(fem={"wall_size": rows, "h": 0.05,
+    html = wall_size_text(SimpleNamespace(fem={"wall_size": rows, "h": 0.05,
                                            "material": m.to_dict()}))
     assert "e(0) against its wall's size" in html and f"{deep['cor']:.3g}" in html

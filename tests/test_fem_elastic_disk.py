@@ -56,7 +56,7 @@ MOMENTUM_RTOL = 1e-11
 # changes by exactly the contact's moment at t_n: measured 1e-16-2e-15 relative.
 ANGULAR_RTOL = 1e-11
 # The stiff-disk limit with friction, 4 x 1 wall at h = 0.025 (E_disk = 100x and 1000x the
-# wall's): |e - e_rigid| <= 6.8e-4, |mu - mu_rigid| <= 4.6e-4 and |spin - spin_rigid| <=
+# wall's): |e - e_rigid| <= 5.4e-4, |mu - mu_rigid| <= 4.6e-4 and |spin - spin_rigid| <=
 # 5.1e-6 (I |d spin| <= 5e-4 J_n R) at Psi1 = 0.5 (stick) and 5 (slip), mu = 0.3 and 0.1;
 # the discretisations of the two contacts differ by this much (at h = 0.05 by up to 2.3e-3
 # in e).

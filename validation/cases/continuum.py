@@ -20,7 +20,7 @@ from .. import stats
 from ..profiles import angles_for_psi
 from . import twin_friction
 from .common import psi_of, style
-from .twin import twin_impacts, wall_size_scan
+from .twin import c_wall, twin_impacts, wall_size_scan
 
 
 # ---------------------------------------------------------------------------------------------
@@ -149,7 +149,7 @@ def _fem_runs(material, v0, psis, mu_by_psi, h):
     """The twin at each Psi1 (the first is 0), frictionless and with Coulomb mu at the
     lattice's measured mu(Psi1), and normal at each v0 cos(gamma): the continuum's own
     control, against which its oblique gain is measured."""
-    speed = v0 * _c_wall(material)
+    speed = v0 * c_wall(material)
     free = dict(zip(psis, twin_impacts(material, speed, psis, h=h)))
     ctrl = {p: twin_impacts(material, speed / math.hypot(1.0, p), [0.0], h=h)[0] if p > 0
             else free[p] for p in psis}
@@ -219,19 +219,12 @@ def friction_runs(profile, material, mu_lattice, workers=None) -> list:
         if name != SPEED_REGIME:
             levels = tuple(v for v in levels if v != "lattice")
             entry["note"] = "the lattice's own mu is measured at the calibrated speed only"
-        speed = regime.v0_over_c_wall * _c_wall(material)
+        speed = regime.v0_over_c_wall * c_wall(material)
         rows = twin_friction.friction_rows(material, speed, psis, mu_lattice, disk,
                                            twin_friction.section_h(profile.continuum_h, disk),
                                            levels, workers=workers or os.cpu_count() or 1)
         entry["rows"] = [{**r, "regime": name, "speed_v0": speed} for r in rows]
     return out
-
-
-def _c_wall(material):
-    """The wall lattice's nominal sound speed in c, from its spacing and k_a (the units of
-    v0/c_wall): sqrt(k_wall/k_disk) l_w / l_d, through the twin's preset."""
-    scene = preset(material.preset, refine=material.refine)
-    return scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
 
 
 def extrapolate_gap(spacing, gaps):
@@ -367,7 +360,7 @@ def analyse(profile, by_refine, rows_of, material, workers=None) -> ContinuumRes
                                      if t is not None}, workers)
     fem["wall_size"] = (wall_size_scan(material, profile.continuum_wall_speeds,
                                        profile.continuum_wall_sizes, profile.continuum_h,
-                                       _c_wall(material), workers or os.cpu_count() or 1)
+                                       c_wall(material), workers or os.cpu_count() or 1)
                         if profile.continuum_wall_sizes else [])
     fem_s = time.perf_counter() - t
     gaps = _gaps(spacing, lattice, fem)
@@ -453,7 +446,7 @@ def section(r):
                  "normal speeds v0 cos γ."),
         H.table(_rows(c), _COLUMNS, caption="e, μ and J_t/J_n at each refinement, the "
                 "gap to the FEM and its extrapolation to ℓ → 0"),
-        _verdicts(c), _friction(c), _wall_size(c))
+        _verdicts(c), _friction(c), wall_size_text(c))
 
 
 _COLUMNS = [
@@ -547,7 +540,7 @@ _WALL_COLUMNS = [
 ]
 
 
-def _wall_size(c):
+def wall_size_text(c):
     """The twin's normal impact on walls of three sizes: what the paper's wall does to e."""
     rows = c.fem.get("wall_size") or []
     if not rows:

@@ -140,6 +140,13 @@ def twin_impacts(material: TwinMaterial, speed: float, psi1s, friction: float = 
             for p in psi1s]
 
 
+def c_wall(material: TwinMaterial) -> float:
+    """The wall lattice's nominal sound speed in c, from its spacing and k_a (the units of
+    v0/c_wall): sqrt(k_wall/k_disk) l_w / l_d, through the twin's preset."""
+    scene = preset(material.preset, refine=material.refine)
+    return scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
+
+
 def wall_size_scan(material: TwinMaterial, v0s, sizes, h: float, c_wall: float,
                    workers: int = 1) -> list:
     """The twin's normal impact (rigid disk, frictionless) at each ``v0/c_wall`` of ``v0s``
