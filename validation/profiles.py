@@ -55,6 +55,7 @@ class Profile:
     continuum_band_seeds: int = 4            # band tests for the twin's E2D and nu2D
     continuum_friction: tuple = (("calibrated", "rigid"),)   # the twin with friction: (speed,
     continuum_friction_elastic_psis: tuple = (1.0, 3.0, 5.0)   # disk); the elastic's angles
+    continuum_friction_h: float | None = None   # its rows' h (None: continuum_h; elastic: 2x)
     continuum_wall_sizes: tuple = ()         # the normal impact's wall: (W, H) in R ...
     continuum_wall_speeds: tuple = (0.003, 0.01, 0.03, 0.1)   # ... at these v0/c_wall
 
@@ -85,7 +86,8 @@ PROFILES = {
         regime_speeds=(0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1), regime_samples=4,
         wp_preset="kuninaka2004", wp_chaos_samples=2, wp_fractions=(0.9, 0.6, 0.3),
         variant_names=QUICK_VARIANTS, variant_samples=5, variant_cal_samples=6,
-        variant_psis=(0.0, 2.0, 5.0), variant_band_seeds=4, continuum_refines=(1, 2)),
+        variant_psis=(0.0, 2.0, 5.0), variant_band_seeds=4, continuum_refines=(1, 2),
+        continuum_friction_h=0.02),
     "paper": Profile(
         name="paper", preset="kuninaka2004", samples=10,
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),

@@ -221,7 +221,9 @@ def friction_runs(profile, material, mu_lattice, workers=None) -> list:
             entry["note"] = "the lattice's own mu is measured at the calibrated speed only"
         speed = regime.v0_over_c_wall * c_wall(material)
         rows = twin_friction.friction_rows(material, speed, psis, mu_lattice, disk,
-                                           twin_friction.section_h(profile.continuum_h, disk),
+                                           twin_friction.section_h(
+                                               profile.continuum_friction_h
+                                               or profile.continuum_h, disk),
                                            levels, workers=workers or os.cpu_count() or 1)
         entry["rows"] = [{**r, "regime": name, "speed_v0": speed} for r in rows]
     return out
@@ -505,8 +507,10 @@ def _friction(c):
     text = (f"<p><b>The twin with Coulomb friction</b> ({len(rows)} rows; "
             f"{', '.join(sorted({e['disk'] for e in entries if e['rows']}))} disk; μ_c the "
             "finest lattice's own |J_t/J_n| at each angle, 0.1 and 0.3). Each row runs twice, "
-            f"at h = {rows[0]['h']:g} (the elastic disk at {twin_friction.ELASTIC_H_FACTOR:g} "
-            f"times the section's h) and on a mesh {twin_friction.COARSE_FACTOR:g} times "
+            f"at h = {rows[0]['h']:g}"
+            + (f" (the elastic disk at {twin_friction.ELASTIC_H_FACTOR:g} times it)"
+               if any(r["disk"] == "elastic" for r in rows) else "")
+            + f" and on a mesh {twin_friction.COARSE_FACTOR:g} times "
             "coarser; δ, their difference, is the FEM's error and the se of the verdicts. "
             f"{int(gain.value)} of {gain.n} rows gain more than 2δ over the twin's own normal "
             f"control (largest gain {H.num(gain.detail['largest'], 3)}); a continuum e exceeds "
@@ -520,7 +524,7 @@ def _friction(c):
                          ("surface", "the FEM surface's own tilt")))
             + f" (it follows where χ²/n ≤ {stats.CHI2_MAX:g}). The FEM surface's own tilt "
             "under the disk at the peak force against the formulas': "
-            + "; ".join(f"{name}'s has its sign in {q['same_sign']} of {q['n']} rows, rms "
+            + "; ".join(f"{name} has its sign in {q['same_sign']} of {q['n']} rows, rms "
                         f"difference {H.num(q['rms_difference'], 2)} (the FEM's rms tilt "
                         f"{H.num(q['rms_surface'], 2)})" for k, name in
                         (("seed", "the paper's"), ("johnson", "Johnson's"))
