@@ -6,7 +6,9 @@ import sys
 def _end(signum, frame):
     """Ctrl-C at any moment: one line and exit code 130, at once (no exception that an
     import could swallow, no half-built object finalized on the way out)."""
-    path = sys.argv[sys.argv.index("--save") + 1] if "--save" in sys.argv[:-1] else None
+    path = next((a.split("=", 1)[1] for a in sys.argv if a.startswith("--save=")), None)
+    if "--save" in sys.argv[:-1]:
+        path = sys.argv[sys.argv.index("--save") + 1]
     kept = (f"{path} may be incomplete" if path and os.path.exists(path)
             else "nothing was written")
     os.write(2, f"interrupted: {kept}\n".encode())

@@ -49,6 +49,8 @@ def check_vtu_path(path):
     if os.path.isdir(path):
         raise ValueError(f"--save {path!r} is a directory; give a file name ending in .vtu")
     folder = os.path.dirname(os.path.abspath(path))
+    if os.path.exists(folder) and not os.path.isdir(folder):
+        raise ValueError(f"--save {path!r}: {folder!r} is a file, not a directory")
     if not os.path.isdir(folder):
         raise ValueError(f"--save {path!r}: the directory {folder!r} does not exist")
     existed = os.path.exists(path)
@@ -62,7 +64,7 @@ def check_vtu_path(path):
 
 
 def _tilt(args):
-    if args.save:
+    if args.save is not None:
         check_vtu_path(args.save)
     r = solve_tilt(args.nu, args.mu, load=args.load, indent=args.indent, block=args.block,
                    resolution=args.resolution, keep_field=bool(args.save))

@@ -99,11 +99,11 @@ def test_fem_tilt_json_and_vtu(tmp_path):
     assert mesh.point_data["displacement"].shape[1] == 3 and "stress_xx" in mesh.cell_data
 
 
-@pytest.mark.parametrize("where", ["nodir/t.vtu", "t.txt", "."])
+@pytest.mark.parametrize("where", ["nodir/t.vtu", "t.txt", ".", ""])
 def test_fem_tilt_refuses_an_unwritable_save_path_before_the_solve(tmp_path, where):
-    target = tmp_path / where
+    target = str(tmp_path / where) if where else ""
     p = _module("fem_reference", "tilt", "--nu", "0.28", "--mu", "0.3", "--load", "0.05",
-                "--save", str(target))
+                "--save", target)
     assert p.returncode == 2 and p.stdout == "" and p.stderr.count("\n") == 1
     assert "--save" in p.stderr and "Traceback" not in p.stderr
     assert sorted(x.name for x in tmp_path.iterdir()) == []          # nothing written

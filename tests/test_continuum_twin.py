@@ -104,7 +104,8 @@ def test_the_friction_verdicts_count_only_what_exceeds_the_mesh_error():
 
 @pytest.mark.parametrize("bad, word", [
     (["--h", "0"], "h"), (["--h", "5"], "coarse"), (["--dt", "-1"], "dt"),
-    (["--friction", "-0.1"], "friction"), (["--friction", "0,5"], "friction"),
+    (["--friction", "-0.1"], "friction"), (["--friction", "0,,0.3"], "empty"),
+    (["--friction", "0.3,"], "empty"), (["--friction", "0:0.3:25"], "at most"),
     (["--friction", "x"], "friction"), (["--friction", "0:1:100"], "friction"),
     (["--friction", "nan"], "friction"), (["--disk", "soft"], "disk"),
     (["--refine", "0"], "refine"), (["--psi1", "x"], "psi1"),

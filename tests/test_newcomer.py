@@ -203,3 +203,7 @@ def test_the_slow_root_is_a_regime_of_its_own():
     assert r["regime"] == "slow" and "slow root" in r["regime_provenance"]
     assert r["v0_over_c_wall"] == pytest.approx(slow.v0_over_c_wall, rel=1e-3)   # own c_wall
     assert slow.v0_over_c_wall < 0.5 * REGIMES["kuninaka2004"]["calibrated"].v0_over_c_wall
+    p = _run("impact", "--regime", "slow", "--disk", "rigid", "--psi1", "0", "--json")
+    assert p.returncode == 0, p.stderr
+    assert "--start 0.0039" in json.loads(p.stdout)["regime_note"]     # the slow root's start
+    _one_line_error(_run("impact", "--regime", ""), "empty")

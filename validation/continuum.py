@@ -9,7 +9,8 @@ coefficient and angle, each with ``psi1``, ``friction``, ``cor``, ``mu``, ``cont
 the ``h`` and ``dt`` used, and the rest of the FEM's observables; and a list ``rows``, one
 per friction coefficient and angle ``Psi1 > 0``: the gain over the twin's own normal control
 at ``v0 cos(gamma)``, the surface's tilt and the paper's Eq. (1) on the impact, each with its
-``delta`` (the change on a mesh twice as coarse) (:mod:`validation.cases.twin_friction`).
+``delta`` (the change on a mesh twice as coarse, at most R/10)
+(:mod:`validation.cases.twin_friction`); none with ``--dt`` (``rows_note`` says why).
 Bad input exits with code 2 and one line.
 """
 
@@ -24,7 +25,6 @@ import math
 import os
 import sys
 
-from fem_reference.contact import MU_MAX
 from fem_reference.dynamics import FemNumerics
 
 from latticeimpact.cli.options import OneLineParser, add_lattice_options, scene_keywords
@@ -57,8 +57,8 @@ def _parser():
     p.add_argument("--psi1", dest="psi1_list", required=True, metavar="LIST",
                    help="Psi1 = tan(angle) values: 0,5 or START:STOP:N")
     p.add_argument("--friction", default="0", metavar="LIST",
-                   help="Coulomb friction coefficients of the contact, each in [0, 2]: 0.3 "
-                        "or 0,0.1,0.3 or START:STOP:N (default 0)")
+                   help=f"Coulomb friction coefficients of the contact, each >= 0, at most "
+                        f"{MAX_FRICTIONS}: 0.3 or 0,0.1,0.3 or START:STOP:N (default 0)")
     p.add_argument("--disk", default="rigid", metavar="MODEL",
                    help="the FEM disk: rigid (default) or elastic (the disk lattice's "
                         "band-test E2D and nu2D)")
@@ -103,18 +103,27 @@ def run(args) -> dict:
                           levels=frictions, workers=args.workers or os.cpu_count() or 1))
     return {"preset": args.preset, "v0_over_c_wall": args.v0_over_c_wall, "speed": speed,
             "friction": frictions, "disk": args.disk, "material": material.to_dict(),
-            "impacts": impacts, "rows": rows}
+            "impacts": impacts, "rows": rows,
+            "rows_note": (ROWS_WITH_DT if args.dt is not None else None)}
+
+
+ROWS_WITH_DT = ("no rows: a row runs on two meshes, each at its own default step, and --dt "
+                "fixes one step for all")
 
 
 def parse_frictions(text: str) -> list[float]:
-    """Friction coefficients ``"0.3"``, ``"0,0.1,0.3"`` or ``"START:STOP:N"``, each in
-    ``[0, MU_MAX]``, without repeats."""
-    values = list(dict.fromkeys(parse_values(text, "friction", "0,0.1,0.3")))
+    """Friction coefficients ``"0.3"``, ``"0,0.1,0.3"`` or ``"START:STOP:N"``, each finite
+    and >= 0, at most :data:`MAX_FRICTIONS` of them, without repeats."""
+    if ":" not in text and any(not item.strip() for item in text.split(",")):
+        raise ValueError(f"friction must be a list like 0,0.1,0.3 with no empty item, got "
+                         f"{text!r}")
+    values = list(dict.fromkeys(mu + 0.0 for mu in parse_values(text, "friction",
+                                                                "0,0.1,0.3")))
     if len(values) > MAX_FRICTIONS:
         raise ValueError(f"at most {MAX_FRICTIONS} friction coefficients, got {len(values)}")
     for mu in values:
-        if not (math.isfinite(mu) and 0.0 <= mu <= MU_MAX):
-            raise ValueError(f"friction must be in [0, {MU_MAX:g}], got {mu}")
+        if not (math.isfinite(mu) and mu >= 0.0):
+            raise ValueError(f"friction must be a finite number >= 0, got {mu}")
     return values
 
 
@@ -157,7 +166,10 @@ def _main(argv) -> int:
               f"h = {out['rows'][0]['h_coarse']:g})")
     for r in out["rows"]:
         cells = "  ".join(_cell(k, r[k]) for k in ROW_FIELDS)
-        print(f"  {cells}  delta_gain={_num(r['delta_gain'])}")
+        print(f"  {cells}  delta_gain={_num(r['delta_gain'])}"
+              + (f"  [{', '.join(r['warnings'])}]" if r["warnings"] else ""))
+    if out["rows_note"]:
+        print(f"  {out['rows_note']}")
     return 0
 
 

@@ -175,6 +175,8 @@ def _speed(args, lattice):
     if getattr(args, "calibration", None) is not None:
         return speed_for(args.preset, _own_calibration(args).v0_over_c_wall,
                          **_scene_choices(args))
+    if args.regime is not None and not args.regime.strip():
+        raise ValueError("--regime needs a name, got an empty one")
     regime = None if args.v0_over_c_wall is not None else args.regime or DEFAULT_REGIME
     wall_ratio = lattice.pop("wall_ratio", WALL_TO_DISK_STIFFNESS)
     return speed_for(args.preset, args.v0_over_c_wall, regime, wall_ratio, **lattice)
@@ -240,24 +242,29 @@ def speed_source(args) -> dict:
     note = None
     if variant:
         note = (f"this scene ({', '.join(variant)}) is not the one {args.preset}'s {name} "
-                "speed was calibrated on; " + _calibration_hint(args, choices))
+                "speed was calibrated on; "
+                + _calibration_hint(args, choices, REGIMES[args.preset][name].start))
         provenance += f"; applied here to a variant of that scene ({', '.join(variant)})"
     return {"speed_from": "--regime" if args.regime else "default", "regime": name,
             "regime_provenance": provenance, "regime_of_this_scene": not variant,
             "regime_note": note}
 
 
-def _calibration_hint(args, choices) -> str:
-    """A stored calibration of this scene to use, or the command that makes one."""
-    path, cal = find_calibration(args.preset, args.disk, choices, PAPER_NORMAL_COR)
+def _calibration_hint(args, choices, start=None) -> str:
+    """A stored calibration of this scene to use, or the command that makes one (from
+    ``start``, for a regime that is not the root found from calibrate's default start: a
+    stored calibration cannot say which root it found, so none is offered then)."""
+    path, cal = (find_calibration(args.preset, args.disk, choices, PAPER_NORMAL_COR)
+                 if start is None else (None, None))
     if cal is not None:
         return (f"its own calibration is in {path} (v0/c_wall = {cal.v0_over_c_wall:.4g}): "
                 f"pass --calibration {path}")
     flags = "".join(f" --{k.replace('_', '-')} {v:g}" if isinstance(v, float) else
                     f" --{k.replace('_', '-')} {v}" for k, v in sorted(choices.items()))
     disk = f" --disk {args.disk}" if args.disk != "elastic" else ""
-    return (f"calibrate it with: latticeimpact calibrate --preset {args.preset}{disk}{flags} "
-            "--out DIR, then pass --calibration DIR")
+    begin = f" --start {start:g}" if start is not None else ""
+    return (f"calibrate it with: latticeimpact calibrate --preset {args.preset}{disk}{flags}"
+            f"{begin} --out DIR, then pass --calibration DIR")
 
 
 def numerics_from_args(args, t_max=None) -> Numerics:

@@ -321,6 +321,9 @@ class Regime:
     v0_over_c_wall: float
     ci: tuple
     provenance: str
+    start: float | None = None
+    """Where ``latticeimpact calibrate`` must start (``--start``, v0/c_wall) to find this
+    root; None: its default start."""
 
 
 REGIMES = {"kuninaka2004": {"calibrated": Regime(
@@ -337,7 +340,7 @@ REGIMES = {"kuninaka2004": {"calibrated": Regime(
                "on a branch where e(0) rises with the speed); python -m latticeimpact "
                "calibrate --preset kuninaka2004 --target-cor 0.95 --samples 100 --seed 2004 "
                "--start 0.0039 (5 speeds, 37 s on 2 cores; 95 % interval from the se and the "
-               "local slope de(0)/dln v0 = +0.026)")},
+               "local slope de(0)/dln v0 = +0.026)", start=0.0039)},
            "small": {"calibrated": Regime(
     v0_over_c_wall=0.04214599276748191, ci=(0.038332487344639475, 0.04633888457032356),
     provenance="a calibration, not a fit: the speed at which the mean normal-impact COR over "
