@@ -20,7 +20,7 @@ stable while ``|tr M| < 2``.  This gives 2 for Verlet, 1.573 for Forest-Ruth, 2.
 
 Default time step: ``dt_fraction`` of that limit at the scene's estimated ``omega_max``
 (:func:`latticeimpact.model.numerics.dt_limit`).  It is the largest fraction tested by the
-work-precision measurement (``validation/cases/work_precision.py``; numbers in the README)
+work-precision measurement (``validation/cases/work_precision.py``; numbers in docs/performance.md)
 that keeps the COR error below 1e-4 against a reference run at 0.03 of PEFRL's limit, and
 runs the preset's sonic impact without divergence.
 """
@@ -141,7 +141,7 @@ DEFAULT_INTEGRATOR = min(SCHEMES, key=lambda name: cost_per_time(SCHEMES[name]))
 criterion (|e - e_ref| < 1e-4) at their default dt.  Every scheme meets it (the work-precision
 measurement; the report checks it again), so this is velocity Verlet: one force evaluation
 per step at 0.9 of a limit of 2, against 4 at 0.9 of 2.99 for PEFRL (2.7x the cost per R/c).
-Its COR error at its default dt is ~1e-7 (README, speed)."""
+Its COR error at its default dt is ~1e-7 (docs/performance.md)."""
 
 
 def scheme(name: str) -> Scheme:
