@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 
@@ -43,7 +44,6 @@ class OneLineParser(argparse.ArgumentParser):
 def check_vtu_path(path):
     """``ValueError`` (one line) unless ``path`` names a ``.vtu`` file that can be written:
     checked before the solve, so that a bad path costs no work and loses no result."""
-    import os
     if not path.endswith(".vtu"):
         raise ValueError(f"--save must name a .vtu file, got {path!r}")
     if os.path.isdir(path):
@@ -199,7 +199,6 @@ def build_parser():
 
 def _kept(path):
     """What an interrupted command leaves: a ``--save`` file begun, or nothing."""
-    import os
     if path and os.path.exists(path):
         return f"{path} may be incomplete"
     return "nothing was written"

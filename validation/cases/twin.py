@@ -157,11 +157,17 @@ def wall_size_scan(material: TwinMaterial, v0s, sizes, h: float, c_wall: float,
     so what a wall keeps, and e, depend on its size (docs/continuum.md)."""
     jobs = [(material, float(w), float(d), float(v), h, c_wall)
             for w, d in sizes for v in v0s]
+    return run_all(_wall_size_row, jobs, workers)
+
+
+def run_all(fn, jobs, workers: int = 1) -> list:
+    """``[fn(j) for j in jobs]``, over up to ``workers`` processes where there is more than
+    one job (each FEM impact is serial: the runs are what is parallel)."""
     if workers > 1 and len(jobs) > 1:
         from concurrent.futures import ProcessPoolExecutor
         with ProcessPoolExecutor(min(workers, len(jobs))) as pool:
-            return list(pool.map(_wall_size_row, jobs))
-    return [_wall_size_row(j) for j in jobs]
+            return list(pool.map(fn, jobs))
+    return [fn(j) for j in jobs]
 
 
 def _wall_size_row(job) -> dict:

@@ -20,7 +20,7 @@ import math
 from fem_reference import theory as th
 
 from .. import stats
-from .twin import twin_impacts
+from .twin import run_all, twin_impacts
 
 FRICTION_LEVELS = ("lattice", 0.1, 0.3)
 """The twin's Coulomb coefficients: the lattice's own J_t/J_n at each angle, and two fixed."""
@@ -81,11 +81,7 @@ def friction_rows(material, speed: float, psis, mu_lattice: dict, disk: str, h: 
             for level in levels for p in psis if p > 0
             for mu in [mu_lattice.get(p) if level == "lattice" else float(level)]
             if mu is not None]
-    if workers > 1 and len(jobs) > 1:
-        from concurrent.futures import ProcessPoolExecutor
-        with ProcessPoolExecutor(min(workers, len(jobs))) as pool:
-            return list(pool.map(_row, jobs))
-    return [_row(j) for j in jobs]
+    return run_all(_row, jobs, workers)
 
 
 def _row(job) -> dict:
