@@ -5,10 +5,12 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from latticeimpact import (DivergenceError, Numerics, build_system, preset, run_impact)
 from latticeimpact.model.scene import Contact, Disk, Impact, Material, Seeds, Wall
 from latticeimpact.model.system import disk_centre
+from latticeimpact.runs.simulate import SMOOTH_DEGREE, surface_tilt_parts
 
 from .tolerances import TINY_ENERGY_ERROR
 
@@ -55,6 +57,14 @@ def test_observables_are_consistent_with_the_histories(normal, tiny):
     assert parts == pytest.approx(b["e_total"], rel=1e-12)
     assert b["e_total"] == pytest.approx(1.0, abs=TINY_ENERGY_ERROR)
     assert b["e_contact"] == 0.0                  # separated: no pair inside rc
+    assert b["e_normal"] + b["e_tangential"] == pytest.approx(b["e_trans"], rel=1e-12)
+    assert b["e_normal"] == pytest.approx(normal.cor ** 2, rel=1e-9)   # KE0 is all normal
+
+
+def test_the_tilt_parts_add_up_to_the_tilt(oblique):
+    parts = oblique.tan_alpha_smooth + oblique.tan_alpha_corrugation
+    assert parts == pytest.approx(oblique.tan_alpha_lattice, rel=1e-9, abs=1e-15)
+    assert oblique.tan_alpha_smooth != 0.0 and oblique.tan_alpha_corrugation != 0.0
 
 
 def test_oblique_impact_has_friction_and_spin(oblique):
@@ -194,3 +204,38 @@ def test_a_disk_that_slides_off_the_wall_stops_there_without_a_cor():
     assert r.contact_x_max > 4.0 - 0.5
     t_cap = preset("kuninaka2004").impact.gap / 0.1 + Numerics().contact_time_cap
     assert r.steps * r.dt < 0.5 * t_cap                        # stopped, not capped
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(2 * SMOOTH_DEGREE + 2, 40), st.floats(-0.05, 0.05), st.floats(-0.3, 0.3),
+       st.lists(st.floats(-1e-2, 1e-2), min_size=5, max_size=5), st.integers(0, 2**31 - 1))
+def test_the_tilt_split_is_exact_and_smooth_fields_have_no_corrugation(n, tilt, centre, coef,
+                                                                       seed):
+    """The split adds up to the whole least-squares tilt; a displacement of the fit's degree
+    on a flat row has no corrugation; an undeformed rough row is all corrugation."""
+    rng = np.random.default_rng(seed)
+    x = np.sort(rng.uniform(-1.0, 1.0, n))
+    touched = np.abs(x - centre) <= 0.3
+    if touched.sum() < 2:
+        touched[np.argsort(np.abs(x - centre))[:2]] = True
+    u = np.polynomial.polynomial.polyval(x, coef) + tilt * x
+    flat = np.zeros(n)
+    smooth, corrugation = surface_tilt_parts(x, flat + u, flat, touched)
+    dx = x[touched] - x[touched].mean()
+    whole = (dx * u[touched]).sum() / (dx * dx).sum()
+    assert smooth + corrugation == pytest.approx(whole, rel=1e-9, abs=1e-13)
+    assert abs(corrugation) <= 1e-9 * (1.0 + abs(whole))
+    rough = rng.normal(0.0, 1e-3, n)
+    smooth, corrugation = surface_tilt_parts(x, rough, rough, touched)
+    assert smooth == 0.0
+    rough_slope = (dx * rough[touched]).sum() / (dx * dx).sum()
+    assert corrugation == pytest.approx(rough_slope, rel=1e-9, abs=1e-15)
+
+
+def test_the_tilt_split_needs_a_contact_and_a_surface():
+    x = np.linspace(-1.0, 1.0, 20)
+    one = np.zeros(20, dtype=bool)
+    one[10] = True
+    assert all(math.isnan(v) for v in surface_tilt_parts(x, x * 0, x * 0, one))
+    few = np.linspace(-1.0, 1.0, 2 * SMOOTH_DEGREE + 1)
+    assert all(math.isnan(v) for v in surface_tilt_parts(few, few * 0, few * 0, few > -2))

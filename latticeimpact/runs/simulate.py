@@ -16,7 +16,11 @@ Observables, all from the lattice:
   ``tan_alpha_chord``, the slope of the chord between the two end particles (the FEM's
   definition, :mod:`fem_reference.active_set`); both signed so that > 0 means the surface
   rises in the direction of the incident tangential velocity, i.e. the normal turns toward
-  the incoming disk;
+  the incoming disk; and the least-squares tilt split in two (:func:`surface_tilt_parts`):
+  ``tan_alpha_smooth``, the tilt of a low-order fit of the surface's displacement over a
+  window around the contact (the part a continuum also has), and
+  ``tan_alpha_corrugation``, the rest (the particle scale); the two add up to
+  ``tan_alpha_lattice``;
 - ``energy_error`` = max |E(t) - E(0)| / KE(0) over the records, and the energy budget;
 - diagnostics of the regime: ``penetration_max`` (how far the disk's lowest point went below
   the undeformed wall top, from the centre of mass: ``H - (y_cm - R)``), the lab-frame range
@@ -100,6 +104,8 @@ class ImpactResult:
     x_c: float | None
     tan_alpha_lattice: float | None
     tan_alpha_chord: float | None
+    tan_alpha_smooth: float | None
+    tan_alpha_corrugation: float | None
     normal_force_max: float | None
     tangential_force_at_max: float | None
     time_of_max_force: float | None
@@ -159,7 +165,8 @@ class Trajectory:
     pair (-1 if none); ``frames`` is a list of ``(t, pos, vel)``; ``peak`` is the record row
     (len(COLUMNS),) of the state of maximum normal force, checked at every step (see
     :data:`latticeimpact.impl_numba.driver.Log`; only its time, force and geometry are filled), or
-    None if the disk never touched.  ``loop_s`` is the wall time spent in the driver's
+    None if the disk never touched; ``peak_tilt_parts`` its least-squares tilt's smooth and
+    corrugation parts (:func:`surface_tilt_parts`, unsigned).  ``loop_s`` is the wall time spent in the driver's
     steps, s (as LAMMPS's "Loop time": the run's set-up, its first forces and record, and
     the peak's record after it are not in it).
     """
@@ -174,6 +181,7 @@ class Trajectory:
     slid_off: bool = False
     punched_through: bool = False
     peak: np.ndarray | None = None
+    peak_tilt_parts: tuple = (math.nan, math.nan)
     push_max: float = 0.0
     loop_s: float = 0.0
 
@@ -258,7 +266,7 @@ def integrate(system: System, numerics: Numerics, max_steps: int, *,
         _raise_divergence(status, step, numerics, system, records[-1], e0, ke0)
     return Trajectory(state.pos, state.vel, records, log.contact_steps, step,
                       status == D.SEPARATED, frames, status == D.SLID_OFF,
-                      status == D.PUNCHED_THROUGH, _peak_row(system, contact, nlist, log),
+                      status == D.PUNCHED_THROUGH, *_peak_row(system, contact, nlist, log),
                       float(tally[0]["push_max"]), loop_s)
 
 
@@ -278,15 +286,70 @@ def _room(log, more):
 
 def _peak_row(system, contact, nlist, log):
     """The record of the state of maximum normal force (its geometry: the contact ends and
-    tilts, from the positions then), or None if the disk never touched; ``nlist``: the run's,
-    now scratch."""
+    tilts, from the positions then) and the two parts of its least-squares tilt
+    (:func:`surface_tilt_parts`), or ``(None, (nan, nan))`` if the disk never touched;
+    ``nlist``: the run's, now scratch."""
     if not np.isfinite(log.peak[2]):
-        return None
+        return None, (math.nan, math.nan)
     pos = np.array(system.pos0)
     row = np.zeros(1, dtype=RECORD)
     D.peak_record(pos, np.zeros_like(pos), system.bodies, contact, nlist, new_tally(), log,
                   row[0])
-    return as_table(row)[0]
+    sw, sd = system.surf_w, system.surf_d
+    gap2 = ((pos[sw, None, :] - pos[None, sd, :]) ** 2).sum(axis=-1).min(axis=1)
+    parts = surface_tilt_parts(pos[sw, 0], pos[sw, 1], system.pos0[sw, 1],
+                               gap2 < system.scene.contact.rc ** 2)
+    return as_table(row)[0], parts
+
+
+SMOOTH_DEGREE = 4
+"""The degree of the smooth part's polynomial (:func:`surface_tilt_parts`): the lowest that
+holds the continuum's displacement under a tilted contact, even (the indentation) and odd
+(the tilt) to third order."""
+
+SMOOTH_WINDOW = 3.0
+"""The smooth fit's window, in contact half-widths either side of the contact's centre: wide
+enough that the fit is decided by the surface around the contact, not only by the particles
+in it (a fit of degree >= 1 over those alone would leave a residual with no tilt by
+construction)."""
+
+
+def surface_tilt_parts(x, y, y0, touched, degree=SMOOTH_DEGREE, window=SMOOTH_WINDOW):
+    """The least-squares tilt of the surface particles ``touched`` (their slope ``dy/dx``,
+    as ``tan_alpha_lattice`` before its sign), split as ``(smooth, corrugation)``.
+
+    ``x``, ``y``: the surface particles' positions; ``y0``: their undeformed heights.  The
+    smooth part is the tilt of a polynomial of ``degree`` in ``x`` fitted by least squares to
+    the displacement ``y - y0`` of every surface particle within ``window`` contact
+    half-widths of the contact's centre (and at least the ``2 (degree + 1)`` nearest, where
+    the contact holds only a few), evaluated at the touched particles; the corrugation
+    is the rest: the tilt of the fit's residual there and of the undeformed surface ``y0``
+    (particle-scale roughness, zero on a regular row).  The least-squares slope is linear in
+    the heights, so the two add up to the whole tilt to rounding.  ``(nan, nan)`` with fewer
+    than two touched particles, or fewer than ``2 (degree + 1)`` on the surface."""
+    x, y, y0 = (np.asarray(a, dtype=float) for a in (x, y, y0))
+    touched = np.asarray(touched, dtype=bool)
+    if touched.sum() < 2:
+        return math.nan, math.nan
+    xa, xc = x[touched].min(), x[touched].max()
+    mid = 0.5 * (xa + xc)
+    dist = np.abs(x - mid)
+    fewest = 2 * (degree + 1)
+    if len(x) < fewest:
+        return math.nan, math.nan
+    reach = max(window * 0.5 * (xc - xa), np.partition(dist, fewest - 1)[fewest - 1])
+    near = dist <= reach
+    s = (x - mid) / reach                      # the window is [-1, 1]: a conditioned fit
+    coef = np.polynomial.polynomial.polyfit(s[near], (y - y0)[near], degree)
+    smooth = np.polynomial.polynomial.polyval(s[touched], coef)
+
+    def slope(h):
+        dx = x[touched] - x[touched].mean()
+        return float((dx * (h - h.mean())).sum() / (dx * dx).sum())
+
+    whole = slope(y[touched])
+    part = slope(smooth)
+    return part, whole - part
 
 
 def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool = False,
@@ -402,6 +465,8 @@ def _observe(system, numerics, traj, limit, wall_time, omega_contact=None, rerun
             x_a=_finite_or_none(row[col["x_a"]]), x_c=_finite_or_none(row[col["x_c"]]),
             tan_alpha_lattice=_finite_or_none(sign * slope),
             tan_alpha_chord=_finite_or_none(sign * row[col["chord"]]),
+            tan_alpha_smooth=_finite_or_none(sign * traj.peak_tilt_parts[0]),
+            tan_alpha_corrugation=_finite_or_none(sign * traj.peak_tilt_parts[1]),
             normal_force_max=float(row[col["fy"]]),
             tangential_force_at_max=float(row[col["fx"]]),
             time_of_max_force=float(row[col["t"]]))
@@ -419,6 +484,8 @@ def _observe(system, numerics, traj, limit, wall_time, omega_contact=None, rerun
     e_total = records[:, col["e_total"]]
     budget = {name: float(last[col[name]] / ke0) for name in
               ("e_trans", "e_rot", "e_disk_internal", "e_wall", "e_contact", "e_total")}
+    budget.update(e_normal=0.5 * mass * float(v_after[1]) ** 2 / ke0,      # e_trans's parts
+                  e_tangential=0.5 * mass * float(v_after[0]) ** 2 / ke0)
     l_d = system.disk.mean_bond_length
     l_w = system.wall.mean_bond_length
     ka_d = scene.disk.material.ka
@@ -439,6 +506,8 @@ def _observe(system, numerics, traj, limit, wall_time, omega_contact=None, rerun
         x_a=at_max.get("x_a"), x_c=at_max.get("x_c"),
         tan_alpha_lattice=at_max.get("tan_alpha_lattice"),
         tan_alpha_chord=at_max.get("tan_alpha_chord"),
+        tan_alpha_smooth=at_max.get("tan_alpha_smooth"),
+        tan_alpha_corrugation=at_max.get("tan_alpha_corrugation"),
         normal_force_max=at_max.get("normal_force_max"),
         tangential_force_at_max=at_max.get("tangential_force_at_max"),
         time_of_max_force=at_max.get("time_of_max_force"),

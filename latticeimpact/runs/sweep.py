@@ -292,7 +292,7 @@ def _result_columns():
     names = [f.name for f in dc_fields(ImpactResult) if f.name not in ("history", "frames",
                                                                         "energy_budget")]
     budget = [f"budget_{k}" for k in ("e_trans", "e_rot", "e_disk_internal", "e_wall",
-                                      "e_contact", "e_total")]
+                                      "e_contact", "e_total", "e_normal", "e_tangential")]
     task = [f"task_{f.name}" for f in dc_fields(Task) if f.name != "step_budget"]
     return ["key", "status"] + task + names + budget + ["error"]
 
