@@ -164,7 +164,9 @@ def _continuum_test(r, name, what):
     c = r.get("continuum")
     if c is None:
         return None, None, ("not run", "not run in this profile (§9)", None)
-    t = c.tests[name]
+    t = c.tests.get(name)
+    if t is None:
+        return c, None, ("not run", f"not run for preset {c.preset} (§9)", None)
     return c, t, (None if t.testable else _untestable(t, what))
 
 
@@ -242,6 +244,42 @@ def eq1_fem(r):
             f"{stats.CHI2_MAX:g})", t)
 
 
+def slow_root_survives(r):
+    """e > 1 at the slow root, refined toward the continuum (section 9)."""
+    c, t, early = _continuum_test(r, "slow_root_survives", "e > 1 in the limit")
+    if early:
+        return early
+    d = t.detail
+    top = "; ".join(f"K = {k}: {unc(q['cor'], q['cor_se'])} at Ψ1 = {q['psi1']:g}"
+                    for k, q in d["largest"].items())
+    at = d["survives_at"]
+    return ("reproduced" if at else "not reproduced",
+            f"the largest mean e at v0/c_wall = "
+            f"{c.slow_root['fixed']['speeds'][str(min(c.refines))]:.4f}: {top}; "
+            + (f"e > 1 survives the limit at Ψ1 = {', '.join(f'{p:g}' for p in at)}" if at else
+               f"e − 1 falls toward 0 or below it with ℓ/R at every one of "
+               f"{len(d['verdicts'])} angles, or no model fits") + " (rigid disk, "
+            f"{c.samples} lattices per angle and K)", t)
+
+
+def corrugation_carries(r):
+    """Which part of the surface's tilt carries the lattice's gain (section 9)."""
+    c, t, early = _continuum_test(r, "corrugation_carries", "the gain's anatomy")
+    if early:
+        return early
+    rows = []
+    for name, st in c.anatomy["sets"].items():
+        for k, q in st["by_k"].items():
+            g = q["regression"]
+            if g["beta"]:
+                rows.append(f"{name} K = {k}: β_c − β_s = "
+                            f"{unc(g['difference'], g['difference_se'])} (n = {g['n']})")
+    every = int(t.value) == len(t.detail["of"])
+    return ("reproduced" if every else "not reproduced",
+            f"the corrugation carries the gain at {int(t.value)} of {len(t.detail['of'])} "
+            f"(speed, K): " + "; ".join(rows), t)
+
+
 CLAIMS = [
     ("normal-impact COR e(0) = 0.95", "0.95", "calibrated regime", calibration, "calibrated"),
     ("the COR grows with Ψ1 = tan γ", "grows up to Ψ1 ≈ 5", "calibrated regime", trend,
@@ -271,6 +309,11 @@ CLAIMS = [
      friction_gain, "continuum"),
     ("Eq. (1) predicts the continuum's e", "the tilt estimated 'by the theory of elasticity'",
      "continuum twin with friction", eq1_fem, "continuum"),
+    ("e > 1 at the slow root survives the continuum limit", "e > 1",
+     "continuum limit, slow root", slow_root_survives, "continuum"),
+    ("the lattice's gain is carried by its corrugation",
+     "(the paper: by the smooth elastic tilt of Eq. (1))", "continuum limit, both speeds",
+     corrugation_carries, "continuum"),
 ]
 """``(claim, paper, regime, judge, section)`` for each claim, in the report's order."""
 

@@ -49,7 +49,8 @@ class Profile:
     wall_ratios: tuple = (1e-2, 3e-2, 1e-1, 3e-1)
     sweep_seed: int = 2004
     continuum_refines: tuple = ()            # the continuum limit (cases/continuum.py): K
-    continuum_samples: int = 6               # lattices per angle at each K
+    continuum_samples: int = 6               # lattices per angle at each K (and speed: the
+    #                                          slow root's refinement has the same design)
     continuum_psis: tuple = (0.0, 2.0, 5.0)  # the first must be 0
     continuum_h: float = 0.01                # the FEM twin's mesh size at the contact, R
     continuum_band_seeds: int = 4            # band tests for the twin's E2D and nu2D
@@ -87,7 +88,7 @@ PROFILES = {
         wp_preset="kuninaka2004", wp_chaos_samples=2, wp_fractions=(0.9, 0.6, 0.3),
         variant_names=QUICK_VARIANTS, variant_samples=5, variant_cal_samples=6,
         variant_psis=(0.0, 2.0, 5.0), variant_band_seeds=4, continuum_refines=(1, 2),
-        continuum_friction_h=0.02),
+        continuum_samples=12, continuum_friction_h=0.02),
     "paper": Profile(
         name="paper", preset="kuninaka2004", samples=10,
         psis=(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0),

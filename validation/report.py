@@ -27,12 +27,14 @@ import numpy as np
 
 from latticeimpact.cli.options import OneLineParser
 from latticeimpact.interop.io import check_writable
+from latticeimpact.model.scene import preset
 from latticeimpact.runs.sweep import Store, run_tasks
 
 from . import claims as C
 from . import html as H
-from .cases import (calibrated, continuum, contact_law, elastic, hard_cases, normal_regime,
-                    rigid, seed_fig2, setup, tilt, twin, variants, work_precision)
+from .cases import (anatomy, calibrated, continuum, contact_law, elastic, hard_cases,
+                    normal_regime, rigid, seed_fig2, setup, slow_root, tilt, twin, variants,
+                    work_precision)
 from .cases.common import PAPER, angle_tasks
 from .profiles import profile as get_profile
 
@@ -93,6 +95,7 @@ def _tasks(prof):
     paired = rigid.elastic_tasks(prof, oblique, literal)
     meet = normal_regime.meetings(prof, oblique, control)
     refined = continuum.tasks(prof)
+    slow = continuum.tasks(prof, slow_root.fixed_speeds(prof)) if refined else {}
     return {"calibrated": oblique + control, "literal": literal,
             "rigid disk": [t for ts in paired.values() for t in ts] + [
                 rigid.rigid_twin(t) for ts in paired.values() for t in ts],
@@ -101,7 +104,8 @@ def _tasks(prof):
             "work_precision": work_precision.tasks(prof),
             "hard_cases": [t for _, t in hard], "contact_law": [t for _, t in contact_scan],
             "continuum": continuum.all_tasks(refined),
-            }, (oblique, control, hard, contact_scan, paired, meet, refined)
+            "continuum, slow root": continuum.all_tasks(slow),
+            }, (oblique, control, hard, contact_scan, paired, meet, refined, slow)
 
 
 def _announce(name, everything, store):
@@ -135,7 +139,8 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     section_time = {name: float(sum(r.get("wall_time_s") or 0.0 for r in
                                     {t.key: by_key[t.key] for t in ts}.values()))
                     for name, ts in sections.items()}
-    results = _analyse(prof, sections, parts, by_key, section_time, stage, out, workers)
+    results = _analyse(prof, sections, parts, by_key, section_time, stage, out, workers,
+                       (store, progress))
     stage(f"the unstated choices: {len(prof.variant_names)} variants, each calibrated on "
           "e(0) = 0.95 and swept over Psi1")
     t = time.perf_counter()
@@ -166,10 +171,13 @@ def _profile(name, variant_max_samples):
     return dataclasses.replace(prof, variant_max_samples=variant_max_samples)
 
 
-def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=None):
+def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=None,
+             runner=(None, False)):
     """Every case's analysis of its impacts (and the band tests and FEM solves it needs),
-    and the figures; ``section_time`` gains the band tests' and the FEM's wall time."""
-    oblique, control, hard, contact_scan, paired, meet, refined = parts
+    and the figures; ``section_time`` gains the band tests' and the FEM's wall time.
+    ``runner``: ``(store, progress)`` for the impacts that depend on others' results (the
+    slow root's refinement at each K's own root)."""
+    oblique, control, hard, contact_scan, paired, meet, refined, slow = parts
     rows = lambda ts: [by_key[t.key] for t in ts]  # noqa: E731
     stage(f"band tests: {prof.band_seeds} lattice seeds per body and aspect, and the FEM's")
     t = time.perf_counter()
@@ -192,7 +200,11 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
     wp = work_precision.analyse(prof, rows(sections["work_precision"]))
     pairings = rigid.analyse(paired, rows)
     _figures(out, cal, el, aspects, regime, wp, pairings)
-    limit = _continuum(prof, refined, rows, stage, out, workers) if refined else None
+    t = time.perf_counter()
+    found = _slow_root(prof, slow, rows, stage, workers, *runner) if slow else None
+    section_time["continuum, own slow roots"] = time.perf_counter() - t
+    limit = (_continuum(prof, refined, rows, stage, out, workers, found) if refined
+             else None)
     section_time["continuum FEM"] = limit.time_s["fem_and_analysis"] if limit else 0.0
     return {
         "calibrated": cal, "elastic": el, "aspect_scan": aspects, "tilt_quasi_static": quasi,
@@ -204,14 +216,44 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
         "rigid": pairings, "continuum": limit}
 
 
-def _continuum(prof, refined, rows, stage, out, workers=None):
-    """The continuum limit: the FEM twin's material, its impacts, and the comparison."""
+def _slow_root(prof, slow, rows, stage, workers, store, progress):
+    """The refinement at the slow root: the fixed speed's impacts (already run), each K's own
+    root from them, the impacts there, and :func:`.slow_root.analyse`'s result with the
+    tasks, ``(result, fixed tasks, own tasks)``."""
+    fixed = slow_root.fixed_speeds(prof)
+    roots = slow_root.own_roots(slow, rows, fixed)
+    own = slow_root.own_tasks(prof, roots)
+    todo = continuum.all_tasks(own)
+    stage(f"the slow root: each K's own root of e(0) = 0.95 ("
+          + ", ".join(f"K = {k}: {v:.4g}" if v else f"K = {k}: none among the controls"
+                      for k, v in roots.items()) + f"), {len(todo)} impacts there")
+    extra = {r["key"]: r for r in run_tasks(todo, store, workers=workers, progress=progress,
+                                            desc="the slow root, own roots")}
+
+    def both(ts):
+        return [extra[t.key] if t.key in extra else rows([t])[0] for t in ts]
+
+    return slow_root.analyse(prof, slow, own, both, fixed, roots), slow, own, both
+
+
+def _continuum(prof, refined, rows, stage, out, workers=None, slow=None):
+    """The continuum limit: the FEM twin's material, its impacts, and the comparison;
+    ``slow``: :func:`_slow_root`'s, whose impacts join the anatomy."""
     stage(f"the continuum limit: the FEM twin (band tests, then elastodynamic impacts at "
           f"h = {prof.continuum_h:g} R) against the lattice at K = "
           f"{', '.join(map(str, prof.continuum_refines))}")
     material = twin.twin_material(prof.preset, band_seeds=prof.continuum_band_seeds)
-    result = continuum.analyse(prof, refined, rows, material, workers)
+    sets = {"calibrated": (refined, rows)}
+    found = None
+    if slow is not None:
+        found, fixed_tasks, _, both = slow
+        sets["slow"] = (fixed_tasks, both)
+    spacing = {k: preset(prof.preset, refine=k).units.spacing_disk
+               for k in prof.continuum_refines}
+    result = continuum.analyse(prof, refined, rows, material, workers, slow=found,
+                               anatomy=anatomy.analyse(spacing, sets))
     continuum.figure(result, out / "continuum.png")
+    slow_root.figure(result, out / "continuum_slow.png")
     return result
 
 

@@ -37,13 +37,17 @@ def _changes(refine):
                                                        else ())))
 
 
-def tasks(profile) -> dict:
+def tasks(profile, speeds=None) -> dict:
     """``{K: (oblique, control)}``: at each refinement, each sample's lattice (the same at
     every angle, so that gains are paired) at each Psi1 of the profile, and its normal
-    control at ``v0 cos(gamma)``; rigid disk, the calibrated speed."""
+    control at ``v0 cos(gamma)``; rigid disk.  ``speeds``: ``{K: v0/c_wall}`` (default: the
+    calibrated speed at each of the profile's K)."""
+    if speeds is None:
+        v0 = REGIMES[profile.preset][SPEED_REGIME].v0_over_c_wall
+        speeds = {k: v0 for k in profile.continuum_refines}
     out = {}
-    for k in profile.continuum_refines:
-        v = speed_for(profile.preset, regime=SPEED_REGIME, refine=k)
+    for k, x in speeds.items():
+        v = speed_for(profile.preset, v0_over_c_wall=x, refine=k)
         seeds = [sample_seed(profile.sweep_seed, 0.0, s)
                  for s in range(profile.continuum_samples)]
         oblique = [Task(preset=profile.preset, seed=seed, angle_deg=a, speed=v, sample=s,
@@ -80,6 +84,8 @@ class ContinuumResult:
     calibrated_speed: dict        # K (or "fem") -> v0/c_wall where e(0) = 0.95, or None
     tests: dict
     time_s: dict
+    slow_root: dict | None = None     # the refinement at the slow root (:mod:`.slow_root`)
+    anatomy: dict | None = None       # the tilt's two parts against the gain (:mod:`.anatomy`)
 
     def to_dict(self):
         d = asdict(self)
@@ -88,7 +94,18 @@ class ContinuumResult:
         d["spacing"] = {str(k): v for k, v in self.spacing.items()}
         d["calibrated_speed"] = {str(k): v for k, v in self.calibrated_speed.items()}
         d["tests"] = {k: t.to_dict() for k, t in self.tests.items()}
+        for name in ("slow_root", "anatomy"):
+            d[name] = _plain(getattr(self, name))
         return d
+
+
+def _plain(x):
+    """``x`` with every :class:`validation.stats.Test` in it as its dict."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    return x.to_dict() if isinstance(x, stats.Test) else x
 
 
 def _lattice_rows(oblique, control, rows):
@@ -340,10 +357,13 @@ def _tests(refines, lattice, fem, gaps, gains):
     return {"converges": converge, "gain_survives": gain, "exceeds_one": above}
 
 
-def analyse(profile, by_refine, rows_of, material, workers=None) -> ContinuumResult:
+def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
+            anatomy=None) -> ContinuumResult:
     """The lattice at each refinement (``by_refine`` from :func:`tasks`, ``rows_of`` maps
     tasks to their rows) against the FEM twin of ``material`` (:func:`.twin.twin_material`), and
-    the twin with friction (:func:`friction_runs`, over ``workers`` processes)."""
+    the twin with friction (:func:`friction_runs`, over ``workers`` processes); ``slow`` and
+    ``anatomy``: :func:`.slow_root.analyse`'s and :func:`.anatomy.analyse`'s results, whose
+    tests join the result's (``slow_root_survives``, ``corrugation_carries``)."""
     v0 = REGIMES[profile.preset][SPEED_REGIME].v0_over_c_wall
     t = time.perf_counter()
     lattice, normal, spacing, cost = {}, {}, {}, {}
@@ -386,9 +406,12 @@ def analyse(profile, by_refine, rows_of, material, workers=None) -> ContinuumRes
         calibrated_speed=speeds,
         tests={**_tests(tuple(by_refine), lattice, fem, gaps, gains),
                **{f"friction_{k}": v for k, v in
-                  twin_friction.tests([r for q in fem["friction"] for r in q["rows"]]).items()}},
+                  twin_friction.tests([r for q in fem["friction"] for r in q["rows"]]).items()},
+               **({"slow_root_survives": slow["fixed"]["test"]} if slow else {}),
+               **({"corrugation_carries": anatomy["test"]} if anatomy else {})},
         time_s={"lattice_per_impact": {str(k): v for k, v in cost.items()},
-                "fem_and_analysis": fem_s, "fem_impacts": fem["impacts"]})
+                "fem_and_analysis": fem_s, "fem_impacts": fem["impacts"]},
+        slow_root=slow, anatomy=anatomy)
 
 
 def figure(res: ContinuumResult, path):
@@ -448,7 +471,18 @@ def section(r):
                  "normal speeds v0 cos γ."),
         H.table(_rows(c), _COLUMNS, caption="e, μ and J_t/J_n at each refinement, the "
                 "gap to the FEM and its extrapolation to ℓ → 0"),
-        _verdicts(c), _friction(c), wall_size_text(c))
+        _verdicts(c), _friction(c), wall_size_text(c), *_slow_and_anatomy(c))
+
+
+def _slow_and_anatomy(c):
+    """The slow root's refinement (its figure where it ran) and the gain's anatomy."""
+    from . import anatomy, slow_root       # they build on this module's functions
+    out = [slow_root.text(c)]
+    if c.slow_root:
+        out.append(H.figure("continuum_slow.png", "<b>The slow root, refined.</b> Left: "
+                            "e(Ψ1) at each K, at K = 1's slow root (solid) and at the K's own "
+                            "(dashed), ± se. Right: the largest mean e against ℓ/R."))
+    return out + [anatomy.text(c)]
 
 
 _COLUMNS = [
