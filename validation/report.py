@@ -218,13 +218,13 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
 
 def _slow_root(prof, slow, rows, stage, workers, store, progress):
     """The refinement at the slow root: the fixed speed's impacts (already run), each K's own
-    root from them, the impacts there, and :func:`.slow_root.analyse`'s result with the
-    tasks, ``(result, fixed tasks, own tasks)``."""
+    root from them, the impacts there: ``(result, fixed tasks, own tasks, rows_of)``, the
+    result :func:`.slow_root.analyse`'s, ``rows_of`` the rows of both sets' tasks."""
     fixed = slow_root.fixed_speeds(prof)
     roots = slow_root.own_roots(slow, rows, fixed)
     own = slow_root.own_tasks(prof, roots)
     todo = continuum.all_tasks(own)
-    stage(f"the slow root: each K's own root of e(0) = 0.95 ("
+    stage("the slow root: each K's own root of e(0) = 0.95 ("
           + ", ".join(f"K = {k}: {v:.4g}" if v else f"K = {k}: none among the controls"
                       for k, v in roots.items()) + f"), {len(todo)} impacts there")
     extra = {r["key"]: r for r in run_tasks(todo, store, workers=workers, progress=progress,
