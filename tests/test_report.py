@@ -159,3 +159,48 @@ def test_bad_workers_and_an_unwritable_out_are_refused_in_one_line_before_any_wo
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and words in err and "Traceback" not in err, err
     assert not (tmp_path / "r").exists()
+
+
+TIMES = re.compile(r"(^|_)(time|times|seconds)(_|$)|_s$|^wall|^commit$|^machine$|^speedup$")
+
+
+def _numbers(x, path=""):
+    """``x`` without its clocks: every key that is a time, a ratio of times or a machine's,
+    dropped."""
+    if isinstance(x, dict):
+        return {k: _numbers(v, f"{path}.{k}") for k, v in x.items() if not TIMES.search(k)}
+    if isinstance(x, list):
+        return [_numbers(v, path) for v in x]
+    return x
+
+
+def _differences(a, b, path=""):
+    """The paths where ``a`` and ``b`` differ."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return [d for k in sorted(set(a) | set(b))
+                for d in (_differences(a.get(k), b.get(k), f"{path}.{k}") if k in a and k in b
+                          else [f"{path}.{k}"])]
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        return [d for i, (x, y) in enumerate(zip(a, b)) for d in _differences(x, y, f"{path}[{i}]")]
+    return [] if a == b else [path]
+
+
+def test_the_report_on_a_dask_cluster_is_the_local_report(report, tmp_path):
+    """The same profile on a LocalCluster of two worker processes, from an empty store:
+    every number of report.json is the local run's (the clocks aside)."""
+    distributed = pytest.importorskip("distributed")
+    import contextlib
+    import io
+
+    from validation.report import build
+    local_dir, _ = report
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client, contextlib.redirect_stderr(io.StringIO()):
+        build("smoke", tmp_path, workers=2, progress=True, scheduler=client)
+    local = json.loads((local_dir / "report.json").read_text())
+    remote = json.loads((tmp_path / "report.json").read_text())
+    assert _differences(_numbers(remote), _numbers(local)) == []
+    keys = [json.loads(line)["key"] for line in
+            (tmp_path / "store" / "results.jsonl").read_text().splitlines()]
+    assert len(keys) == len(set(keys))

@@ -169,3 +169,34 @@ def test_no_workers_is_refused_not_read_as_all_cores():
     for workers in (0, -2):
         with pytest.raises(ValueError, match=f"workers must be >= 1, got {workers}"):
             run_tasks([], workers=workers)
+
+
+def test_a_worker_killed_mid_run_loses_no_impact_and_duplicates_none(tmp_path):
+    """One of two Dask workers is killed once the first row is stored: the scheduler runs its
+    impacts again elsewhere, and the store holds every impact once, with the local numbers."""
+    import os
+    import signal
+    import threading
+    import time
+    distributed = __import__("pytest").importorskip("distributed")
+    tasks = [Task(preset="tiny", seed=s, angle_deg=30.0, dt=2e-3) for s in range(10)]
+    local = run_tasks(tasks, Store(tmp_path / "local"), workers=2)
+    store = Store(tmp_path / "dask")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        out = {}
+        run = threading.Thread(target=lambda: out.update(rows=run_tasks(tasks, store,
+                                                                        scheduler=client)))
+        run.start()
+        path = tmp_path / "dask" / "results.jsonl"
+        while run.is_alive() and not (path.exists() and path.read_text().strip()):
+            time.sleep(0.02)
+        victim = sorted(client.run(os.getpid).values())[0]
+        os.kill(victim, signal.SIGKILL)
+        run.join(timeout=300)
+        assert not run.is_alive()
+    keys = [json.loads(line)["key"] for line in path.read_text().splitlines()]
+    assert sorted(keys) == sorted(t.key for t in tasks)          # each once: none lost
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_time_s"} for r in rows]  # noqa: E731
+    assert strip(out["rows"]) == strip(local)

@@ -28,7 +28,7 @@ import numpy as np
 from latticeimpact.cli.options import OneLineParser
 from latticeimpact.interop.io import check_writable
 from latticeimpact.model.scene import preset
-from latticeimpact.runs.sweep import Store, run_tasks
+from latticeimpact.runs.sweep import ClusterError, Store, connect, run_tasks
 
 from . import claims as C
 from . import html as H
@@ -122,9 +122,12 @@ def _announce(name, everything, store):
 
 
 def build(profile_name="quick", out_dir="report", workers=None, progress=True,
-          variant_max_samples=None):
+          variant_max_samples=None, scheduler=None):
     """Write the report of profile ``profile_name`` to ``out_dir``; ``variant_max_samples``
-    overrides the profile's cap on the study's lattices per angle."""
+    overrides the profile's cap on the study's lattices per angle.  Every impact runs on
+    ``workers`` local processes, or, with ``scheduler`` (an address or a
+    ``distributed.Client``), on that Dask cluster, through the same store; the band tests
+    and the FEM stay on the local processes."""
     t0 = time.perf_counter()
     prof = _profile(profile_name, variant_max_samples)
     out = Path(out_dir)
@@ -135,16 +138,18 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     everything = [t for ts in sections.values() for t in ts]
     stage(_announce(prof.name, everything, store))
     by_key = {r["key"]: r for r in run_tasks(everything, store, workers=workers,
-                                             progress=progress, desc=f"report ({prof.name})")}
+                                             progress=progress, desc=f"report ({prof.name})",
+                                             scheduler=scheduler)}
     section_time = {name: float(sum(r.get("wall_time_s") or 0.0 for r in
                                     {t.key: by_key[t.key] for t in ts}.values()))
                     for name, ts in sections.items()}
     results = _analyse(prof, sections, parts, by_key, section_time, stage, out, workers,
-                       (store, progress))
+                       (store, progress, scheduler))
     stage(f"the unstated choices: {len(prof.variant_names)} variants, each calibrated on "
           "e(0) = 0.95 and swept over Psi1")
     t = time.perf_counter()
-    bending, results["variants"] = variants.study(prof, store, workers, progress, out)
+    bending, results["variants"] = variants.study(prof, store, workers, progress, out,
+                                                  scheduler)
     results["bending"] = bending
     section_time["variants"] = time.perf_counter() - t
     first = next(by_key[t.key] for t in parts[0] if by_key[t.key].get("status") == "ok")
@@ -172,11 +177,11 @@ def _profile(name, variant_max_samples):
 
 
 def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=None,
-             runner=(None, False)):
+             runner=(None, False, None)):
     """Every case's analysis of its impacts (and the band tests and FEM solves it needs),
     and the figures; ``section_time`` gains the band tests' and the FEM's wall time.
-    ``runner``: ``(store, progress)`` for the impacts that depend on others' results (the
-    slow root's refinement at each K's own root)."""
+    ``runner``: ``(store, progress, scheduler)`` for the impacts that depend on others'
+    results (the slow root's refinement at each K's own root)."""
     oblique, control, hard, contact_scan, paired, meet, refined, slow = parts
     rows = lambda ts: [by_key[t.key] for t in ts]  # noqa: E731
     stage(f"band tests: {prof.band_seeds} lattice seeds per body and aspect, and the FEM's")
@@ -216,7 +221,7 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
         "rigid": pairings, "continuum": limit}
 
 
-def _slow_root(prof, slow, rows, stage, workers, store, progress):
+def _slow_root(prof, slow, rows, stage, workers, store, progress, scheduler=None):
     """The refinement at the slow root: the fixed speed's impacts (already run), each K's own
     root from them, the impacts there: ``(result, fixed tasks, own tasks, rows_of)``, the
     result :func:`.slow_root.analyse`'s, ``rows_of`` the rows of both sets' tasks."""
@@ -228,7 +233,8 @@ def _slow_root(prof, slow, rows, stage, workers, store, progress):
           + ", ".join(f"K = {k}: {v:.4g}" if v else f"K = {k}: none among the controls"
                       for k, v in roots.items()) + f"), {len(todo)} impacts there")
     extra = {r["key"]: r for r in run_tasks(todo, store, workers=workers, progress=progress,
-                                            desc="the slow root, own roots")}
+                                            desc="the slow root, own roots",
+                                            scheduler=scheduler)}
 
     def both(ts):
         return [extra[t.key] if t.key in extra else rows([t])[0] for t in ts]
@@ -301,7 +307,13 @@ def _parser():
                    help="quick (default, minutes), paper (the paper's sample sizes, about an "
                         "hour on 2 cores) or smoke (a check that everything runs)")
     p.add_argument("--out", default="report", help="output directory (default ./report)")
-    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="local processes (default: all cores); with --scheduler, for the "
+                        "band tests and the FEM only")
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run every impact on this Dask distributed scheduler, tcp://host:port "
+                        "(needs the dist extra on this machine and on every worker), through "
+                        "the same store as a local run")
     p.add_argument("--variant-max-samples", type=int, default=None, metavar="N",
                    help="the study's cap on lattices per angle (default: the profile's; "
                         "each angle stops earlier once its se of e is 0.005)")
@@ -310,7 +322,8 @@ def _parser():
 
 def main(argv=None):
     """Write the report from the command line; returns the exit code (2: refused before any
-    work, with nothing written; 130: Ctrl-C, with what the store keeps)."""
+    work, with nothing written; 4: the Dask cluster failed, with what the store keeps; 130:
+    Ctrl-C, the same)."""
     return interrupt.run(_main, argv)
 
 
@@ -330,13 +343,22 @@ def _main(argv):
             raise ValueError(f"--workers must be at least 1 (omit it for all cores), got "
                              f"{args.workers}")
         prof = _profile(args.profile, args.variant_max_samples)     # before --out is made
-        check_writable(args.out, "--out")
-        with interrupt.keeping(saved):
-            rep = build(prof.name, args.out, args.workers, progress=True,
-                        variant_max_samples=args.variant_max_samples)
+        client = connect(args.scheduler) if args.scheduler is not None else None   # before
+        try:                                     # --out is made: an unreachable one leaves none
+            check_writable(args.out, "--out")
+            with interrupt.keeping(saved):
+                rep = build(prof.name, args.out, args.workers, progress=True,
+                            variant_max_samples=args.variant_max_samples, scheduler=client)
+        finally:
+            if client is not None:
+                client.close()
     except ValueError as exc:
         sys.stderr.write(f"python -m validation.report: error: {exc}\n")
         return 2
+    except ClusterError as exc:
+        kept = f"; {saved()}" if store.is_dir() else ""
+        sys.stderr.write(f"python -m validation.report: error: {exc}{kept}\n")
+        return 4
     page = (Path(args.out) / "index.html").resolve()
     print(f"wrote {Path(args.out) / 'index.html'} and {Path(args.out) / 'report.json'} in "
           f"{rep['wall_time_s']:.0f} s; open {page.as_uri()}")

@@ -185,12 +185,14 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
               store: Store | None = None, workers: int | None = None, progress: bool = False,
               start: float = 0.1, factor: float = 3.0, rtol: float = 0.02,
               max_points: int = MAX_POINTS, disk: str = "elastic", options=(),
-              speed_range: tuple = SPEED_RANGE) -> Calibration:
+              speed_range: tuple = SPEED_RANGE, scheduler=None) -> Calibration:
     """Find the v0/c_wall at which the mean e(0) over ``samples`` lattices is ``target_cor``.
 
     ``options`` are the preset's choices (:func:`latticeimpact.model.scene.preset` keywords, as
     (name, value) pairs or a dict): a variant of the scene is calibrated on its own impacts.
-    ``speed_range`` bounds the v0/c_wall searched (default :data:`SPEED_RANGE`).
+    ``speed_range`` bounds the v0/c_wall searched (default :data:`SPEED_RANGE`).  The impacts
+    run on ``workers`` local processes, or on the Dask cluster ``scheduler``
+    (:func:`latticeimpact.runs.sweep.run_tasks`).
 
     Raises ``ValueError`` for a target outside (0, 1) (a normal impact cannot return more
     energy than it had), for too few samples, or when no speed in :data:`SPEED_RANGE` brackets
@@ -205,7 +207,7 @@ def calibrate(preset_name: str, target_cor: float, samples: int = 30, seed: int 
     def measure(x):
         tasks = normal_tasks(preset_name, x * c_wall, samples, seed, disk, options)
         rows = run_tasks(tasks, store, workers=workers, progress=progress,
-                         desc=f"e(0) at v0/c_wall = {x:.4g}")
+                         desc=f"e(0) at v0/c_wall = {x:.4g}", scheduler=scheduler)
         (agg,) = aggregate(rows, ("cor",))
         p = Point(x, x * c_wall, agg["cor"], agg["cor_se"], agg["count"], agg["total"])
         if p.n < 2:

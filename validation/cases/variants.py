@@ -157,11 +157,13 @@ CALIBRATIONS = "calibrations"
 format), where the commands find a variant scene's own calibrated speed."""
 
 
-def run(profile, store, workers, progress, ratio, nus=None, calibrations=None):
+def run(profile, store, workers, progress, ratio, nus=None, calibrations=None,
+        scheduler=None):
     """Calibrate each of the profile's variants, run its sweep, and analyse it.  ``nus``:
     ``{angular_ratio: {"disk": nu, "wall": nu}}`` already measured (band tests at
     ``profile.variant_band_seeds`` seeds).  ``calibrations``: a folder to write each new
-    calibration into, as ``latticeimpact calibrate`` writes its own."""
+    calibration into, as ``latticeimpact calibrate`` writes its own.  ``scheduler``: a Dask
+    cluster to run the impacts on instead of ``workers`` local processes."""
     chosen = [v for v in variants(ratio) if v.name in profile.variant_names]
     seed_start = REGIMES[profile.preset]["calibrated"].v0_over_c_wall
     cals, failed = {}, {}
@@ -176,7 +178,8 @@ def run(profile, store, workers, progress, ratio, nus=None, calibrations=None):
                                      seed=profile.sweep_seed, store=store, workers=workers,
                                      progress=progress, start=start, factor=CAL_FACTOR,
                                      options=v.options,
-                                     speed_range=(start / CAL_SPAN, start * CAL_SPAN))
+                                     speed_range=(start / CAL_SPAN, start * CAL_SPAN),
+                                     scheduler=scheduler)
             if calibrations is not None:
                 Path(calibrations).mkdir(parents=True, exist_ok=True)
                 write_atomic(Path(calibrations) / f"{_slug(v.name)}.json",
@@ -188,7 +191,7 @@ def run(profile, store, workers, progress, ratio, nus=None, calibrations=None):
                               f"{best.v0_over_c_wall:.3g}", best)
     speed = {v.name: cals[v.name].v0_over_c_disk if v.name in cals else failed[v.name][1].speed
              for v in chosen}
-    tasks, by_key = _sweep(profile, chosen, speed, store, workers, progress)
+    tasks, by_key = _sweep(profile, chosen, speed, store, workers, progress, scheduler)
     nus = dict(nus or {})  # nu2D is a bulk property: it depends on the bending springs only
     for v in chosen:
         r = dict(v.options).get("angular_ratio", 0.0)
@@ -218,7 +221,7 @@ def _stored(preset_name) -> Calibration:
                        ci=tuple(regime.ci), slope_per_log_speed=float("nan"), points=())
 
 
-def _sweep(profile, chosen, speed, store, workers, progress):
+def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
     """Each variant's impacts, in rounds.  Every angle starts with ``profile.variant_samples``
     lattices and grows (:func:`stats.samples_for_se`) until its e has a standard error of at
     most ``profile.variant_se_target`` or it holds ``profile.variant_max_samples``.  Returns
@@ -231,7 +234,8 @@ def _sweep(profile, chosen, speed, store, workers, progress):
         tasks = {v.name: _tasks(profile, v, speed[v.name], counts[v.name]) for v in chosen}
         todo = [t for ob, ct in tasks.values() for t in ob + ct if t.key not in by_key]
         rows = run_tasks(todo, store, workers=workers, progress=progress,
-                         desc="variants" if rounds == 1 else f"variants, round {rounds}")
+                         desc="variants" if rounds == 1 else f"variants, round {rounds}",
+                         scheduler=scheduler)
         by_key.update((r["key"], r) for r in rows)
         grown = False
         for v in chosen:
@@ -457,7 +461,7 @@ def _colors(plt, n):
     return [tab((2 * i) % 20 + (2 * i) // 20) for i in range(n)]
 
 
-def study(prof, store, workers, progress, out):
+def study(prof, store, workers, progress, out, scheduler=None):
     """The unstated choices: the bending ratio for nu2D = 0.075 and its continuum check, then
     each variant calibrated and swept (``({}, [])`` for a profile without the study)."""
     if not prof.variant_names:
@@ -468,7 +472,7 @@ def study(prof, store, workers, progress, out):
     check = bending["check"]
     study = run(prof, store, workers, progress, bending["ratio"],
                          {bending["ratio"]: {b: check[b]["nu"] for b in ("disk", "wall")}},
-                calibrations=out / CALIBRATIONS)
+                calibrations=out / CALIBRATIONS, scheduler=scheduler)
     figure(study, out / "variants.png")
     bounce_figure(study, out / "variants_bounce.png")
     return bending, study
