@@ -204,3 +204,23 @@ def test_the_report_on_a_dask_cluster_is_the_local_report(report, tmp_path):
     keys = [json.loads(line)["key"] for line in
             (tmp_path / "store" / "results.jsonl").read_text().splitlines()]
     assert len(keys) == len(set(keys))
+
+
+def test_the_timing_says_where_the_time_went(report):
+    """report.json's timing, and ``--timing-only`` printing it as one JSON object (a rerun
+    on the same store: every impact of the first batch reused)."""
+    import subprocess
+    import sys
+    out, rep = report
+    t = rep["timing"]
+    assert sum(s["impacts"] for s in t["sections"].values()) >= t["first_batch"]["distinct"]
+    assert all(s["worker_s"] >= 0.0 for s in t["sections"].values())
+    assert {"band tests", "FEM tilts", "variants"} <= set(t["stages_wall_s"])
+    assert t["total_wall_s"] >= t["first_batch"]["wall_s"] + t["stages_wall_s"]["variants"]
+    p = subprocess.run([sys.executable, "-m", "validation.report", "--profile", "smoke",
+                        "--out", str(out), "--timing-only"], capture_output=True, text=True,
+                       timeout=600)
+    assert p.returncode == 0, p.stderr
+    again = json.loads(p.stdout)
+    assert again["first_batch"]["reused"] == again["first_batch"]["distinct"]
+    assert set(again["sections"]) == set(t["sections"])

@@ -58,6 +58,12 @@ def test_an_e_above_1_that_stays_survives_and_one_that_fades_does_not():
     assert t.testable and t.detail["survives_at"] == []
     assert set(t.detail["verdicts"].values()) == {"converges"}
     assert t.detail["largest_exponent"][0] == pytest.approx(1.0, abs=0.2)
+    # a line that climbs toward 1 from below and would cross it beyond the finest K
+    climbs = _slow(lambda k, p, rng, s, c, v: (1.02 - 0.9 * SPACING[k] if p > 0 else 0.95)
+                   + rng.normal(0, 0.001))
+    t = climbs["fixed"]["test"]
+    assert set(t.detail["verdicts"].values()) == {"elsewhere"}
+    assert t.testable and t.detail["survives_at"] == []
 
 
 def test_each_k_own_root_is_where_its_controls_cross_095():
@@ -89,7 +95,7 @@ def test_the_part_that_carries_the_gain_is_found():
     assert abs(reg["b"]["smooth"]) < 5 * reg["b_se"]["smooth"]
     assert reg["r2"] > 0.9
     t = _anatomy("s")["test"]
-    assert t.testable and t.value == 0.0
+    assert t.testable and t.value == 0.0 and len(t.detail["smooth_at"]) == 3
 
 
 def test_the_budget_says_what_pays_for_e_above_1():
@@ -125,7 +131,8 @@ def test_the_section_and_the_claims_say_what_the_tests_found(tmp_path):
     text = slow_root.text(c) + anatomy.text(c)
     assert "e &gt; 1 survives the limit at Ψ1 = 2, 5" in text
     assert "none among its controls' speeds" in text
-    assert "The corrugation carries the gain" in text and "at 3 of 3" in text
+    assert ("The corrugation carries the gain (its β exceeds the smooth part's by 2 se) at slow "
+            "root K = 1, slow root K = 2, slow root K = 4; the smooth part at none") in text
     slow_root.figure(c, tmp_path / "slow.png")
     assert (tmp_path / "slow.png").stat().st_size > 10_000
     verdict, measured, _ = claims.slow_root_survives({"continuum": c})

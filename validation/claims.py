@@ -274,10 +274,13 @@ def corrugation_carries(r):
             if g["beta"]:
                 rows.append(f"{name} K = {k}: β_c − β_s = "
                             f"{unc(g['difference'], g['difference_se'])} (n = {g['n']})")
-    every = int(t.value) == len(t.detail["of"])
+    d = t.detail
+    every = int(t.value) == len(d["of"])
+    smooth = ", ".join(f"{s} K = {k}" for s, k in d["smooth_at"])
     return ("reproduced" if every else "not reproduced",
-            f"the corrugation carries the gain at {int(t.value)} of {len(t.detail['of'])} "
-            f"(speed, K): " + "; ".join(rows), t)
+            f"the corrugation carries the gain at {int(t.value)} of {len(d['of'])} (speed, K)"
+            + (f", the smooth part at {smooth}" if smooth else "") + ": " + "; ".join(rows)
+            + " (z > 2 decides)", t)
 
 
 CLAIMS = [

@@ -137,9 +137,12 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     sections, parts = _tasks(prof)
     everything = [t for ts in sections.values() for t in ts]
     stage(_announce(prof.name, everything, store))
+    reused = len({t.key for t in everything} & set(store.load()))
+    t = time.perf_counter()
     by_key = {r["key"]: r for r in run_tasks(everything, store, workers=workers,
                                              progress=progress, desc=f"report ({prof.name})",
                                              scheduler=scheduler)}
+    batch_s = time.perf_counter() - t
     section_time = {name: float(sum(r.get("wall_time_s") or 0.0 for r in
                                     {t.key: by_key[t.key] for t in ts}.values()))
                     for name, ts in sections.items()}
@@ -157,12 +160,29 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
                "setup": setup.setup(prof, first, section_time), **results}
     results["claims"] = C.judge(results)
     results["wall_time_s"] = time.perf_counter() - t0
+    results["timing"] = timing(sections, by_key, section_time, batch_s, reused,
+                               results["wall_time_s"])
     text = json.dumps(results, indent=1, default=_json)
     (out / "report.json").write_text(text + "\n")
     (out / "index.html").write_text(H.page(
         "latticeimpact validation report", _header(results), _summary(results),
         [s(results) for s in SECTIONS]))
     return json.loads(text)
+
+
+def timing(sections, by_key, section_time, batch_s, reused, total_s) -> dict:
+    """Where the report's time went: per section of the first batch its distinct impacts
+    and their worker seconds (the impacts' own wall times, summed); the batch's wall time
+    and how many of its impacts the store already held; each later stage's wall time (the
+    band tests, the FEM, the slow root's second stage, the study, its impacts included);
+    and the whole run's.  ``python -m validation.report --timing-only`` prints it."""
+    return {"total_wall_s": total_s,
+            "first_batch": {"wall_s": batch_s, "distinct": len(by_key), "reused": reused},
+            "sections": {name: {"impacts": len({t.key for t in ts}),
+                                "worker_s": section_time[name]}
+                         for name, ts in sections.items()},
+            "stages_wall_s": {name: v for name, v in section_time.items()
+                              if name not in sections}}
 
 
 def _profile(name, variant_max_samples):
@@ -314,6 +334,10 @@ def _parser():
                    help="run every impact on this Dask distributed scheduler, tcp://host:port "
                         "(needs the dist extra on this machine and on every worker), through "
                         "the same store as a local run")
+    p.add_argument("--timing-only", action="store_true",
+                   help="print only where the time went, as JSON (report.json's timing: per "
+                        "section its impacts and worker seconds, each stage's wall seconds); "
+                        "the report is written as without it")
     p.add_argument("--variant-max-samples", type=int, default=None, metavar="N",
                    help="the study's cap on lattices per angle (default: the profile's; "
                         "each angle stops earlier once its se of e is 0.005)")
@@ -359,6 +383,9 @@ def _main(argv):
         kept = f"; {saved()}" if store.is_dir() else ""
         sys.stderr.write(f"python -m validation.report: error: {exc}{kept}\n")
         return 4
+    if args.timing_only:
+        print(json.dumps(rep["timing"], indent=1))
+        return 0
     page = (Path(args.out) / "index.html").resolve()
     print(f"wrote {Path(args.out) / 'index.html'} and {Path(args.out) / 'report.json'} in "
           f"{rep['wall_time_s']:.0f} s; open {page.as_uri()}")

@@ -15,10 +15,11 @@ normal control at v0 cos gamma:
 - the kinetic-energy budget: the changes of the disk's normal and tangential energy, its spin
   and what the wall keeps, over KE(0), for all the impacts and for those with e > 1.
 
-The claim "the lattice's gain is carried by its corrugation" holds at a K where the
-corrugation's beta exceeds the smooth part's by 2 se (one-sided z, the se from the
-coefficients' covariance); it is reproduced where it holds at every K, and untestable where
-some K has too few pairs to tell the two apart (:data:`DIFFERENCE_SE_MAX`).
+The claim "the lattice's gain is carried by its corrugation" holds at a (speed, K) where the
+corrugation's beta exceeds the smooth part's by 2 se (z > 2, the se from the coefficients'
+covariance), and fails at one where the smooth part's exceeds it by 2 se.  It is reproduced
+where it holds at every (speed, K), not reproduced where it fails at one, and untestable
+otherwise (some (speed, K) too close to tell, or below :data:`MIN_PAIRS` pairs).
 """
 
 from __future__ import annotations
@@ -37,10 +38,9 @@ from . import continuum
 MIN_PAIRS = 20
 """Fewer pairs than this at a K: its regression is not used in the verdict (three
 coefficients, and the se of a difference of two of them)."""
-DIFFERENCE_SE_MAX = 0.25
-"""A (speed, K) decides which part carries the gain where the se of beta_corrugation -
-beta_smooth is at most this (in units of the gain's sd per part's sd: a difference of 0.5 is
-then 2 se); above it the test has too few pairs to tell the parts apart."""
+Z_DECIDES = 2.0
+"""|z| of beta_corrugation - beta_smooth beyond which a (speed, K) decides which part carries
+the gain."""
 PARTS = ("smooth", "corrugation")
 
 
@@ -145,9 +145,11 @@ def analyse(spacing, sets) -> dict:
             per_k[str(k)] = {"regression": reg, "parts": _parts(pairs),
                              "budget": _budgets(pairs, above)}
             n_total += reg["n"]
-            verdicts.append((name, k, reg["z"] is not None and reg["z"] > 2.0,
-                             reg["difference_se"] is not None
-                             and reg["difference_se"] <= DIFFERENCE_SE_MAX))
+            if reg["z"] is not None:
+                verdicts.append((name, k, "corrugation" if reg["z"] > Z_DECIDES else
+                                 "smooth" if reg["z"] < -Z_DECIDES else None))
+            else:
+                verdicts.append((name, k, None))
         exps = {}
         for part in PARTS:
             pts = {int(k): (q["parts"][part]["rms"], q["parts"][part]["rms_se"])
@@ -155,19 +157,21 @@ def analyse(spacing, sets) -> dict:
             x = continuum.extrapolate_gap({k: spacing[k] for k in pts}, pts)
             exps[part] = [x["exponent"], x["exponent_se"]]
         out[name] = {"by_k": per_k, "rms_exponent": exps}
+    carried = [[s, k] for s, k, v in verdicts if v == "corrugation"]
+    smooth = [[s, k] for s, k, v in verdicts if v == "smooth"]
+    undecided = [[s, k] for s, k, v in verdicts if v is None]
     test = stats.Test(
         "per K and speed, the paired gain regressed on the smooth and the corrugation tilt "
-        "(least squares with an intercept); one-sided z of beta_corrugation - beta_smooth "
-        "(standardised coefficients) > 2",
-        "(speed, K) where the corrugation carries the gain",
-        float(sum(v for _, _, v, _ in verdicts)), n_total,
-        testable=bool(verdicts) and all(d for *_, d in verdicts),
-        detail={"carried_at": [[s, k] for s, k, v, _ in verdicts if v],
-                "of": [[s, k] for s, k, *_ in verdicts],
-                "undecided": [[s, k] for s, k, _, d in verdicts if not d],
+        "(least squares with an intercept); z of beta_corrugation - beta_smooth "
+        "(standardised coefficients): > 2 the corrugation carries the gain, < -2 the smooth "
+        "part does",
+        "(speed, K) where the corrugation carries the gain", float(len(carried)), n_total,
+        testable=bool(verdicts) and (bool(smooth) or not undecided),
+        detail={"carried_at": carried, "smooth_at": smooth, "undecided": undecided,
+                "of": [[s, k] for s, k, _ in verdicts],
                 "needed": f"at least {MIN_PAIRS} valid pairs (impact and control) at every K "
-                          f"of each speed, and enough of them that the se of beta_corrugation - "
-                          f"beta_smooth is at most {DIFFERENCE_SE_MAX:g}"})
+                          f"of each speed, and |z| > {Z_DECIDES:g} at each (or a smooth part "
+                          "that carries the gain at one)"})
     return {"sets": out, "test": test}
 
 
@@ -193,9 +197,13 @@ def text(c) -> str:
                      f" with p = {H.unc(*e['smooth'])}, the corrugation's with p = "
                      f"{H.unc(*e['corrugation'])}" if None not in e["smooth"] + e["corrugation"]
                      else f"At {_NAMES.get(name, name)} the parts' rates need two refinements")
+    d = t.detail
+    where = lambda cells: ", ".join(f"{_SHORT.get(s, s)} K = {k}" for s, k in cells) or "none"  # noqa: E731
     verdict = (f"The corrugation carries the gain (its β exceeds the smooth part's by 2 se) at "
-               f"{int(t.value)} of {len(t.detail['of'])} (speed, K)." if t.testable else
-               f"Which part carries the gain is untestable here: {t.detail['needed']}.")
+               f"{where(d['carried_at'])}; the smooth part at {where(d['smooth_at'])}; neither "
+               f"by 2 se at {where(d['undecided'])}" + (
+                   "." if t.testable else
+                   f": which part carries the gain is untestable here ({d['needed']})."))
     budget = _budget_words(a)
     return ("<p><b>The anatomy of the lattice's gain.</b> Each impact's least-squares tilt "
             "under the disk at the peak force, split into a smooth part (the tilt of a "

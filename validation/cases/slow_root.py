@@ -12,8 +12,10 @@ same at every angle, its normal control at v0 cos gamma), in two ways:
   calibration), where K has one among those controls' speeds.
 
 Per angle, e - 1 is extrapolated to l -> 0 as the gaps are (:func:`.continuum.extrapolate_gap`,
-judged by :func:`.continuum.converged`): e > 1 survives at an angle where a line fits better
-than a power law through 0 and its limit is above 0 by 2 se.
+judged by :func:`.continuum.converged`): e > 1 survives at an angle where the finest K has
+e > 1 (one-sided t test, Holm 5 % over the angles) and a line fits better than a power law
+through 0, with its limit above 0 by 2 se (a line that climbs toward 1 from below is not an
+e > 1).
 """
 
 from __future__ import annotations
@@ -53,6 +55,16 @@ def own_roots(by_refine, rows_of, speeds) -> dict:
                                         speeds[k])
         out[k] = continuum.crossing(curve, TARGET)
     return out
+
+
+def root_interval(curve):
+    """Where the curve's e(0) +- se crosses 0.95: the root's +-1 se interval, lowest first
+    (either end None where the shifted curve does not cross)."""
+    ends = [continuum.crossing([{**p, "cor": p["cor"] + s * (p["cor_se"] or 0.0)}
+                                for p in curve if p["cor"] is not None], TARGET)
+            for s in (1.0, -1.0)]
+    known = sorted(e for e in ends if e is not None)
+    return [known[0], known[-1]] if len(known) == 2 else ends
 
 
 def _extrapolation(spacing, lattice):
@@ -99,11 +111,13 @@ def _set(name, speeds, by_refine, rows_of, spacing):
                                    for r in rows)
     finest = lattice[max(refines)] if refines else []
     above = stats.exceeds_one({r["psi1"]: r["cor_values"] for r in finest})
-    survives = [g["psi1"] for g in extrap if g["verdict"] == "elsewhere" and g["g0"] > 0]
+    finest_above = set(above.detail.get("angles_above_1", ()))
+    survives = [g["psi1"] for g in extrap if g["verdict"] == "elsewhere" and g["g0"] > 0
+                and g["psi1"] in finest_above]
     test = stats.Test(
         "per angle, e - 1 against l/R: a power law through 0 or a line (weighted, chi^2 at "
-        "95 %; see validation.cases.continuum.converged); e > 1 survives where the line fits "
-        "better and its limit is > 0 by 2 se",
+        "95 %; see validation.cases.continuum.converged); e > 1 survives where the finest K "
+        "has e > 1 (one-sided t, Holm 5 %) and the line fits better, its limit > 0 by 2 se",
         "angles where e > 1 survives", float(len(survives)),
         sum(r["n"] for rows in lattice.values() for r in rows),
         testable=enough and len(refines) >= 3,
@@ -128,6 +142,8 @@ def analyse(profile, fixed_by_refine, own_by_refine, rows_of, fixed, own) -> dic
     is a :class:`validation.stats.Test`."""
     spacing = {k: preset(profile.preset, refine=k).units.spacing_disk for k in fixed}
     out = {"fixed": _set("fixed", fixed, fixed_by_refine, rows_of, spacing), "roots": own}
+    out["roots_interval"] = {k: root_interval(out["fixed"]["normal"][str(k)])
+                             for k in own if own[k] is not None}
     found = {k: v for k, v in own.items() if v is not None}
     if 1 in fixed_by_refine:
         merged = {1: fixed_by_refine[1], **{k: own_by_refine[k] for k in found}}
@@ -154,8 +170,15 @@ def text(c) -> str:
     fixed, own, roots = s["fixed"], s.get("own"), s["roots"]
     t = fixed["test"]
     v = fixed["speeds"][str(min(c.refines))]
-    root = "; ".join(f"K = {k}: " + (f"{H.num(x, 3)}" if x else "none among its controls' "
-                                     "speeds") for k, x in roots.items())
+    span = s.get("roots_interval", {})
+    def ends(k):
+        lo, hi = span.get(k, (None, None))
+        return (f" (± se: {H.num(lo, 3) if lo else 'below the slowest control'} to "
+                f"{H.num(hi, 3) if hi else 'above the fixed speed'})")
+
+    root = "; ".join(f"K = {k}: " + (f"{H.num(x, 3)}{ends(k)}" if x else
+                                     "none among its controls' speeds")
+                     for k, x in roots.items())
     out = (f"<p><b>The continuum limit where e &gt; 1 lives.</b> The same refinement at the "
            f"slow root, v0/c_wall = {H.num(v, 4)} (K = 1's other speed where e(0) = 0.95, a "
            "calibration: docs/conventions.md), and at each K's own slow root, where its own "
