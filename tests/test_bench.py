@@ -121,3 +121,22 @@ def test_resolutions_are_distinct_integers_and_a_bad_one_is_named():
                           ("-1", "got -1 in"), ("1,1", "K = 1 twice")):
         with pytest.raises(ValueError, match=message):
             parse_resolutions(text)
+
+
+def test_a_ratio_carries_its_spread_and_a_wide_one_is_flagged():
+    from latticeimpact.runs.bench import SPREAD_MAX, against_summary, spread
+    tight = spread([2.0, 2.02, 1.98, 2.01, 1.99])
+    assert tight["median"] == 2.0 and tight["trusted"] and tight["rounds"] == 5
+    assert tight["min"] == 1.98 and tight["max"] == 2.02
+    wide = spread([2.0, 3.0, 2.4, 3.2, 2.2])
+    assert wide["relative_iqr"] > SPREAD_MAX and not wide["trusted"]
+    row = {"refine": 1, "disk": "elastic", "particles": 2400, "loop_s": 0.1, "steps": 100,
+           "dt": 0.1, "lammps_loop_s": 0.3, "lammps_steps": 100, "lammps_dt": 0.1,
+           "rounds": 5, "ratio": 2.4, "ratio_spread": wide, "cor": 0.95, "lammps_cor": 0.95,
+           "default_loop_s": 0.1, "default_steps": 100, "default_dt": 0.1,
+           "ratio_at_default": 2.0, "ratio_at_default_spread": tight, "default_cor": 0.95}
+    text = against_summary({"preset": "kuninaka2004", "psi1": 2.0, "seed": 0, "repeats": 3,
+                            "against_lammps": [row]})
+    assert "x2.40 [2.20-3.00]" in text
+    warnings = [line for line in text.splitlines() if "warning" in line]
+    assert len(warnings) == 1 and "the ratio's rounds spread by" in warnings[0]

@@ -9,6 +9,7 @@ from hypothesis import given, settings, strategies as st
 
 from latticeimpact import Numerics, build_system, integrate, preset, run_impact
 from latticeimpact.impl_numba import C
+from latticeimpact.model.numerics import dt_limit
 from latticeimpact.runs.simulate import DivergenceError
 
 from .strategies import BAD_SCENE_CHANGES, numerics, small_scenes
@@ -113,15 +114,15 @@ def test_no_disk_particle_passes_through_the_wall_surface(speed_name, speed):
 
 
 @settings(max_examples=8)
-@given(scene=small_scenes(), num=numerics())
-def test_random_small_scenes_end_cleanly(scene, num):
-    """Any small scene either separates with finite observables and a small energy error, is
-    refused up front, or stops with a divergence error; it never returns NaN."""
+@given(scene=small_scenes(), num=numerics(), fraction=st.sampled_from([0.3, 0.6, 0.9]))
+def test_random_small_scenes_end_cleanly(scene, num, fraction):
+    """Any small scene run within its stability limit (a fraction of the scheme's limit at
+    the scene's own estimate, so that no draw is refused) either separates with finite
+    observables and a small energy error or stops with a divergence error; it never returns
+    NaN.  A refusal fails the test: the refusals have their own tests."""
+    dt = fraction * dt_limit(build_system(scene), num.integrator)
     try:
-        r = run_impact(scene, dataclasses.replace(num, contact_time_cap=150.0))
-    except ValueError as exc:
-        assert "dt" in str(exc)
-        return
+        r = run_impact(scene, dataclasses.replace(num, dt=dt, contact_time_cap=150.0))
     except DivergenceError:
         return
     d = r.to_dict()

@@ -87,7 +87,20 @@ def test_the_rigid_disk_is_paired_with_the_elastic_one_in_every_regime(report):
     for p in rigid:
         assert len(p["psi1"]) == len(p["de"]) == len(p["internal"]) == len(p["n"])
         assert p["overall"]["n"] == sum(p["n"]) > 0
-        assert p["speedup"] > 0.0          # a measurement, not a target (compiles count)
+    # the speed-up is the store's summed elastic wall time over the rigid twins' (a
+    # measurement, compiles included, so its value is not a target: its arithmetic is)
+    from validation.cases import rigid as R
+    from validation.profiles import profile
+    from validation.report import _tasks
+    stored = {}
+    for line in (out / "store" / "results.jsonl").read_text().splitlines():
+        row = json.loads(line)
+        stored[row["key"]] = row
+    paired = _tasks(profile("smoke"))[1][4]
+    for p, ts in zip(rigid, paired.values()):
+        t_el = sum(stored[t.key]["wall_time_s"] for t in ts)
+        t_rg = sum(stored[R.rigid_twin(t).key]["wall_time_s"] for t in ts)
+        assert p["speedup"] == pytest.approx(t_el / t_rg, rel=1e-12)
     page = (out / "index.html").read_text()
     assert 'id="rigid"' in page and "rigid.png" in page
     wp = json.loads((out / "report.json").read_text())["work_precision"]["integrators"]

@@ -83,8 +83,7 @@ def test_bending_stiffens_shear_and_lowers_the_poisson_ratio():
     nu2D = (B - G)/(B + G) falls as k_theta grows (small preset, 3 seeds)."""
     nus = [body_band(preset("small", angular_ratio=r), "disk", seeds=3)["nu_mean"]
            for r in (0.0, 0.05, 0.1, 0.2)]
-    assert nus[0] == pytest.approx(body_band(preset("small"), "disk", seeds=3)["nu_mean"],
-                                   abs=1e-15)
+    assert 0.2 < nus[0] < 0.35           # central springs on a Delaunay lattice: nu2D ~ 0.28
     assert all(a > b + 0.03 for a, b in zip(nus, nus[1:]))
 
 

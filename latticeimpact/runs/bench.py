@@ -325,9 +325,11 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
     known in advance, no per-step compute, thermo off, its default atom sorting); this
     project's loop is :func:`integrate`'s steps with their records and stop tests
     (:attr:`Trajectory.loop_s`: as LAMMPS's "Loop time", without the set-up before the
-    first step).  Loop times are the
-    fastest of ``repeats``, the codes' runs interleaved; a ratio is LAMMPS's loop time over
-    this project's for the same simulated time."""
+    first step).  The codes' rounds alternate (ABAB): ``repeats``, or as many more (up to
+    :data:`MAX_ROUNDS`) as fill :data:`MIN_TIMED_S` of LAMMPS and this project together.  A
+    ratio is LAMMPS's loop time over this project's for the same simulated time, in each
+    round; ``ratio`` is their median, with its spread (:func:`spread`); ``ratio_fastest`` is
+    the fastest LAMMPS loop over the fastest here."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
     scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk,
                    angle_deg=math.degrees(math.atan(psi1)))
@@ -342,12 +344,23 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
         d = Path(tmp) / "bare"
         export(scene, Numerics(integrator="verlet", dt=stable["dt"], allow_unstable=True), d,
                bare_steps=stable["steps"])
-        default_s, loop_s, lammps_loop, bare = math.inf, math.inf, math.inf, None
-        for _ in range(repeats):          # interleaved: a noisy spell slows every code
-            loop_s = min(loop_s, _timed_run(system, own_num, own["steps"])[0])
-            default_s = min(default_s, _timed_run(system, num, r.steps)[0])
+        times = {"own": [], "default": [], "lammps": []}
+        rounds, bare = repeats, None
+        while len(times["own"]) < rounds:   # ABAB: a noisy spell slows every code alike
+            times["own"].append(_timed_run(system, own_num, own["steps"])[0])
+            times["default"].append(_timed_run(system, num, r.steps)[0])
+            t = time.perf_counter()
             bare = run_lammps(d)
-            lammps_loop = min(lammps_loop, _lammps_loop(d))
+            times["lammps"].append(_lammps_loop(d))
+            if len(times["own"]) == 1:       # the rounds fill MIN_TIMED_S in all
+                once = times["own"][0] + times["default"][0] + (time.perf_counter() - t)
+                rounds = max(repeats, min(MAX_ROUNDS, math.ceil(MIN_TIMED_S / once)))
+    per_time = {k: np.array(v) / s for (k, v), s in
+                zip(times.items(), (own["steps"] * own["dt"], r.steps * r.dt,
+                                    stable["steps"] * stable["dt"]))}
+    ratios = per_time["lammps"] / per_time["own"]
+    at_default = per_time["lammps"] / per_time["default"]
+    loop_s, default_s, lammps_loop = (min(times[k]) for k in ("own", "default", "lammps"))
     lammps_per_time = lammps_loop / (stable["steps"] * stable["dt"])
     return {"refine": refine, "disk": disk, "preset": preset_name, "seed": seed, "psi1": psi1,
             "particles": system.n, "bonds": len(system.bi), "integrator": "verlet",
@@ -357,9 +370,28 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
             "default_cor": r.cor,
             "lammps_dt": stable["dt"], "lammps_steps": stable["steps"],
             "lammps_loop_s": lammps_loop, "lammps_cor": bare["cor"],
-            "lammps_stop_rule_cor": stable["cor"], "lammps_scan": scan,
-            "ratio": lammps_per_time / (loop_s / (own["steps"] * own["dt"])),
-            "ratio_at_default": lammps_per_time / (default_s / (r.steps * r.dt))}
+            "lammps_stop_rule_cor": stable["cor"], "lammps_scan": scan, "rounds": rounds,
+            "ratio": float(np.median(ratios)), "ratio_spread": spread(ratios),
+            "ratio_fastest": lammps_per_time / (loop_s / (own["steps"] * own["dt"])),
+            "ratio_at_default": float(np.median(at_default)),
+            "ratio_at_default_spread": spread(at_default)}
+
+
+SPREAD_MAX = 0.10
+"""A ratio whose rounds' interquartile range exceeds this fraction of their median is too
+noisy to hold a target: the summary warns."""
+
+
+def spread(values) -> dict:
+    """The spread of a quantity's rounds, as pyperf reports one: the median, the quartiles,
+    the extremes, the interquartile range over the median (``relative_iqr``) and whether it
+    is within :data:`SPREAD_MAX` (``trusted``)."""
+    v = np.asarray(values, dtype=float)
+    q1, med, q3 = np.percentile(v, [25, 50, 75])
+    rel = float((q3 - q1) / med) if med else math.inf
+    return {"median": float(med), "q1": float(q1), "q3": float(q3), "min": float(v.min()),
+            "max": float(v.max()), "rounds": int(len(v)), "relative_iqr": rel,
+            "trusted": bool(rel <= SPREAD_MAX)}
 
 
 def against_lammps(preset_name="kuninaka2004", resolutions=RESOLUTIONS, seed=0, repeats=3,
@@ -481,18 +513,29 @@ def summary(r) -> str:
 
 def against_summary(r) -> str:
     lines = [f"against LAMMPS  {r['preset']}, Psi1 = {r['psi1']:g}, seed {r['seed']}, at the "
-             f"calibrated speed of each K, velocity Verlet; loops, fastest of {r['repeats']}: "
-             "each code at its own largest stable dt, here with records and stop tests, "
-             "LAMMPS bare; and here at the default dt (0.9 of the estimated limit)"]
+             "calibrated speed of each K, velocity Verlet; the codes' rounds alternate, at "
+             f"least {r['repeats']} and {MIN_TIMED_S:g} s in all; each code at its own "
+             "largest stable dt, here with records and stop tests, LAMMPS bare; and here at "
+             "the default dt (0.9 of the estimated limit); ratios: the median of the rounds', "
+             "[quartiles]"]
     for q in r["against_lammps"]:
+        s, sd = q["ratio_spread"], q["ratio_at_default_spread"]
         lines.append(
             f"  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles: here "
             f"{q['loop_s']:7.3f} s ({q['steps']} steps of {q['dt']:.4g}), LAMMPS "
-            f"{q['lammps_loop_s']:7.3f} s ({q['lammps_steps']} of {q['lammps_dt']:.4g}): "
-            f"LAMMPS x{q['ratio']:.2f} slower per simulated time; e = {q['cor']:.10f} here, "
-            f"{q['lammps_cor']:.10f} in LAMMPS")
+            f"{q['lammps_loop_s']:7.3f} s ({q['lammps_steps']} of {q['lammps_dt']:.4g}), "
+            f"fastest of {q['rounds']}: LAMMPS x{q['ratio']:.2f} [{s['q1']:.2f}-{s['q3']:.2f}] "
+            f"slower per simulated time; e = {q['cor']:.10f} here, {q['lammps_cor']:.10f} in "
+            "LAMMPS")
         lines.append(
             f"  {'':16s}{'':17s}here at the default {q['default_loop_s']:7.3f} s "
             f"({q['default_steps']} of {q['default_dt']:.4g}): LAMMPS "
-            f"x{q['ratio_at_default']:.2f} slower; e = {q['default_cor']:.10f}")
+            f"x{q['ratio_at_default']:.2f} [{sd['q1']:.2f}-{sd['q3']:.2f}] slower; e = "
+            f"{q['default_cor']:.10f}")
+        for name, x in (("ratio", s), ("ratio at the default", sd)):
+            if not x["trusted"]:
+                lines.append(f"  warning: K={q['refine']} {q['disk']}: the {name}'s rounds "
+                             f"spread by {x['relative_iqr']:.0%} of their median (quartiles), "
+                             f"more than {SPREAD_MAX:.0%}: too noisy to hold a target; rerun "
+                             "on a quiet machine")
     return "\n".join(lines)
