@@ -177,3 +177,20 @@ def test_a_deeper_wall_keeps_more_of_the_impact():
     html = wall_size_text(SimpleNamespace(fem={"wall_size": rows, "h": 0.05,
                                            "material": m.to_dict()}))
     assert "e(0) against its wall's size" in html and f"{deep['cor']:.3g}" in html
+
+
+def test_a_stored_fem_impact_is_read_back_not_run_again(tmp_path):
+    from unittest import mock
+
+    from validation.cases import twin
+    m = twin_material("tiny", band_seeds=2)
+    speed = 0.0546 * twin.c_wall(m)
+    first = twin.twin_impacts(m, speed, [0.0, 2.0], friction=0.1, h=0.05,
+                              store=tmp_path / "fem")
+    with mock.patch.object(twin, "fem_impact", side_effect=AssertionError("ran again")):
+        again = twin.twin_impacts(m, speed, [0.0, 2.0], friction=0.1, h=0.05,
+                                  store=tmp_path / "fem")
+    assert [a.to_dict() for a in again] == [f.to_dict() for f in first]
+    other = twin.twin_impacts(m, speed, [2.0], friction=0.2, h=0.05, store=tmp_path / "fem")
+    assert other[0].mu != first[1].mu                    # another input is another impact
+    assert len((tmp_path / "fem" / "results.jsonl").read_text().splitlines()) == 3

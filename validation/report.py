@@ -277,7 +277,8 @@ def _continuum(prof, refined, rows, stage, out, workers=None, slow=None):
     spacing = {k: preset(prof.preset, refine=k).units.spacing_disk
                for k in prof.continuum_refines}
     result = continuum.analyse(prof, refined, rows, material, workers, slow=found,
-                               anatomy=anatomy.analyse(spacing, sets))
+                               anatomy=anatomy.analyse(spacing, sets),
+                               store=out / "store" / "fem")
     continuum.figure(result, out / "continuum.png")
     slow_root.figure(result, out / "continuum_slow.png")
     return result

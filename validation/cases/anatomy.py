@@ -169,6 +169,10 @@ def analyse(spacing, sets) -> dict:
         testable=bool(verdicts) and (bool(smooth) or not undecided),
         detail={"carried_at": carried, "smooth_at": smooth, "undecided": undecided,
                 "of": [[s, k] for s, k, _ in verdicts],
+                "by": {f"{s} K = {k}": {key: q["by_k"][str(k)]["regression"][key]
+                                        for key in ("n", "difference", "difference_se", "z",
+                                                    "r2")}
+                       for s, q in out.items() for k in map(int, q["by_k"])},
                 "needed": f"at least {MIN_PAIRS} valid pairs (impact and control) at every K "
                           f"of each speed, and |z| > {Z_DECIDES:g} at each (or a smooth part "
                           "that carries the gain at one)"})

@@ -162,15 +162,15 @@ def crossing(points, target=0.95):
     return None
 
 
-def _fem_runs(material, v0, psis, mu_by_psi, h):
+def _fem_runs(material, v0, psis, mu_by_psi, h, store=None):
     """The twin at each Psi1 (the first is 0), frictionless and with Coulomb mu at the
     lattice's measured mu(Psi1), and normal at each v0 cos(gamma): the continuum's own
     control, against which its oblique gain is measured."""
     speed = v0 * c_wall(material)
-    free = dict(zip(psis, twin_impacts(material, speed, psis, h=h)))
-    ctrl = {p: twin_impacts(material, speed / math.hypot(1.0, p), [0.0], h=h)[0] if p > 0
-            else free[p] for p in psis}
-    rub = {p: twin_impacts(material, speed, [p], friction=mu_by_psi[p], h=h)[0]
+    free = dict(zip(psis, twin_impacts(material, speed, psis, h=h, store=store)))
+    ctrl = {p: twin_impacts(material, speed / math.hypot(1.0, p), [0.0], h=h, store=store)[0]
+            if p > 0 else free[p] for p in psis}
+    rub = {p: twin_impacts(material, speed, [p], friction=mu_by_psi[p], h=h, store=store)[0]
            for p in psis if p > 0 and mu_by_psi.get(p)}
     rows = []
     for p, f in free.items():
@@ -187,7 +187,7 @@ def _fem_runs(material, v0, psis, mu_by_psi, h):
                      "dt": f.dt, "h": f.h})
     curve = sorted(({"v0_over_c_wall": v0 / math.hypot(1.0, p), "cor": c.cor}
                     for p, c in ctrl.items()), key=lambda q: q["v0_over_c_wall"])
-    disks = _disk_models(material, speed, [psis[0], psis[-1]], h)
+    disks = _disk_models(material, speed, [psis[0], psis[-1]], h, store)
     return {"material": material.to_dict(), "h": h, "rows": rows, "normal": curve,
             "disk_models": disks,
             "impacts": len(free) + len(ctrl) - 1 + len(rub) + 2 * len(disks)}
@@ -200,21 +200,21 @@ twice the default h it costs 15 s instead of 70 s, with e within 2.4e-4 of h = 0
 (docs/continuum.md)."""
 
 
-def _disk_models(material, speed, psis, h):
+def _disk_models(material, speed, psis, h, store=None):
     """The FEM twin's two disks, frictionless, at ``psis``: the rigid disk (the lattice's
     mass and I) and the elastic disk (the disk lattice's own E2D and nu2D), on one mesh:
     what the disk's compliance does in the continuum, where both sides of the section use
     the rigid disk."""
     h = min(DISK_CHECK_H_FACTOR * h, 0.1)
-    rigid = twin_impacts(material, speed, psis, h=h)
-    elastic = twin_impacts(material, speed, psis, disk="elastic", h=h)
+    rigid = twin_impacts(material, speed, psis, h=h, store=store)
+    elastic = twin_impacts(material, speed, psis, disk="elastic", h=h, store=store)
     return [{"psi1": p, "h": h, "rigid": a.cor, "elastic": b.cor,
              "difference": (b.cor - a.cor) if a.cor is not None and b.cor is not None
              else None, "disk_share": b.disk_share, "wall_time_s": b.wall_time_s}
             for p, a, b in zip(psis, rigid, elastic)]
 
 
-def friction_runs(profile, material, mu_lattice, workers=None) -> list:
+def friction_runs(profile, material, mu_lattice, workers=None, store=None) -> list:
     """The twin with Coulomb friction (:mod:`.twin_friction`) for each ``(regime, disk)``
     of the profile's ``continuum_friction`` (a speed of :data:`REGIMES`, a FEM disk): one
     entry each, ``{"regime", "disk", "v0_over_c_wall", "rows", "note"}``.  The level
@@ -241,7 +241,8 @@ def friction_runs(profile, material, mu_lattice, workers=None) -> list:
                                            twin_friction.section_h(
                                                profile.continuum_friction_h
                                                or profile.continuum_h, disk),
-                                           levels, workers=workers or os.cpu_count() or 1)
+                                           levels, workers=workers or os.cpu_count() or 1,
+                                           store=store)
         entry["rows"] = [{**r, "regime": name, "speed_v0": speed} for r in rows]
     return out
 
@@ -358,12 +359,13 @@ def _tests(refines, lattice, fem, gaps, gains):
 
 
 def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
-            anatomy=None) -> ContinuumResult:
+            anatomy=None, store=None) -> ContinuumResult:
     """The lattice at each refinement (``by_refine`` from :func:`tasks`, ``rows_of`` maps
     tasks to their rows) against the FEM twin of ``material`` (:func:`.twin.twin_material`), and
     the twin with friction (:func:`friction_runs`, over ``workers`` processes); ``slow`` and
     ``anatomy``: :func:`.slow_root.analyse`'s and :func:`.anatomy.analyse`'s results, whose
-    tests join the result's (``slow_root_survives``, ``corrugation_carries``)."""
+    tests join the result's (``slow_root_survives``, ``corrugation_carries``); ``store``: a
+    folder that keeps the FEM impacts for a rerun (:func:`.twin.twin_impacts`)."""
     v0 = REGIMES[profile.preset][SPEED_REGIME].v0_over_c_wall
     t = time.perf_counter()
     lattice, normal, spacing, cost = {}, {}, {}, {}
@@ -375,14 +377,15 @@ def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
         cost[k] = float(np.mean([r.get("wall_time_s") or 0.0 for r in rows]))
     finest = lattice[max(by_refine)]
     mu = {r["psi1"]: r["mu"] for r in finest}
-    fem = _fem_runs(material, v0, list(profile.continuum_psis), mu, profile.continuum_h)
+    fem = _fem_runs(material, v0, list(profile.continuum_psis), mu, profile.continuum_h, store)
     lattice_tilt = {r["psi1"]: r["tilt_mean"] for r in finest}
     fem["friction"] = friction_runs(profile, material,
                                     {p: abs(t) for p, t in lattice_tilt.items()
-                                     if t is not None}, workers)
+                                     if t is not None}, workers, store)
     fem["wall_size"] = (wall_size_scan(material, profile.continuum_wall_speeds,
                                        profile.continuum_wall_sizes, profile.continuum_h,
-                                       c_wall(material), workers or os.cpu_count() or 1)
+                                       c_wall(material), workers or os.cpu_count() or 1,
+                                       store)
                         if profile.continuum_wall_sizes else [])
     fem_s = time.perf_counter() - t
     gaps = _gaps(spacing, lattice, fem)

@@ -17,17 +17,20 @@ and its inertia in m R^2, the speed in c.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
-from fem_reference.dynamics import DiskSpec, FemNumerics, ShotSpec, WallSpec
+from fem_reference.dynamics import DiskSpec, FemImpact, FemNumerics, ShotSpec, WallSpec
 from fem_reference.dynamics import impact as fem_impact
 from fem_reference.dynamics import plan as fem_plan
 from latticeimpact.model.scene import preset
 from latticeimpact.model.system import build_system
 from latticeimpact.runs.statics import body_band, check_band_seeds, plan_band
+from latticeimpact.runs.sweep import Store
 
 BAND_SEEDS = 4
 """Band tests per twin: the wall's E2D and nu2D are means over this many lattices."""
@@ -126,18 +129,38 @@ def plan_twin(preset_name: str, speed: float, psi1s, band_seeds: int = BAND_SEED
 
 
 def twin_impacts(material: TwinMaterial, speed: float, psi1s, friction: float = 0.0,
-                 disk: str = "rigid", **numerics) -> list:
+                 disk: str = "rigid", store=None, **numerics) -> list:
     """The FEM impact of ``material``'s twin at ``speed`` (c) for each ``Psi1`` in
     ``psi1s``: a list of :class:`fem_reference.dynamics.FemImpact` (``numerics``: the FEM's
     ``h``, ``dt``, ...).  An ``elastic`` disk is made of the disk lattice's band-test E2D and
     nu2D and has the lattice disk's mass (its own I, which the FEM reports beside the
-    lattice's)."""
+    lattice's).  ``store``: a folder (:class:`latticeimpact.runs.sweep.Store`) that keeps each
+    impact by its inputs, so that a rerun reads it instead of running it again (without its
+    histories, which no caller of this function reads)."""
     own = {"disk_E": material.disk_E, "disk_nu": material.disk_nu} if disk == "elastic" else {}
-    return [fem_impact(material.E, material.nu, material.rho, material.disk_mass,
-                       material.disk_inertia, speed, float(p), friction=friction, disk=disk,
-                       radius=material.radius, width=material.width, height=material.height,
-                       **own, **numerics)
-            for p in psi1s]
+    kept = Store(store).load() if store is not None else {}
+    out = []
+    for p in psi1s:
+        args = dict(E=material.E, nu=material.nu, rho=material.rho,
+                    disk_mass=material.disk_mass, disk_inertia=material.disk_inertia,
+                    speed=speed, psi1=float(p), friction=friction, disk=disk,
+                    radius=material.radius, width=material.width, height=material.height,
+                    **own, **numerics)
+        key = hashlib.sha1(json.dumps(args, sort_keys=True).encode()).hexdigest()[:16]
+        if key in kept:
+            out.append(_stored_impact(kept[key]))
+            continue
+        r = fem_impact(**args)
+        if store is not None:
+            Store(store).append({"key": key, **r.to_dict()})
+        out.append(r)
+    return out
+
+
+def _stored_impact(row) -> FemImpact:
+    """A stored :class:`FemImpact` (no histories)."""
+    names = {f.name for f in fields(FemImpact)} - {"history"}
+    return FemImpact(**{k: v for k, v in row.items() if k in names})
 
 
 def c_wall(material: TwinMaterial) -> float:
@@ -148,14 +171,14 @@ def c_wall(material: TwinMaterial) -> float:
 
 
 def wall_size_scan(material: TwinMaterial, v0s, sizes, h: float, c_wall: float,
-                   workers: int = 1) -> list:
+                   workers: int = 1, store=None) -> list:
     """The twin's normal impact (rigid disk, frictionless) at each ``v0/c_wall`` of ``v0s``
     on each wall ``(width, height)`` of ``sizes`` (in R), ``c_wall`` the lattice's nominal
     sound speed in c: one row per pair, ``width``, ``height``, ``v0_over_c_wall``, ``cor``,
     ``wall_share`` (the energy the wall keeps in its modes after the contact, over KE0),
     ``contact_duration``, ``warnings``.  A deeper wall returns its waves to the disk later,
     so what a wall keeps, and e, depend on its size (docs/continuum.md)."""
-    jobs = [(material, float(w), float(d), float(v), h, c_wall)
+    jobs = [(material, float(w), float(d), float(v), h, c_wall, store)
             for w, d in sizes for v in v0s]
     return run_all(_wall_size_row, jobs, workers)
 
@@ -172,8 +195,9 @@ def run_all(fn, jobs, workers: int = 1) -> list:
 
 def _wall_size_row(job) -> dict:
     from dataclasses import replace
-    material, width, height, v, h, c_wall = job
-    r = twin_impacts(replace(material, width=width, height=height), v * c_wall, [0.0], h=h)[0]
+    material, width, height, v, h, c_wall, store = job
+    r = twin_impacts(replace(material, width=width, height=height), v * c_wall, [0.0], h=h,
+                     store=store)[0]
     return {"width": width, "height": height, "v0_over_c_wall": v, "cor": r.cor,
             "wall_share": r.wall_share, "contact_duration": r.contact_duration,
             "warnings": r.warnings, "wall_time_s": r.wall_time_s}

@@ -70,14 +70,15 @@ def measure(oblique, control, psi1, nu) -> dict:
 
 
 def friction_rows(material, speed: float, psis, mu_lattice: dict, disk: str, h: float,
-                  levels=FRICTION_LEVELS, workers: int = 1) -> list:
+                  levels=FRICTION_LEVELS, workers: int = 1, store=None) -> list:
     """The twin's rows at ``speed`` (c) for each ``Psi1 > 0`` of ``psis`` and each level of
     ``levels`` (``"lattice"``: ``mu_lattice[psi1]``, the lattice's J_t/J_n there, skipped
     where absent; or a number), on ``disk``, over ``workers`` processes.  Each row:
     ``level``, ``friction`` (the mu_c used), ``psi1``, ``disk``, ``h``, ``h_coarse``, every
     name of :data:`MEASURES` at ``h`` and its ``delta_<name>`` (the difference to the coarse
-    mesh; None where the two meshes are one), ``warnings`` and ``wall_time_s``."""
-    jobs = [(material, speed, level, mu, p, disk, h)
+    mesh; None where the two meshes are one), ``warnings`` and ``wall_time_s``.  ``store``:
+    a folder that keeps the FEM impacts for a rerun (:func:`.twin.twin_impacts`)."""
+    jobs = [(material, speed, level, mu, p, disk, h, store)
             for level in levels for p in psis if p > 0
             for mu in [mu_lattice.get(p) if level == "lattice" else float(level)]
             if mu is not None]
@@ -85,13 +86,13 @@ def friction_rows(material, speed: float, psis, mu_lattice: dict, disk: str, h: 
 
 
 def _row(job) -> dict:
-    material, speed, level, mu, p, disk, h = job
+    material, speed, level, mu, p, disk, h, store = job
     fine, coarse = mesh_sizes(h)
     runs, seconds, warnings = {}, 0.0, set()
     for hh in dict.fromkeys((fine, coarse)):
-        a = twin_impacts(material, speed, [p], friction=mu, disk=disk, h=hh)[0]
+        a = twin_impacts(material, speed, [p], friction=mu, disk=disk, h=hh, store=store)[0]
         b = twin_impacts(material, speed / math.hypot(1.0, p), [0.0], friction=mu, disk=disk,
-                         h=hh)[0]
+                         h=hh, store=store)[0]
         runs[hh] = measure(a, b, p, material.nu)
         seconds += a.wall_time_s + b.wall_time_s
         if hh == fine:
