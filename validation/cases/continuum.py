@@ -20,7 +20,7 @@ from .. import stats
 from ..profiles import angles_for_psi
 from . import twin_friction
 from .common import psi_of, style
-from .twin import c_wall, twin_impacts, wall_size_scan
+from .twin import c_wall, impacts_over, run_all, wall_size_scan
 
 
 # ---------------------------------------------------------------------------------------------
@@ -162,16 +162,23 @@ def crossing(points, target=0.95):
     return None
 
 
-def _fem_runs(material, v0, psis, mu_by_psi, h, store=None):
+def _fem_runs(material, v0, psis, mu_by_psi, h, store=None, workers=1):
     """The twin at each Psi1 (the first is 0), frictionless and with Coulomb mu at the
     lattice's measured mu(Psi1), and normal at each v0 cos(gamma): the continuum's own
-    control, against which its oblique gain is measured."""
+    control, against which its oblique gain is measured; and the disk check
+    (:func:`_disk_models`); every impact over ``workers`` processes at once."""
     speed = v0 * c_wall(material)
-    free = dict(zip(psis, twin_impacts(material, speed, psis, h=h, store=store)))
-    ctrl = {p: twin_impacts(material, speed / math.hypot(1.0, p), [0.0], h=h, store=store)[0]
-            if p > 0 else free[p] for p in psis}
-    rub = {p: twin_impacts(material, speed, [p], friction=mu_by_psi[p], h=h, store=store)[0]
-           for p in psis if p > 0 and mu_by_psi.get(p)}
+    rubbed = [p for p in psis if p > 0 and mu_by_psi.get(p)]
+    ends, hd = [psis[0], psis[-1]], min(DISK_CHECK_H_FACTOR * h, 0.1)
+    shots = ([(speed, p, 0.0, "rigid", h) for p in psis]
+             + [(speed / math.hypot(1.0, p), 0.0, 0.0, "rigid", h) for p in psis if p > 0]
+             + [(speed, p, mu_by_psi[p], "rigid", h) for p in rubbed]
+             + [(speed, p, 0.0, disk, hd) for disk in ("rigid", "elastic") for p in ends])
+    done = iter(impacts_over(material, shots, workers, store))
+    free = {p: next(done) for p in psis}
+    ctrl = {p: next(done) if p > 0 else free[p] for p in psis}
+    rub = {p: next(done) for p in rubbed}
+    checks = {disk: [next(done) for _ in ends] for disk in ("rigid", "elastic")}
     rows = []
     for p, f in free.items():
         r = rub.get(p)
@@ -187,7 +194,7 @@ def _fem_runs(material, v0, psis, mu_by_psi, h, store=None):
                      "dt": f.dt, "h": f.h})
     curve = sorted(({"v0_over_c_wall": v0 / math.hypot(1.0, p), "cor": c.cor}
                     for p, c in ctrl.items()), key=lambda q: q["v0_over_c_wall"])
-    disks = _disk_models(material, speed, [psis[0], psis[-1]], h, store)
+    disks = _disk_models(ends, hd, checks["rigid"], checks["elastic"])
     return {"material": material.to_dict(), "h": h, "rows": rows, "normal": curve,
             "disk_models": disks,
             "impacts": len(free) + len(ctrl) - 1 + len(rub) + 2 * len(disks)}
@@ -200,14 +207,11 @@ twice the default h it costs 15 s instead of 70 s, with e within 2.4e-4 of h = 0
 (docs/continuum.md)."""
 
 
-def _disk_models(material, speed, psis, h, store=None):
+def _disk_models(psis, h, rigid, elastic):
     """The FEM twin's two disks, frictionless, at ``psis``: the rigid disk (the lattice's
-    mass and I) and the elastic disk (the disk lattice's own E2D and nu2D), on one mesh:
-    what the disk's compliance does in the continuum, where both sides of the section use
-    the rigid disk."""
-    h = min(DISK_CHECK_H_FACTOR * h, 0.1)
-    rigid = twin_impacts(material, speed, psis, h=h, store=store)
-    elastic = twin_impacts(material, speed, psis, disk="elastic", h=h, store=store)
+    mass and I) and the elastic disk (the disk lattice's own E2D and nu2D), on one mesh of
+    size ``h``: what the disk's compliance does in the continuum, where both sides of the
+    section use the rigid disk."""
     return [{"psi1": p, "h": h, "rigid": a.cor, "elastic": b.cor,
              "difference": (b.cor - a.cor) if a.cor is not None and b.cor is not None
              else None, "disk_share": b.disk_share, "wall_time_s": b.wall_time_s}
@@ -219,8 +223,9 @@ def friction_runs(profile, material, mu_lattice, workers=None, store=None) -> li
     of the profile's ``continuum_friction`` (a speed of :data:`REGIMES`, a FEM disk): one
     entry each, ``{"regime", "disk", "v0_over_c_wall", "rows", "note"}``.  The level
     ``"lattice"`` is the finest lattice's |J_t/J_n| at the calibrated speed, where the
-    lattice runs; at another speed it is left out."""
-    out = []
+    lattice runs; at another speed it is left out.  Every entry's rows share one pool of
+    ``workers`` processes."""
+    out, jobs = [], []
     regimes = REGIMES.get(profile.preset, {})
     for name, disk in profile.continuum_friction:
         regime = regimes.get(name)
@@ -237,13 +242,12 @@ def friction_runs(profile, material, mu_lattice, workers=None, store=None) -> li
             levels = tuple(v for v in levels if v != "lattice")
             entry["note"] = "the lattice's own mu is measured at the calibrated speed only"
         speed = regime.v0_over_c_wall * c_wall(material)
-        rows = twin_friction.friction_rows(material, speed, psis, mu_lattice, disk,
-                                           twin_friction.section_h(
-                                               profile.continuum_friction_h
-                                               or profile.continuum_h, disk),
-                                           levels, workers=workers or os.cpu_count() or 1,
-                                           store=store)
-        entry["rows"] = [{**r, "regime": name, "speed_v0": speed} for r in rows]
+        h = twin_friction.section_h(profile.continuum_friction_h or profile.continuum_h, disk)
+        jobs += [(entry, speed, job) for job in twin_friction.row_jobs(
+            material, speed, psis, mu_lattice, disk, h, levels, store)]
+    rows = run_all(twin_friction.row, [j for _, _, j in jobs], workers or os.cpu_count() or 1)
+    for (entry, speed, _), r in zip(jobs, rows):
+        entry["rows"].append({**r, "regime": entry["regime"], "speed_v0": speed})
     return out
 
 
@@ -377,7 +381,8 @@ def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
         cost[k] = float(np.mean([r.get("wall_time_s") or 0.0 for r in rows]))
     finest = lattice[max(by_refine)]
     mu = {r["psi1"]: r["mu"] for r in finest}
-    fem = _fem_runs(material, v0, list(profile.continuum_psis), mu, profile.continuum_h, store)
+    fem = _fem_runs(material, v0, list(profile.continuum_psis), mu, profile.continuum_h, store,
+                    workers or os.cpu_count() or 1)
     lattice_tilt = {r["psi1"]: r["tilt_mean"] for r in finest}
     fem["friction"] = friction_runs(profile, material,
                                     {p: abs(t) for p, t in lattice_tilt.items()

@@ -183,6 +183,18 @@ def wall_size_scan(material: TwinMaterial, v0s, sizes, h: float, c_wall: float,
     return run_all(_wall_size_row, jobs, workers)
 
 
+def impacts_over(material: TwinMaterial, shots, workers: int = 1, store=None) -> list:
+    """:func:`twin_impacts` of one impact per ``(speed, psi1, friction, disk, h)`` of
+    ``shots``, over up to ``workers`` processes, in order."""
+    return run_all(_one_impact, [(material, shot, store) for shot in shots], workers)
+
+
+def _one_impact(job):
+    material, (speed, psi1, friction, disk, h), store = job
+    return twin_impacts(material, speed, [psi1], friction=friction, disk=disk, store=store,
+                        h=h)[0]
+
+
 def run_all(fn, jobs, workers: int = 1) -> list:
     """``[fn(j) for j in jobs]``, over up to ``workers`` processes where there is more than
     one job (each FEM impact is serial: the runs are what is parallel)."""

@@ -78,14 +78,22 @@ def friction_rows(material, speed: float, psis, mu_lattice: dict, disk: str, h: 
     name of :data:`MEASURES` at ``h`` and its ``delta_<name>`` (the difference to the coarse
     mesh; None where the two meshes are one), ``warnings`` and ``wall_time_s``.  ``store``:
     a folder that keeps the FEM impacts for a rerun (:func:`.twin.twin_impacts`)."""
-    jobs = [(material, speed, level, mu, p, disk, h, store)
+    return run_all(row, row_jobs(material, speed, psis, mu_lattice, disk, h, levels, store),
+                   workers)
+
+
+def row_jobs(material, speed, psis, mu_lattice, disk, h, levels=FRICTION_LEVELS,
+             store=None) -> list:
+    """:func:`friction_rows`' jobs, one per row, for :func:`row` (so that several sets of
+    rows can share one pool)."""
+    return [(material, speed, level, mu, p, disk, h, store)
             for level in levels for p in psis if p > 0
             for mu in [mu_lattice.get(p) if level == "lattice" else float(level)]
             if mu is not None]
-    return run_all(_row, jobs, workers)
 
 
-def _row(job) -> dict:
+def row(job) -> dict:
+    """One row of :func:`friction_rows` from its job (:func:`row_jobs`)."""
     material, speed, level, mu, p, disk, h, store = job
     fine, coarse = mesh_sizes(h)
     runs, seconds, warnings = {}, 0.0, set()
