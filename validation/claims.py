@@ -267,16 +267,17 @@ def corrugation_carries(r):
     c, t, early = _continuum_test(r, "corrugation_carries", "the gain's anatomy")
     if early:
         return early
+    names = {"calibrated": "calibrated speed", "slow": "slow root"}
     rows = []
     for name, st in c.anatomy["sets"].items():
         for k, q in st["by_k"].items():
             g = q["regression"]
             if g["beta"]:
-                rows.append(f"{name} K = {k}: β_c − β_s = "
+                rows.append(f"{names.get(name, name)} K = {k}: β_c − β_s = "
                             f"{unc(g['difference'], g['difference_se'])} (n = {g['n']})")
     d = t.detail
     every = int(t.value) == len(d["of"])
-    smooth = ", ".join(f"{s} K = {k}" for s, k in d["smooth_at"])
+    smooth = ", ".join(f"{names.get(s, s)} K = {k}" for s, k in d["smooth_at"])
     return ("reproduced" if every else "not reproduced",
             f"the corrugation carries the gain at {int(t.value)} of {len(d['of'])} (speed, K)"
             + (f", the smooth part at {smooth}" if smooth else "") + ": " + "; ".join(rows)
