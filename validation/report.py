@@ -325,7 +325,7 @@ def _parser():
     p = OneLineParser(prog="python -m validation.report",
                       description="Write the validation report (HTML + JSON).")
     p.add_argument("--profile", default="quick",
-                   help="quick (default, minutes), paper (the paper's sample sizes, about an "
+                   help="quick (default, minutes), paper (the paper's sample sizes, over an "
                         "hour on 2 cores) or smoke (a check that everything runs)")
     p.add_argument("--out", default="report", help="output directory (default ./report)")
     p.add_argument("--workers", type=int, default=None,
