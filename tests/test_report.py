@@ -91,12 +91,12 @@ def test_the_rigid_disk_is_paired_with_the_elastic_one_in_every_regime(report):
     # measurement, compiles included, so its value is not a target: its arithmetic is)
     from validation.cases import rigid as R
     from validation.profiles import profile
-    from validation.report import _tasks
+    from validation.report import section_tasks
     stored = {}
     for line in (out / "store" / "results.jsonl").read_text().splitlines():
         row = json.loads(line)
         stored[row["key"]] = row
-    paired = _tasks(profile("smoke"))[1][4]
+    paired = section_tasks(profile("smoke"))[1][4]
     for p, ts in zip(rigid, paired.values()):
         t_el = sum(stored[t.key]["wall_time_s"] for t in ts)
         t_rg = sum(stored[R.rigid_twin(t).key]["wall_time_s"] for t in ts)

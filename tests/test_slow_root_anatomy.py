@@ -11,7 +11,7 @@ import pytest
 
 from latticeimpact.model.scene import preset
 from validation import claims
-from validation.cases import anatomy, continuum, slow_root
+from validation.cases import anatomy, continuum, refinement, slow_root
 from validation.profiles import profile
 
 PROF = dataclasses.replace(profile("quick"), continuum_refines=(1, 2, 4), continuum_samples=12,
@@ -43,7 +43,7 @@ def _rows(by_refine, cor, parts=lambda rng: (0.0, 0.0), seed=0):
 
 def _slow(cor):
     fixed = {k: SPEED for k in PROF.continuum_refines}
-    by = continuum.tasks(PROF, fixed)
+    by = refinement.tasks(PROF, fixed)
     return slow_root.analyse(PROF, by, {}, _rows(by, cor), fixed, {2: None, 4: None})
 
 
@@ -68,7 +68,7 @@ def test_an_e_above_1_that_stays_survives_and_one_that_fades_does_not():
 
 def test_each_k_own_root_is_where_its_controls_cross_095():
     fixed = {k: SPEED for k in PROF.continuum_refines}
-    by = continuum.tasks(PROF, fixed)
+    by = refinement.tasks(PROF, fixed)
     # e(0) rises with speed: 0.95 at half the fixed speed for every K
     rows = _rows(by, lambda k, p, rng, s, c, v: 0.95 + 0.1 * math.log(2.0 * v))
     roots = slow_root.own_roots(by, rows, fixed)
@@ -78,7 +78,7 @@ def test_each_k_own_root_is_where_its_controls_cross_095():
 
 
 def _anatomy(carrier):
-    by = continuum.tasks(PROF)
+    by = refinement.tasks(PROF)
     parts = lambda rng: (rng.normal(0, 1e-3), rng.normal(0, 1e-3))  # noqa: E731
     rows = _rows(by, lambda k, p, rng, s, c, v: (0.95 if p == 0 else
                                               0.96 + 5.0 * (c if carrier == "c" else s)
@@ -99,7 +99,7 @@ def test_the_part_that_carries_the_gain_is_found():
 
 
 def test_the_budget_says_what_pays_for_e_above_1():
-    by = continuum.tasks(PROF)
+    by = refinement.tasks(PROF)
     rows = _rows(by, lambda k, p, rng, s, c, v: 1.1 if p > 0 else 0.95)
     pairs = anatomy._pairs(*by[1], rows(by[1][0] + by[1][1]))
     b = anatomy._budgets(pairs, [q for q in pairs if q[5] > 1])
@@ -109,7 +109,7 @@ def test_the_budget_says_what_pays_for_e_above_1():
 
 def test_too_few_pairs_is_untestable_not_a_verdict():
     small = dataclasses.replace(PROF, continuum_samples=3)
-    by = continuum.tasks(small)
+    by = refinement.tasks(small)
     rows = _rows(by, lambda *a: 0.97, lambda rng: (rng.normal(0, 1e-3), rng.normal(0, 1e-3)))
     t = anatomy.analyse(SPACING, {"calibrated": (by, rows)})["test"]
     assert not t.testable and "20 valid pairs" in t.detail["needed"]
@@ -118,7 +118,7 @@ def test_too_few_pairs_is_untestable_not_a_verdict():
 
 def test_the_section_and_the_claims_say_what_the_tests_found(tmp_path):
     fixed = {k: SPEED for k in PROF.continuum_refines}
-    by = continuum.tasks(PROF, fixed)
+    by = refinement.tasks(PROF, fixed)
     rows = _rows(by, lambda k, p, rng, s, c, v: (1.05 if p > 0 else 0.95)
                  + 5.0 * c + rng.normal(0, 1e-4),
                  lambda rng: (rng.normal(0, 1e-3), rng.normal(0, 1e-3)))

@@ -33,8 +33,8 @@ from latticeimpact.runs.sweep import ClusterError, Store, connect, run_tasks
 from . import claims as C
 from . import html as H
 from .cases import (anatomy, calibrated, continuum, contact_law, elastic, hard_cases,
-                    normal_regime, rigid, seed_fig2, setup, slow_root, tilt, twin, variants,
-                    work_precision)
+                    normal_regime, refinement, rigid, seed_fig2, setup, slow_root, tilt, twin,
+                    variants, work_precision)
 from .cases.common import PAPER, angle_tasks
 from .profiles import profile as get_profile
 
@@ -88,14 +88,16 @@ title, html)``); the set-up section is the report's own."""
 # ---------------------------------------------------------------------------------------------
 
 
-def _tasks(prof):
+def section_tasks(prof):
+    """Every section's impacts, ``{section: tasks}``, and the parts the analysis needs:
+    ``(oblique, control, hard, contact_scan, paired, meet, refined, slow)``."""
     oblique, control = calibrated.tasks(prof)
     hard, contact_scan = hard_cases.scenarios(prof.hard_preset), contact_law.tasks(prof)
     literal = [t for v in prof.speeds for t in angle_tasks(prof, v)]
     paired = rigid.elastic_tasks(prof, oblique, literal)
     meet = normal_regime.meetings(prof, oblique, control)
-    refined = continuum.tasks(prof)
-    slow = continuum.tasks(prof, slow_root.fixed_speeds(prof)) if refined else {}
+    refined = refinement.tasks(prof)
+    slow = refinement.tasks(prof, slow_root.fixed_speeds(prof)) if refined else {}
     return {"calibrated": oblique + control, "literal": literal,
             "rigid disk": [t for ts in paired.values() for t in ts] + [
                 rigid.rigid_twin(t) for ts in paired.values() for t in ts],
@@ -103,8 +105,8 @@ def _tasks(prof):
             + normal_regime.meeting_tasks(meet),
             "work_precision": work_precision.tasks(prof),
             "hard_cases": [t for _, t in hard], "contact_law": [t for _, t in contact_scan],
-            "continuum": continuum.all_tasks(refined),
-            "continuum, slow root": continuum.all_tasks(slow),
+            "continuum": refinement.all_tasks(refined),
+            "continuum, slow root": refinement.all_tasks(slow),
             }, (oblique, control, hard, contact_scan, paired, meet, refined, slow)
 
 
@@ -134,7 +136,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     out.mkdir(parents=True, exist_ok=True)
     store = Store(out / "store")
     stage = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else log.info
-    sections, parts = _tasks(prof)
+    sections, parts = section_tasks(prof)
     everything = [t for ts in sections.values() for t in ts]
     stage(_announce(prof.name, everything, store))
     reused = len({t.key for t in everything} & set(store.load()))
@@ -248,7 +250,7 @@ def _slow_root(prof, slow, rows, stage, workers, store, progress, scheduler=None
     fixed = slow_root.fixed_speeds(prof)
     roots = slow_root.own_roots(slow, rows, fixed)
     own = slow_root.own_tasks(prof, roots)
-    todo = continuum.all_tasks(own)
+    todo = refinement.all_tasks(own)
     stage("the slow root: each K's own root of e(0) = 0.95 ("
           + ", ".join(f"K = {k}: {v:.4g}" if v else f"K = {k}: none among the controls"
                       for k, v in roots.items()) + f"), {len(todo)} impacts there")

@@ -10,60 +10,27 @@ import time
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy import stats as sps
 
-from latticeimpact.model.scene import REGIMES, preset, speed_for
-from latticeimpact.runs.sweep import Task, outcome, sample_seed
+from latticeimpact.model.scene import REGIMES, preset
 
 from .. import html as H
 from .. import stats
-from ..profiles import angles_for_psi
-from . import twin_friction
-from .common import psi_of, style
+from . import anatomy, slow_root, twin_friction
+from .common import style
+from .refinement import (SPEED_REGIME, converged, crossing, extrapolate_gap, lattice_rows,
+                         normal_curve)
 from .twin import c_wall, impacts_over, run_all, wall_size_scan
 
 
 # ---------------------------------------------------------------------------------------------
 # the report's case: the lattice refined toward its continuum twin
 
-SPEED_REGIME = "calibrated"
-"""The case runs at the preset's calibrated speed (a calibration on e(0) = 0.95 at K = 1)."""
 
 
-def _changes(refine):
-    """The lattice side's scene changes: the rigid disk (the FEM's disk is rigid, so both
-    sides model the same disk), and the refinement."""
-    return tuple(sorted((("disk_model", "rigid"),) + ((("refine", refine),) if refine > 1
-                                                       else ())))
 
 
-def tasks(profile, speeds=None) -> dict:
-    """``{K: (oblique, control)}``: at each refinement, each sample's lattice (the same at
-    every angle, so that gains are paired) at each Psi1 of the profile, and its normal
-    control at ``v0 cos(gamma)``; rigid disk.  ``speeds``: ``{K: v0/c_wall}`` (default: the
-    calibrated speed at each of the profile's K)."""
-    if speeds is None:
-        v0 = REGIMES[profile.preset][SPEED_REGIME].v0_over_c_wall
-        speeds = {k: v0 for k in profile.continuum_refines}
-    out = {}
-    for k, x in speeds.items():
-        v = speed_for(profile.preset, v0_over_c_wall=x, refine=k)
-        seeds = [sample_seed(profile.sweep_seed, 0.0, s)
-                 for s in range(profile.continuum_samples)]
-        oblique = [Task(preset=profile.preset, seed=seed, angle_deg=a, speed=v, sample=s,
-                        changes=_changes(k))
-                   for a in angles_for_psi(profile.continuum_psis)
-                   for s, seed in enumerate(seeds)]
-        control = [Task(preset=profile.preset, seed=t.seed, angle_deg=0.0,
-                        speed=v * math.cos(math.radians(t.angle_deg)), sample=t.sample,
-                        changes=t.changes)
-                   for t in oblique if t.angle_deg > 0.0]
-        out[k] = (oblique, control)
-    return out
 
 
-def all_tasks(by_refine) -> list:
-    return [t for oblique, control in by_refine.values() for t in oblique + control]
 
 
 @dataclass(frozen=True)
@@ -108,58 +75,10 @@ def _plain(x):
     return x.to_dict() if isinstance(x, stats.Test) else x
 
 
-def _lattice_rows(oblique, control, rows):
-    """Per Psi1: e, mu and J_t/J_n over the valid impacts, the normal control at v0 cos
-    gamma, and the gain paired by lattice."""
-    by = {t.key: r for t, r in zip(oblique + control, rows)}
-    ctrl = {(t.seed, round(t.speed, 15)): by[t.key] for t in control}
-    out = []
-    for a in sorted({t.angle_deg for t in oblique}):
-        ts = [t for t in oblique if t.angle_deg == a]
-        ok = [(t, by[t.key]) for t in ts if outcome(by[t.key]) == "valid"]
-        e = [r["cor"] for _, r in ok]
-        tilt = [r["J_t"] / r["J_n"] for _, r in ok if r["J_n"]]
-        pairs = []
-        for t, r in ok:
-            c = ctrl.get((t.seed, round(t.speed * math.cos(math.radians(a)), 15)))
-            if a > 0.0 and c is not None and outcome(c) == "valid":
-                pairs.append((r["cor"], c["cor"]))
-        cm, _, cse, _ = stats.mean_se([b for _, b in pairs])
-        gm, _, gse, gn = stats.paired_difference(pairs)
-        m, sd, se, n = stats.mean_se(e)
-        mu, _, mu_se, _ = stats.mean_se([r["mu"] for _, r in ok])
-        tm, tsd, _, _ = stats.mean_se(tilt)
-        out.append({"psi1": round(psi_of(a), 6), "n": n, "total": len(ts), "cor": m,
-                    "cor_sd": sd, "cor_se": se, "cor_values": e, "mu": mu, "mu_se": mu_se,
-                    "tilt_mean": tm, "tilt_sd": tsd, "control": cm if a > 0 else m,
-                    "control_se": cse if a > 0 else se, "gain": gm if a > 0 else 0.0,
-                    "gain_se": gse, "gain_n": gn})
-    return out
 
 
-def _normal_curve(oblique, control, rows, v0):
-    """e(0) against v0/c_wall: the controls at each v0 cos(gamma), and Psi1 = 0 at v0."""
-    by = {t.key: r for t, r in zip(oblique + control, rows)}
-    points = {}
-    for t in [t for t in oblique if t.angle_deg == 0.0] + control:
-        x = v0 * (t.speed / max(u.speed for u in oblique))
-        points.setdefault(round(x, 12), []).append(by[t.key])
-    out = []
-    for x, rs in sorted(points.items()):
-        m, _, se, n = stats.mean_se([r["cor"] for r in rs if outcome(r) == "valid"])
-        out.append({"v0_over_c_wall": x, "cor": m, "cor_se": se, "n": n})
-    return out
 
 
-def crossing(points, target=0.95):
-    """The v0/c_wall where a curve of e(0) crosses ``target``, linear in log v between the
-    bracketing points nearest the calibrated speed (the fast root), or None."""
-    pts = [(p["v0_over_c_wall"], p["cor"]) for p in points if p["cor"] is not None]
-    for (x1, e1), (x2, e2) in reversed(list(zip(pts, pts[1:]))):
-        if (e1 - target) * (e2 - target) <= 0 and e1 != e2:
-            w = (target - e1) / (e2 - e1)
-            return float(math.exp(math.log(x1) + w * (math.log(x2) - math.log(x1))))
-    return None
 
 
 def _fem_runs(material, v0, psis, mu_by_psi, h, store=None, workers=1):
@@ -251,64 +170,10 @@ def friction_runs(profile, material, mu_lattice, workers=None, store=None) -> li
     return out
 
 
-def extrapolate_gap(spacing, gaps):
-    """Two models of a gap against the spacing ``l`` over R, each fitted by weighted least
-    squares over the refinements (weights 1/se^2, se by propagation):
-
-    - linear, ``gap = g0 + a l``: the limit ``g0`` and its se, and ``chi2_linear``;
-    - a power law through 0, ``|gap| = b l^p`` (where the gaps share a sign): the exponent
-      ``p`` and its se, and ``chi2_power`` (in log|gap|, whose se is se/|gap|).
-
-    Each chi^2 has ``dof = refinements - 2`` (None below 3 refinements)."""
-    pts = [(spacing[k], g, se) for k, (g, se) in gaps.items() if g is not None and se]
-    out = {"g0": None, "g0_se": None, "exponent": None, "exponent_se": None,
-           "chi2_linear": None, "chi2_power": None, "dof": len(pts) - 2}
-    if len(pts) < 2:
-        return out
-    (g0, _), g0_var, chi2 = _wls([(1.0, q[0]) for q in pts], [q[1] for q in pts],
-                                 [q[2] for q in pts])
-    out.update(g0=g0, g0_se=math.sqrt(g0_var), chi2_linear=chi2 if len(pts) > 2 else None)
-    if len({np.sign(q[1]) for q in pts}) == 1 and all(q[1] != 0.0 for q in pts):
-        try:
-            (_, slope), _, chi2 = _wls([(1.0, math.log(q[0])) for q in pts],
-                                       [math.log(abs(q[1])) for q in pts],
-                                       [q[2] / abs(q[1]) for q in pts], slope_var=True)
-        except np.linalg.LinAlgError:       # gaps so small against their se that the
-            return out                      # weights underflow: no power law to fit
-        out.update(exponent=slope[0], exponent_se=math.sqrt(slope[1]),
-                   chi2_power=chi2 if len(pts) > 2 else None)
-    return out
 
 
-def _wls(rows, y, se, slope_var=False):
-    """Weighted least squares of ``y`` on the columns ``rows``: the coefficients, the
-    variance of the first (or, with ``slope_var``, the second and its value), and chi^2."""
-    x, y, w = np.array(rows), np.array(y), 1.0 / np.array(se) ** 2
-    cov = np.linalg.inv(x.T @ (x * w[:, None]))
-    beta = cov @ x.T @ (w * y)
-    chi2 = float((w * (y - x @ beta) ** 2).sum())
-    if slope_var:
-        return (float(beta[0]), (float(beta[1]), float(cov[1, 1]))), None, chi2
-    return (float(beta[0]), float(beta[1])), float(cov[0, 0]), chi2
 
 
-def converged(g) -> str | None:
-    """One angle's verdict from :func:`extrapolate_gap`'s two models (at least 3
-    refinements): ``converges`` where the power law through 0 fits (chi^2 within the 95 %
-    quantile of its dof) at least as well as the line and its exponent is > 0 by 2 se, or
-    where the line fits and its limit is within 2 se of 0; ``elsewhere`` where the line fits
-    better and its limit is not 0; None where neither model fits."""
-    if g["dof"] is None or g["dof"] < 1 or g["chi2_linear"] is None:
-        return None
-    bound = float(sps.chi2.ppf(0.95, g["dof"]))
-    line = g["chi2_linear"] <= bound
-    power = (g["chi2_power"] is not None and g["chi2_power"] <= bound
-             and g["exponent"] - 2 * g["exponent_se"] > 0)
-    if power and (not line or g["chi2_power"] <= g["chi2_linear"]):
-        return "converges"
-    if line:
-        return "converges" if abs(g["g0"]) <= 2 * g["g0_se"] else "elsewhere"
-    return None
 
 
 def _gaps(spacing, lattice, fem):
@@ -375,8 +240,8 @@ def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
     lattice, normal, spacing, cost = {}, {}, {}, {}
     for k, (oblique, control) in by_refine.items():
         rows = rows_of(oblique + control)
-        lattice[k] = _lattice_rows(oblique, control, rows)
-        normal[k] = _normal_curve(oblique, control, rows, v0)
+        lattice[k] = lattice_rows(oblique, control, rows)
+        normal[k] = normal_curve(oblique, control, rows, v0)
         spacing[k] = preset(profile.preset, refine=k).units.spacing_disk
         cost[k] = float(np.mean([r.get("wall_time_s") or 0.0 for r in rows]))
     finest = lattice[max(by_refine)]
@@ -484,7 +349,6 @@ def section(r):
 
 def _slow_and_anatomy(c):
     """The slow root's refinement (its figure where it ran) and the gain's anatomy."""
-    from . import anatomy, slow_root       # they build on this module's functions
     out = [slow_root.text(c)]
     if c.slow_root:
         out.append(H.figure("continuum_slow.png", "<b>The slow root, refined.</b> Left: "

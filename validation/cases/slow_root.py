@@ -3,7 +3,7 @@
 At the calibrated speed e > 1 is not reproduced at any K, so the refinement there cannot say
 whether e > 1 survives it.  e > 1 is seen at the slow root (:data:`REGIMES`' ``slow``: the
 other speed where e(0) = 0.95 at K = 1).  This case refines the lattice there, with the same
-design as the calibrated refinement (:func:`.continuum.tasks`: rigid disk, each lattice the
+design as the calibrated refinement (:func:`.refinement.tasks`: rigid disk, each lattice the
 same at every angle, its normal control at v0 cos gamma), in two ways:
 
 - ``fixed``: every K at K = 1's slow root, the same v0/c_wall;
@@ -11,8 +11,8 @@ same at every angle, its normal control at v0 cos gamma), in two ways:
   controls at the fixed speed, :func:`own_roots`; K = 1's is the fixed speed by its
   calibration), where K has one among those controls' speeds.
 
-Per angle, e - 1 is extrapolated to l -> 0 as the gaps are (:func:`.continuum.extrapolate_gap`,
-judged by :func:`.continuum.converged`): e > 1 survives at an angle where the finest K has
+Per angle, e - 1 is extrapolated to l -> 0 as the gaps are (:func:`.refinement.extrapolate_gap`,
+judged by :func:`.refinement.converged`): e > 1 survives at an angle where the finest K has
 e > 1 (one-sided t test, Holm 5 % over the angles) and a line fits better than a power law
 through 0, with its limit above 0 by 2 se (a line that climbs toward 1 from below is not an
 e > 1).
@@ -26,7 +26,7 @@ from latticeimpact.model.scene import REGIMES, preset
 
 from .. import html as H
 from .. import stats
-from . import continuum
+from . import refinement
 from .common import style
 
 REGIME = "slow"
@@ -46,21 +46,21 @@ def fixed_speeds(profile) -> dict:
 def own_roots(by_refine, rows_of, speeds) -> dict:
     """``{K: v0/c_wall or None}``: where each K > 1's normal controls at the fixed speed
     (and its Psi1 = 0 there) cross e(0) = 0.95, linear in log v between the bracketing
-    points nearest the fixed speed (:func:`.continuum.crossing`); None where they do not."""
+    points nearest the fixed speed (:func:`.refinement.crossing`); None where they do not."""
     out = {}
     for k, (oblique, control) in by_refine.items():
         if k == 1:
             continue
-        curve = continuum._normal_curve(oblique, control, rows_of(oblique + control),
+        curve = refinement.normal_curve(oblique, control, rows_of(oblique + control),
                                         speeds[k])
-        out[k] = continuum.crossing(curve, TARGET)
+        out[k] = refinement.crossing(curve, TARGET)
     return out
 
 
 def root_interval(curve):
     """Where the curve's e(0) +- se crosses 0.95: the root's +-1 se interval, lowest first
     (either end None where the shifted curve does not cross)."""
-    ends = [continuum.crossing([{**p, "cor": p["cor"] + s * (p["cor_se"] or 0.0)}
+    ends = [refinement.crossing([{**p, "cor": p["cor"] + s * (p["cor_se"] or 0.0)}
                                 for p in curve if p["cor"] is not None], TARGET)
             for s in (1.0, -1.0)]
     known = sorted(e for e in ends if e is not None)
@@ -74,10 +74,10 @@ def _extrapolation(spacing, lattice):
         if q["psi1"] <= 0:
             continue
         at = {k: next(r for r in rows if r["psi1"] == q["psi1"]) for k, rows in lattice.items()}
-        x = continuum.extrapolate_gap(spacing, {k: ((r["cor"] - 1.0) if r["cor"] is not None
+        x = refinement.extrapolate_gap(spacing, {k: ((r["cor"] - 1.0) if r["cor"] is not None
                                                     else None, r["cor_se"])
                                                 for k, r in at.items()})
-        out.append({"psi1": q["psi1"], **x, "verdict": continuum.converged(x)})
+        out.append({"psi1": q["psi1"], **x, "verdict": refinement.converged(x)})
     return out
 
 
@@ -99,12 +99,12 @@ def _set(name, speeds, by_refine, rows_of, spacing):
     lattice, normal = {}, {}
     for k, (oblique, control) in by_refine.items():
         rows = rows_of(oblique + control)
-        lattice[k] = continuum._lattice_rows(oblique, control, rows)
-        normal[k] = continuum._normal_curve(oblique, control, rows, speeds[k])
+        lattice[k] = refinement.lattice_rows(oblique, control, rows)
+        normal[k] = refinement.normal_curve(oblique, control, rows, speeds[k])
     sp = {k: spacing[k] for k in lattice}
     extrap = _extrapolation(sp, lattice)
     largest = _largest(lattice)
-    top = continuum.extrapolate_gap(
+    top = refinement.extrapolate_gap(
         sp, {int(k): (q["cor"] - 1.0, q["cor_se"]) for k, q in largest.items()})
     refines = sorted(lattice)
     enough = bool(lattice) and all(r["n"] >= stats.MIN_PER_ANGLE for rows in lattice.values()
@@ -116,7 +116,7 @@ def _set(name, speeds, by_refine, rows_of, spacing):
                 and g["psi1"] in finest_above]
     test = stats.Test(
         "per angle, e - 1 against l/R: a power law through 0 or a line (weighted, chi^2 at "
-        "95 %; see validation.cases.continuum.converged); e > 1 survives where the finest K "
+        "95 %; see validation.cases.refinement.converged); e > 1 survives where the finest K "
         "has e > 1 (one-sided t, Holm 5 %) and the line fits better, its limit > 0 by 2 se",
         "angles where e > 1 survives", float(len(survives)),
         sum(r["n"] for rows in lattice.values() for r in rows),
@@ -154,7 +154,7 @@ def analyse(profile, fixed_by_refine, own_by_refine, rows_of, fixed, own) -> dic
 def own_tasks(profile, roots) -> dict:
     """The refinement's tasks at each K's own root (:func:`own_roots`; None: none)."""
     speeds = {k: v for k, v in roots.items() if v is not None and math.isfinite(v)}
-    return continuum.tasks(profile, speeds) if speeds else {}
+    return refinement.tasks(profile, speeds) if speeds else {}
 
 
 # ---------------------------------------------------------------------------------------------
