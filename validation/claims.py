@@ -316,7 +316,8 @@ CLAIMS = [
     ("e > 1 at the slow root survives the continuum limit", "e > 1",
      "continuum limit, slow root", slow_root_survives, "continuum"),
     ("the lattice's gain is carried by its corrugation",
-     "(the paper: by the smooth elastic tilt of Eq. (1))", "continuum limit, both speeds",
+     "a smooth elastic tilt (Eq. (1)); this claim is the alternative to it",
+     "continuum limit, calibrated speed and slow root",
      corrugation_carries, "continuum"),
 ]
 """``(claim, paper, regime, judge, section)`` for each claim, in the report's order."""
@@ -354,9 +355,10 @@ def profile_note(profile: str, claims: list[dict]) -> str:
         return text
     later = [c for c in left if c["decided_by"]]
     if later:
-        text += (f" {len(later)} of them it leaves open (untestable at its sample sizes, or "
-                 f"not run) are decided by the {DECIDING_PROFILE} profile, the README's table: "
-                 f"python -m validation.report --profile {DECIDING_PROFILE} --out DIR.")
+        text += (f" Of the {len(left)} it leaves open (untestable at its sample sizes, or not "
+                 f"run), {len(later)} are decided by the {DECIDING_PROFILE} profile, the "
+                 f"README's table: python -m validation.report --profile {DECIDING_PROFILE} "
+                 "--out DIR.")
     if len(later) < len(left):
         text += (f" {len(left) - len(later)} stay open even there; each row says what its "
                  "test would need.")

@@ -271,6 +271,10 @@ def _continuum(prof, refined, rows, stage, out, workers=None, slow=None):
           f"h = {prof.continuum_h:g} R) against the lattice at K = "
           f"{', '.join(map(str, prof.continuum_refines))}")
     material = twin.twin_material(prof.preset, band_seeds=prof.continuum_band_seeds)
+    kept = len(Store(out / "store" / "fem").load()) if (out / "store" / "fem").is_dir() else 0
+    if kept:
+        stage(f"the FEM twin: {kept} FEM impacts kept in {out / 'store' / 'fem'} are read back "
+              "where they are asked for again")
     sets = {"calibrated": (refined, rows)}
     found = None
     if slow is not None:

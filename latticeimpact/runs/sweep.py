@@ -203,6 +203,9 @@ def connect(address):
     from distributed import Client       # the optional 'dist' extra, checked above
     try:
         return Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
+    except ValueError as exc:                 # not an address at all: bad input
+        raise ValueError(f"--scheduler {address!r} is not a scheduler's address ({exc}); "
+                         "give tcp://HOST:PORT") from None
     except (OSError, TimeoutError) as exc:
         text = " ".join(str(exc).split())
         raise ClusterError(f"cannot reach the Dask scheduler at {address}: {text}") from exc

@@ -183,7 +183,8 @@ def analyse(spacing, sets) -> dict:
 # ---------------------------------------------------------------------------------------------
 # the report's part of section 9
 
-_NAMES = {"calibrated": "the calibrated speed", "slow": "the slow root"}
+_NAMES = {"calibrated": "the calibrated speed",
+          "slow": "the slow root (K = 1's, v0/c_wall = 0.0056, at every K)"}
 _SHORT = {"calibrated": "calibrated", "slow": "slow root"}
 
 
@@ -217,7 +218,8 @@ def text(c) -> str:
             "squares with an intercept; β = b sd(part)/sd(gain)). " + ". ".join(parts) + ". "
             + verdict + " " + budget + "</p>"
             + H.table(_rows(a), _COLUMNS, caption="the gain against the tilt's two parts, "
-                      "and the energy budget, per speed and K"))
+                      "and the energy budget (means over all the pairs), per speed and K; "
+                      "slow root: K = 1's at every K"))
 
 
 def _budget_words(a):
@@ -246,7 +248,7 @@ def _rows(a):
                         "beta_s": beta.get("smooth"), "beta_c": beta.get("corrugation"),
                         "d": reg["difference"], "d_se": reg["difference_se"],
                         "r2": reg["r2"], "normal": b["normal"], "tangential": b["tangential"],
-                        "wall": b["wall"]})
+                        "spin": b["spin"], "wall": b["wall"]})
     return out
 
 
@@ -266,5 +268,6 @@ _COLUMNS = [
     H.col("Δ normal", "normal", "mean change of the disk's normal kinetic energy, over "
           "KE(0)", 2),
     H.col("Δ tangential", "tangential", "the same, tangential", 2),
+    H.col("spin", "spin", "the disk's spin energy after, over KE(0)", 2),
     H.col("wall", "wall", "what the wall (and the disk's interior) keeps, over KE(0)", 2),
 ]

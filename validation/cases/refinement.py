@@ -102,12 +102,15 @@ def normal_curve(oblique, control, rows, v0):
     return out
 
 
-def crossing(points, target=0.95):
-    """The v0/c_wall where a curve of e(0) crosses ``target``, linear in log v between the
-    bracketing points nearest the calibrated speed (the fast root), or None."""
+def crossing(points, target=0.95, branch="fast"):
+    """The v0/c_wall where a curve of e(0) crosses ``target`` on ``branch`` (``fast``: where
+    e(0) falls as the speed grows, the calibration's root; ``slow``: where it rises, the
+    slow root), linear in log v between the bracketing points nearest the fastest speed, or
+    None where the curve does not cross there."""
     pts = [(p["v0_over_c_wall"], p["cor"]) for p in points if p["cor"] is not None]
     for (x1, e1), (x2, e2) in reversed(list(zip(pts, pts[1:]))):
-        if (e1 - target) * (e2 - target) <= 0 and e1 != e2:
+        falls = e2 < e1
+        if (e1 - target) * (e2 - target) <= 0 and e1 != e2 and falls == (branch == "fast"):
             w = (target - e1) / (e2 - e1)
             return float(math.exp(math.log(x1) + w * (math.log(x2) - math.log(x1))))
     return None

@@ -53,7 +53,7 @@ def own_roots(by_refine, rows_of, speeds) -> dict:
             continue
         curve = refinement.normal_curve(oblique, control, rows_of(oblique + control),
                                         speeds[k])
-        out[k] = refinement.crossing(curve, TARGET)
+        out[k] = refinement.crossing(curve, TARGET, branch="slow")
     return out
 
 
@@ -61,7 +61,7 @@ def root_interval(curve):
     """Where the curve's e(0) +- se crosses 0.95: the root's +-1 se interval, lowest first
     (either end None where the shifted curve does not cross)."""
     ends = [refinement.crossing([{**p, "cor": p["cor"] + s * (p["cor_se"] or 0.0)}
-                                for p in curve if p["cor"] is not None], TARGET)
+                                 for p in curve if p["cor"] is not None], TARGET, "slow")
             for s in (1.0, -1.0)]
     known = sorted(e for e in ends if e is not None)
     return [known[0], known[-1]] if len(known) == 2 else ends
@@ -173,8 +173,8 @@ def text(c) -> str:
     span = s.get("roots_interval", {})
     def ends(k):
         lo, hi = span.get(k, (None, None))
-        return (f" (± se: {H.num(lo, 3) if lo else 'below the slowest control'} to "
-                f"{H.num(hi, 3) if hi else 'above the fixed speed'})")
+        return (f", e(0) ± se crossing from {H.num(lo, 3) if lo else 'below the slowest control'}"
+                f" to {H.num(hi, 3) if hi else 'above the fixed speed'}")
 
     root = "; ".join(f"K = {k}: " + (f"{H.num(x, 3)}{ends(k)}" if x else
                                      "none among its controls' speeds")
@@ -185,7 +185,8 @@ def text(c) -> str:
            f"normal controls cross e(0) = 0.95 ({root}). " + _largest_words(fixed, "there")
            + " " + _verdict_words(t, "at K = 1's root")
            + (" " + _largest_words(own, "at each K's own root") + " "
-              + _verdict_words(own["test"], "at its own root") if own else "") + "</p>")
+              + _verdict_words(own["test"], "at its own root", again=not t.testable)
+              if own else "") + "</p>")
     return out + H.table(_rows(s), _COLUMNS, caption="e(Ψ1) at the slow root: each K at K = "
                          "1's root (fixed) and at its own")
 
@@ -203,7 +204,7 @@ def _largest_words(st, where):
     return f"The largest mean e {where}: {top}{fit}."
 
 
-def _verdict_words(t, where):
+def _verdict_words(t, where, again=False):
     d = t.detail
     above = d["finest_exceeds_one"]
     head = f"At the finest K, {where},"
@@ -213,7 +214,9 @@ def _verdict_words(t, where):
                  f"{head} no angle has e &gt; 1 at 5 % after Holm's correction"
                  if above["testable"] else f"{head} e &gt; 1 is untestable")
     if not t.testable:
-        return at_finest + f". Whether it survives the limit is untestable here: {d['needed']}."
+        return at_finest + ("." if again else
+                            f". Whether it survives the limit is untestable here: "
+                            f"{d['needed']}.")
     return (at_finest + ". " + (f"e &gt; 1 survives the limit at Ψ1 = "
                                 f"{', '.join(f'{p:g}' for p in d['survives_at'])}"
                                 if d["survives_at"] else
@@ -258,7 +261,8 @@ def figure(c, path):
         return
     plt = style()
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.0))
-    for name, ls in (("fixed", "o-"), ("own", "s--")):
+    colour = {k: f"C{i}" for i, k in enumerate(sorted(s["fixed"]["lattice"], key=int))}
+    for name, ls, shade in (("fixed", "o-", "k"), ("own", "s--", "0.55")):
         st = s.get(name)
         if not st:
             continue
@@ -267,14 +271,18 @@ def figure(c, path):
                 continue
             ax.errorbar([r["psi1"] for r in rows], [r["cor"] for r in rows],
                         yerr=[r["cor_se"] or 0.0 for r in rows], fmt=ls, ms=4, capsize=2,
+                        color=colour[k],
                         label=f"K = {k}, {name} (v0/c_wall = {st['speeds'][k]:.4f})")
         top = st["test"].detail["largest"]
         ks = sorted(top, key=int)
         bx.errorbar([c.spacing[int(k)] for k in ks], [top[k]["cor"] for k in ks],
-                    yerr=[top[k]["cor_se"] or 0.0 for k in ks], fmt=ls, ms=5, capsize=2,
-                    label=f"{name}: the largest mean e, ± se")
+                    yerr=[top[k]["cor_se"] or 0.0 for k in ks], fmt=ls, ms=7 if name == "fixed"
+                    else 5, capsize=2, color=shade, mfc="none" if name == "own" else shade,
+                    label=f"{name}: the largest mean e, ± se (K = 1: the same)")
     for axis in (ax, bx):
-        axis.axhline(1.0, color="gray", ls=":")
+        axis.axhline(1.0, color="gray", ls=":", label="e = 1")
+    ax.set_title("e(Ψ1) at the slow root", fontsize=9)
+    bx.set_title("the largest mean e against the spacing", fontsize=9)
     ax.set_xlabel("Ψ1 = tan γ")
     ax.set_ylabel("e")
     ax.legend(fontsize=7)
