@@ -47,14 +47,13 @@ PARTS = ("smooth", "corrugation")
 def _pairs(oblique, control, rows):
     """``(psi1, gain, smooth, corrugation, budget, e)`` of each valid impact at Psi1 > 0
     whose lattice's normal control is valid too."""
-    by = {t.key: r for t, r in zip(oblique + control, rows)}
-    ctrl = {(t.seed, round(t.speed, 15)): by[t.key] for t in control}
+    by, control_of = refinement.paired(oblique, control, rows)
     out = []
     for t in oblique:
         r = by[t.key]
         if t.angle_deg <= 0.0 or outcome(r) != "valid":
             continue
-        c = ctrl.get((t.seed, round(t.speed * math.cos(math.radians(t.angle_deg)), 15)))
+        c = control_of(t)
         s, q = r.get("tan_alpha_smooth"), r.get("tan_alpha_corrugation")
         if c is None or outcome(c) != "valid" or s is None or q is None:
             continue

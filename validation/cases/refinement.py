@@ -59,11 +59,22 @@ def all_tasks(by_refine) -> list:
     return [t for oblique, control in by_refine.values() for t in oblique + control]
 
 
+def paired(oblique, control, rows):
+    """``(by, control_of)``: each task's row by key, and ``control_of(task)``, the row of the
+    normal control of an oblique task's lattice at v0 cos gamma (None where there is none)."""
+    by = {t.key: r for t, r in zip(oblique + control, rows)}
+    ctrl = {(t.seed, round(t.speed, 15)): by[t.key] for t in control}
+
+    def control_of(t):
+        return ctrl.get((t.seed, round(t.speed * math.cos(math.radians(t.angle_deg)), 15)))
+
+    return by, control_of
+
+
 def lattice_rows(oblique, control, rows):
     """Per Psi1: e, mu and J_t/J_n over the valid impacts, the normal control at v0 cos
     gamma, and the gain paired by lattice."""
-    by = {t.key: r for t, r in zip(oblique + control, rows)}
-    ctrl = {(t.seed, round(t.speed, 15)): by[t.key] for t in control}
+    by, control_of = paired(oblique, control, rows)
     out = []
     for a in sorted({t.angle_deg for t in oblique}):
         ts = [t for t in oblique if t.angle_deg == a]
@@ -72,7 +83,7 @@ def lattice_rows(oblique, control, rows):
         tilt = [r["J_t"] / r["J_n"] for _, r in ok if r["J_n"]]
         pairs = []
         for t, r in ok:
-            c = ctrl.get((t.seed, round(t.speed * math.cos(math.radians(a)), 15)))
+            c = control_of(t)
             if a > 0.0 and c is not None and outcome(c) == "valid":
                 pairs.append((r["cor"], c["cor"]))
         cm, _, cse, _ = stats.mean_se([b for _, b in pairs])
