@@ -218,3 +218,16 @@ def test_a_record_clock_longer_than_any_run_runs_to_its_cap():
     is never tested, so it ends at its cap, unseparated (no crash)."""
     r = run_impact(_rigid(), Numerics(record_dt=1e308, t_max=50.0))
     assert not r.separated and r.cor is None
+
+
+@given(seed=st.integers(0, 3), angle=st.floats(0.0, 85.0), speed=st.floats(1e-3, 0.3))
+def test_the_kept_springs_frequency_is_a_fresh_estimate_bit_for_bit(seed, angle, speed):
+    """A rigid disk's springs frequency, kept per lattice (``springs_omega``), is the same bits
+    as estimating it again for this impact, whatever the angle and speed; a lattice of
+    another seed gets its own."""
+    from latticeimpact.model.system import hessian_omega, springs_omega
+    scene = preset("tiny", disk_model="rigid", seed=seed, angle_deg=angle, speed=speed)
+    system = build_system(scene)
+    assert system.omega_springs == springs_omega(system) == hessian_omega(system, 0.0)
+    other = build_system(scene.replaced(seed=seed + 10))
+    assert other.omega_springs == hessian_omega(other, 0.0) != system.omega_springs

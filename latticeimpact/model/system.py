@@ -168,7 +168,14 @@ class System:
     @functools.cached_property
     def omega_springs(self) -> float:
         """Largest angular frequency of the harmonic spring network about the rest state
-        (:func:`hessian_omega` without the contact)."""
+        (:func:`hessian_omega` without the contact).  A rigid disk's is the wall's alone,
+        the same matrix whatever the impact, so it is kept per :func:`bodies_key`
+        (:func:`springs_omega`): a sweep's impacts of one lattice at many angles and speeds
+        estimate it once per process.  An elastic disk's bonds are differences of its
+        positions, which depend on where the impact puts it in their last bits: it is
+        estimated per system."""
+        if self.rigid and self.wall is not None:
+            return springs_omega(self)
         return hessian_omega(self, contact_stiffness=0.0)
 
     def contact_stiffness(self, contact=None) -> float:
@@ -236,6 +243,34 @@ RIGID_ALLOWANCE = 1.1
 the step's plan (:attr:`System.omega_max`): the default step is then 0.9 / 1.1 = 0.82 of the
 springs' limit.  At the calibrated speed the contact raises it by nothing measurable at
 K = 1, 2 (the one-pair Hessian with the stiffest pair of the run equals the springs')."""
+
+
+def bodies_key(scene: Scene, with_wall: bool = True) -> tuple:
+    """What a system's springs depend on: the bodies and their lattice seeds (not the
+    impact, the contact or the thermal seed)."""
+    return (scene.disk, scene.wall if with_wall else None, scene.seeds.disk,
+            scene.seeds.wall if with_wall else None)
+
+
+_SPRINGS_OMEGA: dict = {}
+SPRINGS_OMEGA_KEPT = 256
+"""How many bodies' :func:`springs_omega` a process keeps (a float each)."""
+
+
+def springs_omega(system: System) -> float:
+    """:func:`hessian_omega` of a rigid disk's ``system``'s springs alone, once per
+    :func:`bodies_key` in a process (the oldest dropped past :data:`SPRINGS_OMEGA_KEPT`).
+    The rigid disk's rows of the Hessian are exact zeros, and the wall's do not depend on
+    the impact: the same matrix, so the same bits, as estimating it again."""
+    key = bodies_key(system.scene, system.wall is not None)
+    if key not in _SPRINGS_OMEGA:
+        if len(_SPRINGS_OMEGA) >= SPRINGS_OMEGA_KEPT:
+            _SPRINGS_OMEGA.pop(next(iter(_SPRINGS_OMEGA)))
+        _SPRINGS_OMEGA[key] = hessian_omega(system, contact_stiffness=0.0)
+    return _SPRINGS_OMEGA[key]
+
+
+springs_omega.cache_clear = _SPRINGS_OMEGA.clear      # as functools' caches (the bench's cold runs)
 
 
 def hessian_omega(system: System, contact_stiffness: float) -> float:

@@ -36,7 +36,7 @@ from latticeimpact.interop.lammps import export, lammps_module, run_lammps
 from latticeimpact.model.lattice import disk_lattice, rect_lattice
 from latticeimpact.model.numerics import Numerics, dt_limit
 from latticeimpact.model.scene import PRESET_SIZES, REGIMES, preset, speed_for
-from latticeimpact.model.system import build_system
+from latticeimpact.model.system import build_system, springs_omega
 
 from .simulate import DivergenceError, integrate, run_impact
 
@@ -82,7 +82,7 @@ def _old_default_dt(system) -> float:
 
 def _fresh_impact(scene, numerics):
     """One impact with nothing cached: lattices, assembly and frequency estimate included."""
-    for f in (build_system, disk_lattice, rect_lattice):
+    for f in (build_system, disk_lattice, rect_lattice, springs_omega):
         f.cache_clear()
     t = time.perf_counter()
     r = run_impact(scene, numerics)
@@ -175,7 +175,7 @@ def resolution_costs(preset_name, refine, disk="elastic", seed=0, repeats=3) -> 
     :data:`MIN_TIMED_S`), and their ratio."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
     scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk)
-    for f in (build_system, disk_lattice, rect_lattice):
+    for f in (build_system, disk_lattice, rect_lattice, springs_omega):
         f.cache_clear()
     t = time.perf_counter()
     system = build_system(scene)

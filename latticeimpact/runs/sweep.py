@@ -258,6 +258,14 @@ def stop_pool(pool):
         proc.join(timeout=5)
 
 
+def lattice_order(task: Task) -> tuple:
+    """The order the tasks run in: those of one lattice next to each other, so that a worker
+    builds a lattice and estimates its springs' frequency once for all its angles and speeds
+    (:func:`latticeimpact.model.lattice.disk_lattice`'s cache,
+    :func:`latticeimpact.model.system.springs_omega`).  No result depends on the order."""
+    return (task.preset, repr(task.changes), task.seed)
+
+
 def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
               progress: bool = False, desc: str = "impacts", scheduler=None) -> list[dict]:
     """Run the tasks not yet in ``store`` and return the rows of all ``tasks``, in order.
@@ -270,7 +278,8 @@ def run_tasks(tasks, store: Store | None = None, workers: int | None = None,
         raise ValueError(f"workers must be >= 1, got {workers}")
     tasks = list(tasks)
     done = store.load() if store is not None else {}
-    todo = [t for t in {t.key: t for t in tasks}.values() if t.key not in done]
+    todo = sorted((t for t in {t.key: t for t in tasks}.values() if t.key not in done),
+                  key=lattice_order)
     workers = workers if workers is not None else os.cpu_count() or 1
     bar = None
     if progress and todo:
