@@ -230,8 +230,8 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
     t = time.perf_counter()
     found = _slow_root(prof, slow, rows, stage, workers, *runner) if slow else None
     section_time["continuum, own slow roots"] = time.perf_counter() - t
-    limit = (_continuum(prof, refined, rows, stage, out, workers, found) if refined
-             else None)
+    limit = (_continuum(prof, refined, rows, stage, out, workers, found, runner[1])
+             if refined else None)
     section_time["continuum FEM"] = limit.time_s["fem_and_analysis"] if limit else 0.0
     return {
         "calibrated": cal, "elastic": el, "aspect_scan": aspects, "tilt_quasi_static": quasi,
@@ -264,9 +264,10 @@ def _slow_root(prof, slow, rows, stage, workers, store, progress, scheduler=None
     return slow_root.analyse(prof, slow, own, both, fixed, roots), slow, own, both
 
 
-def _continuum(prof, refined, rows, stage, out, workers=None, slow=None):
+def _continuum(prof, refined, rows, stage, out, workers=None, slow=None, progress=False):
     """The continuum limit: the FEM twin's material, its impacts, and the comparison;
-    ``slow``: :func:`_slow_root`'s, whose impacts join the anatomy."""
+    ``slow``: :func:`_slow_root`'s, whose impacts join the anatomy; ``progress``: bars over
+    the FEM impacts."""
     stage(f"the continuum limit: the FEM twin (band tests, then elastodynamic impacts at "
           f"h = {prof.continuum_h:g} R) against the lattice at K = "
           f"{', '.join(map(str, prof.continuum_refines))}")
@@ -284,7 +285,7 @@ def _continuum(prof, refined, rows, stage, out, workers=None, slow=None):
                for k in prof.continuum_refines}
     result = continuum.analyse(prof, refined, rows, material, workers, slow=found,
                                anatomy=anatomy.analyse(spacing, sets),
-                               store=out / "store" / "fem")
+                               store=out / "store" / "fem", progress=progress)
     continuum.figure(result, out / "continuum.png")
     slow_root.figure(result, out / "continuum_slow.png")
     return result

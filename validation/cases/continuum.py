@@ -81,7 +81,7 @@ def _plain(x):
 
 
 
-def _fem_runs(material, v0, psis, mu_by_psi, h, store=None, workers=1):
+def _fem_runs(material, v0, psis, mu_by_psi, h, store=None, workers=1, progress=False):
     """The twin at each Psi1 (the first is 0), frictionless and with Coulomb mu at the
     lattice's measured mu(Psi1), and normal at each v0 cos(gamma): the continuum's own
     control, against which its oblique gain is measured; and the disk check
@@ -93,7 +93,8 @@ def _fem_runs(material, v0, psis, mu_by_psi, h, store=None, workers=1):
              + [(speed / math.hypot(1.0, p), 0.0, 0.0, "rigid", h) for p in psis if p > 0]
              + [(speed, p, mu_by_psi[p], "rigid", h) for p in rubbed]
              + [(speed, p, 0.0, disk, hd) for disk in ("rigid", "elastic") for p in ends])
-    done = iter(impacts_over(material, shots, workers, store))
+    done = iter(impacts_over(material, shots, workers, store,
+                             "the FEM twin" if progress else None))
     free = {p: next(done) for p in psis}
     ctrl = {p: next(done) if p > 0 else free[p] for p in psis}
     rub = {p: next(done) for p in rubbed}
@@ -137,7 +138,8 @@ def _disk_models(psis, h, rigid, elastic):
             for p, a, b in zip(psis, rigid, elastic)]
 
 
-def friction_runs(profile, material, mu_lattice, workers=None, store=None) -> list:
+def friction_runs(profile, material, mu_lattice, workers=None, store=None,
+                  progress=False) -> list:
     """The twin with Coulomb friction (:mod:`.twin_friction`) for each ``(regime, disk)``
     of the profile's ``continuum_friction`` (a speed of :data:`REGIMES`, a FEM disk): one
     entry each, ``{"regime", "disk", "v0_over_c_wall", "rows", "note"}``.  The level
@@ -164,7 +166,8 @@ def friction_runs(profile, material, mu_lattice, workers=None, store=None) -> li
         h = twin_friction.section_h(profile.continuum_friction_h or profile.continuum_h, disk)
         jobs += [(entry, speed, job) for job in twin_friction.row_jobs(
             material, speed, psis, mu_lattice, disk, h, levels, store)]
-    rows = run_all(twin_friction.row, [j for _, _, j in jobs], workers or os.cpu_count() or 1)
+    rows = run_all(twin_friction.row, [j for _, _, j in jobs], workers or os.cpu_count() or 1,
+                   "the FEM twin with friction" if progress else None)
     for (entry, speed, _), r in zip(jobs, rows):
         entry["rows"].append({**r, "regime": entry["regime"], "speed_v0": speed})
     return out
@@ -228,13 +231,14 @@ def _tests(refines, lattice, fem, gaps, gains):
 
 
 def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
-            anatomy=None, store=None) -> ContinuumResult:
+            anatomy=None, store=None, progress=False) -> ContinuumResult:
     """The lattice at each refinement (``by_refine`` from :func:`tasks`, ``rows_of`` maps
     tasks to their rows) against the FEM twin of ``material`` (:func:`.twin.twin_material`), and
     the twin with friction (:func:`friction_runs`, over ``workers`` processes); ``slow`` and
     ``anatomy``: :func:`.slow_root.analyse`'s and :func:`.anatomy.analyse`'s results, whose
     tests join the result's (``slow_root_survives``, ``corrugation_carries``); ``store``: a
-    folder that keeps the FEM impacts for a rerun (:func:`.twin.twin_impacts`)."""
+    folder that keeps the FEM impacts for a rerun (:func:`.twin.twin_impacts`); with
+    ``progress``, a bar per pool of FEM impacts."""
     v0 = REGIMES[profile.preset][SPEED_REGIME].v0_over_c_wall
     t = time.perf_counter()
     lattice, normal, spacing, cost = {}, {}, {}, {}
@@ -247,15 +251,15 @@ def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
     finest = lattice[max(by_refine)]
     mu = {r["psi1"]: r["mu"] for r in finest}
     fem = _fem_runs(material, v0, list(profile.continuum_psis), mu, profile.continuum_h, store,
-                    workers or os.cpu_count() or 1)
+                    workers or os.cpu_count() or 1, progress)
     lattice_tilt = {r["psi1"]: r["tilt_mean"] for r in finest}
     fem["friction"] = friction_runs(profile, material,
                                     {p: abs(t) for p, t in lattice_tilt.items()
-                                     if t is not None}, workers, store)
+                                     if t is not None}, workers, store, progress)
     fem["wall_size"] = (wall_size_scan(material, profile.continuum_wall_speeds,
                                        profile.continuum_wall_sizes, profile.continuum_h,
                                        c_wall(material), workers or os.cpu_count() or 1,
-                                       store)
+                                       store, "the FEM twin's wall sizes" if progress else None)
                         if profile.continuum_wall_sizes else [])
     fem_s = time.perf_counter() - t
     gaps = _gaps(spacing, lattice, fem)

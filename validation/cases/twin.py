@@ -171,7 +171,7 @@ def c_wall(material: TwinMaterial) -> float:
 
 
 def wall_size_scan(material: TwinMaterial, v0s, sizes, h: float, c_wall: float,
-                   workers: int = 1, store=None) -> list:
+                   workers: int = 1, store=None, desc: str | None = None) -> list:
     """The twin's normal impact (rigid disk, frictionless) at each ``v0/c_wall`` of ``v0s``
     on each wall ``(width, height)`` of ``sizes`` (in R), ``c_wall`` the lattice's nominal
     sound speed in c: one row per pair, ``width``, ``height``, ``v0_over_c_wall``, ``cor``,
@@ -180,13 +180,14 @@ def wall_size_scan(material: TwinMaterial, v0s, sizes, h: float, c_wall: float,
     so what a wall keeps, and e, depend on its size (docs/continuum.md)."""
     jobs = [(material, float(w), float(d), float(v), h, c_wall, store)
             for w, d in sizes for v in v0s]
-    return run_all(_wall_size_row, jobs, workers)
+    return run_all(_wall_size_row, jobs, workers, desc)
 
 
-def impacts_over(material: TwinMaterial, shots, workers: int = 1, store=None) -> list:
+def impacts_over(material: TwinMaterial, shots, workers: int = 1, store=None,
+                 desc: str | None = None) -> list:
     """:func:`twin_impacts` of one impact per ``(speed, psi1, friction, disk, h)`` of
-    ``shots``, over up to ``workers`` processes, in order."""
-    return run_all(_one_impact, [(material, shot, store) for shot in shots], workers)
+    ``shots``, over up to ``workers`` processes, in order (``desc``: :func:`run_all`'s)."""
+    return run_all(_one_impact, [(material, shot, store) for shot in shots], workers, desc)
 
 
 def _one_impact(job):
@@ -195,14 +196,22 @@ def _one_impact(job):
                         h=h)[0]
 
 
-def run_all(fn, jobs, workers: int = 1) -> list:
+def run_all(fn, jobs, workers: int = 1, desc: str | None = None) -> list:
     """``[fn(j) for j in jobs]``, over up to ``workers`` processes where there is more than
-    one job (each FEM impact is serial: the runs are what is parallel)."""
-    if workers > 1 and len(jobs) > 1:
-        from concurrent.futures import ProcessPoolExecutor
-        with ProcessPoolExecutor(min(workers, len(jobs))) as pool:
-            return list(pool.map(fn, jobs))
-    return [fn(j) for j in jobs]
+    one job (each FEM impact is serial: the runs are what is parallel); with ``desc``, a
+    progress bar of that name counts the jobs in order."""
+    from tqdm import tqdm
+    with tqdm(total=len(jobs), desc=desc, unit="job", disable=desc is None or not jobs) as bar:
+        if workers > 1 and len(jobs) > 1:
+            from concurrent.futures import ProcessPoolExecutor
+            with ProcessPoolExecutor(min(workers, len(jobs))) as pool:
+                return [_counted(bar, r) for r in pool.map(fn, jobs)]
+        return [_counted(bar, fn(j)) for j in jobs]
+
+
+def _counted(bar, result):
+    bar.update()
+    return result
 
 
 def _wall_size_row(job) -> dict:
