@@ -112,6 +112,52 @@ def _check(nu, mu, load, indent, block):
                          f"indenter, got {value}")
 
 
+def _element_size(a_est, h, resolution, block, R, by_load) -> float:
+    """The element size at the contact: ``h``, or ``a_est / resolution``; ``ValueError`` past
+    the bounds on the resolution, the degrees of freedom and the contact candidates
+    (``by_load``: the contact is set by a load, else by an indent)."""
+    if h is None:
+        if not (math.isfinite(resolution) and resolution > 0):
+            raise ValueError(f"resolution must be a finite number > 0, got {resolution}")
+        h = a_est / resolution
+    if not (h > 0 and math.isfinite(h)):
+        raise ValueError(f"h must be > 0, got {h}")
+    across = 2 * min(1.8 * a_est + 0.1 * R, BLOCKS[block][0] / 2) / h   # the fine zone's
+    dofs = 2 * across * min(1.2 * a_est, BLOCKS[block][1]) / h            # nodes, about
+    if a_est / h > MAX_RESOLUTION or dofs > MAX_DOFS or across > MAX_CANDIDATES:
+        raise ValueError(f"h = {h:.3g} R is {a_est / h:.3g} elements across the contact's "
+                         f"half-width (the bound is {MAX_RESOLUTION}) and would need about "
+                         f"{dofs:.3g} degrees of freedom (the bound is {MAX_DOFS:.3g}) and "
+                         f"{across:.3g} contact candidates (the bound is {MAX_CANDIDATES}), "
+                         f"with {16 * across * across / 2**30:.3g} GiB of influence matrices; use "
+                         "a coarser mesh (a smaller resolution, a larger h) or a larger "
+                         f"{'load' if by_load else 'indent'}")
+    return h
+
+
+def _result(nu, mu, block, h, sols, dofs, times, R) -> TiltResult:
+    """The tilt's result from both gap variants' solutions ``sols``, against Johnson's and the
+    paper's theory; ``times = (solve, setup)`` in s."""
+    lin = sols["linear"]
+    beta = th.beta_plane_stress(nu)
+    t_j = float(th.tan_alpha_johnson(lin.x_a, lin.x_c, mu, beta, R))
+    t_s = float(th.tan_alpha_seed(lin.x_a, lin.x_c, mu, nu, R))
+    e_fem = 0.5 * (lin.x_a + lin.x_c)
+    x_a_j, x_c_j = th.johnson_contact(0.5 * lin.contact_length, mu, beta, R)
+    e_j = 0.5 * (x_a_j + x_c_j)
+    pj = th.johnson_pressure(lin.x, lin.x_a, lin.x_c, lin.load, mu, beta)
+    rel = float(np.linalg.norm(lin.pressure - pj) / np.linalg.norm(pj))
+    return TiltResult(
+        nu=nu, mu=mu, block=block, h=h, x_a=lin.x_a, x_c=lin.x_c,
+        contact_length=lin.contact_length, load=lin.load, tangential_load=lin.tangential_load,
+        indentation=lin.indentation, tan_alpha_linear=lin.tan_alpha,
+        tan_alpha_fit_linear=lin.tan_alpha_fit,
+        tan_alpha_geometric=sols["geometric"].tan_alpha, tan_alpha_johnson=t_j,
+        tan_alpha_seed=t_s, johnson_offset_ratio=(e_fem / e_j) if e_j != 0 else None,
+        johnson_pressure_rel_l2=rel, dofs=dofs, solve_time_s=times[0],
+        setup_time_s=times[1], linear=lin, geometric=sols["geometric"])
+
+
 def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.0,
                resolution=40, keep_field=False) -> TiltResult:
     """Solve the sliding contact with both gap definitions and compare with the theory.
@@ -134,22 +180,7 @@ def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.
     """
     _check(nu, mu, load, indent, block)
     a_est = hertz_half_width(load, E, R) if load is not None else math.sqrt(2 * R * indent)
-    if h is None:
-        if not (math.isfinite(resolution) and resolution > 0):
-            raise ValueError(f"resolution must be a finite number > 0, got {resolution}")
-        h = a_est / resolution
-    if not (h > 0 and math.isfinite(h)):
-        raise ValueError(f"h must be > 0, got {h}")
-    across = 2 * min(1.8 * a_est + 0.1 * R, BLOCKS[block][0] / 2) / h   # the fine zone's
-    dofs = 2 * across * min(1.2 * a_est, BLOCKS[block][1]) / h            # nodes, about
-    if a_est / h > MAX_RESOLUTION or dofs > MAX_DOFS or across > MAX_CANDIDATES:
-        raise ValueError(f"h = {h:.3g} R is {a_est / h:.3g} elements across the contact's "
-                         f"half-width (the bound is {MAX_RESOLUTION}) and would need about "
-                         f"{dofs:.3g} degrees of freedom (the bound is {MAX_DOFS:.3g}) and "
-                         f"{across:.3g} contact candidates (the bound is {MAX_CANDIDATES}), "
-                         f"with {16 * across * across / 2**30:.3g} GiB of influence matrices; use "
-                         "a coarser mesh (a smaller resolution, a larger h) or a larger "
-                         f"{'load' if load is not None else 'indent'}")
+    h = _element_size(a_est, h, resolution, block, R, load is not None)
     t0 = time.perf_counter()
     xs, ys, reach = _mesh_for(a_est, block, h, R)
     if np.count_nonzero(np.abs(xs) < a_est) < MIN_CONTACT_NODES:
@@ -175,23 +206,7 @@ def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.
     solve = time.perf_counter() - t1
     lu, fx, fy = matrices[2:]
     lin = sols["linear"]
-    beta = th.beta_plane_stress(nu)
-    t_j = float(th.tan_alpha_johnson(lin.x_a, lin.x_c, mu, beta, R))
-    t_s = float(th.tan_alpha_seed(lin.x_a, lin.x_c, mu, nu, R))
-    e_fem = 0.5 * (lin.x_a + lin.x_c)
-    x_a_j, x_c_j = th.johnson_contact(0.5 * lin.contact_length, mu, beta, R)
-    e_j = 0.5 * (x_a_j + x_c_j)
-    pj = th.johnson_pressure(lin.x, lin.x_a, lin.x_c, lin.load, mu, beta)
-    rel = float(np.linalg.norm(lin.pressure - pj) / np.linalg.norm(pj))
-    result = TiltResult(
-        nu=nu, mu=mu, block=block, h=h, x_a=lin.x_a, x_c=lin.x_c,
-        contact_length=lin.contact_length, load=lin.load, tangential_load=lin.tangential_load,
-        indentation=lin.indentation, tan_alpha_linear=lin.tan_alpha,
-        tan_alpha_fit_linear=lin.tan_alpha_fit,
-        tan_alpha_geometric=sols["geometric"].tan_alpha, tan_alpha_johnson=t_j,
-        tan_alpha_seed=t_s, johnson_offset_ratio=(e_fem / e_j) if e_j != 0 else None,
-        johnson_pressure_rel_l2=rel, dofs=int(model.ndofs), solve_time_s=solve,
-        setup_time_s=setup, linear=lin, geometric=sols["geometric"])
+    result = _result(nu, mu, block, h, sols, int(model.ndofs), (solve, setup), R)
     if keep_field:
         f = np.zeros(len(free))
         f[fx] += mu * lin.nodal_force

@@ -31,8 +31,8 @@ node in contact either sticks to the disk's surface over the step (no tangential
 relative to it) or slides with ``|lambda_t| = mu lambda_n`` against its slip (Carpenter et al.,
 section 4).  The disk couples all the nodes; its correction ``c = (dX, dY, dtheta)`` is the
 one unknown of a 3-dimensional piecewise-linear equation, solved exactly by a semismooth
-Newton iteration (:func:`contact_forces`).  The gap is the exact circle's, evaluated at the
-predicted positions and linearised once per step.
+Newton iteration (:func:`.rigid_disk.contact_forces`).  The gap is the exact circle's,
+evaluated at the predicted positions and linearised once per step.
 
 Error of the method.  Enforcing the gap exactly makes each node's arrival on the circle a
 perfectly inelastic collision of that node with the disk: it loses the kinetic energy of its
@@ -73,8 +73,9 @@ from scipy.sparse.linalg import eigsh
 from skfem import Basis, ElementTriP1, ElementVector, MeshTri, asm
 from skfem.models.elasticity import linear_elasticity
 
-from .active_set import MIN_CONTACT_NODES, surface_slopes
-from .elastic_disk import DiskModel, disk_model, integrate
+from .active_set import MIN_CONTACT_NODES
+from . import elastic_disk, rigid_disk
+from .elastic_disk import DiskModel, disk_model
 from .elasticity import check_nu, lame_plane_stress
 
 log = logging.getLogger(__name__)
@@ -115,7 +116,6 @@ c_L``: for :func:`plan`'s estimates only, which the run itself replaces by its m
 EDGE_MARGIN = 1.0
 """A contact that comes within this many R of a fixed side is ``edge_limited`` (the
 lattice's ``EDGE_MARGIN_MIN``)."""
-NEWTON_MAX_ITER = 50
 
 
 def _positive(name, value):
@@ -492,57 +492,6 @@ def omega_max(model: WallModel, tol=1e-4):
     return math.sqrt(lam)
 
 
-# ------------------------------------------------------------------------------ the contact
-def contact_forces(gap, slip, n, t, m, dt2, disk_mass, disk_inertia, radius, friction):
-    """Forward-increment Lagrange multipliers (Carpenter, Taylor & Katona 1991) for a rigid
-    circle against nodes of lumped masses ``m`` (k,).
-
-    ``gap`` (k,): each node's predicted gap to the circle at ``t_{n+1}`` (< 0: inside);
-    ``slip`` (k,): its predicted tangential increment over the step relative to the disk's
-    surface point; ``n``, ``t`` (k, 2): the outward normal of the circle at the node and the
-    tangent ``t = z x n``; ``dt2`` = the step's position factor (``dt^2``).
-
-    A node's force ``F = lambda_n n + lambda_t t`` moves it by ``dt2 F / m``; the disk moves
-    by ``c = (dX, dY, dtheta) = -dt2 (sum F / M, R sum lambda_t / I)``.  Given ``c`` each node
-    solves its own constraint:
-
-        lambda_n = (m / dt2) max(0, n . dX - gap),
-        lambda_t = clip((m / dt2) (t . dX + R dtheta - slip), -mu lambda_n, mu lambda_n),
-
-    (stick inside the Coulomb cone, slip on its edge), so ``c`` is the root of a piecewise
-    linear map in 3 dimensions, found by semismooth Newton from ``c = 0``.
-
-    Returns ``(lambda_n, lambda_t, c, iterations)``.
-    """
-    k = m / dt2
-    w = np.array([1.0 / disk_mass, 1.0 / disk_mass, 1.0 / disk_inertia])
-    c = np.zeros(3)
-    for it in range(1, NEWTON_MAX_ITER + 1):
-        ln_trial = k * (n @ c[:2] - gap)
-        on = ln_trial > 0
-        ln = np.where(on, ln_trial, 0.0)
-        lt_trial = k * (t @ c[:2] + radius * c[2] - slip)
-        cone = friction * ln
-        stick = on & (np.abs(lt_trial) <= cone)
-        lt = np.where(stick, lt_trial, np.sign(lt_trial) * cone)
-        F = ln[:, None] * n + lt[:, None] * t
-        r = c + dt2 * w * np.array([F[:, 0].sum(), F[:, 1].sum(), radius * lt.sum()])
-        # Jacobian d(sum F, R sum lt)/dc, node by node
-        dln = np.where(on, k, 0.0)[:, None] * np.column_stack([n, np.zeros(len(k))])
-        slide = on & ~stick
-        dlt = (np.where(stick, k, 0.0)[:, None] * np.column_stack([t, np.full(len(k), radius)])
-               + (np.sign(lt_trial) * friction * slide)[:, None] * dln)
-        dF = n[:, :, None] * dln[:, None, :] + t[:, :, None] * dlt[:, None, :]
-        J = np.eye(3) + dt2 * w[:, None] * np.vstack([dF[:, 0].sum(0), dF[:, 1].sum(0),
-                                                      radius * dlt.sum(0)])
-        scale = dt2 * (np.abs(F).sum() * w[0] + radius * np.abs(lt).sum() * w[2]) + 1e-300
-        if np.abs(r).max() <= 1e-13 * scale:
-            return ln, lt, c, it
-        c = c - np.linalg.solve(J, r)
-    raise RuntimeError(f"the contact's Newton iteration did not converge in "
-                       f"{NEWTON_MAX_ITER} iterations")
-
-
 # -------------------------------------------------------------------------------- the result
 PEAK_WINDOW = 0.01
 """The normal force's peak is searched on its moving average over this fraction of the
@@ -697,11 +646,11 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
 
     The step (see the module docstring): the internal forces at ``t_n`` give the predicted
     ``v_{n+1/2}``, hence predicted positions at ``t_{n+1}``; the contact's multipliers
-    (:func:`contact_forces` for the rigid disk, :func:`elastic_disk.segment_contact_forces`
+    (:func:`.rigid_disk.contact_forces`, :func:`.elastic_disk.segment_contact_forces`
     for the elastic one) give the forces at ``t_n`` that keep the contact closed but not
     crossed at ``t_{n+1}``; both bodies are kicked by them and drift.
     """
-    t_start, cpu_start = time.perf_counter(), time.process_time()
+    clock = (time.perf_counter(), time.process_time())
     R = disk.radius
     plan(wall, disk, shot, numerics)
     model = model if model is not None else wall_model(wall, numerics, shot.x0)
@@ -710,8 +659,7 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
     if disk.model == "elastic":
         body = disk_body if disk_body is not None else disk_model_for(disk, numerics)
     w_disk = omega_max(body) if body is not None else None
-    w_max = max(w_wall, w_disk or 0.0)
-    limit = 2.0 / w_max
+    limit = 2.0 / max(w_wall, w_disk or 0.0)
     if numerics.dt is not None and numerics.dt > limit:
         raise ValueError(f"dt = {numerics.dt:g} exceeds the stability limit 2/omega_max = "
                          f"{limit:.6g}")
@@ -719,170 +667,93 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
     t_max = time_cap(wall, disk, numerics)
     n_max = math.ceil(t_max / dt)
     hist = {key: np.full(n_max, np.nan) for key in HISTORY}
-    V0 = shot.velocity
     if body is None:
-        M, I = disk.mass, disk.inertia
-        run = _integrate_rigid(model, wall, disk, shot, dt, n_max, hist)
+        run = rigid_disk.integrate(model, wall, disk, shot, dt, n_max, hist)
     else:
-        M, I = body.mass_total, body.inertia
-        run = integrate(model, body, (shot.x0, wall.height + R), V0, dt, n_max,
-                        shot.friction, hist)
-    ke0 = 0.5 * M * V0 @ V0
-    steps, first, last, V = run["steps"], run["first"], run["last"], run["V"]
-    separated = run["separated"]
-    hist = {key: a[:steps] for key, a in hist.items()}
-    touched = first is not None
-    after, peak = {}, {}
-    if separated:
-        j_n, j_t = M * (V[1] - V0[1]), M * (V[0] - V0[0])
-        after = {"cor": float(-V[1] / V0[1]), "J_n": float(j_n), "J_t": float(j_t),
-                 "mu": float(abs(j_t) / abs(j_n)), "spin_after": float(run["omega"]),
-                 "contact_duration": float((last - first) * dt)}
-    else:
+        run = elastic_disk.integrate(model, body, (shot.x0, wall.height + R), shot.velocity,
+                                     dt, n_max, shot.friction, hist)
+    if not run.separated:
         log.info("time cap t_max = %g reached before the disk left the wall", t_max)
-    if touched:
-        i, fmax = _peak(hist, first, last)
-        if not hist["nodes"][i] > 0:                # a gap in the contact: take the nearest
-            on_steps = np.flatnonzero(hist["nodes"] > 0)
-            i = int(on_steps[np.argmin(np.abs(on_steps - i))])
-        sign = 1.0 if V0[0] >= 0 else -1.0
-        slopes = {k: float(sign * hist[k][i]) if np.isfinite(hist[k][i]) else None
-                  for k in ("slope", "chord")}
-        peak = {"x_a": float(hist["x_a"][i]), "x_c": float(hist["x_c"][i]), "fy": fmax,
-                **slopes,
-                "fx": float(hist["fx"][i]), "t": float(hist["t"][i]),
-                "nodes": int(hist["nodes"][i])}
+    hist = {key: a[:run.steps] for key, a in hist.items()}
+    return _result(wall, disk, shot, numerics, model, body, run, hist,
+                   (dt, limit, w_wall, w_disk), clock)
+
+
+def _after(run, M, V0, dt) -> dict:
+    """The observables of a separated run: e, the impulses, mu, the spin, the duration."""
+    if not run.separated:
+        return {}
+    V = run.V
+    j_n, j_t = M * (V[1] - V0[1]), M * (V[0] - V0[0])
+    return {"cor": float(-V[1] / V0[1]), "J_n": float(j_n), "J_t": float(j_t),
+            "mu": float(abs(j_t) / abs(j_n)), "spin_after": float(run.omega),
+            "contact_duration": float((run.last - run.first) * dt)}
+
+
+def _at_peak(hist, run, V0) -> dict:
+    """The state of maximum normal force (:func:`_peak`): the contact ends, the force and the
+    wall's slopes there (signed so that a tilt against the incoming motion is positive)."""
+    if run.first is None:
+        return {}
+    i, fmax = _peak(hist, run.first, run.last)
+    if not hist["nodes"][i] > 0:                    # a gap in the contact: take the nearest
+        on_steps = np.flatnonzero(hist["nodes"] > 0)
+        i = int(on_steps[np.argmin(np.abs(on_steps - i))])
+    sign = 1.0 if V0[0] >= 0 else -1.0
+    slopes = {k: float(sign * hist[k][i]) if np.isfinite(hist[k][i]) else None
+              for k in ("slope", "chord")}
+    return {"x_a": float(hist["x_a"][i]), "x_c": float(hist["x_c"][i]), "fy": fmax, **slopes,
+            "fx": float(hist["fx"][i]), "t": float(hist["t"][i]),
+            "nodes": int(hist["nodes"][i])}
+
+
+def _result(wall, disk, shot, numerics, model, body, run, hist, steps, clock) -> FemImpact:
+    """The impact's :class:`FemImpact` from its run; ``steps = (dt, limit, omega_max of the
+    wall, of the disk)``, ``clock`` the wall and CPU times at its start."""
+    dt, limit, w_wall, w_disk = steps
+    elastic = body is not None
+    M, I = (body.mass_total, body.inertia) if elastic else (disk.mass, disk.inertia)
+    V0 = shot.velocity
+    ke0 = 0.5 * M * V0 @ V0
+    after, peak = _after(run, M, V0, dt), _at_peak(hist, run, V0)
+    touched = run.first is not None
     balance = hist["energy"] + hist["dissipated"]
     W = wall.width
-    lab_lo, lab_hi = run["lab_lo"], run["lab_hi"]
-    margin = float(W / 2 - max(abs(lab_lo), abs(lab_hi))) if touched else None
+    margin = float(W / 2 - max(abs(run.lab_lo), abs(run.lab_hi))) if touched else None
     lo, hi = model.fine_x
-    elastic = body is not None
     return FemImpact(
         E=wall.E, nu=wall.nu, rho=wall.rho, width=W, height=wall.height, sides=wall.sides,
-        disk_model=disk.model, disk_mass=M, disk_inertia=I, radius=R, speed=shot.speed,
-        psi1=shot.psi1, angle_deg=shot.angle_deg, x0=shot.x0, friction=shot.friction,
-        h=numerics.h, dt=dt, dt_limit=limit, omega_max=w_max,
-        dofs=model.ndofs + (body.ndofs if elastic else 0), steps=steps,
-        separated=separated, cor=after.get("cor"), mu=after.get("mu"), J_n=after.get("J_n"),
-        J_t=after.get("J_t"), spin_after=after.get("spin_after"),
+        disk_model=disk.model, disk_mass=M, disk_inertia=I, radius=disk.radius,
+        speed=shot.speed, psi1=shot.psi1, angle_deg=shot.angle_deg, x0=shot.x0,
+        friction=shot.friction, h=numerics.h, dt=dt, dt_limit=limit,
+        omega_max=max(w_wall, w_disk or 0.0),
+        dofs=model.ndofs + (body.ndofs if elastic else 0), steps=run.steps,
+        separated=run.separated, cor=after.get("cor"), mu=after.get("mu"),
+        J_n=after.get("J_n"), J_t=after.get("J_t"), spin_after=after.get("spin_after"),
         contact_duration=after.get("contact_duration"),
         x_a=peak.get("x_a"), x_c=peak.get("x_c"), normal_force_max=peak.get("fy"),
         tangential_force_at_max=peak.get("fx"), time_of_max_force=peak.get("t"),
         contact_nodes_at_max=int(peak.get("nodes", 0)),
-        indentation_max=float(run["depth_max"]) if touched else None,
-        contact_x_min=float(lab_lo) if touched else None,
-        contact_x_max=float(lab_hi) if touched else None, edge_margin=margin,
+        indentation_max=float(run.depth_max) if touched else None,
+        contact_x_min=float(run.lab_lo) if touched else None,
+        contact_x_max=float(run.lab_hi) if touched else None, edge_margin=margin,
         edge_limited=bool(wall.sides == "fixed" and margin is not None
-                          and margin < EDGE_MARGIN * R),
-        left_fine_zone=bool(touched and (lab_lo < lo - 1e-12 or lab_hi > hi + 1e-12)),
-        wall_share=float(run["wall_energy"] / ke0), dissipated=float(run["dissipated"] / ke0),
+                          and margin < EDGE_MARGIN * disk.radius),
+        left_fine_zone=bool(touched and (run.lab_lo < lo - 1e-12 or run.lab_hi > hi + 1e-12)),
+        wall_share=float(run.wall_energy / ke0), dissipated=float(run.dissipated / ke0),
         energy_error=float(np.max(np.abs(balance - ke0)) / ke0),
-        wall_time_s=time.perf_counter() - t_start,
-        cpu_time_s=time.process_time() - cpu_start,
+        wall_time_s=time.perf_counter() - clock[0], cpu_time_s=time.process_time() - clock[1],
         disk_E=disk.E, disk_nu=disk.nu, disk_rho=body.rho if elastic else None,
         disk_inertia_given=disk.inertia if elastic else None,
         disk_dofs=body.ndofs if elastic else 0,
         disk_min_angle_deg=body.min_angle_deg if elastic else None,
         omega_max_wall=w_wall, omega_max_disk=w_disk,
-        disk_share=float(run["disk_internal"] / ke0) if elastic else None,
+        disk_share=float(run.disk_internal / ke0) if elastic else None,
         mu_contact=(float(abs(np.nansum(hist["ft"])) / np.nansum(hist["fn"]))
-                    if separated else None),
-        contact_moment=float(np.nansum(hist["torque"]) * dt) if separated else None,
+                    if run.separated else None),
+        contact_moment=float(np.nansum(hist["torque"]) * dt) if run.separated else None,
         tan_alpha_surface=peak.get("slope"), tan_alpha_chord=peak.get("chord"),
         history=hist)
-
-
-def _integrate_rigid(model, wall, disk, shot, dt, n_max, hist):
-    """The rigid disk's steps (see :func:`simulate`); fills ``hist`` and returns what
-    :func:`elastic_disk.integrate` returns (``disk_internal`` None)."""
-    R = disk.radius
-    K, m = model.K, model.mass
-    tx, ty = model.top_dofs[:, 0], model.top_dofs[:, 1]
-    x_ref = model.xy[model.top]                     # (ntop, 2) undeformed top nodes
-    m_top = m[ty]
-    M, I, mu_f = disk.mass, disk.inertia, shot.friction
-    dt2 = dt * dt
-    u = np.zeros(model.ndofs)
-    v = np.zeros(model.ndofs)                       # v_{n-1/2}
-    X = np.array([shot.x0, wall.height + R])
-    V = shot.velocity.copy()
-    omega = 0.0
-    dissipated = 0.0
-    first = last = None
-    lab_lo, lab_hi = np.inf, -np.inf
-    depth_max = -np.inf
-    separated = False
-    step = 0
-    for step in range(n_max):
-        f = -(K @ u)
-        elastic = -0.5 * (u @ f)                    # at t_n
-        v_new = v + dt * f / m                      # predicted v_{n+1/2}
-        x_now = x_ref + np.column_stack([u[tx], u[ty]])
-        x_pred = x_now + dt * np.column_stack([v_new[tx], v_new[ty]])
-        X_pred = X + dt * V
-        d = x_pred - X_pred
-        r = np.hypot(d[:, 0], d[:, 1])
-        near = np.flatnonzero(r < R + 4.0 * model.h)
-        F_disk = np.zeros(2)
-        torque = f_n = f_t = 0.0
-        on = near[:0]
-        if len(near):
-            d_now = x_now[near] - X                 # the circle's normal at t_n
-            nvec = d_now / np.hypot(d_now[:, 0], d_now[:, 1])[:, None]
-            tvec = np.column_stack([-nvec[:, 1], nvec[:, 0]])
-            gap = r[near] - R
-            rel = (x_pred[near] - x_now[near]) - (X_pred - X)
-            slip = (rel * tvec).sum(1) - R * dt * omega
-            mk = m_top[near]
-            ln, lt, c, _ = contact_forces(gap, slip, nvec, tvec, mk, dt2, M, I, R, mu_f)
-            active = ln > 0
-            if active.any():
-                F = ln[:, None] * nvec + lt[:, None] * tvec
-                v_new[tx[near]] += dt * F[:, 0] / mk
-                v_new[ty[near]] += dt * F[:, 1] / mk
-                F_disk = -F.sum(0)
-                torque = -R * lt.sum()
-                f_n, f_t = float(ln.sum()), -float(lt.sum())
-                if mu_f > 0:                        # the friction's work on the final slip
-                    s_final = slip + dt2 * lt / mk - (tvec @ c[:2] + R * c[2])
-                    dissipated -= float(lt @ s_final)
-                on = near[active]
-        V_new = V + dt * F_disk / M
-        omega_new = omega + dt * torque / I
-        vn, Vn, wn = 0.5 * (v + v_new), 0.5 * (V + V_new), 0.5 * (omega + omega_new)
-        hist["t"][step] = step * dt
-        hist["fx"][step], hist["fy"][step] = F_disk
-        hist["wfx"][step], hist["wfy"][step] = -F_disk
-        hist["vx"][step], hist["vy"][step] = Vn
-        hist["omega"][step] = wn
-        hist["torque"][step], hist["fn"][step], hist["ft"][step] = torque, f_n, f_t
-        hist["energy"][step] = 0.5 * (vn * vn) @ m + elastic + 0.5 * M * Vn @ Vn \
-            + 0.5 * I * wn * wn
-        hist["dissipated"][step] = dissipated
-        u += dt * v_new
-        v = v_new
-        X = X + dt * V_new
-        V, omega = V_new, omega_new
-        depth_max = max(depth_max, wall.height + R - X[1])
-        hist["nodes"][step] = len(on)
-        if len(on):
-            first = step if first is None else first
-            last = step
-            xc = x_ref[on, 0] + u[tx[on]]          # at t_{n+1}, where the nodes touch
-            hist["x_a"][step], hist["x_c"][step] = xc.min() - X[0], xc.max() - X[0]
-            if len(on) > 1:
-                hist["slope"][step], hist["chord"][step] = surface_slopes(
-                    xc, x_ref[on, 1] + u[ty[on]])
-            lab_lo, lab_hi = min(lab_lo, xc.min()), max(lab_hi, xc.max())
-        elif first is not None and V[1] > 0:
-            separated = True
-            break
-    f = -(K @ u)
-    return {"steps": step + 1, "separated": separated, "first": first, "last": last,
-            "V": V, "omega": float(omega), "lab_lo": lab_lo, "lab_hi": lab_hi,
-            "depth_max": depth_max, "wall_energy": float(0.5 * (v * v) @ m - 0.5 * (u @ f)),
-            "disk_internal": None, "dissipated": dissipated}
 
 
 def impact(E, nu, rho, disk_mass, disk_inertia=None, speed=None, psi1=0.0, *, friction=0.0,

@@ -51,8 +51,8 @@ from scipy.spatial import Delaunay
 from skfem import Basis, BilinearForm, ElementTriP1, ElementVector, MeshTri, asm
 from skfem.models.elasticity import linear_elasticity
 
-from .active_set import surface_slopes
 from .elasticity import lame_plane_stress
+from .stepping import Bookkeeping, Run
 
 NEWTON_MAX_ITER = 60
 LINE_SEARCH_HALVINGS = 30
@@ -84,30 +84,7 @@ def disk_mesh(radius, layers):
 
     # the axis x = 0: P, one node per layer, the top
     axis = np.column_stack([np.zeros(len(d)), -R + d])
-    # the right half of the circle: the layers' arcs meet it at the central angles
-    # 2 asin(d_k / 2R) from P; each interval is split to the layer's spacing
-    theta = 2.0 * np.arcsin(np.clip(d / (2 * R), 0.0, 1.0))
-    bth = []
-    for k in range(1, len(d) - 1):
-        lo, hi = theta[k], theta[k + 1]
-        parts = max(1, math.ceil((hi - lo) * R / spacing[k] - 1e-9))
-        bth.extend(lo + (hi - lo) * np.arange(parts) / parts)
-    first = max(1, math.ceil(theta[1] * R / spacing[0] - 1e-9))
-    bth = np.concatenate([theta[1] * np.arange(1, first) / first, bth])
-    bth = bth[(bth > 0) & (bth < math.pi)]
-    ring = np.column_stack([R * np.sin(bth), -R * np.cos(bth)])
-    # interior: the arcs about P, x > 0, away from the circle and the axis
-    inner = []
-    for k in range(1, len(d) - 1):
-        phi_max = math.acos(d[k] / (2 * R))
-        n = max(1, round(phi_max * d[k] / spacing[k]))
-        phi = phi_max * np.arange(1, n) / n
-        pts = np.column_stack([d[k] * np.sin(phi), -R + d[k] * np.cos(phi)])
-        s = size(d[k])
-        keep = (R - np.hypot(pts[:, 0], pts[:, 1]) >= BOUNDARY_MARGIN * s) & \
-               (pts[:, 0] >= BOUNDARY_MARGIN * s)
-        inner.append(pts[keep])
-    inner = np.concatenate(inner) if inner else np.zeros((0, 2))
+    ring, inner = _ring(d, spacing, R), _inner(d, spacing, R, size)
     half = np.concatenate([axis, ring, inner])
     tri = Delaunay(half).simplices.T
     tri = _oriented(half, tri)
@@ -120,14 +97,48 @@ def disk_mesh(radius, layers):
                           - np.dot(poly[:, 1], np.roll(poly[:, 0], -1)))
     if not used.all() or abs(_areas(half, tri).sum() - poly_area) > 1e-9 * poly_area:
         raise ValueError("the disk's Delaunay triangulation does not cover the half disk")
-    # mirror: axis nodes are shared, the others get an image at -x
-    na = len(axis)
+    return _mirrored(half, tri, len(axis), len(ring))
+
+
+def _ring(d, spacing, R):
+    """The right half of the circle's nodes: the layers' arcs meet it at the central angles
+    2 asin(d_k / 2R) from P; each interval is split to the layer's spacing."""
+    theta = 2.0 * np.arcsin(np.clip(d / (2 * R), 0.0, 1.0))
+    bth = []
+    for k in range(1, len(d) - 1):
+        lo, hi = theta[k], theta[k + 1]
+        parts = max(1, math.ceil((hi - lo) * R / spacing[k] - 1e-9))
+        bth.extend(lo + (hi - lo) * np.arange(parts) / parts)
+    first = max(1, math.ceil(theta[1] * R / spacing[0] - 1e-9))
+    bth = np.concatenate([theta[1] * np.arange(1, first) / first, bth])
+    bth = bth[(bth > 0) & (bth < math.pi)]
+    return np.column_stack([R * np.sin(bth), -R * np.cos(bth)])
+
+
+def _inner(d, spacing, R, size):
+    """The interior nodes: the arcs about P, x > 0, away from the circle and the axis by
+    :data:`BOUNDARY_MARGIN` local spacings."""
+    inner = []
+    for k in range(1, len(d) - 1):
+        phi_max = math.acos(d[k] / (2 * R))
+        n = max(1, round(phi_max * d[k] / spacing[k]))
+        phi = phi_max * np.arange(1, n) / n
+        pts = np.column_stack([d[k] * np.sin(phi), -R + d[k] * np.cos(phi)])
+        s = size(d[k])
+        keep = (R - np.hypot(pts[:, 0], pts[:, 1]) >= BOUNDARY_MARGIN * s) & \
+               (pts[:, 0] >= BOUNDARY_MARGIN * s)
+        inner.append(pts[keep])
+    return np.concatenate(inner) if inner else np.zeros((0, 2))
+
+
+def _mirrored(half, tri, na, nring):
+    """The whole disk from its right half: the axis nodes (the first ``na``) are shared, the
+    others get an image at -x.  Returns ``(p, t, boundary)`` as :func:`disk_mesh`."""
     right = np.arange(na, len(half))
     image = np.arange(len(half))
     image[right] = len(half) + np.arange(len(right))
     p = np.ascontiguousarray(np.concatenate([half, half[right] * np.array([-1.0, 1.0])]).T)
     t = np.concatenate([tri, _oriented(p.T, image[tri])], axis=1)
-    nring = len(ring)
     ring_nodes = na + np.arange(nring)               # counter-clockwise from P on the right
     boundary = np.concatenate([[0], ring_nodes, [na - 1], image[ring_nodes][::-1]])
     return p, t, boundary
@@ -228,7 +239,7 @@ def _unit_mass(u, v, w):
 
 
 # ---------------------------------------------------------------------------- the contact
-def segment_contact_forces(gap, slip, n, t, m_slave, a, b, xi, m_master, dt2, friction):
+def segment_contact_forces(gap, slip, n, t, m_slave, *, a, b, xi, m_master, dt2, friction):
     """Forward-increment Lagrange multipliers (Carpenter, Taylor & Katona 1991) of ``k``
     slave nodes against master segments whose ``nm`` nodes are shared.
 
@@ -256,52 +267,21 @@ def segment_contact_forces(gap, slip, n, t, m_slave, a, b, xi, m_master, dt2, fr
 
     Returns ``(lambda_n, lambda_t, c, iterations)``.
     """
-    k_s = m_slave / dt2
     nm = len(m_master)
-    rows = np.arange(len(gap))
-    N = np.zeros((len(gap), nm))
-    np.add.at(N, (rows, a), 1.0 - xi)
-    np.add.at(N, (rows, b), xi)
-    A_n = np.empty((len(gap), 2 * nm))
-    A_n[:, 0::2], A_n[:, 1::2] = N * n[:, :1], N * n[:, 1:]
-    A_t = np.empty_like(A_n)
-    A_t[:, 0::2], A_t[:, 1::2] = N * t[:, :1], N * t[:, 1:]
-    winv = dt2 / np.repeat(m_master, 2)
-    rubs = friction > 0
-
-    def residual(c):
-        ln_trial = k_s * (A_n @ c - gap)
-        on = ln_trial > 0
-        ln = np.where(on, ln_trial, 0.0)
-        if rubs:
-            lt_trial = k_s * (A_t @ c - slip)
-            cone = friction * ln
-            stick = on & (np.abs(lt_trial) <= cone)
-            lt = np.where(stick, lt_trial, np.sign(lt_trial) * cone)
-        else:
-            lt_trial, stick, lt = None, None, np.zeros_like(ln)
-        r = c + winv * (A_n.T @ ln + A_t.T @ lt)
-        return r, ln, lt, on, stick, lt_trial
-
+    res = _SegmentResidual(gap, slip, n, t, m_slave / dt2, a, b, xi, dt2 / np.repeat(m_master, 2),
+                           friction)
     c = np.zeros(2 * nm)
-    r, ln, lt, on, stick, lt_trial = residual(c)
+    r, ln, lt, on, stick, lt_trial = res(c)
     for it in range(1, NEWTON_MAX_ITER + 1):
-        scale = float((winv * (np.abs(A_n).T @ ln + np.abs(A_t).T @ np.abs(lt))).max())
+        scale = float((res.winv * (np.abs(res.A_n).T @ ln + np.abs(res.A_t).T @ np.abs(lt)))
+                      .max())
         norm = float(np.abs(r).max())
         if norm <= 1e-13 * scale or norm == 0.0:
             return ln, lt, c.reshape(nm, 2), it
-        Dn = (k_s * on)[:, None] * A_n
-        H = A_n.T @ Dn
-        if rubs:
-            slide = on & ~stick
-            Dt = (k_s * stick)[:, None] * A_t \
-                + (np.sign(lt_trial) * friction * slide)[:, None] * Dn
-            H = H + A_t.T @ Dt
-        J = np.eye(2 * nm) + winv[:, None] * H
-        step = np.linalg.solve(J, -r)
+        step = np.linalg.solve(res.jacobian(on, stick, lt_trial), -r)
         alpha, merit = 1.0, float(r @ r)
         for _ in range(LINE_SEARCH_HALVINGS):
-            trial = residual(c + alpha * step)
+            trial = res(c + alpha * step)
             if float(trial[0] @ trial[0]) < (1.0 - 1e-4 * alpha) * merit:
                 break
             alpha *= 0.5
@@ -309,6 +289,53 @@ def segment_contact_forces(gap, slip, n, t, m_slave, a, b, xi, m_master, dt2, fr
         r, ln, lt, on, stick, lt_trial = trial
     raise RuntimeError(f"the node-to-segment contact's Newton iteration did not converge in "
                        f"{NEWTON_MAX_ITER} iterations")
+
+
+class _SegmentResidual:
+    """:func:`segment_contact_forces`' residual ``r(c)`` and its Jacobian, from the slaves'
+    constraint rows ``A_n``, ``A_t`` (k, 2 nm): each slave's normal and tangent on its
+    segment's two nodes, weighted by the shape functions; ``k_s = m_slave / dt2``, ``winv``
+    the masters' ``dt2 / m`` per degree of freedom."""
+
+    def __init__(self, gap, slip, n, t, k_s, a, b, xi, winv, friction):
+        nm = len(winv) // 2
+        rows = np.arange(len(gap))
+        N = np.zeros((len(gap), nm))
+        np.add.at(N, (rows, a), 1.0 - xi)
+        np.add.at(N, (rows, b), xi)
+        self.A_n = np.empty((len(gap), 2 * nm))
+        self.A_n[:, 0::2], self.A_n[:, 1::2] = N * n[:, :1], N * n[:, 1:]
+        self.A_t = np.empty_like(self.A_n)
+        self.A_t[:, 0::2], self.A_t[:, 1::2] = N * t[:, :1], N * t[:, 1:]
+        self.gap, self.slip, self.k_s, self.winv, self.friction = gap, slip, k_s, winv, friction
+
+    def __call__(self, c):
+        """``(r, lambda_n, lambda_t, on, stick, lambda_t's trial)`` at the corrections ``c``."""
+        k_s, friction = self.k_s, self.friction
+        ln_trial = k_s * (self.A_n @ c - self.gap)
+        on = ln_trial > 0
+        ln = np.where(on, ln_trial, 0.0)
+        if friction > 0:
+            lt_trial = k_s * (self.A_t @ c - self.slip)
+            cone = friction * ln
+            stick = on & (np.abs(lt_trial) <= cone)
+            lt = np.where(stick, lt_trial, np.sign(lt_trial) * cone)
+        else:
+            lt_trial, stick, lt = None, None, np.zeros_like(ln)
+        r = c + self.winv * (self.A_n.T @ ln + self.A_t.T @ lt)
+        return r, ln, lt, on, stick, lt_trial
+
+    def jacobian(self, on, stick, lt_trial):
+        """``dr/dc`` where the slaves ``on`` touch and ``stick`` (semismooth: one branch)."""
+        A_n, A_t, k_s = self.A_n, self.A_t, self.k_s
+        Dn = (k_s * on)[:, None] * A_n
+        H = A_n.T @ Dn
+        if self.friction > 0:
+            slide = on & ~stick
+            Dt = (k_s * stick)[:, None] * A_t \
+                + (np.sign(lt_trial) * self.friction * slide)[:, None] * Dn
+            H = H + A_t.T @ Dt
+        return np.eye(len(self.winv)) + self.winv[:, None] * H
 
 
 # ---------------------------------------------------------------- the corotational body
@@ -401,163 +428,167 @@ SEARCH_LAYERS = 4.0
 """A slave is a contact candidate when its predicted gap is below this many h."""
 
 
-def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_time=None):
+class _Bodies:
+    """The arrays one elastic-disk run reads: the wall's (a
+    :class:`fem_reference.dynamics.WallModel`) and the disk's (a :class:`DiskModel` placed with
+    its circle's centre at ``origin``)."""
+
+    def __init__(self, wall, disk, origin):
+        self.Kw, self.mw, self.h = wall.K, wall.mass, wall.h
+        self.tx, self.ty = wall.top_dofs[:, 0], wall.top_dofs[:, 1]
+        self.x_top = wall.xy[wall.top]
+        self.m_top = self.mw[self.ty]
+        self.md = disk.mass
+        self.dx, self.dy = disk.nodal
+        self.node_m = self.md[self.dx]
+        self.M, self.I = float(self.node_m.sum()), disk.inertia
+        self.ref = disk.p.T + np.asarray(origin)       # (n, 2) the disk's nodes, undeformed
+        self.body = Corotated(disk, self.ref)
+        bnd = disk.boundary
+        self.sx, self.sy = self.dx[bnd], self.dy[bnd]
+        self.x_bnd = self.ref[bnd]
+        self.m_bnd = self.node_m[bnd]
+        self.top_level = float(self.x_top[:, 1].max())
+        self.depth0 = float(self.ref[:, 1] @ self.node_m) / self.M
+
+    def rigid(self, v, u):
+        """Centre-of-mass velocity (2,) and spin (angular momentum about it / I), and the
+        centre of mass."""
+        dx, dy, node_m, M = self.dx, self.dy, self.node_m, self.M
+        V = np.array([node_m @ v[dx], node_m @ v[dy]]) / M
+        x = self.ref + np.column_stack([u[dx], u[dy]])
+        xc = node_m @ x / M
+        L = node_m @ ((x[:, 0] - xc[0]) * (v[dy] - V[1]) - (x[:, 1] - xc[1]) * (v[dx] - V[0]))
+        return V, L / self.I, xc
+
+
+def _segments(b, top_now, top_pred, s_now, s_pred, near):
+    """The slaves ``near`` the wall's top on their master segments: ``(sel, j, xi, nvec, tvec,
+    gap, slip)`` of those whose predicted gap is within :data:`SEARCH_LAYERS` h (``sel``
+    empty: none)."""
+    j = np.clip(np.searchsorted(top_now[:, 0], s_now[near, 0]) - 1, 0, len(b.tx) - 2)
+    a_now = top_now[j]
+    seg = top_now[j + 1] - a_now
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    xi = np.clip(((s_now[near] - a_now) * seg).sum(1) / length**2, 0.0, 1.0)
+    xi_ = xi[:, None]
+    normals = nodal_normals(top_now)
+    nvec = (1 - xi_) * normals[j] + xi_ * normals[j + 1]
+    nvec /= np.hypot(nvec[:, 0], nvec[:, 1])[:, None]
+    tvec = np.column_stack([nvec[:, 1], -nvec[:, 0]])
+    master_pred = (1 - xi_) * top_pred[j] + xi_ * top_pred[j + 1]
+    gap = ((s_pred[near] - master_pred) * nvec).sum(1)
+    close = gap < SEARCH_LAYERS * b.h
+    sel = near[close]
+    j, xi, nvec, tvec, gap = j[close], xi[close], nvec[close], tvec[close], gap[close]
+    xi_ = xi[:, None]
+    master_now = (1 - xi_) * top_now[j] + xi_ * top_now[j + 1]
+    rel = (s_pred[sel] - s_now[sel]) - ((1 - xi_) * top_pred[j] + xi_ * top_pred[j + 1]
+                                        - master_now)
+    return sel, j, xi, nvec, tvec, gap, (rel * tvec).sum(1)
+
+
+def _contact(b, uw, vw_new, vd_new, s_now, s_pred, friction, dt, bk):
+    """One step's node-to-segment contact: kicks the slaves' ``vd_new`` and the masters'
+    ``vw_new`` in place and adds the friction's work to ``bk``.  Returns ``(F_disk, F_wall,
+    (torque, f_n, f_t), on, touched)``: the slaves in contact and their masters."""
+    F_disk, F_wall = np.zeros(2), np.zeros(2)
+    torque = f_n = f_t = 0.0
+    top_now = b.x_top + np.column_stack([uw[b.tx], uw[b.ty]])
+    top_pred = top_now + dt * np.column_stack([vw_new[b.tx], vw_new[b.ty]])
+    near = np.flatnonzero(s_pred[:, 1] < b.top_level + float(uw[b.ty].max())
+                          + SEARCH_LAYERS * b.h)
+    on = touched = near[:0]
+    if not len(near):
+        return F_disk, F_wall, (torque, f_n, f_t), on, touched
+    sel, j, xi, nvec, tvec, gap, slip = _segments(b, top_now, top_pred, s_now, s_pred, near)
+    if not len(sel):
+        return F_disk, F_wall, (torque, f_n, f_t), on, touched
+    xi_ = xi[:, None]
+    masters, loc = np.unique(np.concatenate([j, j + 1]), return_inverse=True)
+    a_loc, b_loc = loc[:len(j)], loc[len(j):]
+    ln, lt, c, _ = segment_contact_forces(gap, slip, nvec, tvec, b.m_bnd[sel], a=a_loc,
+                                          b=b_loc, xi=xi, m_master=b.m_top[masters],
+                                          dt2=dt * dt, friction=friction)
+    active = ln > 0
+    if active.any():
+        F = ln[:, None] * nvec + lt[:, None] * tvec      # on the slaves
+        vd_new[b.sx[sel]] += dt * F[:, 0] / b.m_bnd[sel]
+        vd_new[b.sy[sel]] += dt * F[:, 1] / b.m_bnd[sel]
+        Fm = np.zeros((len(masters), 2))                 # on the masters
+        np.add.at(Fm, a_loc, -(1 - xi_) * F)
+        np.add.at(Fm, b_loc, -xi_ * F)
+        vw_new[b.tx[masters]] += dt * Fm[:, 0] / b.m_top[masters]
+        vw_new[b.ty[masters]] += dt * Fm[:, 1] / b.m_top[masters]
+        F_disk, F_wall = F.sum(0), Fm.sum(0)
+        arm = s_now[sel] - b.body.center
+        torque = float((arm[:, 0] * F[:, 1] - arm[:, 1] * F[:, 0]).sum())
+        f_n, f_t = float(ln.sum()), float(lt.sum())
+        if friction > 0:                    # the friction's work on the final slip
+            W = (1 - xi_) * c[a_loc] + xi_ * c[b_loc]
+            s_final = slip + dt * dt * lt / b.m_bnd[sel] - (W * tvec).sum(1)
+            bk.dissipated -= float(lt @ s_final)
+        on = sel[active]
+        touched = masters[np.unique(np.concatenate([a_loc[active], b_loc[active]]))]
+    return F_disk, F_wall, (torque, f_n, f_t), on, touched
+
+
+def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_time=None) -> Run:
     """Central differences on the wall and the disk with the node-to-segment contact, until
     the disk leaves the wall or ``n_max`` steps.
 
     ``wall``: the wall's ``K``, ``mass``, ``top_dofs`` (ntop, 2), ``xy``, ``top`` and ``h``
     (a :class:`fem_reference.dynamics.WallModel`); ``disk``: a :class:`DiskModel`, placed with
     its circle's centre at ``origin`` (2,) and moving rigidly at ``velocity`` (2,).  ``hist``:
-    the driver's per-step arrays (``t``, ``fx``, ``fy`` the contact force on the disk,
-    ``wfx``, ``wfy`` the one on the wall's nodes, ``vx``, ``vy``, ``omega`` of the disk's
-    centre of mass, ``torque``, ``fn``, ``ft``, ``energy``, ``dissipated``, ``x_a``, ``x_c``,
-    ``slope``, ``chord``, ``nodes``: :data:`fem_reference.dynamics.HISTORY`), filled here.
+    the driver's per-step arrays (:data:`fem_reference.dynamics.HISTORY`), filled here
+    (:class:`fem_reference.stepping.Bookkeeping`).  ``clear_time(steps)``: how long no slave
+    may touch before the collision ends, after a contact of ``steps`` (default
+    :data:`CLEAR_FRACTION` of it).
 
     The disk's internal forces are corotational (:class:`Corotated`), the wall's linear.
     The step, as for the rigid disk: internal forces at ``t_n`` give the predicted
     ``v_{n+1/2}`` of both bodies, hence the predicted positions; the slaves near the wall get
     their segment, gap and slip, :func:`segment_contact_forces` the multipliers; both bodies
     are kicked by them (each node ``dt F / m``) and drift.
-
-    Returns a dict: ``steps``, ``separated``, ``first``, ``last`` (steps with a slave in
-    contact), ``V`` (2,) and ``omega`` of the centre of mass at the end, ``lab_lo``,
-    ``lab_hi`` (the contact's x-range), ``depth_max`` (the centre of mass's approach),
-    ``wall_energy``, ``disk_internal`` (the disk's energy less that of its rigid motion) and
-    ``dissipated`` (the friction's work).
     """
     if clear_time is None:
         def clear_time(steps):
             return CLEAR_FRACTION * steps * dt
-    Kw, mw = wall.K, wall.mass
-    tx, ty = wall.top_dofs[:, 0], wall.top_dofs[:, 1]
-    x_top = wall.xy[wall.top]
-    m_top = mw[ty]
-    md = disk.mass
-    dx, dy = disk.nodal
-    node_m = md[dx]
-    M, I = float(node_m.sum()), disk.inertia
-    ref = disk.p.T + np.asarray(origin)            # (n, 2) the disk's nodes, undeformed
-    body = Corotated(disk, ref)
-    bnd = disk.boundary
-    sx, sy = dx[bnd], dy[bnd]
-    x_bnd = ref[bnd]
-    m_bnd = node_m[bnd]
-    h, dt2 = wall.h, dt * dt
-    uw, vw = np.zeros(len(mw)), np.zeros(len(mw))
-    ud, vd = np.zeros(len(md)), np.zeros(len(md))
-    vd[dx], vd[dy] = velocity
-    top_level = float(x_top[:, 1].max())
-    dissipated = 0.0
-    first = last = None
-    lab_lo, lab_hi = np.inf, -np.inf
-    depth0 = float(ref[:, 1] @ node_m) / M
-    depth_max = -np.inf
+    b = _Bodies(wall, disk, origin)
+    bk = Bookkeeping(hist, dt)
+    uw, vw = np.zeros(len(b.mw)), np.zeros(len(b.mw))
+    ud, vd = np.zeros(len(b.md)), np.zeros(len(b.md))
+    vd[b.dx], vd[b.dy] = velocity
     separated = False
     step = 0
-
-    def rigid(v, u):
-        """Centre-of-mass velocity (2,) and spin (angular momentum about it / I)."""
-        V = np.array([node_m @ v[dx], node_m @ v[dy]]) / M
-        x = ref + np.column_stack([u[dx], u[dy]])
-        xc = node_m @ x / M
-        L = node_m @ ((x[:, 0] - xc[0]) * (v[dy] - V[1]) - (x[:, 1] - xc[1]) * (v[dx] - V[0]))
-        return V, L / I, xc
-
     for step in range(n_max):
-        fw = -(Kw @ uw)
-        fd, disk_elastic = body.forces(ud)
+        fw = -(b.Kw @ uw)
+        fd, disk_elastic = b.body.forces(ud)
         elastic = -0.5 * (uw @ fw) + disk_elastic
-        vw_new = vw + dt * fw / mw
-        vd_new = vd + dt * fd / md
-        top_now = x_top + np.column_stack([uw[tx], uw[ty]])
-        top_pred = top_now + dt * np.column_stack([vw_new[tx], vw_new[ty]])
-        s_now = x_bnd + np.column_stack([ud[sx], ud[sy]])
-        s_pred = s_now + dt * np.column_stack([vd_new[sx], vd_new[sy]])
-        near = np.flatnonzero(s_pred[:, 1] < top_level + float(uw[ty].max())
-                              + SEARCH_LAYERS * h)
-        F_disk, F_wall = np.zeros(2), np.zeros(2)
-        torque = f_n = f_t = 0.0
-        on = near[:0]
-        if len(near):
-            j = np.clip(np.searchsorted(top_now[:, 0], s_now[near, 0]) - 1, 0, len(tx) - 2)
-            a_now = top_now[j]
-            seg = top_now[j + 1] - a_now
-            length = np.hypot(seg[:, 0], seg[:, 1])
-            xi = np.clip(((s_now[near] - a_now) * seg).sum(1) / length**2, 0.0, 1.0)
-            xi_ = xi[:, None]
-            normals = nodal_normals(top_now)
-            nvec = (1 - xi_) * normals[j] + xi_ * normals[j + 1]
-            nvec /= np.hypot(nvec[:, 0], nvec[:, 1])[:, None]
-            tvec = np.column_stack([nvec[:, 1], -nvec[:, 0]])
-            master_pred = (1 - xi_) * top_pred[j] + xi_ * top_pred[j + 1]
-            gap = ((s_pred[near] - master_pred) * nvec).sum(1)
-            close = gap < SEARCH_LAYERS * h
-            if close.any():
-                sel = near[close]
-                j, xi, nvec, tvec, gap = j[close], xi[close], nvec[close], tvec[close], gap[close]
-                xi_ = xi[:, None]
-                master_now = (1 - xi_) * top_now[j] + xi_ * top_now[j + 1]
-                rel = (s_pred[sel] - s_now[sel]) - ((1 - xi_) * top_pred[j]
-                                                    + xi_ * top_pred[j + 1] - master_now)
-                slip = (rel * tvec).sum(1)
-                masters, loc = np.unique(np.concatenate([j, j + 1]), return_inverse=True)
-                a_loc, b_loc = loc[:len(j)], loc[len(j):]
-                ln, lt, c, _ = segment_contact_forces(gap, slip, nvec, tvec, m_bnd[sel],
-                                                      a_loc, b_loc, xi, m_top[masters], dt2,
-                                                      friction)
-                active = ln > 0
-                if active.any():
-                    F = ln[:, None] * nvec + lt[:, None] * tvec      # on the slaves
-                    vd_new[sx[sel]] += dt * F[:, 0] / m_bnd[sel]
-                    vd_new[sy[sel]] += dt * F[:, 1] / m_bnd[sel]
-                    Fm = np.zeros((len(masters), 2))                 # on the masters
-                    np.add.at(Fm, a_loc, -(1 - xi_) * F)
-                    np.add.at(Fm, b_loc, -xi_ * F)
-                    vw_new[tx[masters]] += dt * Fm[:, 0] / m_top[masters]
-                    vw_new[ty[masters]] += dt * Fm[:, 1] / m_top[masters]
-                    F_disk, F_wall = F.sum(0), Fm.sum(0)
-                    arm = s_now[sel] - body.center
-                    torque = float((arm[:, 0] * F[:, 1] - arm[:, 1] * F[:, 0]).sum())
-                    f_n, f_t = float(ln.sum()), float(lt.sum())
-                    if friction > 0:                # the friction's work on the final slip
-                        W = (1 - xi_) * c[a_loc] + xi_ * c[b_loc]
-                        s_final = slip + dt2 * lt / m_bnd[sel] - (W * tvec).sum(1)
-                        dissipated -= float(lt @ s_final)
-                    on = sel[active]
-                    touched = masters[np.unique(np.concatenate([a_loc[active],
-                                                                b_loc[active]]))]
+        vw_new = vw + dt * fw / b.mw
+        vd_new = vd + dt * fd / b.md
+        s_now = b.x_bnd + np.column_stack([ud[b.sx], ud[b.sy]])
+        s_pred = s_now + dt * np.column_stack([vd_new[b.sx], vd_new[b.sy]])
+        F_disk, F_wall, forces, on, touched = _contact(b, uw, vw_new, vd_new, s_now, s_pred,
+                                                       friction, dt, bk)
         vwm, vdm = 0.5 * (vw + vw_new), 0.5 * (vd + vd_new)
-        V_mid, w_mid, _ = rigid(vdm, ud)
-        hist["t"][step] = step * dt
-        hist["fx"][step], hist["fy"][step] = F_disk
-        hist["wfx"][step], hist["wfy"][step] = F_wall
-        hist["vx"][step], hist["vy"][step] = V_mid
-        hist["omega"][step] = w_mid
-        hist["torque"][step], hist["fn"][step], hist["ft"][step] = torque, f_n, f_t
-        hist["energy"][step] = 0.5 * (vwm * vwm) @ mw + 0.5 * (vdm * vdm) @ md + elastic
-        hist["dissipated"][step] = dissipated
+        V_mid, w_mid, _ = b.rigid(vdm, ud)
+        energy = 0.5 * (vwm * vwm) @ b.mw + 0.5 * (vdm * vdm) @ b.md + elastic
         uw += dt * vw_new
         ud += dt * vd_new
         vw, vd = vw_new, vd_new
-        hist["nodes"][step] = len(on)
-        V, omega, xc = rigid(vd, ud)
-        depth_max = max(depth_max, depth0 - xc[1])
+        V, omega, xc = b.rigid(vd, ud)
+        bk.step(step, F_disk, F_wall, V_mid, w_mid, forces, energy, len(on), b.depth0 - xc[1])
         if len(on):
-            first = step if first is None else first
-            last = step
-            xs = x_bnd[on, 0] + ud[sx[on]]          # at t_{n+1}, where the slaves touch
-            hist["x_a"][step], hist["x_c"][step] = xs.min() - xc[0], xs.max() - xc[0]
-            hist["slope"][step], hist["chord"][step] = surface_slopes(
-                x_top[touched, 0] + uw[tx[touched]], x_top[touched, 1] + uw[ty[touched]])
-            lab_lo, lab_hi = min(lab_lo, xs.min()), max(lab_hi, xs.max())
-        elif first is not None and V[1] > 0 and (step - last) * dt > clear_time(last - first):
+            xs = b.x_bnd[on, 0] + ud[b.sx[on]]      # at t_{n+1}, where the slaves touch
+            bk.touch(step, xs, xc[0], (b.x_top[touched, 0] + uw[b.tx[touched]],
+                                       b.x_top[touched, 1] + uw[b.ty[touched]]))
+        elif bk.first is not None and V[1] > 0 and \
+                (step - bk.last) * dt > clear_time(bk.last - bk.first):
             separated = True
             break
-    wall_energy = 0.5 * (vw * vw) @ mw + 0.5 * (uw @ (Kw @ uw))
-    V, omega, _ = rigid(vd, ud)
-    disk_energy = 0.5 * (vd * vd) @ md + body.forces(ud)[1]
-    return {"steps": step + 1, "separated": separated, "first": first, "last": last,
-            "V": V, "omega": float(omega), "lab_lo": lab_lo, "lab_hi": lab_hi,
-            "depth_max": depth_max, "wall_energy": float(wall_energy),
-            "disk_internal": float(disk_energy - 0.5 * M * V @ V - 0.5 * I * omega**2),
-            "dissipated": dissipated}
+    wall_energy = 0.5 * (vw * vw) @ b.mw + 0.5 * (uw @ (b.Kw @ uw))
+    V, omega, _ = b.rigid(vd, ud)
+    disk_energy = 0.5 * (vd * vd) @ b.md + b.body.forces(ud)[1]
+    return bk.run(step, separated, V, omega, wall_energy,
+                  float(disk_energy - 0.5 * b.M * V @ V - 0.5 * b.I * omega**2))
