@@ -369,10 +369,11 @@ def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rul
     is current (a rigid disk's too).  Between records a step's last kick is deferred to the
     next step's first pass (:func:`step`).  Returns ``(status, steps_done)``.
 
-    The stop rule is tested at every kept record.  At a tick between them (``keep_every >
-    1``, for a scheme that ends in a kick) the collision's end alone is tested: with no pair
-    inside rc after a contact and the disk moving away, that step is recorded and the stop
-    rule ends the run there, as if every tick had kept its record.
+    The stop rule is tested at every kept record.  Between them the collision's end alone is
+    tested, where the step's final forces are known (a scheme that ends in a kick): at every
+    tick of the record clock, and for a rigid disk at every step (its ``V_y`` is one number,
+    an elastic disk's a sum over its particles).  With no pair inside rc after a contact and
+    the disk moving away, that step is recorded and the stop rule ends the run there.
     """
     nstage = scheme.kick.shape[0]
     # a scheme ending in a kick evaluates its last force at the step's final positions: on a
@@ -391,7 +392,7 @@ def advance(state, bodies, bonds, contact, nlist, tally, scheme, clock, log, rul
             if log.contact_steps[0] < 0:
                 log.contact_steps[0] = n
             log.contact_steps[1] = n
-        elif (tick and not recording and valid and rule.on_separation
+        elif ((tick or bodies.rigid) and not recording and valid and rule.on_separation
               and log.contact_steps[0] >= 0 and moving_away(state, bodies)):
             if pending != 0.0:
                 settle(state, bodies, pending)
