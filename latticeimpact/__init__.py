@@ -12,7 +12,16 @@ The public names are loaded on first use (PEP 562), so that ``import latticeimpa
 every command's start, which Ctrl-C may interrupt) does not load numba.
 """
 
+import os
 from importlib import import_module
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+"""This project runs impacts side by side in processes, never threads inside one (numba's
+``NUMBA_NUM_THREADS``: :mod:`latticeimpact.impl_numba.conf`).  So NumPy's and SciPy's BLAS run
+on one thread unless the user set otherwise: two FEM workers on two cores, each with a BLAS
+pool of two threads, ran 3-10 times slower than with one (the threads spin waiting for a
+core).  It must be set before NumPy is first imported, which the package's commands do."""
 
 _HOMES = {
     "latticeimpact.impl_numba": ("DEFAULT_INTEGRATOR", "SCHEMES", "Scheme"),

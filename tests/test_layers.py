@@ -197,3 +197,23 @@ def test_the_graph_sees_local_imports(name):
     """Imports inside functions count as much as those at the top."""
     g = graph()
     assert name in g and g[name], name
+
+
+def test_blas_runs_on_one_thread_unless_the_user_says_otherwise():
+    """The packages' impacts and FEM solves run side by side in processes: importing either
+    sets BLAS to one thread before NumPy loads it, and a user's own setting stands."""
+    import os
+    import subprocess
+    import sys
+    code = ("import {pkg}, numpy, os; print(os.environ['OPENBLAS_NUM_THREADS'], "
+            "os.environ['OMP_NUM_THREADS'])")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
+    for pkg in ("latticeimpact", "fem_reference", "validation.report"):
+        out = subprocess.run([sys.executable, "-c", code.format(pkg=pkg)], env=env,
+                             capture_output=True, text=True, timeout=120)
+        assert out.stdout.split() == ["1", "1"], (pkg, out.stderr)
+    out = subprocess.run([sys.executable, "-c", code.format(pkg="latticeimpact")],
+                         env={**env, "OPENBLAS_NUM_THREADS": "2"}, capture_output=True,
+                         text=True, timeout=120)
+    assert out.stdout.split() == ["2", "1"], out.stderr
