@@ -26,6 +26,8 @@ def test_every_long_stage_says_what_it_is_doing(report):
     for words in ("impacts in the sections", "reused from", "compile on the first run only",
                   "band tests:", "FEM tilts:"):
         assert words in rep["stderr"], words
+    # the FEM twin's pools count their jobs as the impacts' bars do
+    assert re.search(r"the FEM twin:\s+100%\|[^|]*\|\s*(\d+)/\1", rep["stderr"])
 
 
 def test_the_announced_count_is_the_progress_bars(report):
@@ -236,4 +238,11 @@ def test_the_timing_says_where_the_time_went(report):
     assert p.returncode == 0, p.stderr
     again = json.loads(p.stdout)
     assert again["first_batch"]["reused"] == again["first_batch"]["distinct"]
+    # the FEM's and the lattice's static tilts are read back too, to the same numbers
+    assert "FEM and quasi-static tilts kept in" in p.stderr
+    assert again["stages_wall_s"]["FEM tilts"] < 0.5 * t["stages_wall_s"]["FEM tilts"]
+    first = {k: v for k, v in rep.items() if k not in ("stderr", "timing")}
+    rerun = json.loads((out / "report.json").read_text())
+    del rerun["timing"]
+    assert _differences(_numbers(rerun), _numbers(first)) == []
     assert set(again["sections"]) == set(t["sections"])

@@ -268,3 +268,22 @@ def test_the_pages_numbers_are_plain_below_a_million():
         "180", "100", "1230", "-2300"]
     assert [num(0.0123, 2), num(3.1e-5, 2), num(5e6, 2), num(None)] == [
         "0.012", "3.1e-05", "5e+06", "–"]
+
+
+def test_a_kept_solve_is_read_back_by_a_new_run_as_it_was_kept(tmp_path):
+    """What the report keeps of its FEM and quasi-static tilts (``validation.kept``): the
+    value a rerun reads back is the one the first run used (through JSON), by name and
+    inputs, and nothing else matches it."""
+    import math
+
+    from validation.kept import Kept
+    first = Kept(tmp_path)
+    first.put("fem_chord_tilt", {"load": 0.1, "mu": 0.3}, [0.1 + 0.2, None, float("nan")])
+    again = Kept(tmp_path)
+    assert len(again) == 1 and again.holds("fem_chord_tilt", {"mu": 0.3, "load": 0.1})
+    value = again.value("fem_chord_tilt", {"load": 0.1, "mu": 0.3})
+    assert value[:2] == [0.1 + 0.2, None] and math.isnan(value[2])
+    assert value == first.value("fem_chord_tilt", {"load": 0.1, "mu": 0.3})[:2] + value[2:]
+    assert not again.holds("fem_chord_tilt", {"load": 0.1, "mu": 0.30000000000000004})
+    assert not again.holds("quasi_static", {"load": 0.1, "mu": 0.3})
+    assert not Kept(tmp_path / "other").holds("fem_chord_tilt", {"load": 0.1, "mu": 0.3})

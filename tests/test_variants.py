@@ -215,3 +215,52 @@ def test_a_bent_lattice_at_rest_has_no_bending_force_at_all():
     frc = np.zeros_like(system.pos0)
     e = reference_bending(system.pos0, frc, system.angles, system.theta0, system.kt)
     assert e == 0.0 and not frc.any()
+
+
+def test_the_study_runs_each_variant_with_the_disk_its_check_chose(tmp_path):
+    """The first batch runs with both disks on the same lattices; every task a variant keeps
+    (its analysis's) is then its chosen disk's, and that disk is the check's verdict."""
+    import dataclasses
+
+    from latticeimpact.model.scene import speed_for
+    from latticeimpact.runs.sweep import Store
+    from validation.cases import variants as V
+    from validation.profiles import profile
+
+    prof = dataclasses.replace(profile("smoke"), variant_samples=5, variant_max_samples=5)
+    chosen = [v for v in V.variants(0.0) if v.name in prof.variant_names]
+    speed = {v.name: speed_for("tiny", regime="calibrated") for v in chosen}
+    store = Store(tmp_path)
+    tasks, by_key, checks = V._sweep(prof, chosen, speed, store, 1, False)
+    stored = store.load()
+    for v in chosen:
+        disk = V.disk_of(checks[v.name])
+        oblique, control = tasks[v.name]
+        assert len(oblique) == 5 * len(prof.variant_psis) and control
+        assert {dict(t.changes).get("disk_model", "elastic") for t in oblique + control} \
+            == {disk}
+        elastic = oblique if disk == "elastic" else [
+            dataclasses.replace(t, changes=tuple(c for c in t.changes if c[0] != "disk_model"))
+            for t in oblique]
+        for t in elastic:                  # both disks ran the first batch
+            assert t.key in stored and V.rigid.rigid_twin(t).key in stored
+        assert checks[v.name].overall["n"] == sum(
+            stored[t.key]["status"] == "ok" and stored[V.rigid.rigid_twin(t).key]["status"]
+            == "ok" for t in elastic)
+
+
+def test_the_disk_check_chooses_rigid_only_where_the_criterion_admits_it():
+    from validation.cases import rigid
+    from validation.cases.variants import disk_of, disk_reason
+
+    def check(**o):
+        base = dict(de=1e-4, de_se=1e-4, n=50, bound=rigid.TOLERANCE, within=True,
+                    internal_max=1e-5, verdict="may be used")
+        return rigid.Pairing("v", 0.01, [], [], [], [], [], [], [], {**base, **o}, None)
+
+    assert disk_of(check()) == "rigid" and disk_reason(check().overall).endswith("rigid")
+    for o in (dict(verdict="may not be used", internal_max=2 * rigid.INTERNAL_MAX),
+              dict(verdict="may not be used", within=False, de=0.01),
+              dict(verdict="untestable", n=rigid.MIN_PAIRS - 1)):
+        assert disk_of(check(**o)) == "elastic"
+        assert disk_reason(check(**o).overall).endswith("elastic")

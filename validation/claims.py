@@ -151,8 +151,8 @@ def slow_root(r):
     lo, hi = v.peak.get("interval") or (None, None)
     n = f"{min(v.n)}–{max(v.n)}" if v.n and min(v.n) < max(v.n) else f"{v.n[0] if v.n else 0}"
     return (verdict,
-            f"at v0/c_wall = {v.v0_over_c_wall:.4f} ({n} lattices per "
-            f"angle): largest mean e = {v.cor_max:.3f} at Ψ1 = {v.cor_max_psi1:g} (e > 1: "
+            f"at v0/c_wall = {v.v0_over_c_wall:.4f} ({n} lattices per angle, {v.disk} "
+            f"disk): largest mean e = {v.cor_max:.3f} at Ψ1 = {v.cor_max_psi1:g} (e > 1: "
             f"{v.exceeds_one_verdict}, Holm 5 %); peak interval {lo:g}–{hi:g} (90 %)"
             if v.cor_max is not None and lo is not None else "no valid impacts",
             {"n": sum(v.n or ()), "exceeds_one": v.exceeds_one, "peak": v.peak})

@@ -19,6 +19,7 @@ import html
 import json
 import logging
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -36,6 +37,7 @@ from .cases import (anatomy, calibrated, continuum, contact_law, elastic, hard_c
                     normal_regime, refinement, rigid, seed_fig2, setup, slow_root, tilt, twin,
                     variants, work_precision)
 from .cases.common import PAPER, angle_tasks
+from .kept import Kept
 from .profiles import profile as get_profile
 
 log = logging.getLogger("validation.report")
@@ -214,9 +216,24 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
     stage("FEM tilts: one solve per angle at the calibrated speed, and the quasi-static "
           "lattice against the FEM")
     t = time.perf_counter()
+    kept = Kept(out / "store" / "kept")
+    if len(kept):
+        stage(f"{len(kept)} FEM and quasi-static tilts kept in {out / 'store' / 'kept'} are "
+              "read back where they are asked for again")
+
+    quasi = ("quasi_static", {"preset": prof.preset, "E_wall": el.E_wall, "nu": el.nu_wall,
+                              "seeds": prof.band_seeds})
+
+    def fem_tilts(inputs):          # the quasi-static tilts ride in the same pool
+        jobs = [("fem_chord_tilt", {"load": load, "mu": mu, "nu": nu})
+                for load, mu, nu in inputs] + [quasi]
+        kept_solves(kept, jobs, workers)
+        return [kept.value(*job) for job in jobs[:-1]]
+
     cal = calibrated.analyse(prof, rows(oblique), rows(control), el.nu_disk, el.E_wall,
-                             tilt.fem_chord_tilt)
-    quasi = tilt.quasi_static(prof.preset, el.E_wall, el.nu_wall, prof.band_seeds)
+                             fem_tilts)
+    kept_solves(kept, [quasi], 1)
+    quasi = [tilt.QuasiStaticTilt(**q) for q in kept.value(*quasi)]
     section_time["FEM tilts"] = time.perf_counter() - t
     normal = normal_regime.tasks(prof)
     regime = normal_regime.analyse(
@@ -241,6 +258,25 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
         "hard_cases": hard_cases.analyse([(n, by_key[t.key]) for n, t in hard]),
         "contact_law": contact_law.analyse([(n, by_key[t.key]) for n, t in contact_scan]),
         "rigid": pairings, "continuum": limit}
+
+
+def kept_solves(kept, jobs, workers=None):
+    """Run the ``(name, inputs)`` solves of ``jobs`` that ``kept`` does not hold yet (the
+    FEM's chord tilts, the quasi-static tilts: :func:`solve`), side by side over ``workers``
+    processes, and keep them."""
+    todo = list({kept.key(*j): j for j in jobs if not kept.holds(*j)}.values())
+    for job, value in zip(todo, twin.run_all(solve, todo, workers or os.cpu_count() or 1)):
+        kept.put(*job, value)
+
+
+def solve(job):
+    """One kept solve's value, by its name: ``fem_chord_tilt`` (:func:`.tilt.fem_chord_tilt`)
+    or ``quasi_static`` (:func:`.tilt.quasi_static`, as dicts)."""
+    name, a = job
+    if name == "fem_chord_tilt":
+        return tilt.fem_chord_tilt(a["load"], a["mu"], a["nu"])
+    return [q.to_dict() for q in tilt.quasi_static(a["preset"], a["E_wall"], a["nu"],
+                                                   a["seeds"])]
 
 
 def _slow_root(prof, slow, rows, stage, workers, store, progress, scheduler=None):

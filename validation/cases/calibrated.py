@@ -87,9 +87,10 @@ def _curve(groups) -> Curve:
     return Curve(keys, *[[c[i] for c in cols] for i in range(4)])
 
 
-def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilt=None):
-    """Curves, the oblique gain, and the tests.  ``fem_tilt(load, mu, nu)`` gives the FEM's
-    chord tilt at a load in E_wall R (None: leave that reading of Eq. (1) out)."""
+def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilts=None):
+    """Curves, the oblique gain, and the tests.  ``fem_tilts([(load, mu, nu), ...])`` gives
+    the FEM's chord tilt at each load (in E_wall R) and mu, in one call, so that the solves
+    can run side by side (None: leave that reading of Eq. (1) out)."""
     regime = REGIMES[profile.preset]["calibrated"]
     v = speed(profile)
     by_seed = {(r["task_seed"], r["task_sample"]): r for r in control_rows}
@@ -128,10 +129,10 @@ def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilt=None):
         gain=_curve(groups["gain"]), tilt=_curve(groups["tilt"]),
         control_rotation=_curve(groups["rot"]), control_wall=_curve(groups["wall"]),
         control_contact=_curve(groups["contact"]), left_out=left_out, tests=tests,
-        eq1=_eq1(cor, means, e0, nu, E_wall, fem_tilt), eq2=_eq2(cor, mu, v))
+        eq1=_eq1(cor, means, e0, nu, E_wall, fem_tilts), eq2=_eq2(cor, mu, v))
 
 
-def _eq1(cor, means, e0, nu, E_wall, fem_tilt):
+def _eq1(cor, means, e0, nu, E_wall, fem_tilts):
     """Eq. (1) with e^alpha = the measured e(0), read three ways: the seed's printed tilt, each
     angle's mean measured lattice tilt, and the FEM's tilt at the same load and mu."""
     if e0 is None:
@@ -140,14 +141,15 @@ def _eq1(cor, means, e0, nu, E_wall, fem_tilt):
     ways = {"seed formula": lambda p: float(th.tan_alpha_seed(
                 means["x_a"][p], means["x_c"][p], means["mu"][p], nu)),
             "lattice (measured)": lambda p: means["tilt"][p]}
-    if fem_tilt is not None:
-        ways["FEM, same load and mu"] = lambda p: fem_tilt(means["force"][p] / E_wall,
-                                                           means["mu"][p], nu)
+    angles = [(p, e, se) for p, e, se in zip(cor.psi1, cor.mean, cor.se)
+              if p != 0.0 and p in means["tilt"] and se is not None]
+    if fem_tilts is not None:
+        fem = dict(zip([p for p, _, _ in angles], fem_tilts(
+            [(means["force"][p] / E_wall, means["mu"][p], nu) for p, _, _ in angles])))
+        ways["FEM, same load and mu"] = fem.get
     for name, tilt in ways.items():
         pts = []
-        for p, e, se in zip(cor.psi1, cor.mean, cor.se):
-            if p == 0.0 or p not in means["tilt"] or se is None:
-                continue
+        for p, e, se in angles:
             t = tilt(p)
             if t is None:
                 continue
@@ -282,6 +284,8 @@ def section(r):
         H.Col("left out", "impacts not in the means, by outcome", lambda q: left[q["psi1"]])])
     return H.section(
         "calibrated", "1. The paper at its calibration point",
+        "<p>Every impact of this section is the elastic disk's, the paper's model: section 8 "
+        "runs the rigid disk on the same lattices and says by how much it differs.</p>",
         H.figure("fig2_calibrated.png", f"<b>Fig. 2 at the calibrated speed.</b> Circles: mean "
                  f"e over n ≥ {n} lattices per angle. Squares: the same lattices at normal "
                  "incidence and the normal speed v0 cos γ. Every bar is ± se of the mean (the "

@@ -31,6 +31,7 @@ from latticeimpact.runs.sweep import Task, outcome, run_tasks, sample_seed
 from .. import html as H
 from .. import stats
 from ..profiles import angles_for_psi
+from . import rigid
 from .common import PAPER, psi_of, style
 from .tilt import quasi_static
 
@@ -108,6 +109,8 @@ class VariantResult:
     contact_time: float | None      # normal impact, R/c
     wall_share: float | None        # normal impact: the wall's energy after, of the initial
     wall_period: float              # the wall's lowest mode, R/c
+    disk: str = "elastic"           # the disk its sweep ran with, and the paired check
+    disk_check: dict = field(default_factory=dict)   # that chose it (rigid.analyse_regime)
     failure: str | None = None      # why the variant could not be calibrated, and instead
     impacts: dict = field(default_factory=dict, repr=False)   # Psi1 -> (e, J_t/J_n) lists,
     #                                   for the figure (the store has them; not in the JSON)
@@ -191,7 +194,7 @@ def run(profile, store, workers, progress, ratio, nus=None, calibrations=None,
                               f"{best.v0_over_c_wall:.3g}", best)
     speed = {v.name: cals[v.name].v0_over_c_disk if v.name in cals else failed[v.name][1].speed
              for v in chosen}
-    tasks, by_key = _sweep(profile, chosen, speed, store, workers, progress, scheduler)
+    tasks, by_key, checks = _sweep(profile, chosen, speed, store, workers, progress, scheduler)
     nus = dict(nus or {})  # nu2D is a bulk property: it depends on the bending springs only
     for v in chosen:
         r = dict(v.options).get("angular_ratio", 0.0)
@@ -201,7 +204,8 @@ def run(profile, store, workers, progress, ratio, nus=None, calibrations=None,
                       for b in ("disk", "wall")}
     return [_analyse(profile, v, cals.get(v.name), [by_key[t.key] for t in tasks[v.name][0]],
                      [by_key[t.key] for t in tasks[v.name][1]],
-                     nus[dict(v.options).get("angular_ratio", 0.0)], failed.get(v.name))
+                     nus[dict(v.options).get("angular_ratio", 0.0)], failed.get(v.name),
+                     checks[v.name])
             for v in chosen]
 
 
@@ -224,19 +228,38 @@ def _stored(preset_name) -> Calibration:
 def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
     """Each variant's impacts, in rounds.  Every angle starts with ``profile.variant_samples``
     lattices and grows (:func:`stats.samples_for_se`) until its e has a standard error of at
-    most ``profile.variant_se_target`` or it holds ``profile.variant_max_samples``.  Returns
-    each variant's (oblique, control) tasks and the rows by key."""
+    most ``profile.variant_se_target`` or it holds ``profile.variant_max_samples``.
+
+    The first batch runs with both disks, paired by lattice: the rigid disk's criterion
+    (:func:`.rigid.analyse_regime` on the oblique impacts) then chooses each variant's disk,
+    and its later rounds and its analysis use that disk alone (the first batch's impacts
+    with it included).  Returns each variant's (oblique, control) tasks with its disk, the
+    rows by key, and each variant's check (:class:`.rigid.Pairing`)."""
     angles = angles_for_psi(profile.variant_psis)
     counts = {v.name: dict.fromkeys(angles, profile.variant_samples) for v in chosen}
-    by_key, grown, rounds = {}, True, 0
+    by_key, grown, rounds, checks = {}, True, 0, {}
     while grown:
         rounds += 1
         tasks = {v.name: _tasks(profile, v, speed[v.name], counts[v.name]) for v in chosen}
+        if rounds == 1:                 # both disks, for the check
+            tasks = {name: tuple(ts + [rigid.rigid_twin(t) for t in ts] for ts in both)
+                     for name, both in tasks.items()}
+        else:
+            tasks = {name: _with_disk(both, checks[name]) for name, both in tasks.items()}
         todo = [t for ob, ct in tasks.values() for t in ob + ct if t.key not in by_key]
         rows = run_tasks(todo, store, workers=workers, progress=progress,
                          desc="variants" if rounds == 1 else f"variants, round {rounds}",
                          scheduler=scheduler)
         by_key.update((r["key"], r) for r in rows)
+        if rounds == 1:
+            for v in chosen:
+                ob = tasks[v.name][0]
+                elastic = ob[:len(ob) // 2]
+                checks[v.name] = rigid.analyse_regime(
+                    v.name, [by_key[t.key] for t in elastic],
+                    [by_key[rigid.rigid_twin(t).key] for t in elastic])
+            tasks = {v.name: _with_disk(tuple(ts[:len(ts) // 2] for ts in tasks[v.name]),
+                                        checks[v.name]) for v in chosen}
         grown = False
         for v in chosen:
             for a in angles:
@@ -246,7 +269,20 @@ def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
                                          profile.variant_cap)
                 grown |= n > counts[v.name][a]
                 counts[v.name][a] = n
-    return tasks, by_key
+    return tasks, by_key, checks
+
+
+def disk_of(check) -> str:
+    """The disk a variant's sweep runs with: ``rigid`` where its check admits the rigid disk
+    (:func:`.rigid.analyse_regime`'s verdict "may be used"), else ``elastic``."""
+    return "rigid" if check.overall["verdict"] == "may be used" else "elastic"
+
+
+def _with_disk(both, check):
+    """``(oblique, control)`` elastic tasks as the variant's disk runs them."""
+    if disk_of(check) == "elastic":
+        return both
+    return tuple([rigid.rigid_twin(t) for t in ts] for ts in both)
 
 
 def _tasks(profile, variant, speed, counts):
@@ -261,9 +297,10 @@ def _tasks(profile, variant, speed, counts):
     return oblique, control
 
 
-def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
+def _analyse(profile, variant, cal, oblique, control, nu, failure=None, check=None):
     """``failure``: (message, the calibration point used instead) where e(0) = 0.95 is out
-    of reach."""
+    of reach; ``check``: the rigid disk's paired check (:func:`_sweep`), which chose the
+    disk of ``oblique`` and ``control``."""
     opts = dict(variant.options)
     by_seed = {(r["task_seed"], r["task_sample"]): r for r in control if outcome(r) == "valid"}
     groups = {k: {} for k in ("cor", "mu", "gain", "time", "wall", "tau")}
@@ -310,7 +347,9 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None):
         contact_time=stats.mean_se(groups["time"].get(0.0, []))[0],
         wall_share=stats.mean_se(groups["wall"].get(0.0, []))[0],
         wall_period=wall_period(scene),
-        impacts={p: (groups["cor"][p], groups["tau"][p]) for p in psis if p > 0})
+        impacts={p: (groups["cor"][p], groups["tau"][p]) for p in psis if p > 0},
+        disk=disk_of(check) if check else "elastic",
+        disk_check=dict(check.overall) if check else {})
 
 
 def tilted_bounce(psi1, cor, tau):
@@ -500,7 +539,28 @@ VARIANT_SETUP = [
     H.col("wall mode (R/c)", "wall_period", "period of the wall's lowest mode (fixed sides "
           "and bottom)", 3),
     H.col("wall share", "wall_share", "the wall's energy after a normal impact, of the "
-          "initial energy", 2)]
+          "initial energy", 2),
+    H.col("disk", "disk", "the disk its sweep ran with, chosen by the rigid disk's check on "
+          "its first batch (§8's criterion)"),
+    H.col_unc("Δe check", "disk_de", "disk_de_se", "e(rigid) − e(elastic) over the first "
+              "batch's oblique impacts, paired by lattice, mean ± se"),
+    H.col("why", "disk_why", "the check's reason")]
+
+
+def disk_reason(check) -> str:
+    """Why a variant's check chose its disk, in a few words."""
+    o = check or {}
+    if not o or o.get("de") is None:
+        return "no pair valid with both disks: elastic"
+    internal = o["internal_max"]
+    if internal is not None and internal > rigid.INTERNAL_MAX:
+        return (f"the elastic disk keeps {internal:.1e} of E0 inside it (> "
+                f"{rigid.INTERNAL_MAX:g}): elastic")
+    if o["n"] < rigid.MIN_PAIRS:
+        return f"{o['n']} pairs (< {rigid.MIN_PAIRS}): elastic"
+    if o["within"]:
+        return f"|Δe| ≤ {o['bound']:.1e} over {o['n']} pairs: rigid"
+    return f"|Δe| > {o['bound']:.1e} over {o['n']} pairs: elastic"
 
 
 VARIANT_RESULTS = [
@@ -540,6 +600,8 @@ def section(r):
                                                   v.at("cor_se", 5.0))
         q["gain5"], q["gain5_se"] = v.at("gain", 5.0), v.at("gain_se", 5.0)
         q["n_text"], q["se_text"] = _sample_text(v)
+        q["disk_de"], q["disk_de_se"] = v.disk_check.get("de"), v.disk_check.get("de_se")
+        q["disk_why"] = disk_reason(v.disk_check)
         rows.append(q)
     failures = "".join(f"<li><b>{v.name}</b> cannot reach e(0) = 0.95: {v.failure}.</li>"
                        for v in vs if v.failure)
@@ -555,7 +617,13 @@ def section(r):
         "with a first batch of lattices and gets more, in rounds sized from its sd, until the "
         f"standard error of its mean e is at most {vs[0].se_target:g} or it holds "
         f"{vs[0].max_samples} lattices; the table says which angles met the target, and what "
-        "the others would need.</p>",
+        "the others would need. The first batch runs with both disks on the same lattices: "
+        "where the rigid disk's criterion of §8 admits it for the variant (the elastic disk "
+        f"keeps at most {rigid.INTERNAL_MAX:g} of the initial energy inside it, and the paired "
+        f"|Δe| is within the larger of 2 se and {rigid.TOLERANCE:g}), every impact of the "
+        "variant below is the rigid disk's, the first batch's included; elsewhere the "
+        f"elastic disk's. Rigid disk: {_disk_list(vs, 'rigid')}; elastic disk: "
+        f"{_disk_list(vs, 'elastic')}.</p>",
         H.table(rows, VARIANT_SETUP, caption="Each variant's calibration and construction"),
         f"<ul>{failures}</ul>" if failures else "",
         H.table(rows, VARIANT_RESULTS, caption="At its calibrated speed: the paper's claims"),
@@ -606,6 +674,10 @@ def _bounce(vs):
                  "(e − e_α)/(1 + e_α) against −Ψ1 J_t/J_n, with e_α each angle's fitted "
                  "intercept. The diagonal (slope 1, not fitted) is a frictionless bounce off "
                  "a tilted plane.")))
+
+
+def _disk_list(vs, disk):
+    return ", ".join(v.name for v in vs if v.disk == disk) or "none"
 
 
 def _sample_text(v):
