@@ -138,7 +138,7 @@ def cost_per_time(s: Scheme) -> float:
 
 DEFAULT_INTEGRATOR = min(SCHEMES, key=lambda name: cost_per_time(SCHEMES[name]))
 """The rule: the scheme with the least :func:`cost_per_time`, among schemes that meet the COR
-criterion (|e - e_ref| < 1e-4) at their default dt.  Every scheme meets it (the work-precision
+criterion (``|e - e_ref| < 1e-4``) at their default dt.  Every scheme meets it (the work-precision
 measurement; the report checks it again), so this is velocity Verlet: one force evaluation
 per step at 0.9 of a limit of 2, against 4 at 0.9 of 2.99 for PEFRL (2.7x the cost per R/c).
 Its COR error at its default dt is ~1e-7 (docs/performance.md)."""

@@ -41,7 +41,7 @@ class Numerics:
         (PEFRL), where that state is found on the record clock only.  With the default, a
         rigid disk keeps a record about every :data:`RIGID_RECORD_DT` R/c only, and tests
         the collision's end on this clock (:meth:`thinning`)
-    energy_bound : a relative energy error |E - E0| / KE0 above this stops the run as diverged
+    energy_bound : a relative energy error ``|E - E0| / KE0`` above this stops the run as diverged
     skin : neighbour-list skin, R; ``None`` = 0.3 rc
     step_budget : the most steps a run may be planned for (its step cap, from ``t_max`` or
         the free flight); a run planned past it is refused before it starts (default

@@ -192,7 +192,7 @@ class Impact:
     Parameters
     ----------
     angle_deg : incident angle gamma from the wall normal, degrees, in [0, 90)
-    speed : |v(0)|, c, > 0; ``v_t = speed sin(gamma)`` along +x, ``v_n = speed cos(gamma)``
+    speed : ``|v(0)|``, c, > 0; ``v_t = speed sin(gamma)`` along +x, ``v_n = speed cos(gamma)``
         toward the wall
     gap : distance from the disk's lowest point to the wall's top at t = 0, R; must exceed the
         contact cutoff so that the bodies start apart

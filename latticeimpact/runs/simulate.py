@@ -21,7 +21,7 @@ Observables, all from the lattice:
   window around the contact (the part a continuum also has), and
   ``tan_alpha_corrugation``, the rest (the particle scale); the two add up to
   ``tan_alpha_lattice``;
-- ``energy_error`` = max |E(t) - E(0)| / KE(0) over the records, and the energy budget;
+- ``energy_error`` = ``max |E(t) - E(0)| / KE(0)`` over the records, and the energy budget;
 - diagnostics of the regime: ``penetration_max`` (how far the disk's lowest point went below
   the undeformed wall top, from the centre of mass: ``H - (y_cm - R)``), the lab-frame range
   ``contact_x_min/max`` of the contact over the whole collision, and ``edge_margin``, the
