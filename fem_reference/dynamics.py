@@ -759,11 +759,26 @@ def _result(wall, disk, shot, numerics, model, body, run, hist, steps, clock) ->
 def impact(E, nu, rho, disk_mass, disk_inertia=None, speed=None, psi1=0.0, *, friction=0.0,
            disk="rigid", disk_E=None, disk_nu=None, radius=1.0, x0=0.0, width=8.0,
            height=2.0, sides="fixed", **numerics) -> FemImpact:
-    """One impact from plain numbers: :func:`simulate` on ``WallSpec(E, nu, rho, width,
-    height, sides)``, ``DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu)``,
-    ``ShotSpec(speed, psi1, x0, friction)`` and ``FemNumerics(**numerics)`` (``h``, ``dt``,
-    ``dt_fraction``, ``reach``, ``fine_depth``, ``growth``, ``coarsest``, ``t_max``,
-    ``disk_reach``)."""
+    """One impact from plain numbers.
+
+    Parameters
+    ----------
+    E, nu, rho : the wall's 2D modulus, 2D Poisson ratio and areal density
+    disk_mass, disk_inertia : the disk's M and I (a rigid disk needs I under friction)
+    speed, psi1 : the impact speed and tan(gamma)
+    friction : Coulomb's mu at the contact
+    disk : ``rigid`` or ``elastic`` (then ``disk_E``, ``disk_nu``: its own constants)
+    radius, x0, width, height, sides : the disk's radius, where it lands, the wall's size and
+        its sides (``fixed`` or ``free``)
+    numerics : :class:`FemNumerics`' fields (``h``, ``dt``, ``dt_fraction``, ``reach``,
+        ``fine_depth``, ``growth``, ``coarsest``, ``t_max``, ``disk_reach``)
+
+    Returns
+    -------
+    FemImpact : :func:`simulate` on ``WallSpec(E, nu, rho, width, height, sides)``,
+        ``DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu)`` and
+        ``ShotSpec(speed, psi1, x0, friction)``
+    """
     return simulate(WallSpec(E, nu, rho, width, height, sides),
                     DiskSpec(disk_mass, disk_inertia, radius, disk, disk_E, disk_nu),
                     ShotSpec(speed, psi1, x0, friction), FemNumerics(**numerics))

@@ -420,10 +420,9 @@ def nodal_normals(line):
 CLEAR_FRACTION = 0.05
 """The elastic disk's collision ends when its centre of mass moves away and no slave has
 touched for this fraction of the contact so far.  Its boundary nodes chatter: contact-free
-steps occur while it still pushes (the longest measured: 0.77 time units at E_disk = 1e3,
-h = 0.1; 0.20 at the twin, h = 0.05), and ending at the first one (the rigid disk's and the
-lattice's rule) cut a stiff disk's contact short (e = 0.921 instead of 0.967 at E_disk = 1e3,
-h = 0.1, 4 x 1 wall).  With 0.02 the twin's e agreed to 1e-12 with waiting 40 time units."""
+steps occur while it still pushes, so ending at the first one (the rigid disk's and the
+lattice's rule) would cut a stiff disk's contact short (docs/continuum.md gives the measured
+gaps and what waiting longer changes)."""
 SEARCH_LAYERS = 4.0
 """A slave is a contact candidate when its predicted gap is below this many h."""
 

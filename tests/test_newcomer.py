@@ -90,7 +90,7 @@ def test_ctrl_c_on_a_sweep_prints_one_line_and_the_sweep_resumes(tmp_path):
     # and 18 of them: on a loaded machine the rest cannot all finish before the signal lands
     # as from a terminal: Ctrl-C not ignored, whatever this test process inherited (a process
     # started with SIGINT ignored keeps ignoring it, and Python then never raises
-    # KeyboardInterrupt; the whole suite failed here three times, the test alone never)
+    # KeyboardInterrupt: a suite run from such a process would fail here)
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     assert proc.poll() is None

@@ -127,11 +127,22 @@ def _announce(name, everything, store):
 
 def build(profile_name="quick", out_dir="report", workers=None, progress=True,
           variant_max_samples=None, scheduler=None):
-    """Write the report of profile ``profile_name`` to ``out_dir``; ``variant_max_samples``
-    overrides the profile's cap on the study's lattices per angle.  Every impact runs on
-    ``workers`` local processes, or, with ``scheduler`` (an address or a
-    ``distributed.Client``), on that Dask cluster, through the same store; the band tests
-    and the FEM stay on the local processes."""
+    """Write the validation report: ``index.html``, its figures and ``report.json``.
+
+    Parameters
+    ----------
+    profile_name : ``quick``, ``paper`` or ``smoke`` (:mod:`validation.profiles`)
+    out_dir : the folder; its ``store`` keeps every impact, FEM impact and solve for a rerun
+    workers : local processes for the impacts (None: one per core)
+    progress : progress bars and stage lines on stderr
+    variant_max_samples : overrides the profile's cap on the study's lattices per angle
+    scheduler : a Dask scheduler's address or a ``distributed.Client``: every impact runs
+        there, through the same store; the band tests and the FEM stay on local processes
+
+    Returns
+    -------
+    dict : ``report.json``'s content (every section's result, the claims and the timing)
+    """
     t0 = time.perf_counter()
     prof = _profile(profile_name, variant_max_samples)
     out = Path(out_dir)

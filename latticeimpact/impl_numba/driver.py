@@ -138,7 +138,7 @@ def kick_drift(x, v, f, w, wc, b1, b2, a):
     """``v += b1 w f``, then ``v += b2 w f`` (if ``b2`` is non-zero), then ``x += a v`` (if
     ``a`` is), element by element in one pass; ``b1 = 0``: the drift alone.  Where every
     mass is alike (``wc``, the common inverse mass, non-zero), ``b w f`` is ``(b wc) f``:
-    the same bits, without loading ``w`` (20 % less time, measured at K = 1).  The loops
+    the same bits, without loading ``w`` (one stream less to read).  The loops
     start at 0 (the caller slices): from a run-time start numba keeps its negative-index
     check in the loop, which then does not vectorise and costs about twice as much."""
     m = x.shape[0]

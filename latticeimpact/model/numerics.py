@@ -125,15 +125,12 @@ class Numerics:
 
 RIGID_RECORD_DT = 4.0
 """About how often a rigid disk keeps a record by default, R/c (:meth:`Numerics.thinning`).
-Its step is long (0.63 R/c at K = 1, 0.15 at K = 4), so the 0.5 R/c clock ticks at every
-step, every other or every third, and a record (the energies, the wall's kinetic energy,
-the contact range, the kick not deferred) costs about a fifth of its force evaluation at
-K = 1 (5-6 us against 27).  One record per 2 R/c was 6 % of its loop at K = 1; one per
-4 R/c is 3 % (measured).  Where its runs end, and so e, mu, the spin, the contact
-duration and the step count, are the same bits as with every record kept: the collision's
-end is still tested on the 0.5 R/c clock.  Only the extremes over records (penetration,
-contact range, energy error) are sampled more coarsely, about 25 times in a contact of
-100 R/c (measured: docs/conventions.md)."""
+Its step is long, so the 0.5 R/c clock ticks at nearly every step, and a record (the
+energies, the wall's kinetic energy, the contact range) costs a fair part of its force
+evaluation.  Its collision's end is tested at every step, so where its runs end, and e, mu,
+the spin and the contact duration, do not depend on this; only the extremes over records
+(penetration, contact range, energy error) are sampled more coarsely (docs/conventions.md
+gives how much)."""
 STEP_BUDGET = Numerics.step_budget
 """The default step budget: 10^7 steps, about 10 min of a kuninaka2004 impact here."""
 CHUNK_BOND_STEPS = 2e7
@@ -169,10 +166,23 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
          system: System | None = None) -> Plan:
     """Check a run of ``scene`` before it starts, and size it.
 
-    Raises ``ValueError`` (one line, naming what to change) if ``dt`` exceeds the stability
-    limit (unless ``numerics.allow_unstable``), if the step cap (the time to contact plus the
-    contact time, or ``t_max``, over ``dt``) exceeds ``numerics.step_budget``, or if its
-    records and frames would take more than :data:`MEMORY_BUDGET`.
+    Parameters
+    ----------
+    scene : the scene
+    numerics : how to integrate (default ``Numerics()``)
+    frame_dt : the interval of kept frames, R/c (None: none)
+    system : the scene already assembled (default: :func:`build_system`)
+
+    Returns
+    -------
+    Plan : the resolved numerics, the system, the step cap and the memory the run will take
+
+    Raises
+    ------
+    ValueError : one line, naming what to change, if ``dt`` exceeds the stability limit
+        (unless ``numerics.allow_unstable``), if the step cap (the time to contact plus the
+        contact time, or ``t_max``, over ``dt``) exceeds ``numerics.step_budget``, or if the
+        records and frames would take more than :data:`MEMORY_BUDGET`
     """
     numerics = numerics or Numerics()
     if frame_dt is not None:
@@ -224,10 +234,13 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
 
 
 def dt_limit(system: System, integrator: str) -> float:
-    """Largest stable time step of ``integrator`` at the system's ``omega_max``."""
+    """The largest stable time step of ``integrator`` (a name of
+    :data:`latticeimpact.SCHEMES`) at ``system``'s ``omega_max``, R/c: its stability limit
+    over ``omega_max``."""
     return get_scheme(integrator).stability_limit / system.omega_max
 
 
 def default_dt(system: System, integrator: str) -> float:
-    """The time step used when none is given: the scheme's ``dt_fraction`` of its limit."""
+    """The time step used when none is given, R/c: the scheme's ``dt_fraction`` of
+    :func:`dt_limit`."""
     return get_scheme(integrator).dt_fraction * dt_limit(system, integrator)

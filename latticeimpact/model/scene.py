@@ -374,9 +374,25 @@ def check_preset(name):
 
 def speed_for(name: str, v0_over_c_wall: float | None = None, regime: str | None = None,
               wall_ratio: float = WALL_TO_DISK_STIFFNESS, **options) -> float:
-    """The impact speed (c) of preset ``name`` at ``v0_over_c_wall``, or at a named
-    ``regime`` of :data:`REGIMES` (e.g. ``"calibrated"``); ``options`` are the preset's
-    other choices (:func:`preset`), which can change the wall's nominal sound speed."""
+    """The impact speed of a preset at a speed over the wall's sound speed, or at a regime.
+
+    Parameters
+    ----------
+    name : a preset (:data:`PRESET_SIZES`)
+    v0_over_c_wall : the speed over the wall lattice's nominal sound speed
+    regime : instead, a named regime of :data:`REGIMES` (``"calibrated"``: the calibration on
+        the paper's e(0) = 0.95; ``"slow"``: the slower speed with the same e(0); ``"literal"``)
+    wall_ratio, options : the preset's other choices (:func:`preset`), which can change the
+        wall's sound speed
+
+    Returns
+    -------
+    float : v0 in units of c (the disk lattice's ``l_ref`` sqrt(k_a / m))
+
+    Raises
+    ------
+    ValueError : an unknown preset or regime, or a speed that is not > 0
+    """
     check_preset(name)
     if regime is not None:
         known = REGIMES.get(name, {})

@@ -155,9 +155,8 @@ def check_resolutions(preset_name, resolutions):
 
 MIN_TIMED_S = 20.0
 """A resolution's loop is timed in at least ``--repeats`` rounds, and in as many more (up to
-:data:`MAX_ROUNDS`) as take this long in all, s: a K = 1 loop is 6-60 ms, and its fastest of 3
-moved by 10-20 % between runs on this VM (the loop and the force batch alike); at 2 s in all
-a K = 4 loop had 3-7 rounds, and its ratio moved from 0.99 to 1.22 between two runs."""
+:data:`MAX_ROUNDS`) as take this long in all, s: a loop of a few milliseconds needs hundreds
+of rounds before its fastest stops moving with the machine's noise."""
 MAX_ROUNDS = 400
 
 

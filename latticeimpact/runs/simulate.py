@@ -187,10 +187,18 @@ class Trajectory:
 
 
 def evaluate(system: System, pos: np.ndarray) -> tuple[np.ndarray, dict]:
-    """Forces ``(n, 2)`` and energies at positions ``pos`` (n, 2).
+    """Forces and energies of ``system`` at positions ``pos``.
 
-    The energies are ``springs_disk``, ``springs_wall``, ``contact`` (m c^2), and the dict
-    also holds the contact force on the disk (``fx``, ``fy``) and the active pair count.
+    Parameters
+    ----------
+    system : an assembled scene (:func:`latticeimpact.build_system`)
+    pos : (n, 2) positions, in the system's particle order
+
+    Returns
+    -------
+    forces : (n, 2) array, m c^2 / R
+    parts : dict of the energies ``springs_disk``, ``springs_wall``, ``contact`` (m c^2), the
+        contact force on the disk ``fx``, ``fy`` and the active pair count ``pairs``
     """
     pos = np.ascontiguousarray(pos, dtype=np.float64)
     if pos.shape != system.pos0.shape:
@@ -369,6 +377,12 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
     ValueError : bad input, a ``dt`` beyond the stability limit, or a run past its step or
         memory budget (:func:`plan`)
     DivergenceError : the run diverged anyway (non-finite values or energy error past the bound)
+
+    Returns
+    -------
+    ImpactResult : the observables (COR, impulses, mu, spin, contact ends, tilts, energy
+        budget; :class:`ImpactResult`), the recorded histories and, with ``frame_dt``, the
+        frames
     """
     t_start = time.perf_counter()
     p = plan(scene, numerics, frame_dt)
