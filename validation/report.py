@@ -232,19 +232,19 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
         stage(f"{len(kept)} FEM and quasi-static tilts kept in {out / 'store' / 'kept'} are "
               "read back where they are asked for again")
 
-    quasi = ("quasi_static", {"preset": prof.preset, "E_wall": el.E_wall, "nu": el.nu_wall,
-                              "seeds": prof.band_seeds})
+    quasi = [("quasi_static", {"preset": prof.preset, "E_wall": el.E_wall, "nu": el.nu_wall,
+                               "seeds": prof.band_seeds, "mu": mu}) for mu in tilt.MUS]
 
-    def fem_tilts(inputs):          # the quasi-static tilts ride in the same pool
+    def fem_tilts(inputs):          # the quasi-static tilts (the longest) ride in the pool
         jobs = [("fem_chord_tilt", {"load": load, "mu": mu, "nu": nu})
-                for load, mu, nu in inputs] + [quasi]
-        kept_solves(kept, jobs, workers)
-        return [kept.value(*job) for job in jobs[:-1]]
+                for load, mu, nu in inputs]
+        kept_solves(kept, quasi + jobs, workers)
+        return [kept.value(*job) for job in jobs]
 
     cal = calibrated.analyse(prof, rows(oblique), rows(control), el.nu_disk, el.E_wall,
                              fem_tilts)
-    kept_solves(kept, [quasi], 1)
-    quasi = [tilt.QuasiStaticTilt(**q) for q in kept.value(*quasi)]
+    kept_solves(kept, quasi, workers)
+    quasi = [tilt.QuasiStaticTilt(**q) for job in quasi for q in kept.value(*job)]
     section_time["FEM tilts"] = time.perf_counter() - t
     normal = normal_regime.tasks(prof)
     regime = normal_regime.analyse(
@@ -282,12 +282,12 @@ def kept_solves(kept, jobs, workers=None):
 
 def solve(job):
     """One kept solve's value, by its name: ``fem_chord_tilt`` (:func:`.tilt.fem_chord_tilt`)
-    or ``quasi_static`` (:func:`.tilt.quasi_static`, as dicts)."""
+    or ``quasi_static`` at one mu (:func:`.tilt.quasi_static`, as dicts)."""
     name, a = job
     if name == "fem_chord_tilt":
         return tilt.fem_chord_tilt(a["load"], a["mu"], a["nu"])
     return [q.to_dict() for q in tilt.quasi_static(a["preset"], a["E_wall"], a["nu"],
-                                                   a["seeds"])]
+                                                   a["seeds"], mus=(a["mu"],))]
 
 
 def _slow_root(prof, slow, rows, stage, workers, store, progress, scheduler=None):

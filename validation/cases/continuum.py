@@ -89,16 +89,17 @@ def _fem_runs(material, v0, psis, mu_by_psi, h, store=None, workers=1, progress=
     speed = v0 * c_wall(material)
     rubbed = [p for p in psis if p > 0 and mu_by_psi.get(p)]
     ends, hd = [psis[0], psis[-1]], min(DISK_CHECK_H_FACTOR * h, 0.1)
-    shots = ([(speed, p, 0.0, "rigid", h) for p in psis]
+    # the elastic disk's impacts first: they take longest, and the pool's tail is shorter so
+    shots = ([(speed, p, 0.0, disk, hd) for disk in ("elastic", "rigid") for p in ends]
+             + [(speed, p, 0.0, "rigid", h) for p in psis]
              + [(speed / math.hypot(1.0, p), 0.0, 0.0, "rigid", h) for p in psis if p > 0]
-             + [(speed, p, mu_by_psi[p], "rigid", h) for p in rubbed]
-             + [(speed, p, 0.0, disk, hd) for disk in ("rigid", "elastic") for p in ends])
+             + [(speed, p, mu_by_psi[p], "rigid", h) for p in rubbed])
     done = iter(impacts_over(material, shots, workers, store,
                              "the FEM twin" if progress else None))
+    checks = {disk: [next(done) for _ in ends] for disk in ("elastic", "rigid")}
     free = {p: next(done) for p in psis}
     ctrl = {p: next(done) if p > 0 else free[p] for p in psis}
     rub = {p: next(done) for p in rubbed}
-    checks = {disk: [next(done) for _ in ends] for disk in ("rigid", "elastic")}
     rows = []
     for p, f in free.items():
         r = rub.get(p)
@@ -166,6 +167,7 @@ def friction_runs(profile, material, mu_lattice, workers=None, store=None,
         h = twin_friction.section_h(profile.continuum_friction_h or profile.continuum_h, disk)
         jobs += [(entry, speed, job) for job in twin_friction.row_jobs(
             material, speed, psis, mu_lattice, disk, h, levels, store)]
+    jobs.sort(key=lambda j: j[2][5] != "elastic")    # the longest first (a stable sort)
     rows = run_all(twin_friction.row, [j for _, _, j in jobs], workers or os.cpu_count() or 1,
                    "the FEM twin with friction" if progress else None)
     for (entry, speed, _), r in zip(jobs, rows):

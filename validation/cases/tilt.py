@@ -50,7 +50,11 @@ class QuasiStaticTilt:
         return asdict(self)
 
 
-def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=(0.3, 0.6),
+MUS = (0.3, 0.6)
+"""The quasi-static tilt's friction coefficients."""
+
+
+def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=MUS,
                  options=()) -> list[QuasiStaticTilt]:
     """The wall lattice pressed by a sliding rigid circle, solved statically with the FEM's
     active-set method on the lattice's own stiffness, against the FEM (same nu2D, E2D, load)
