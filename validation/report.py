@@ -379,8 +379,8 @@ def _parser():
     p = OneLineParser(prog="python -m validation.report",
                       description="Write the validation report (HTML + JSON).")
     p.add_argument("--profile", default="quick",
-                   help="quick (default, minutes), paper (the paper's sample sizes, over an "
-                        "hour on 2 cores) or smoke (a check that everything runs)")
+                   help="quick (default, minutes), paper (the paper's sample sizes, about "
+                        "half an hour on 2 cores) or smoke (a check that everything runs)")
     p.add_argument("--out", default="report", help="output directory (default ./report)")
     p.add_argument("--workers", type=int, default=None,
                    help="local processes (default: all cores); with --scheduler, for the "
