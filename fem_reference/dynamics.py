@@ -76,7 +76,7 @@ from skfem.models.elasticity import linear_elasticity
 from .active_set import MIN_CONTACT_NODES
 from . import elastic_disk, rigid_disk
 from .elastic_disk import DiskModel, disk_model
-from .elasticity import check_nu, lame_plane_stress
+from .elasticity import check_nu, dof_mass, lame_plane_stress, nodal_areas
 
 log = logging.getLogger(__name__)
 
@@ -444,10 +444,7 @@ def wall_model(wall: WallSpec, numerics: FemNumerics, x0=0.0) -> WallModel:
     lam, mu = lame_plane_stress(wall.E, wall.nu)
     basis = Basis(mesh, ElementVector(ElementTriP1()))
     K = asm(linear_elasticity(lam, mu), basis).tocsr()
-    t = mesh.t
-    x, y = mesh.p[0, t], mesh.p[1, t]
-    area = 0.5 * np.abs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]))
-    node_mass = wall.rho * _lumped(t, area, mesh.nvertices)
+    node_mass = wall.rho * nodal_areas(mesh.p, mesh.t)
     tol = 1e-9 * max(W, H)
     bottom = mesh.p[1] < tol
     sides = np.abs(np.abs(mesh.p[0]) - W / 2) < tol
@@ -459,24 +456,12 @@ def wall_model(wall: WallSpec, numerics: FemNumerics, x0=0.0) -> WallModel:
     pos[free] = np.arange(len(free))
     top = np.flatnonzero((np.abs(mesh.p[1] - H) < tol) & ~(fixed_nodes))
     top = top[np.argsort(mesh.p[0, top])]
-    mass = _dof_mass(nodal, node_mass)[free]
+    mass = dof_mass(nodal, node_mass)[free]
     return WallModel(
         spec=wall, mesh=mesh, K=K[free][:, free].tocsr(), mass=mass, free=free, top=top,
         top_dofs=np.column_stack([pos[nodal[0, top]], pos[nodal[1, top]]]),
         xy=mesh.p.T.copy(), h=h,
         fine_x=(max(x0 - numerics.reach, -W / 2), min(x0 + numerics.reach, W / 2)))
-
-
-def _lumped(t, area, n):
-    """Row-sum lumped P1 mass per unit density: a third of each triangle's area per vertex."""
-    return np.bincount(t.ravel(), weights=np.tile(area / 3.0, 3), minlength=n)
-
-
-def _dof_mass(nodal, node_mass):
-    m = np.empty(nodal.size)
-    m[nodal[0]] = node_mass
-    m[nodal[1]] = node_mass
-    return m
 
 
 def omega_max(model: WallModel, tol=1e-4):

@@ -48,10 +48,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import Delaunay
-from skfem import Basis, BilinearForm, ElementTriP1, ElementVector, MeshTri, asm
+from skfem import Basis, ElementTriP1, ElementVector, MeshTri, asm
 from skfem.models.elasticity import linear_elasticity
 
-from .elasticity import lame_plane_stress
+from .elasticity import dof_mass, lame_plane_stress, nodal_areas
 from .stepping import Bookkeeping, Run
 
 NEWTON_MAX_ITER = 60
@@ -215,15 +215,12 @@ def disk_model(radius, E, nu, mass, layers) -> DiskModel:
     basis = Basis(mesh, ElementVector(ElementTriP1()))
     lam, mu = lame_plane_stress(E, nu)
     K = asm(linear_elasticity(lam, mu), basis).tocsr()
-    scalar = Basis(mesh, ElementTriP1())
-    node_area = np.asarray(asm(_unit_mass, scalar).sum(axis=1)).ravel()
+    node_area = nodal_areas(p, t)
     area = float(node_area.sum())
     rho = mass / area
     node_mass = rho * node_area
     nodal = basis.nodal_dofs
-    m = np.empty(basis.N)
-    m[nodal[0]] = node_mass
-    m[nodal[1]] = node_mass
+    m = dof_mass(nodal, node_mass)
     com = (p * node_mass).sum(1) / node_mass.sum()
     r2 = ((p - com[:, None]) ** 2).sum(0)
     return DiskModel(E=float(E), nu=float(nu), rho=float(rho), mass_total=float(mass),
@@ -232,10 +229,6 @@ def disk_model(radius, E, nu, mass, layers) -> DiskModel:
                      min_angle_deg=min_angle_deg(p, t), p=p, t=t, K=K, mass=m, nodal=nodal,
                      boundary=boundary, com=com)
 
-
-@BilinearForm
-def _unit_mass(u, v, w):
-    return u * v
 
 
 # ---------------------------------------------------------------------------- the contact

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from skfem import Basis, ElementTriP1, ElementVector, MeshTri, asm
-from skfem.models.elasticity import linear_elasticity
+from skfem.models.elasticity import linear_elasticity, plane_stress
 
 
 def check_nu(nu):
@@ -27,11 +27,29 @@ def check_nu(nu):
 
 
 def lame_plane_stress(E, nu):
-    """``(lambda, mu)`` of plane stress for the 2D modulus ``E`` and ratio ``nu``."""
+    """``(lambda, mu)`` of plane stress for the 2D modulus ``E`` and ratio ``nu``
+    (scikit-fem's ``plane_stress``), after checking them."""
     check_nu(nu)
     if not E > 0:
         raise ValueError(f"E must be > 0, got {E}")
-    return E * nu / (1.0 - nu**2), E / (2.0 * (1.0 + nu))
+    return plane_stress(E, nu)
+
+
+def nodal_areas(p, t) -> np.ndarray:
+    """The row-sum lumped P1 mass per unit density of the mesh ``p`` (2, n), ``t`` (3, m): a
+    third of each triangle's area per vertex (the row sums of the consistent mass matrix)."""
+    x, y = p[0, t], p[1, t]
+    area = 0.5 * np.abs((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]))
+    return np.bincount(t.ravel(), weights=np.tile(area / 3.0, 3), minlength=p.shape[1])
+
+
+def dof_mass(nodal, node_mass) -> np.ndarray:
+    """The lumped mass per degree of freedom of a vector P1 basis (``nodal``: its
+    ``nodal_dofs``, (2, n)) from the mass per node."""
+    m = np.empty(nodal.size)
+    m[nodal[0]] = node_mass
+    m[nodal[1]] = node_mass
+    return m
 
 
 def graded_nodes(lo, hi, fine_lo, fine_hi, h, growth=1.15):

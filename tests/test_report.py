@@ -246,3 +246,35 @@ def test_the_timing_says_where_the_time_went(report):
     del rerun["timing"]
     assert _differences(_numbers(rerun), _numbers(first)) == []
     assert set(again["sections"]) == set(t["sections"])
+
+
+def test_the_readmes_claims_table_is_written_from_the_paper_profiles_claims():
+    """The README's table is the one ``python -m validation.claims_table`` writes from the
+    paper profile's kept claims (docs/claims.json), so that no number in it is copied by
+    hand."""
+    from pathlib import Path
+
+    from validation.claims_table import block, load
+    root = Path(__file__).resolve().parent.parent
+    kept = load(root / "docs" / "claims.json")
+    assert kept["profile"] == "paper" and len(kept["claims"]) == 16
+    assert block(kept) in (root / "README.md").read_text()
+
+
+def test_the_claims_table_command_rewrites_a_readme_between_its_markers(report, tmp_path,
+                                                                         capsys):
+    from validation.claims_table import BEGIN, END, main
+    out, rep = report
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# title\n\n{BEGIN}\nold\n{END}\n\nafter\n")
+    assert main([str(out / "report.json"), "--readme", str(readme),
+                 "--keep", str(tmp_path / "claims.json")]) == 0
+    text = readme.read_text()
+    assert text.startswith("# title\n\n") and text.endswith("\n\nafter\n") and "old" not in text
+    rows = [line for line in text.splitlines() if line.startswith("| ") and "---" not in line]
+    assert len(rows) == 1 + len(rep["claims"]) and "<sup>" not in text
+    assert json.loads((tmp_path / "claims.json").read_text())["profile"] == "smoke"
+    readme.write_text("no markers\n")
+    assert main([str(out / "report.json"), "--readme", str(readme)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "needs one" in err and "Traceback" not in err
