@@ -266,15 +266,35 @@ def test_the_claims_table_command_rewrites_a_readme_between_its_markers(report, 
     from validation.claims_table import BEGIN, END, main
     out, rep = report
     readme = tmp_path / "README.md"
-    readme.write_text(f"# title\n\n{BEGIN}\nold\n{END}\n\nafter\n")
+    before = f"# title\n\n{BEGIN}\nold\n{END}\n\nafter\n"
+    readme.write_text(before)
+    # the smoke profile's claims are kept, but never put in the README: it is the paper's
     assert main([str(out / "report.json"), "--readme", str(readme),
-                 "--keep", str(tmp_path / "claims.json")]) == 0
+                 "--keep", str(tmp_path / "claims.json")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "paper profile's" in err and readme.read_text() == before
+    assert not (tmp_path / "claims.json").exists()            # nothing half done
+    assert main([str(out / "report.json"), "--keep", str(tmp_path / "claims.json")]) == 0
+    kept = json.loads((tmp_path / "claims.json").read_text())
+    assert kept["profile"] == "smoke" and len(kept["claims"]) == len(rep["claims"])
+    (tmp_path / "paper.json").write_text(json.dumps(dict(kept, profile="paper")))
+    assert main([str(tmp_path / "paper.json"), "--readme", str(readme)]) == 0
     text = readme.read_text()
     assert text.startswith("# title\n\n") and text.endswith("\n\nafter\n") and "old" not in text
     rows = [line for line in text.splitlines() if line.startswith("| ") and "---" not in line]
     assert len(rows) == 1 + len(rep["claims"]) and "<sup>" not in text
-    assert json.loads((tmp_path / "claims.json").read_text())["profile"] == "smoke"
+    capsys.readouterr()
+    for bad, words in ((["--readme", str(tmp_path / "none.md")], "No such file"),
+                       (["--keep", str(tmp_path / "no" / "k.json")], "does not exist")):
+        assert main([str(tmp_path / "paper.json"), *bad]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and words in err, err
     readme.write_text("no markers\n")
-    assert main([str(out / "report.json"), "--readme", str(readme)]) == 2
+    assert main([str(tmp_path / "paper.json"), "--readme", str(readme)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "needs one" in err and "Traceback" not in err
+    for text in ("not json", "[1, 2]", '{"claims": [{}]}', '{"claims": null}'):
+        (tmp_path / "bad.json").write_text(text)
+        assert main([str(tmp_path / "bad.json")]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "bad.json" in err, err

@@ -200,3 +200,17 @@ def test_a_worker_killed_mid_run_loses_no_impact_and_duplicates_none(tmp_path):
     assert sorted(keys) == sorted(t.key for t in tasks)          # each once: none lost
     strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_time_s"} for r in rows]  # noqa: E731
     assert strip(out["rows"]) == strip(local)
+
+
+def test_a_row_stored_after_a_torn_last_line_starts_a_line_of_its_own(tmp_path):
+    """A crash mid-write leaves the JSON lines without their last newline: the next row
+    appended is still read back, and the torn one is the only one lost."""
+    from latticeimpact.runs.sweep import Store
+    store = Store(tmp_path)
+    store.append({"key": "a", "status": "ok"})
+    with open(store.path, "a", encoding="utf-8") as fh:
+        fh.write('{"key": "b", "sta')                    # torn
+    store.append({"key": "c", "status": "ok"})
+    assert set(Store(tmp_path).load()) == {"a", "c"}
+    store.append({"key": "d", "status": "ok"})
+    assert set(Store(tmp_path).load()) == {"a", "c", "d"}

@@ -3,7 +3,8 @@ copied by hand.
 
 ``python -m validation.claims_table REPORT.json`` prints the table of that report's claims
 (Markdown); ``--keep FILE`` also writes the claims themselves (without their tests' details)
-as JSON, and ``--readme README.md`` replaces the table between the README's two markers.
+as JSON, and ``--readme README.md`` replaces the table between the README's two markers (the
+paper profile's claims only: the README's table is that profile's).
 The README's table is the paper profile's run, kept in ``docs/claims.json`` (a test checks
 that the README's table is the one written from it).
 """
@@ -12,8 +13,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
+
+from latticeimpact.interop.io import write_atomic
 
 from .claims import plain
 
@@ -24,11 +28,21 @@ KEPT = ("claim", "paper", "regime", "verdict", "measured")
 
 
 def load(path) -> dict:
-    """``{"profile", "commit", "wall_time_s", "claims"}`` from a report.json or a kept file."""
-    d = json.loads(Path(path).read_text())
+    """``{"profile", "commit", "claims"}`` from a report.json or a kept file; ``ValueError``
+    (naming the file) for one that is not a report's: not JSON, or without a list of claims
+    that each have a claim and a verdict."""
+    try:
+        d = json.loads(Path(path).read_text())
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path} is not JSON ({exc})") from None
+    claims = d.get("claims") if isinstance(d, dict) else None
+    if not (isinstance(claims, list) and claims and all(
+            isinstance(c, dict) and isinstance(c.get("claim"), str)
+            and isinstance(c.get("verdict"), str) for c in claims)):
+        raise ValueError(f"{path} has no list of claims, each with its claim and verdict: "
+                         "give a report.json (python -m validation.report writes one)")
     return {"profile": d.get("profile"), "commit": d.get("commit"),
-            "wall_time_s": d.get("wall_time_s"),
-            "claims": [{k: c.get(k) for k in KEPT} for c in d["claims"]]}
+            "claims": [{k: c.get(k) for k in KEPT} for c in claims]}
 
 
 def _cell(text) -> str:
@@ -50,18 +64,35 @@ def table(kept: dict) -> str:
 
 
 def block(kept: dict) -> str:
-    """The table between the README's markers, with the run it comes from."""
-    minutes = (kept["wall_time_s"] or 0.0) / 60.0
-    return (f"{BEGIN}\n\n{table(kept)}\n\n*The {kept['profile']} profile's report, "
-            f"{minutes:.0f} min on 2 cores.*\n\n{END}")
+    """The table between the README's markers, with the profile it comes from."""
+    return (f"{BEGIN}\n\n{table(kept)}\n\n*From the {kept['profile']} profile's report "
+            "(its run times: docs/performance.md).*\n\n{END}")
+
+
+README_PROFILE = "paper"
+"""The profile whose claims the README's table gives: the one that decides every claim."""
 
 
 def rewrite(text: str, kept: dict) -> str:
-    """``text`` (the README) with its claims table replaced; ``ValueError`` without markers."""
+    """``text`` (the README) with its claims table replaced; ``ValueError`` without markers,
+    or for claims of another profile than :data:`README_PROFILE`."""
+    if kept["profile"] != README_PROFILE:
+        raise ValueError(f"the README's table is the {README_PROFILE} profile's; these claims "
+                         f"are the {kept['profile']} profile's (--keep and the printed table "
+                         "take any profile)")
     if text.count(BEGIN) != 1 or text.count(END) != 1 or text.index(BEGIN) > text.index(END):
         raise ValueError(f"the README needs one '{BEGIN}' line and one '{END}' after it")
     head, rest = text.split(BEGIN)
     return head + block(kept) + rest.split(END, 1)[1]
+
+
+def _writable_file(path, name):
+    """``ValueError`` naming ``name`` unless ``path`` can be written (its folder exists)."""
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise ValueError(f"{name} {str(path)!r}: its folder {folder} does not exist")
+    if not os.access(folder, os.W_OK) or (Path(path).exists() and not os.access(path, os.W_OK)):
+        raise ValueError(f"{name} {str(path)!r} cannot be written")
 
 
 def main(argv=None) -> int:
@@ -71,16 +102,19 @@ def main(argv=None) -> int:
     p.add_argument("--keep", help="also write the claims (no test details) to this JSON file")
     p.add_argument("--readme", help="replace the table between this README's markers")
     args = p.parse_args(argv)
-    try:
+    try:               # everything is checked and written out before any file is changed
         kept = load(args.report)
+        text = rewrite(Path(args.readme).read_text(), kept) if args.readme else None
+        for name, path in (("--keep", args.keep), ("--readme", args.readme)):
+            if path:
+                _writable_file(path, name)
+        if args.keep:
+            write_atomic(args.keep, json.dumps(kept, indent=1, ensure_ascii=False) + "\n")
         if args.readme:
-            readme = Path(args.readme)
-            readme.write_text(rewrite(readme.read_text(), kept))
-    except (OSError, ValueError, KeyError) as exc:
+            write_atomic(args.readme, text)
+    except (OSError, ValueError) as exc:
         print(f"python -m validation.claims_table: {exc}", file=sys.stderr)
         return 2
-    if args.keep:
-        Path(args.keep).write_text(json.dumps(kept, indent=1, ensure_ascii=False) + "\n")
     if not args.readme:
         print(table(kept))
     return 0

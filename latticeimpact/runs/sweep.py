@@ -139,6 +139,15 @@ class Store:
                 fh.write(self._csv_line(row))
         os.replace(tmp, path)
 
+    def _torn(self) -> bool:
+        """Whether the JSON lines end without their newline (a write cut short)."""
+        try:
+            with open(self.path, "rb") as fh:
+                fh.seek(-1, os.SEEK_END)
+                return fh.read(1) != b"\n"
+        except OSError:                # no file yet, or an empty one
+            return False
+
     def load(self) -> dict:
         """``{key: row}`` of every complete line; a torn last line is skipped."""
         rows = {}
@@ -159,6 +168,8 @@ class Store:
 
     def append(self, row: dict) -> None:
         line = json.dumps(row, sort_keys=True) + "\n"
+        if self._torn():               # a crash mid-line: the new row starts a line of its own
+            line = "\n" + line
         with open(self.path, "a", encoding="utf-8") as fh:
             fh.write(line)
             fh.flush()

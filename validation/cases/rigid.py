@@ -119,6 +119,15 @@ def analyse(elastic, rows_of) -> list[Pairing]:
             for k, ts in elastic.items()]
 
 
+def _speed_words(speedup) -> str:
+    """``2.1× faster`` or ``2.1× slower`` (summed wall times), or ``at an unmeasured speed``."""
+    if not speedup:
+        return "at an unmeasured speed"
+    if speedup >= 1.0:
+        return f"{H.num(speedup, 2)}× faster"
+    return f"{H.num(1.0 / speedup, 2)}× slower"
+
+
 def figure(pairings, path):
     plt = style()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
@@ -168,7 +177,7 @@ def section(r):
             f"bound is {H.num(o['bound'], 2)} (the larger of 2 se and {TOLERANCE:g}), "
             f"and the elastic disk keeps at most {H.num(o['internal_max'], 2)} of the initial "
             f"energy inside it (criterion ≤ {INTERNAL_MAX:g}): the rigid disk "
-            f"<b>{use}</b> here. It ran {H.num(p.speedup, 2)}× faster (summed wall "
+            f"<b>{use}</b> here. It ran {_speed_words(p.speedup)} (summed wall "
             "times).</li>")
     return H.section(
         "rigid", "8. The rigid disk: where the disk needs no elasticity",

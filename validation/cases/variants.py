@@ -30,10 +30,11 @@ from latticeimpact.runs.sweep import Task, outcome, run_tasks, sample_seed
 
 from .. import html as H
 from .. import stats
+from ..kept import Kept
 from ..profiles import angles_for_psi
 from . import rigid
 from .common import PAPER, psi_of, style
-from .tilt import quasi_static
+from .tilt import QuasiStaticTilt, quasi_static
 
 CAL_FACTOR = 1.6             # the calibrations start at the seed's reading's calibrated speed
 CAL_SPAN = 10.0              # ... and search v0/c_wall within this factor of it
@@ -138,10 +139,11 @@ def bending_fit(preset_name, seeds):
             **{b: asdict(f) for b, f in fits.items()}}
 
 
-def bending_check(preset_name, ratio, seeds):
+def bending_check(preset_name, ratio, seeds, kept=None):
     """The bending lattice's continuum limit: its band test against the FEM's at its own nu
     (the full-length over gauge ratio, the protocol's grip bias), and its quasi-static tilt
-    against the FEM at the same nu, E and load."""
+    against the FEM at the same nu, E and load (read from ``kept``, a
+    :class:`validation.kept.Kept`, where it holds it, and kept there)."""
     scene = preset(preset_name, angular_ratio=ratio)
     band = {b: body_band(scene, b, seeds=seeds) for b in ("disk", "wall")}
     out = {"ratio": ratio, "seeds": seeds}
@@ -150,8 +152,14 @@ def bending_check(preset_name, ratio, seeds):
         out[b] = {"nu": r["nu_mean"], "nu_sd": r["nu_sd"], "E_over_ka": r["E_mean"] / r["ka"],
                   "lattice_bias": r["nu_average_mean"] / r["nu_mean"],
                   "fem_bias": fem.nu_average / fem.nu_gauge}
-    out["tilt"] = quasi_static(preset_name, band["wall"]["E_mean"], band["wall"]["nu_mean"],
-                               seeds, options=(("angular_ratio", ratio),))
+    E, nu = band["wall"]["E_mean"], band["wall"]["nu_mean"]
+    name, inputs = "quasi_static", {"preset": preset_name, "E_wall": E, "nu": nu,
+                                    "seeds": seeds, "angular_ratio": ratio}
+    kept = kept if kept is not None else Kept()
+    if not kept.holds(name, inputs):
+        kept.put(name, inputs, [q.to_dict() for q in quasi_static(
+            preset_name, E, nu, seeds, options=(("angular_ratio", ratio),))])
+    out["tilt"] = [QuasiStaticTilt(**q) for q in kept.value(name, inputs)]
     return out
 
 
@@ -433,7 +441,8 @@ def wall_period(scene, seed=0) -> float:
     fixed = lat.on(*w.fixed)
     free = np.setdiff1d(np.arange(2 * lat.n), np.concatenate([2 * fixed, 2 * fixed + 1]))
     kf = (k[free][:, free] / w.material.mass).tocsc()
-    lam = sla.eigsh(kf, k=1, sigma=0.0, which="LM", return_eigenvectors=False)[0]
+    lam = sla.eigsh(kf, k=1, sigma=0.0, which="LM", v0=np.ones(kf.shape[0]),
+                    return_eigenvectors=False)[0]      # a fixed start: the same bits each run
     return float(2 * math.pi / math.sqrt(lam))
 
 
@@ -506,8 +515,8 @@ def study(prof, store, workers, progress, out, scheduler=None):
     if not prof.variant_names:
         return {}, []
     bending = bending_fit(prof.preset, prof.variant_band_seeds)
-    bending["check"] = bending_check(prof.preset, bending["ratio"],
-                                              prof.variant_band_seeds)
+    bending["check"] = bending_check(prof.preset, bending["ratio"], prof.variant_band_seeds,
+                                     Kept(out / "store" / "kept"))
     check = bending["check"]
     study = run(prof, store, workers, progress, bending["ratio"],
                          {bending["ratio"]: {b: check[b]["nu"] for b in ("disk", "wall")}},
@@ -543,7 +552,8 @@ VARIANT_SETUP = [
     H.col("disk", "disk", "the disk its sweep ran with, chosen by the rigid disk's check on "
           "its first batch (§8's criterion)"),
     H.col_unc("Δe check", "disk_de", "disk_de_se", "e(rigid) − e(elastic) over the first "
-              "batch's oblique impacts, paired by lattice, mean ± se"),
+              "batch's impacts at every angle (Ψ1 = 0 included), paired by lattice, "
+              "mean ± se"),
     H.col("why", "disk_why", "the check's reason")]
 
 
@@ -613,7 +623,7 @@ def section(r):
         "e(0) = 0.95 (each choice moves e(0)), and is then measured at its own speed against "
         f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with "
         f"{max(v.calibration_samples for v in vs)} lattices per calibration speed (the seed's "
-        "reading keeps the stored calibration of §1, and so §1's impacts). Each angle starts "
+        "reading keeps the stored calibration of §1, and so §1's lattices). Each angle starts "
         "with a first batch of lattices and gets more, in rounds sized from its sd, until the "
         f"standard error of its mean e is at most {vs[0].se_target:g} or it holds "
         f"{vs[0].max_samples} lattices; the table says which angles met the target, and what "
