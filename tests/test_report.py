@@ -254,11 +254,13 @@ def test_the_readmes_claims_table_is_written_from_the_paper_profiles_claims():
     hand."""
     from pathlib import Path
 
-    from validation.claims_table import block, load
+    from validation.claims_table import BEGIN, END, block, load
     root = Path(__file__).resolve().parent.parent
     kept = load(root / "docs" / "claims.json")
     assert kept["profile"] == "paper" and len(kept["claims"]) == 16
-    assert block(kept) in (root / "README.md").read_text()
+    readme = (root / "README.md").read_text()
+    assert readme.count(BEGIN) == readme.count(END) == 1
+    assert block(kept).startswith(BEGIN) and block(kept).endswith(END) and block(kept) in readme
 
 
 def test_the_claims_table_command_rewrites_a_readme_between_its_markers(report, tmp_path,
@@ -280,7 +282,8 @@ def test_the_claims_table_command_rewrites_a_readme_between_its_markers(report, 
     (tmp_path / "paper.json").write_text(json.dumps(dict(kept, profile="paper")))
     assert main([str(tmp_path / "paper.json"), "--readme", str(readme)]) == 0
     text = readme.read_text()
-    assert text.startswith("# title\n\n") and text.endswith("\n\nafter\n") and "old" not in text
+    assert text.startswith("# title\n\n") and text.endswith(f"{END}\n\nafter\n")
+    assert "old" not in text and text.count(BEGIN) == 1
     rows = [line for line in text.splitlines() if line.startswith("| ") and "---" not in line]
     assert len(rows) == 1 + len(rep["claims"]) and "<sup>" not in text
     capsys.readouterr()

@@ -66,7 +66,7 @@ def table(kept: dict) -> str:
 def block(kept: dict) -> str:
     """The table between the README's markers, with the profile it comes from."""
     return (f"{BEGIN}\n\n{table(kept)}\n\n*From the {kept['profile']} profile's report "
-            "(its run times: docs/performance.md).*\n\n{END}")
+            f"(its run times: docs/performance.md).*\n\n{END}")
 
 
 README_PROFILE = "paper"
