@@ -558,19 +558,16 @@ VARIANT_SETUP = [
 
 
 def disk_reason(check) -> str:
-    """Why a variant's check chose its disk, in a few words."""
+    """Why a variant's check chose its disk, in a few words (the table's "why")."""
     o = check or {}
     if not o or o.get("de") is None:
-        return "no pair valid with both disks: elastic"
+        return "no pair valid with both disks"
     internal = o["internal_max"]
     if internal is not None and internal > rigid.INTERNAL_MAX:
-        return (f"the elastic disk keeps {internal:.1e} of E0 inside it (> "
-                f"{rigid.INTERNAL_MAX:g}): elastic")
+        return f"keeps {internal:.0e} of E0 inside (> {rigid.INTERNAL_MAX:g})"
     if o["n"] < rigid.MIN_PAIRS:
-        return f"{o['n']} pairs (< {rigid.MIN_PAIRS}): elastic"
-    if o["within"]:
-        return f"|Δe| ≤ {o['bound']:.1e} over {o['n']} pairs: rigid"
-    return f"|Δe| > {o['bound']:.1e} over {o['n']} pairs: elastic"
+        return f"{o['n']} pairs (< {rigid.MIN_PAIRS})"
+    return f"|Δe| {'≤' if o['within'] else '>'} {o['bound']:.0e}, {o['n']} pairs"
 
 
 VARIANT_RESULTS = [
