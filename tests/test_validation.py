@@ -287,3 +287,7 @@ def test_a_kept_solve_is_read_back_by_a_new_run_as_it_was_kept(tmp_path):
     assert not again.holds("fem_chord_tilt", {"load": 0.1, "mu": 0.30000000000000004})
     assert not again.holds("quasi_static", {"load": 0.1, "mu": 0.3})
     assert not Kept(tmp_path / "other").holds("fem_chord_tilt", {"load": 0.1, "mu": 0.3})
+    calls = []
+    assert again.solved("quasi_static", {"mu": 0.3}, lambda: calls.append(1) or [1.5]) == [1.5]
+    assert Kept(tmp_path).solved("quasi_static", {"mu": 0.3}, lambda: calls.append(1)) == [1.5]
+    assert calls == [1]                      # solved once, then read back

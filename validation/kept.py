@@ -18,7 +18,8 @@ from latticeimpact.runs.sweep import Store
 
 class Kept:
     """Solves kept in ``directory`` (a :class:`~latticeimpact.runs.sweep.Store`) by name and
-    inputs (a JSON-able dict): :meth:`holds`, :meth:`put` and :meth:`value`.
+    inputs (a JSON-able dict): :meth:`solved`, or :meth:`holds`, :meth:`put` and
+    :meth:`value` where the solves run elsewhere (side by side in a pool).
     ``Kept(None)`` keeps them in memory only."""
 
     def __init__(self, directory=None):
@@ -33,6 +34,12 @@ class Kept:
     def value(self, name: str, inputs: dict):
         """The kept value (``KeyError`` if it is not kept)."""
         return self.rows[self.key(name, inputs)]["value"]
+
+    def solved(self, name: str, inputs: dict, solve):
+        """The kept value, ``solve()``'s (kept first) where it is not kept yet."""
+        if not self.holds(name, inputs):
+            self.put(name, inputs, solve())
+        return self.value(name, inputs)
 
     def holds(self, name: str, inputs: dict) -> bool:
         return self.key(name, inputs) in self.rows

@@ -155,11 +155,10 @@ def bending_check(preset_name, ratio, seeds, kept=None):
     E, nu = band["wall"]["E_mean"], band["wall"]["nu_mean"]
     name, inputs = "quasi_static", {"preset": preset_name, "E_wall": E, "nu": nu,
                                     "seeds": seeds, "angular_ratio": ratio}
-    kept = kept if kept is not None else Kept()
-    if not kept.holds(name, inputs):
-        kept.put(name, inputs, [q.to_dict() for q in quasi_static(
-            preset_name, E, nu, seeds, options=(("angular_ratio", ratio),))])
-    out["tilt"] = [QuasiStaticTilt(**q) for q in kept.value(name, inputs)]
+    tilts = (kept if kept is not None else Kept()).solved(name, inputs, lambda: [
+        q.to_dict() for q in quasi_static(preset_name, E, nu, seeds,
+                                          options=(("angular_ratio", ratio),))])
+    out["tilt"] = [QuasiStaticTilt(**q) for q in tilts]
     return out
 
 
