@@ -137,6 +137,6 @@ def test_a_ratio_carries_its_spread_and_a_wide_one_is_flagged():
            "ratio_at_default": 2.0, "ratio_at_default_spread": tight, "default_cor": 0.95}
     text = against_summary({"preset": "kuninaka2004", "psi1": 2.0, "seed": 0, "repeats": 3,
                             "against_lammps": [row]})
-    assert "x2.40 [2.20-3.00]" in text
+    assert "LAMMPS x2.40 slower per simulated time (median x2.40 [2.20-3.00])" in text
     warnings = [line for line in text.splitlines() if "warning" in line]
     assert len(warnings) == 1 and "the ratio's rounds spread by" in warnings[0]

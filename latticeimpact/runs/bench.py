@@ -324,11 +324,14 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
     known in advance, no per-step compute, thermo off, its default atom sorting); this
     project's loop is :func:`integrate`'s steps with their records and stop tests
     (:attr:`Trajectory.loop_s`: as LAMMPS's "Loop time", without the set-up before the
-    first step).  The codes' rounds alternate (ABAB): ``repeats``, or as many more (up to
-    :data:`MAX_ROUNDS`) as fill :data:`MIN_TIMED_S` of LAMMPS and this project together.  A
-    ratio is LAMMPS's loop time over this project's for the same simulated time, in each
-    round; ``ratio`` is their median, with its spread (:func:`spread`); ``ratio_fastest`` is
-    the fastest LAMMPS loop over the fastest here."""
+    first step).  The codes' rounds alternate (ABAB): at least ``repeats`` and
+    :data:`LAMMPS_MIN_ROUNDS`, or as many more (up to :data:`MAX_ROUNDS`) as fill
+    :data:`MIN_TIMED_S` of LAMMPS and this project together.  A ratio is LAMMPS's loop time
+    over this project's for the same simulated time.  ``ratio`` is the fastest LAMMPS loop
+    over the fastest here (the fastest of many rounds is the least disturbed by the machine's
+    other work); ``ratio_median`` is the median of the rounds' own ratios, and
+    ``ratio_spread`` their spread (:func:`spread`).  ``ratio_at_default`` and its
+    ``_median``, ``_spread`` are the same at this project's default step."""
     speed = speed_for(preset_name, regime="calibrated", refine=refine)
     scene = preset(preset_name, seed=seed, speed=speed, refine=refine, disk_model=disk,
                    angle_deg=math.degrees(math.atan(psi1)))
@@ -353,14 +356,15 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
             times["lammps"].append(_lammps_loop(d))
             if len(times["own"]) == 1:       # the rounds fill MIN_TIMED_S in all
                 once = times["own"][0] + times["default"][0] + (time.perf_counter() - t)
-                rounds = max(repeats, min(MAX_ROUNDS, math.ceil(MIN_TIMED_S / once)))
+                rounds = max(repeats, LAMMPS_MIN_ROUNDS,
+                             min(MAX_ROUNDS, math.ceil(MIN_TIMED_S / once)))
     per_time = {k: np.array(v) / s for (k, v), s in
                 zip(times.items(), (own["steps"] * own["dt"], r.steps * r.dt,
                                     stable["steps"] * stable["dt"]))}
     ratios = per_time["lammps"] / per_time["own"]
     at_default = per_time["lammps"] / per_time["default"]
     loop_s, default_s, lammps_loop = (min(times[k]) for k in ("own", "default", "lammps"))
-    lammps_per_time = lammps_loop / (stable["steps"] * stable["dt"])
+    fastest = {k: float(v.min()) for k, v in per_time.items()}
     return {"refine": refine, "disk": disk, "preset": preset_name, "seed": seed, "psi1": psi1,
             "particles": system.n, "bonds": len(system.bi), "integrator": "verlet",
             "dt": own["dt"], "steps": own["steps"], "loop_s": loop_s, "cor": own["cor"],
@@ -370,10 +374,16 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
             "lammps_dt": stable["dt"], "lammps_steps": stable["steps"],
             "lammps_loop_s": lammps_loop, "lammps_cor": bare["cor"],
             "lammps_stop_rule_cor": stable["cor"], "lammps_scan": scan, "rounds": rounds,
-            "ratio": float(np.median(ratios)), "ratio_spread": spread(ratios),
-            "ratio_fastest": lammps_per_time / (loop_s / (own["steps"] * own["dt"])),
-            "ratio_at_default": float(np.median(at_default)),
+            "ratio": fastest["lammps"] / fastest["own"],
+            "ratio_median": float(np.median(ratios)), "ratio_spread": spread(ratios),
+            "ratio_at_default": fastest["lammps"] / fastest["default"],
+            "ratio_at_default_median": float(np.median(at_default)),
             "ratio_at_default_spread": spread(at_default)}
+
+
+LAMMPS_MIN_ROUNDS = 10
+"""The fewest rounds of each code in a side-by-side: a K = 4 impact fills
+:data:`MIN_TIMED_S` in three, too few for a fastest that does not move between runs."""
 
 
 SPREAD_MAX = 0.10
@@ -513,24 +523,24 @@ def summary(r) -> str:
 def against_summary(r) -> str:
     lines = [f"against LAMMPS  {r['preset']}, Psi1 = {r['psi1']:g}, seed {r['seed']}, at the "
              "calibrated speed of each K, velocity Verlet; the codes' rounds alternate, at "
-             f"least {r['repeats']} and {MIN_TIMED_S:g} s in all; each code at its own "
+             f"least {max(r['repeats'], LAMMPS_MIN_ROUNDS)} and {MIN_TIMED_S:g} s in all; each code at its own "
              "largest stable dt, here with records and stop tests, LAMMPS bare; and here at "
-             "the default dt (0.9 of the estimated limit); ratios: the median of the rounds', "
-             "[quartiles]"]
+             "the default dt (0.9 of the estimated limit); ratios: LAMMPS's fastest round "
+             "over the fastest here, then the median of the rounds' own ratios [quartiles]"]
     for q in r["against_lammps"]:
         s, sd = q["ratio_spread"], q["ratio_at_default_spread"]
         lines.append(
             f"  K={q['refine']} {q['disk']:7s} {q['particles']:6d} particles: here "
             f"{q['loop_s']:7.3f} s ({q['steps']} steps of {q['dt']:.4g}), LAMMPS "
             f"{q['lammps_loop_s']:7.3f} s ({q['lammps_steps']} of {q['lammps_dt']:.4g}), "
-            f"fastest of {q['rounds']}: LAMMPS x{q['ratio']:.2f} [{s['q1']:.2f}-{s['q3']:.2f}] "
-            f"slower per simulated time; e = {q['cor']:.10f} here, {q['lammps_cor']:.10f} in "
-            "LAMMPS")
+            f"fastest of {q['rounds']}: LAMMPS x{q['ratio']:.2f} slower per simulated time "
+            f"(median x{s['median']:.2f} [{s['q1']:.2f}-{s['q3']:.2f}]); e = {q['cor']:.10f} "
+            f"here, {q['lammps_cor']:.10f} in LAMMPS")
         lines.append(
             f"  {'':16s}{'':17s}here at the default {q['default_loop_s']:7.3f} s "
             f"({q['default_steps']} of {q['default_dt']:.4g}): LAMMPS "
-            f"x{q['ratio_at_default']:.2f} [{sd['q1']:.2f}-{sd['q3']:.2f}] slower; e = "
-            f"{q['default_cor']:.10f}")
+            f"x{q['ratio_at_default']:.2f} slower (median x{sd['median']:.2f} "
+            f"[{sd['q1']:.2f}-{sd['q3']:.2f}]); e = {q['default_cor']:.10f}")
         for name, x in (("ratio", s), ("ratio at the default", sd)):
             if not x["trusted"]:
                 lines.append(f"  warning: K={q['refine']} {q['disk']}: the {name}'s rounds "
