@@ -217,9 +217,13 @@ def test_a_bent_lattice_at_rest_has_no_bending_force_at_all():
     assert e == 0.0 and not frc.any()
 
 
-def test_the_study_runs_each_variant_with_the_disk_its_check_chose(tmp_path):
-    """The first batch runs with both disks on the same lattices; every task a variant keeps
-    (its analysis's) is then its chosen disk's, and that disk is the check's verdict."""
+@pytest.mark.parametrize("forced", [None, "elastic"])
+def test_the_study_runs_each_variant_with_the_disk_its_check_chose(tmp_path, monkeypatch,
+                                                                    forced):
+    """The first batch's oblique impacts run with both disks on the same lattices, its
+    controls with the rigid disk; every task a variant keeps (its analysis's) is then its
+    chosen disk's, that disk is the check's verdict, and the elastic disk's controls run only
+    for a variant that keeps it (``forced``: the check's verdict replaced by this disk)."""
     import dataclasses
 
     from latticeimpact.model.scene import speed_for
@@ -231,11 +235,18 @@ def test_the_study_runs_each_variant_with_the_disk_its_check_chose(tmp_path):
     chosen = [v for v in V.variants(0.0) if v.name in prof.variant_names]
     speed = {v.name: speed_for("tiny", regime="calibrated") for v in chosen}
     store = Store(tmp_path)
+    if forced is not None:
+        monkeypatch.setattr(V, "disk_of", lambda check: forced)
     tasks, by_key, checks = V._sweep(prof, chosen, speed, store, 1, False)
     stored = store.load()
     for v in chosen:
         disk = V.disk_of(checks[v.name])
         oblique, control = tasks[v.name]
+        assert all(t.key in stored for t in oblique + control)
+        strip = lambda t: dataclasses.replace(  # noqa: E731
+            t, changes=tuple(c for c in t.changes if c[0] != "disk_model"))
+        assert all(V.rigid.rigid_twin(t).key in stored for t in control)
+        assert all((strip(t).key in stored) == (disk == "elastic") for t in control)
         assert len(oblique) == 5 * len(prof.variant_psis) and control
         assert {dict(t.changes).get("disk_model", "elastic") for t in oblique + control} \
             == {disk}

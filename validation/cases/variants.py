@@ -237,20 +237,23 @@ def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
     lattices and grows (:func:`stats.samples_for_se`) until its e has a standard error of at
     most ``profile.variant_se_target`` or it holds ``profile.variant_max_samples``.
 
-    The first batch runs with both disks, paired by lattice: the rigid disk's criterion
-    (:func:`.rigid.analyse_regime` on the oblique impacts) then chooses each variant's disk,
-    and its later rounds and its analysis use that disk alone (the first batch's impacts
-    with it included).  Returns each variant's (oblique, control) tasks with its disk, the
-    rows by key, and each variant's check (:class:`.rigid.Pairing`)."""
+    The first batch's oblique impacts run with both disks, paired by lattice, and its normal
+    controls with the rigid disk: the rigid disk's criterion (:func:`.rigid.analyse_regime`
+    on the oblique pairs) then chooses each variant's disk, and its later rounds and its
+    analysis use that disk alone (the first batch's impacts with it included; a variant that
+    keeps the elastic disk runs its elastic controls then).  Returns each variant's
+    (oblique, control) tasks with its disk, the rows by key, and each variant's check
+    (:class:`.rigid.Pairing`)."""
     angles = angles_for_psi(profile.variant_psis)
     counts = {v.name: dict.fromkeys(angles, profile.variant_samples) for v in chosen}
     by_key, grown, rounds, checks = {}, True, 0, {}
     while grown:
         rounds += 1
         tasks = {v.name: _tasks(profile, v, speed[v.name], counts[v.name]) for v in chosen}
-        if rounds == 1:                 # both disks, for the check
-            tasks = {name: tuple(ts + [rigid.rigid_twin(t) for t in ts] for ts in both)
-                     for name, both in tasks.items()}
+        if rounds == 1:                 # both disks for the check, the controls rigid
+            tasks = {name: (ob + [rigid.rigid_twin(t) for t in ob],
+                            [rigid.rigid_twin(t) for t in ct])
+                     for name, (ob, ct) in tasks.items()}
         else:
             tasks = {name: _with_disk(both, checks[name]) for name, both in tasks.items()}
         todo = [t for ob, ct in tasks.values() for t in ob + ct if t.key not in by_key]
@@ -265,8 +268,12 @@ def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
                 checks[v.name] = rigid.analyse_regime(
                     v.name, [by_key[t.key] for t in elastic],
                     [by_key[rigid.rigid_twin(t).key] for t in elastic])
-            tasks = {v.name: _with_disk(tuple(ts[:len(ts) // 2] for ts in tasks[v.name]),
+            tasks = {v.name: _with_disk(_tasks(profile, v, speed[v.name], counts[v.name]),
                                         checks[v.name]) for v in chosen}
+            todo = [t for ob, ct in tasks.values() for t in ct if t.key not in by_key]
+            by_key.update((r["key"], r) for r in run_tasks(
+                todo, store, workers=workers, progress=progress,
+                desc="variants, the elastic disk's controls", scheduler=scheduler))
         grown = False
         for v in chosen:
             for a in angles:
