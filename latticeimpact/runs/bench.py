@@ -12,12 +12,18 @@ v0/c_wall = 0.1, three ways: the default (elastic disk, :data:`DEFAULT_INTEGRATO
 default dt), the rigid disk at its default, and PEFRL at the old default (0.9 of its limit at
 the old estimate ``omega^2 = omega_springs^2 + 2 k_c / m_min``, records every 0.05 R/c), each
 with its COR error against a fine reference of the same model.
+
+Both ``run_bench`` and ``against_lammps`` also record what they ran on (:func:`run_metadata`:
+``machine``, ``date``, ``commit``, ``command``), so that a table written from their JSON
+(``python -m validation.performance``) says where and when its numbers were measured.
 """
 
 from __future__ import annotations
 
+import datetime
 import math
 import os
+import platform
 import re
 import statistics
 import subprocess
@@ -26,6 +32,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 from tqdm import tqdm
 
@@ -39,6 +46,99 @@ from latticeimpact.model.scene import PRESET_SIZES, REGIMES, preset, speed_for
 from latticeimpact.model.system import build_system, springs_omega
 
 from .simulate import DivergenceError, integrate, run_impact
+
+
+def _cpu_model():
+    """The CPU's model name from ``/proc/cpuinfo`` (``platform.processor()`` is often empty
+    or only the architecture on Linux), else ``platform.processor()``, else None."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name" and value.strip():
+                return value.strip()
+    except OSError:
+        pass
+    return platform.processor() or None
+
+
+def machine(lammps=False) -> dict:
+    """What a timing ran on: times only compare on the same machine, so every bench JSON
+    carries it.
+
+    Parameters
+    ----------
+    lammps : bool
+        Also give the version of LAMMPS's Python module.
+
+    Returns
+    -------
+    dict
+        ``cpus``, ``platform``, ``processor`` (the CPU model, :func:`_cpu_model`),
+        ``python``, ``numpy``, ``numba``, and with ``lammps`` the ``lammps`` version (None
+        where the module is not importable).
+    """
+    out = {"cpus": os.cpu_count(), "platform": platform.platform(), "processor": _cpu_model(),
+           "python": platform.python_version(), "numpy": np.__version__,
+           "numba": numba.__version__}
+    if lammps:
+        module = lammps_module()
+        version = getattr(module, "__version__", None) if module is not None else None
+        out["lammps"] = None if version is None else str(version)
+    return out
+
+
+def checkout_commit():
+    """The commit of the checkout this package runs from.
+
+    Returns
+    -------
+    str or None
+        ``git rev-parse --short HEAD`` there, or None where the package is not a git
+        checkout's top level (an installed copy) or git cannot be run: a bench never fails
+        for want of it.
+    """
+    root = Path(__file__).resolve().parents[2]
+    try:
+        p = subprocess.run(["git", "rev-parse", "--show-toplevel", "--short", "HEAD"],
+                           cwd=root, capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    lines = p.stdout.split()
+    if p.returncode != 0 or len(lines) != 2 or Path(lines[0]).resolve() != root:
+        return None                   # the package is not its own checkout's top level
+    return lines[1]
+
+
+def _command(argv=None) -> list:
+    """The run's argv, ``python -m latticeimpact`` for the package's ``__main__``."""
+    argv = list(sys.argv if argv is None else argv)
+    if not argv:
+        return []
+    head = Path(argv[0])
+    if head.name == "__main__.py":
+        return ["python", "-m", head.parent.name, *argv[1:]]
+    return [head.name, *argv[1:]]
+
+
+def run_metadata(lammps=False) -> dict:
+    """``{machine, date, commit, command}`` of a run starting now: taken before its first
+    timing, so that the commit is the one whose code the run imported.
+
+    Parameters
+    ----------
+    lammps : bool
+        Record LAMMPS's version in ``machine`` too.
+
+    Returns
+    -------
+    dict
+        ``machine`` (:func:`machine`), ``date`` (now, ISO 8601 in UTC, to the second),
+        ``commit`` (:func:`checkout_commit`) and ``command`` (the run's argv,
+        :func:`_command`).
+    """
+    now = datetime.datetime.now(datetime.timezone.utc)
+    return {"machine": machine(lammps), "date": now.isoformat(timespec="seconds"),
+            "commit": checkout_commit(), "command": _command()}
 
 
 def pressed_configuration(system, depth=0.3, jitter=1e-3, seed=0):
@@ -413,20 +513,23 @@ def against_lammps(preset_name="kuninaka2004", resolutions=RESOLUTIONS, seed=0, 
     preset(preset_name)                    # refuses an unknown name before any bar starts
     if lammps_module() is None:
         raise ValueError("LAMMPS's Python module is not importable: pip install -e '.[lammps]'")
+    meta = run_metadata(lammps=True)
     jobs = [(k, disk) for k in resolutions for disk in ("elastic", "rigid")]
     rows = []
     for k, disk in tqdm(jobs, desc="against LAMMPS", unit="impact", disable=not progress,
                         leave=False):
         rows.append(lammps_side_by_side(preset_name, k, disk, seed=seed, repeats=repeats))
     return {"preset": preset_name, "psi1": LAMMPS_PSI1, "seed": seed, "repeats": repeats,
-            "against_lammps": rows}
+            "against_lammps": rows, **meta}
 
 
 def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=True,
               progress=False, resolutions=RESOLUTIONS) -> dict:
     """Medians over ``repeats`` of every timing; see the module docstring.  ``resolutions``:
     the refinements timed by :func:`resolution_costs`, for the elastic and the rigid disk
-    (``result["resolutions"]``)."""
+    (``result["resolutions"]``); ``machine``, ``date``, ``commit`` and ``command``:
+    :func:`run_metadata`."""
+    meta = run_metadata()
     system = build_system(preset(preset_name))
     num = Numerics().resolved(system)
     pos = pressed_configuration(system)
@@ -483,6 +586,7 @@ def run_bench(preset_name="kuninaka2004", repeats=7, impact=True, compile_times=
     result["resolutions"] = resolutions_costs(preset_name, resolutions, repeats)
     if compile_times:
         result["compile"] = _compile_times()
+    result.update(meta)
     return result
 
 
