@@ -16,8 +16,7 @@ import matplotlib.pyplot as plt
 import latticeimpact as li
 from latticeimpact.interop.io import save_run
 
-speed = li.speed_for("kuninaka2004", regime="calibrated")
-scene = li.preset("kuninaka2004", speed=speed, angle_deg=math.degrees(math.atan(2.0)))
+scene = li.preset("kuninaka2004", angle_deg=math.degrees(math.atan(2.0)))   # calibrated speed
 result = li.run_impact(scene, frame_dt=5.0)
 print(f"e = {result.cor:.4f}, mu = {result.mu:.4f}, spin after = {result.spin_after:.3g} c/R, "
       f"contact {result.contact_duration:.1f} R/c, {result.steps} steps of {result.dt:.4f} R/c")

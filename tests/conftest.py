@@ -23,4 +23,5 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "dev"))
 @pytest.fixture(scope="session")
 def tiny():
     from latticeimpact import preset
-    return preset("tiny")
+    from latticeimpact.model.scene import LITERAL_SPEED
+    return preset("tiny", speed=LITERAL_SPEED)     # the tests' fast regime

@@ -6,7 +6,7 @@ import math
 from hypothesis import strategies as st
 
 from latticeimpact import Numerics, preset
-from latticeimpact.model.scene import Disk, Material, Wall
+from latticeimpact.model.scene import LITERAL_SPEED, Disk, Material, Wall
 
 lattice_seeds = st.integers(0, 2**32 - 1)
 small_seeds = st.integers(0, 10_000)
@@ -26,7 +26,7 @@ cors = st.floats(0.05, 1.0)
 def small_scenes(draw, n_min=20, n_max=200):
     """A ``tiny``-like scene with random lattice sizes (disk 20-200 particles, wall 4-5 times
     as many), stiffness ratio, speed, angle and seeds."""
-    base = preset("tiny")
+    base = preset("tiny", speed=LITERAL_SPEED)
     n_disk = draw(st.integers(n_min, min(n_max, 120)))
     n_wall = draw(st.integers(max(60, 4 * n_disk), max(60, 5 * n_disk)))
     ratio = draw(st.sampled_from([1e-2, 3e-2, 1e-1]))

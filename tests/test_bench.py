@@ -4,6 +4,7 @@ import pytest
 
 import latticeimpact.runs.bench as bench
 from latticeimpact.runs.bench import impact_costs, run_bench, summary
+from latticeimpact.model.scene import LITERAL_SPEED
 
 
 @pytest.fixture(autouse=True)
@@ -51,7 +52,7 @@ def test_a_trajectory_times_the_drivers_steps_alone():
     from latticeimpact.model.numerics import Numerics
     from latticeimpact.model.scene import preset
     from latticeimpact.model.system import build_system
-    system = build_system(preset("tiny"))
+    system = build_system(preset("tiny", speed=LITERAL_SPEED))
     num = Numerics(dt=4e-3, t_max=2.0).resolved(system)
     t = time.perf_counter()
     short = integrate(system, num, 50, stop_on_separation=False)
@@ -84,7 +85,7 @@ def test_this_codes_largest_stable_step_separates_and_a_step_above_does_not():
     from latticeimpact.model.numerics import dt_limit
     from latticeimpact.runs.bench import own_stable_dt
     from latticeimpact.runs.simulate import DivergenceError
-    scene = preset("tiny")
+    scene = preset("tiny", speed=LITERAL_SPEED)
     limit = dt_limit(build_system(scene), "verlet")
     best, scan = own_stable_dt(scene, limit, resolution=0.02)
     assert best["dt"] >= 0.9 * limit and best["steps"] > 0 and best["cor"] > 0

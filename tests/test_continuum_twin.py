@@ -12,6 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from latticeimpact import preset
+from latticeimpact.model.scene import LITERAL_SPEED
 from validation.cases.twin import twin_material
 from validation.continuum import main
 
@@ -29,7 +30,7 @@ def _run(*argv):
 
 
 def test_the_twin_is_made_of_the_lattices_own_constants():
-    scene = preset("tiny")
+    scene = preset("tiny", speed=LITERAL_SPEED)
     m = twin_material("tiny", band_seeds=2)
     assert m.rho == scene.wall.n / (scene.wall.width * scene.wall.height)
     assert m.disk_mass == scene.disk.n

@@ -8,7 +8,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from latticeimpact import (DivergenceError, Numerics, build_system, preset, run_impact)
-from latticeimpact.model.scene import Contact, Disk, Impact, Material, Seeds, Wall
+from latticeimpact.model.scene import (LITERAL_SPEED, Contact, Disk, Impact, Material, Seeds,
+                                       Wall)
 from latticeimpact.model.system import disk_centre
 from latticeimpact.runs.simulate import SMOOTH_DEGREE, surface_tilt_parts
 
@@ -169,18 +170,18 @@ def test_bad_parts_name_the_parameter(make, name):
 def test_scene_is_immutable_and_hashable(tiny):
     with pytest.raises(dataclasses.FrozenInstanceError):
         tiny.impact.speed = 1.0
-    assert hash(tiny) == hash(preset("tiny"))
+    assert hash(tiny) == hash(preset("tiny", speed=LITERAL_SPEED))
     assert tiny.replaced(seed=3).seeds == Seeds.from_int(3)
     assert tiny.replaced(seed=3) != tiny
 
 
 def test_wall_ratio_sets_the_stiffness_ratio_and_is_checked():
-    s = preset("tiny", wall_ratio=0.1)
+    s = preset("tiny", speed=LITERAL_SPEED, wall_ratio=0.1)
     assert s.wall.material.ka / s.disk.material.ka == pytest.approx(0.1)
     assert s.wall.material.kb / s.wall.material.ka == pytest.approx(1e-3)
     for bad in (0.0, -1.0, float("nan")):
         with pytest.raises(ValueError, match="wall_ratio"):
-            preset("tiny", wall_ratio=bad)
+            preset("tiny", speed=LITERAL_SPEED, wall_ratio=bad)
 
 
 def test_beyond_the_wall_needs_the_whole_disk_past_an_end_by_rc():
@@ -198,11 +199,12 @@ def test_beyond_the_wall_needs_the_whole_disk_past_an_end_by_rc():
 
 def test_a_disk_that_slides_off_the_wall_stops_there_without_a_cor():
     """kuninaka2004, seed 0, Psi1 = 7 at the seed's speed: the disk slides off the 8R wall."""
-    r = run_impact(preset("kuninaka2004", seed=0, angle_deg=math.degrees(math.atan(7.0))))
+    r = run_impact(preset("kuninaka2004", seed=0, speed=LITERAL_SPEED,
+                          angle_deg=math.degrees(math.atan(7.0))))
     assert r.slid_off and not r.separated
     assert r.cor is None and r.mu is None
     assert r.contact_x_max > 4.0 - 0.5
-    t_cap = preset("kuninaka2004").impact.gap / 0.1 + Numerics().contact_time_cap
+    t_cap = preset("kuninaka2004").impact.gap / LITERAL_SPEED + Numerics().contact_time_cap
     assert r.steps * r.dt < 0.5 * t_cap                        # stopped, not capped
 
 

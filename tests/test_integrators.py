@@ -9,6 +9,7 @@ from latticeimpact import (DivergenceError, Numerics, build_system, default_dt, 
                            integrate, preset, run_impact)
 from latticeimpact.impl_numba import SCHEMES, scheme
 from latticeimpact.impl_numba import C
+from latticeimpact.model.scene import LITERAL_SPEED
 
 from .tolerances import (DEFAULT_DT_COR_ATOL, DETERMINISTIC_SPEED, MOMENTUM_ATOL, ORDER_SLOPE_TOL,
                          STABILITY_LIMITS, STABILITY_RTOL)
@@ -20,7 +21,7 @@ FORCE_EVALUATIONS = {"verlet": 1, "forest-ruth": 3, "pefrl": 4, "yoshida6": 7}
 @pytest.fixture(scope="module")
 def free_disk():
     """The tiny preset's disk alone, with a small internal temperature and no wall."""
-    return build_system(preset("tiny", temperature=1e-4), with_wall=False)
+    return build_system(preset("tiny", speed=LITERAL_SPEED, temperature=1e-4), with_wall=False)
 
 
 def _energy_error(system, name, dt, duration):
@@ -97,7 +98,7 @@ def test_stable_below_the_limit_and_divergence_detected_above(free_disk, name):
 
 @pytest.mark.parametrize("name", list(SCHEMES))
 def test_default_dt_is_the_schemes_fraction_of_its_limit(name):
-    system = build_system(preset("tiny"))
+    system = build_system(preset("tiny", speed=LITERAL_SPEED))
     expected = SCHEMES[name].dt_fraction * SCHEMES[name].stability_limit / system.omega_max
     assert default_dt(system, name) == pytest.approx(expected, rel=1e-12)
     assert Numerics(integrator=name).resolved(system).dt == pytest.approx(expected, rel=1e-12)

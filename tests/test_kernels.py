@@ -7,6 +7,7 @@ from hypothesis import given, strategies as st
 from latticeimpact import Numerics, build_system, evaluate, preset, run_impact
 from latticeimpact.runs.bench import pressed_configuration
 from latticeimpact.impl_numba import numpy_forces, reference_forces
+from latticeimpact.model.scene import LITERAL_SPEED
 
 from .strategies import small_seeds
 from .tolerances import PIN_RTOL
@@ -68,7 +69,8 @@ def test_pinned_impact_observables():
     """A regression pin: the tiny preset's normal impact at dt = 4e-3, recorded every 0.01 R/c
     (measured at the commit that optimised the kernels).  A physics change moves these numbers
     far more than the tolerance, which only absorbs round-off from the summation order."""
-    r = run_impact(preset("tiny"), Numerics(integrator="forest-ruth", dt=4e-3, record_dt=0.01))
+    r = run_impact(preset("tiny", speed=LITERAL_SPEED),
+                   Numerics(integrator="forest-ruth", dt=4e-3, record_dt=0.01))
     assert r.cor == pytest.approx(PINNED["cor"], rel=1e-6)
     assert r.contact_duration == pytest.approx(PINNED["contact_duration"], rel=1e-6)
     assert r.steps == PINNED["steps"]

@@ -9,7 +9,7 @@ import pytest
 
 from latticeimpact import Numerics, build_system, preset
 from latticeimpact.interop.lammps import TABLE_POINTS, atom_types, export
-from latticeimpact.model.scene import speed_for
+from latticeimpact.model.scene import LITERAL_SPEED, speed_for
 
 
 def _cli(*args):
@@ -49,7 +49,7 @@ def test_only_central_springs_and_verlet_are_exported(tmp_path):
 
 
 def test_the_rigid_disk_is_one_lammps_body_without_bonds(tmp_path):
-    scene = preset("tiny", disk_model="rigid")
+    scene = preset("tiny", disk_model="rigid", speed=LITERAL_SPEED)
     info = export(scene, Numerics(integrator="verlet"), tmp_path)
     system = build_system(scene)
     script = (tmp_path / "in.impact").read_text()
@@ -60,7 +60,7 @@ def test_the_rigid_disk_is_one_lammps_body_without_bonds(tmp_path):
 
 def test_the_bare_timing_input_has_no_per_step_work(tmp_path):
     """Known stop step, no compute, thermo only at the ends, no halt: LAMMPS timed bare."""
-    scene = preset("tiny")
+    scene = preset("tiny", speed=LITERAL_SPEED)
     export(scene, Numerics(integrator="verlet"), tmp_path, bare_steps=123)
     script = (tmp_path / "in.impact").read_text()
     assert "run 123" in script and "thermo 0" in script
@@ -95,7 +95,7 @@ def test_lammps_rigid_body_runs_the_same_rigid_impact(tmp_path):
     two agree to the step's error, not to round-off: measured 2e-12 at kuninaka2004 K = 1."""
     from latticeimpact.interop.lammps import run_lammps
     from latticeimpact.runs.simulate import bound_dt, run_impact
-    scene = preset("tiny", disk_model="rigid", angle_deg=30.0)
+    scene = preset("tiny", disk_model="rigid", angle_deg=30.0, speed=LITERAL_SPEED)
     # at the contact's energy bound: this project's planned step (0.82 of the springs' limit)
     # is beyond what fix rigid/nve keeps stable on this coarse preset
     numerics = Numerics(integrator="verlet", dt=bound_dt(build_system(scene), Numerics()))

@@ -6,6 +6,7 @@ from hypothesis import given, strategies as st
 from scipy.spatial import cKDTree
 
 from latticeimpact.model.lattice import disk_lattice, nominal_spacing, rect_lattice
+from latticeimpact.model.scene import LITERAL_SPEED
 
 build_disk = disk_lattice.__wrapped__      # bypass the cache: every call really builds
 build_rect = rect_lattice.__wrapped__
@@ -115,7 +116,7 @@ def test_a_random_numbering_changes_the_impact_only_by_the_summation_order(monke
     from latticeimpact.model.numerics import Numerics
     from latticeimpact.model.scene import preset
     from latticeimpact.runs.simulate import run_impact
-    scene = preset("tiny", angle_deg=30.0)
+    scene = preset("tiny", angle_deg=30.0, speed=LITERAL_SPEED)
     fields = ("cor", "mu", "J_n", "J_t", "spin_after", "contact_duration", "x_a", "x_c")
     numerics = Numerics(integrator="verlet", dt=0.01)
     a = run_impact(scene, numerics)

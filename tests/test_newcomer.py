@@ -133,6 +133,25 @@ def test_every_preset_has_a_calibrated_regime_and_speed_0_1_is_the_literal_readi
     assert r["regime"] == "calibrated" and r["v0_over_c_wall"] == pytest.approx(0.0421, rel=0.02)
 
 
+@pytest.mark.parametrize("options", [{}, {"wall_ratio": 0.02}, {"refine": 2},
+                                     {"disk_model": "rigid", "angle_deg": 30.0}])
+def test_a_preset_in_python_runs_at_the_calibrated_regime_as_the_commands_do(options):
+    """``preset()`` without a speed is the commands' default: the calibrated regime, as
+    v0/c_wall of the scene's own wall (the same number as ``speed_for``)."""
+    from latticeimpact import preset
+    from latticeimpact.model.scene import LITERAL_SPEED, speed_for
+    scene = preset("kuninaka2004", **options)
+    scene_options = {k: v for k, v in options.items() if k in ("wall_ratio", "refine")}
+    assert scene.impact.speed == speed_for("kuninaka2004", regime="calibrated",
+                                           **scene_options)
+    c_wall = scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
+    assert scene.impact.speed / c_wall == pytest.approx(
+        REGIMES["kuninaka2004"]["calibrated"].v0_over_c_wall, rel=1e-12)
+    if not options:
+        assert round(scene.impact.speed / c_wall, 4) == 0.0262
+    assert preset("kuninaka2004", speed=LITERAL_SPEED, **options).impact.speed == 0.1
+
+
 def test_the_help_says_the_default_speed():
     p = _run("impact", "--help")
     assert "default: the preset's calibrated regime" in " ".join(p.stdout.split())

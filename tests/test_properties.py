@@ -11,6 +11,7 @@ from latticeimpact import Numerics, build_system, integrate, preset, run_impact
 from latticeimpact.impl_numba import C
 from latticeimpact.model.numerics import dt_limit
 from latticeimpact.runs.simulate import DivergenceError
+from latticeimpact.model.scene import LITERAL_SPEED
 
 from .strategies import BAD_SCENE_CHANGES, numerics, small_scenes
 
@@ -28,7 +29,7 @@ def _run(system, name, dt, steps, pos=None, vel=None):
 def test_energy_error_stays_bounded_without_secular_drift(name):
     """A symplectic scheme's energy error oscillates: over 2000 periods of the fastest mode the
     error of the second half is no larger than that of the first (no drift)."""
-    system = _free(preset("tiny"))
+    system = _free(preset("tiny", speed=LITERAL_SPEED))
     dt = 0.3 / system.omega_springs
     steps = int(2000 * 2 * math.pi / system.omega_springs / dt)
     e = _run(system, name, dt, steps).records[:, C["e_total"]]
@@ -43,7 +44,7 @@ def test_energy_error_stays_bounded_without_secular_drift(name):
 def test_time_reversibility(seed, name):
     """Forward, flip the velocities, back: the start again.  Symmetric splittings are exactly
     reversible; only round-off (~1e-16 per step, grown by the dynamics) remains."""
-    system = _free(preset("tiny").replaced(seed=seed))
+    system = _free(preset("tiny", speed=LITERAL_SPEED).replaced(seed=seed))
     dt = 0.2 / system.omega_springs
     fwd = _run(system, name, dt, 500)
     back = _run(system, name, dt, 500, pos=fwd.pos, vel=-fwd.vel)
@@ -59,7 +60,7 @@ def _rotated(a, theta):
 @given(shift=st.tuples(st.floats(-50, 50), st.floats(-50, 50)), theta=st.floats(0, 2 * math.pi),
        seed=st.integers(0, 1000))
 def test_translating_or_rotating_a_free_disk_changes_nothing(shift, theta, seed):
-    system = _free(preset("tiny").replaced(seed=seed))
+    system = _free(preset("tiny", speed=LITERAL_SPEED).replaced(seed=seed))
     dt, n = 0.2 / system.omega_springs, 300
     ref = _run(system, "forest-ruth", dt, n)
     moved = _run(system, "forest-ruth", dt, n, pos=system.pos0 + shift, vel=system.vel0)
@@ -76,7 +77,7 @@ def test_translating_or_rotating_a_free_disk_changes_nothing(shift, theta, seed)
 
 @given(perm_seed=st.integers(0, 1000))
 def test_relabelling_the_particles_changes_nothing(perm_seed):
-    system = _free(preset("tiny"))
+    system = _free(preset("tiny", speed=LITERAL_SPEED))
     n = system.n
     perm = np.random.default_rng(perm_seed).permutation(n)        # new -> old
     inv = np.argsort(perm)                                        # old -> new
@@ -139,11 +140,11 @@ def test_bad_scene_values_raise_naming_the_parameter(data, name):
     strategy, label = BAD_SCENE_CHANGES[name]
     value = data.draw(strategy)
     with pytest.raises(ValueError, match=label):
-        preset("tiny").replaced(**{name: value})
+        preset("tiny", speed=LITERAL_SPEED).replaced(**{name: value})
 
 
 @given(dt=st.one_of(st.just(float("nan")), st.floats(max_value=0.0, allow_nan=False),
                     st.floats(min_value=1.0, max_value=1e6)))
 def test_bad_or_unstable_dt_is_refused(dt):
     with pytest.raises(ValueError, match="dt"):
-        run_impact(preset("tiny"), Numerics(dt=dt))
+        run_impact(preset("tiny", speed=LITERAL_SPEED), Numerics(dt=dt))

@@ -10,13 +10,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from latticeimpact import preset
-from latticeimpact.model.scene import PRESET_SIZES, speed_for
+from latticeimpact.model.scene import LITERAL_SPEED, PRESET_SIZES, speed_for
 
 
 @settings(max_examples=3)
 @given(k=st.integers(2, 3))
 def test_refining_keeps_the_geometry_the_ratios_and_the_units(k):
-    base, fine = preset("tiny"), preset("tiny", refine=k)
+    base, fine = preset("tiny", speed=LITERAL_SPEED), preset("tiny", speed=LITERAL_SPEED, refine=k)
     assert (fine.disk.n, fine.wall.n) == tuple(n * k * k for n in PRESET_SIZES["tiny"])
     assert (fine.wall.width, fine.wall.height, fine.disk.radius) == \
            (base.wall.width, base.wall.height, base.disk.radius)

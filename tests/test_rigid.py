@@ -11,13 +11,15 @@ from latticeimpact import Numerics, build_system, integrate, preset, run_impact
 from latticeimpact.impl_numba import C
 from latticeimpact.model.scene import Material, speed_for
 from latticeimpact.model.numerics import RIGID_RECORD_DT, dt_limit
+from latticeimpact.model.scene import LITERAL_SPEED
 
 from .tolerances import (MOMENTUM_ATOL, RIGID_APPROACH_FACTOR, RIGID_DISTANCE_ATOL,
                          RIGID_ENERGY_ERROR)
 
 
 def _rigid(seed=0, **changes):
-    return preset("tiny", seed=seed, **changes).replaced(disk_model="rigid")
+    return preset("tiny", seed=seed, **{"speed": LITERAL_SPEED, **changes}).replaced(
+        disk_model="rigid")
 
 
 def _momenta(system, pos, vel):
@@ -32,7 +34,7 @@ def _free_wall(scene):
 
 
 def test_a_rigid_disk_has_no_springs_and_keeps_its_surface():
-    elastic, rigid = build_system(preset("tiny")), build_system(_rigid())
+    elastic, rigid = build_system(preset("tiny", speed=LITERAL_SPEED)), build_system(_rigid())
     assert rigid.nbd == 0 and len(rigid.bi) == len(elastic.bi) - elastic.nbd
     np.testing.assert_array_equal(rigid.surf_d, elastic.surf_d)
     np.testing.assert_array_equal(rigid.pos0, elastic.pos0)
@@ -119,7 +121,7 @@ def test_stiffer_elastic_disks_approach_the_rigid_disk(psi1):
 
 def test_bad_disk_model_is_refused_with_the_choices():
     with pytest.raises(ValueError, match="elastic, rigid"):
-        preset("tiny").replaced(disk_model="soft")
+        preset("tiny", speed=LITERAL_SPEED).replaced(disk_model="soft")
 
 
 # ------------------------------------------------------------- the rigid disk's planned step
@@ -178,7 +180,7 @@ def test_the_weyl_shortcut_bounds_the_lanczos_frequency(push):
     """``contact_omega`` returns Weyl's bound only where it is within the plan, and that bound
     is never below the one-pair Hessian's frequency it stands for."""
     from latticeimpact.model.system import hessian_omega
-    system = build_system(preset("tiny", disk_model="rigid"))
+    system = build_system(preset("tiny", disk_model="rigid", speed=LITERAL_SPEED))
     law = system.contact_set().law
     exact = hessian_omega(system, (push + law.f_cut) / law.lam)
     assert system.contact_omega(push) >= exact * (1 - 1e-6)
@@ -190,7 +192,7 @@ def test_the_rigid_disk_keeps_a_record_about_every_four_r_over_c_by_default():
     record_dt."""
     scene = preset("kuninaka2004", speed=speed_for("kuninaka2004", regime="calibrated"),
                    disk_model="rigid")                     # its dt: 0.63 R/c
-    rigid, elastic = build_system(scene), build_system(preset("tiny"))
+    rigid, elastic = build_system(scene), build_system(preset("tiny", speed=LITERAL_SPEED))
     num = Numerics().resolved(rigid)
     keep = num.thinning(True)
     assert keep == max(1, round(RIGID_RECORD_DT / (num.record_every * num.dt))) > 1

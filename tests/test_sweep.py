@@ -4,6 +4,7 @@ import json
 from pathlib import Path
 
 from latticeimpact.runs.sweep import Store, Task, run_tasks, sample_seed
+from latticeimpact.model.scene import LITERAL_SPEED
 
 
 def test_sample_seeds_are_deterministic_and_distinct():
@@ -32,7 +33,8 @@ def test_store_keeps_complete_lines_and_skips_a_torn_one(tmp_path):
 
 
 def test_runner_is_deterministic_across_worker_counts_and_resumes(tmp_path):
-    tasks = [Task(preset="tiny", seed=s, angle_deg=a, dt=4e-3) for s, a in ((0, 0.0), (1, 40.0))]
+    tasks = [Task(preset="tiny", seed=s, angle_deg=a, dt=4e-3, speed=LITERAL_SPEED)
+             for s, a in ((0, 0.0), (1, 40.0))]
     serial = run_tasks(tasks, Store(tmp_path / "one"), workers=1)
     parallel = run_tasks(tasks, Store(tmp_path / "two"), workers=2)
     drop = {"wall_time_s"}
@@ -48,8 +50,9 @@ def test_runner_is_deterministic_across_worker_counts_and_resumes(tmp_path):
 
 
 def test_refused_and_diverged_runs_are_rows_too(tmp_path):
-    rows = run_tasks([Task(preset="tiny", seed=0, dt=0.5),
-                      Task(preset="tiny", seed=0, dt=0.5, allow_unstable=True)],
+    rows = run_tasks([Task(preset="tiny", seed=0, dt=0.5, speed=LITERAL_SPEED),
+                      Task(preset="tiny", seed=0, dt=0.5, allow_unstable=True,
+                           speed=LITERAL_SPEED)],
                      Store(tmp_path), workers=1)
     assert [r["status"] for r in rows] == ["refused", "diverged"]
     assert "stability limit" in rows[0]["error"] and "diverged at step" in rows[1]["error"]
@@ -101,7 +104,8 @@ def test_sweep_killed_midway_resumes_to_the_uninterrupted_result(tmp_path):
 
 def test_dask_cluster_gives_the_local_pool_results(tmp_path):
     distributed = __import__("pytest").importorskip("distributed")
-    tasks = [Task(preset="tiny", seed=s, angle_deg=a, dt=4e-3) for s, a in ((3, 10.0), (4, 70.0))]
+    tasks = [Task(preset="tiny", seed=s, angle_deg=a, dt=4e-3, speed=LITERAL_SPEED)
+             for s, a in ((3, 10.0), (4, 70.0))]
     local = run_tasks(tasks, Store(tmp_path / "local"), workers=2)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
@@ -179,7 +183,8 @@ def test_a_worker_killed_mid_run_loses_no_impact_and_duplicates_none(tmp_path):
     import threading
     import time
     distributed = __import__("pytest").importorskip("distributed")
-    tasks = [Task(preset="tiny", seed=s, angle_deg=30.0, dt=2e-3) for s in range(10)]
+    tasks = [Task(preset="tiny", seed=s, angle_deg=30.0, dt=2e-3, speed=LITERAL_SPEED)
+             for s in range(10)]
     local = run_tasks(tasks, Store(tmp_path / "local"), workers=2)
     store = Store(tmp_path / "dask")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,

@@ -7,6 +7,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from latticeimpact.runs.sweep import aggregate
+from latticeimpact.model.scene import LITERAL_SPEED
 
 
 def _row(angle, cor, mu=0.1, edge=3.0, separated=True, speed=0.1):
@@ -113,7 +114,7 @@ def test_contact_scan_keeps_the_core_force_when_lambda_changes():
     from latticeimpact import preset
     from validation.cases.contact_law import law_variants
 
-    base = preset("tiny")
+    base = preset("tiny", speed=LITERAL_SPEED)
     ell = base.contact.lam / 0.1
     core = base.disk.material.ka * ell           # the preset's pair force at r = l/2
     for name, ch in law_variants("tiny"):

@@ -18,8 +18,9 @@ is the same kick-drift-kick step):
   steps: the run stops when no pair is inside r_c after a contact and the disk moves away
   (``separated``), when the disk has left the wall sideways (``slid_off``), when its centre
   of mass falls a radius below the wall's bottom (``punched_through``), or when the energy
-  error passes the bound (``diverged``).  The first and last steps with a pair inside r_c are
-  found at every step, as here.
+  error passes the bound (``diverged``).  A rigid disk's separation is tested at every step,
+  as the driver tests it.  The first and last steps with a pair inside r_c are found at
+  every step, as here.
 
 The last line LAMMPS prints is ``latticeimpact: status=... steps=... cor=... mu=...
 contact_duration=...``, with this project's definitions.  A rigid disk is LAMMPS's
@@ -156,6 +157,9 @@ def input_script(system, numerics, every, max_steps, table_points=TABLE_POINTS,
     scene = system.scene
     rc = scene.contact.rc
     floor = -scene.disk.radius
+    end_test = ("# a rigid disk's separation, at every step as in the driver\n"
+                "fix end all halt 1 v_separated != 0 error continue\n"
+                if scene.disk.model == "rigid" else "")
     return _setup(system, numerics, table_points) + f"""
 # the contact: the closest disk-wall pair inside rc, every {contact_every} step(s)
 compute pl all pair/local dist
@@ -179,11 +183,12 @@ fix clast all vector {contact_every} v_last
 variable away equal "(max(f_clast) >= 0) && (c_dmin >= {rc!r})"
 variable beyond equal "(bound(dsurf,xmin) > bound(wtop,xmax) + {rc!r}) || &
                        (bound(dsurf,xmax) < bound(wtop,xmin) - {rc!r})"
+variable separated equal "v_away && vcm(disk,y) > 0"
 variable code equal "ternary(abs(v_etot - v_e0) > {numerics.energy_bound!r} * v_ke0, 4, &
                      ternary(xcm(disk,y) < {floor!r}, 3, &
                      ternary(v_away && vcm(disk,y) > 0, 1, ternary(v_away && v_beyond, 2, 0))))"
 fix stop all halt {every} v_code != 0 error continue
-run {max_steps}
+{end_test}run {max_steps}
 variable final equal $(v_code)
 variable steps equal step
 variable cor equal "-vcm(disk,y) / v_vy0"

@@ -203,7 +203,7 @@ class Impact:
     """
 
     angle_deg: float = 0.0
-    speed: float = 0.1
+    speed: float = 0.1              # LITERAL_SPEED; a preset's scene has its calibrated speed
     gap: float = 0.2
     contact_x: float = 0.0
     temperature: float = 0.0
@@ -358,8 +358,12 @@ preset only) is the other speed where e(0) = 0.95, by the same criterion, where 
 e > 1 is seen."""
 
 DEFAULT_REGIME = "calibrated"
-"""The regime of the commands (``impact``, ``sweep``, ``export``) when no speed is given.
-(:func:`preset` itself keeps the paper's literal ``|v(0)| = 0.1 c``: ``Impact.speed``.)"""
+"""The regime of :func:`preset`'s scenes and of the commands (``impact``, ``sweep``,
+``export``) when no speed is given."""
+
+LITERAL_SPEED = 0.1
+"""The paper's literal reading of its speed, ``|v(0)| = 0.1 c`` (v0/c_wall ~ 1: sonic for the
+wall); :class:`Impact`'s default, and ``preset(..., speed=LITERAL_SPEED)``."""
 
 
 MAX_PARTICLES = 1_000_000
@@ -422,8 +426,14 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
 
     ``kuninaka2004`` is the seed paper's scene: a 400-particle disk of radius R = 1 on a
     2000-particle wall 8R x 2R, sides and bottom fixed, ``k_wall/k_disk = 1e-2``,
-    ``k_b = 1e-3 k_a / R^2``, ``|v(0)| = 0.1 c``.  ``small`` and ``tiny`` keep the geometry and
-    the ratios with fewer particles.
+    ``k_b = 1e-3 k_a / R^2``.  ``small`` and ``tiny`` keep the geometry and the ratios with
+    fewer particles.
+
+    The impact speed is the preset's calibrated regime (:data:`DEFAULT_REGIME`, as in every
+    command): ``REGIMES[name]["calibrated"]``, the speed at which the mean normal-impact COR
+    equals the paper's e(0) = 0.95, a calibration of the speed alone, as v0/c_wall of this
+    scene's wall (:func:`speed_for` gives the same number).  ``speed=`` sets another, e.g.
+    :data:`LITERAL_SPEED`, the paper's literal ``|v(0)| = 0.1 c``.
 
     The unit of velocity is fixed once per preset, not per sample: ``l_ref``
     (``scene.units.spacing_disk``) is the mean natural bond length of the preset's disk
@@ -496,6 +506,9 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
     if contact_core is not None:
         check_positive("contact_core", contact_core)
     contact = Contact(**rule.parameters(units.spacing_disk, k_core))
+    speed = REGIMES[name][DEFAULT_REGIME].v0_over_c_wall * units.c_wall(wall.material.ka,
+                                                                        wall.material.mass)
     scene = Scene(name=name, disk=disk, wall=wall, contact=contact,
-                  impact=Impact(gap=GAP * contact.rc), seeds=Seeds.from_int(seed), seed=seed)
+                  impact=Impact(speed=speed, gap=GAP * contact.rc), seeds=Seeds.from_int(seed),
+                  seed=seed)
     return scene.replaced(**changes) if changes else scene

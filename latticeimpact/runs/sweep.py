@@ -59,9 +59,14 @@ class Task:
 
     @property
     def key(self) -> str:
-        """A hash of every field that can change the result (not ``step_budget``)."""
+        """A hash of every field that can change the result (not ``step_budget``).  A task
+        without a speed runs at the preset's (its calibrated regime): its key says so, so
+        that no row of a store from before that default (the literal 0.1 c) is taken for
+        it."""
         fields = asdict(self)
         del fields["step_budget"]
+        if fields["speed"] is None:
+            fields["speed"] = "the preset's calibrated regime"
         text = json.dumps(fields, sort_keys=True, default=list)
         return hashlib.sha1(text.encode()).hexdigest()[:16]
 

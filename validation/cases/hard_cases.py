@@ -1,5 +1,6 @@
 """Numerical stability on hard cases: grazing incidence, near-sonic impact, stiff contact,
-dt near and beyond the stability limit, and a small lattice."""
+dt near and beyond the stability limit, and a small lattice, each at the paper's literal speed
+(v0/c_wall ~ 1) unless it names another: the hardest of the report's regimes."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from dataclasses import dataclass
 
 from latticeimpact import build_system, dt_limit, preset
 from latticeimpact.impl_numba import DEFAULT_INTEGRATOR
+from latticeimpact.model.scene import LITERAL_SPEED
 from latticeimpact.runs.sweep import Task
 
 BASE = "small"
@@ -17,12 +19,13 @@ def scenarios(base_preset=BASE):
     """``(name, task)`` pairs on preset ``base_preset``; dt multiples refer to the scene's
     estimated limit."""
     def task(**kw):
-        return Task(preset=base_preset, seed=0, **kw)
+        return Task(preset=base_preset, seed=0, **{"speed": LITERAL_SPEED, **kw})
 
-    base = preset(base_preset)
+    base = preset(base_preset, speed=LITERAL_SPEED)
     limit = dt_limit(build_system(base), DEFAULT_INTEGRATOR)
     stiff = (("A", base.contact.A * 1e3), ("lam", base.contact.lam * 0.5))
-    stiff_limit = dt_limit(build_system(preset(base_preset, **dict(stiff))), DEFAULT_INTEGRATOR)
+    stiff_limit = dt_limit(build_system(preset(base_preset, speed=LITERAL_SPEED, **dict(stiff))),
+                           DEFAULT_INTEGRATOR)
     out = [(f"grazing {a} deg", task(angle_deg=a)) for a in (85.0, 87.0, 89.0)]
     out += [
         ("near-sonic v0 = 0.3 c (v0/c_wall ~ 3)", task(speed=0.3)),
@@ -36,7 +39,7 @@ def scenarios(base_preset=BASE):
         ("dt = 1.5 of the limit", task(dt=1.5 * limit)),
         ("dt = 1.5 of the limit, forced", task(dt=1.5 * limit, allow_unstable=True)),
         ("dt = 30 of the limit, forced", task(dt=30 * limit, allow_unstable=True)),
-        ("small lattice (tiny: 40 + 200)", Task(preset="tiny", seed=0)),
+        ("small lattice (tiny: 40 + 200)", Task(preset="tiny", seed=0, speed=LITERAL_SPEED)),
     ]
     return out
 
