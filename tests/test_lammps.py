@@ -79,7 +79,7 @@ def _lammps():
 def test_lammps_runs_the_export_to_the_same_impact(psi1):
     import math
 
-    from validation.lammps import TOLERANCE, compare
+    from validation.against_lammps import TOLERANCE, compare
     r = compare(preset("tiny", speed=speed_for("tiny", 0.1),
                        angle_deg=math.degrees(math.atan(psi1))))
     assert r["deterministic"] and r["agree"], r
@@ -100,6 +100,9 @@ def test_lammps_rigid_body_runs_the_same_rigid_impact(tmp_path):
     # is beyond what fix rigid/nve keeps stable on this coarse preset
     numerics = Numerics(integrator="verlet", dt=bound_dt(build_system(scene), Numerics()))
     ours = run_impact(scene, numerics)
+    export(scene, numerics, tmp_path / "lean", lean=True)      # the bench's scans' export
+    lean = run_lammps(tmp_path / "lean")
+    assert lean["status"] == "separated" and lean["steps"] == ours.steps
     export(scene, numerics, tmp_path)
     r = run_lammps(tmp_path)
     assert r["status"] == "separated" and r["steps"] == ours.steps

@@ -43,7 +43,7 @@ from latticeimpact.physics import closest_approach, contact_pair, exp_contact
 
 TABLE_POINTS = 20000
 """Points of the contact table (a spline in LAMMPS).  The COR agrees with this project's to
-~1e-13 at 20000 (measured by ``python -m validation.lammps``)."""
+~1e-13 at 20000 (measured by ``python -m validation.against_lammps``)."""
 
 # atom types
 DISK, DISK_SURFACE, WALL, WALL_TOP, FIXED, FIXED_TOP = 1, 2, 3, 4, 5, 6
@@ -152,9 +152,10 @@ def input_script(system, numerics, every, max_steps, table_points=TABLE_POINTS,
                  lean=False) -> str:
     """The LAMMPS input that runs the impact with this project's stop rule.  ``lean``: look
     for contact pairs on the record clock only, not at every step (the contact duration is
-    then resolved to ``every`` steps; the COR, mu and the step count are unchanged)."""
-    contact_every = every if lean else 1
+    then resolved to ``every`` steps; the COR, mu and the step count are unchanged); a rigid
+    disk's separation is tested at every step, so its pairs are looked for at every step."""
     scene = system.scene
+    contact_every = every if lean and scene.disk.model != "rigid" else 1
     rc = scene.contact.rc
     floor = -scene.disk.radius
     end_test = ("# a rigid disk's separation, at every step as in the driver\n"
