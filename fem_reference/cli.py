@@ -79,7 +79,7 @@ def _tilt(args):
               f"indent={r.indentation:.4g} R  ({r.dofs} dofs, h={r.h:.3g} R)")
         print(f"contact x_a={r.x_a:.5g}  x_c={r.x_c:.5g}  length={r.contact_length:.5g} R")
         print(f"tan(alpha): linear={r.tan_alpha_linear:.5g}  geometric={r.tan_alpha_geometric:.5g}"
-              f"  Johnson={r.tan_alpha_johnson:.5g}  seed formula={r.tan_alpha_seed:.5g}")
+              f"  Johnson={r.tan_alpha_johnson:.5g}  paper's formula={r.tan_alpha_paper:.5g}")
         print(f"Johnson offset ratio={d['johnson_offset_ratio']}  pressure rel. L2 "
               f"difference={r.johnson_pressure_rel_l2:.3g}")
         print(f"time    set-up {r.setup_time_s:.2f} s, both solves {r.solve_time_s:.4f} s")
@@ -151,7 +151,7 @@ def build_parser():
     g = t.add_mutually_exclusive_group(required=True)
     g.add_argument("--load", type=float, help="normal load per unit thickness, in E R")
     g.add_argument("--indent", type=float, help="indentation depth, in R")
-    t.add_argument("--block", default="seed", help=f"{' | '.join(BLOCKS)} (default seed)")
+    t.add_argument("--block", default="paper", help=f"{' | '.join(BLOCKS)} (default paper)")
     t.add_argument("--resolution", type=float, default=40,
                    help="elements across the contact half-width (default 40)")
     t.add_argument("--save", metavar="PATH.vtu", help="write the mesh and fields (VTU)")

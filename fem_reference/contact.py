@@ -1,7 +1,7 @@
 """Quasi-static sliding contact of a rigid circle on a plane-stress body (docs/conventions.md).
 
 Set-up.  The body occupies ``[-W/2, W/2] x [-D, 0]`` (top surface at y = 0) with its sides and
-bottom fixed: ``block="seed"`` is the seed's wall (8R x 2R), ``block="halfplane"`` a block of
+bottom fixed: ``block="paper"`` is the paper's wall (8R x 2R), ``block="halfplane"`` a block of
 400R x 200R standing in for the half-plane.  A rigid circle of radius R, lowest point at
 x = 0 and depth ``delta``, slides in +x with full slip: on every contact node the tangential
 nodal force is ``mu`` times the normal one, pointing in +x (the surface is dragged along).
@@ -37,7 +37,7 @@ from .active_set import (MIN_CONTACT_NODES, ContactSolution, hertz_half_width, i
                          solve_active_set)
 from .elasticity import assemble, check_nu, graded_nodes
 
-BLOCKS = {"seed": (8.0, 2.0), "halfplane": (400.0, 200.0)}
+BLOCKS = {"paper": (8.0, 2.0), "halfplane": (400.0, 200.0)}
 """Width and depth of each block, in R."""
 MAX_RESOLUTION = 400
 """The most elements across the contact's half-width: the tilt converges long before (the
@@ -77,7 +77,7 @@ class TiltResult:
     tan_alpha_geometric: float
     tan_alpha_fit_linear: float
     tan_alpha_johnson: float
-    tan_alpha_seed: float
+    tan_alpha_paper: float
     johnson_offset_ratio: float | None
     johnson_pressure_rel_l2: float
     dofs: int
@@ -141,7 +141,7 @@ def _result(nu, mu, block, h, sols, dofs, times, R) -> TiltResult:
     lin = sols["linear"]
     beta = th.beta_plane_stress(nu)
     t_j = float(th.tan_alpha_johnson(lin.x_a, lin.x_c, mu, beta, R))
-    t_s = float(th.tan_alpha_seed(lin.x_a, lin.x_c, mu, nu, R))
+    t_s = float(th.tan_alpha_paper(lin.x_a, lin.x_c, mu, nu, R))
     e_fem = 0.5 * (lin.x_a + lin.x_c)
     x_a_j, x_c_j = th.johnson_contact(0.5 * lin.contact_length, mu, beta, R)
     e_j = 0.5 * (x_a_j + x_c_j)
@@ -153,12 +153,12 @@ def _result(nu, mu, block, h, sols, dofs, times, R) -> TiltResult:
         indentation=lin.indentation, tan_alpha_linear=lin.tan_alpha,
         tan_alpha_fit_linear=lin.tan_alpha_fit,
         tan_alpha_geometric=sols["geometric"].tan_alpha, tan_alpha_johnson=t_j,
-        tan_alpha_seed=t_s, johnson_offset_ratio=(e_fem / e_j) if e_j != 0 else None,
+        tan_alpha_paper=t_s, johnson_offset_ratio=(e_fem / e_j) if e_j != 0 else None,
         johnson_pressure_rel_l2=rel, dofs=dofs, solve_time_s=times[0],
         setup_time_s=times[1], linear=lin, geometric=sols["geometric"])
 
 
-def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.0,
+def solve_tilt(nu, mu, load=None, indent=None, block="paper", h=None, E=1.0, R=1.0,
                resolution=40, keep_field=False) -> TiltResult:
     """Solve the sliding contact with both gap definitions and compare with the theory.
 
@@ -166,7 +166,7 @@ def solve_tilt(nu, mu, load=None, indent=None, block="seed", h=None, E=1.0, R=1.
     ----------
     nu : 2D Poisson ratio in (-1, 1); mu : friction coefficient >= 0
     load : normal load P per unit thickness (E R), or indent : depth (R); exactly one
-    block : ``seed`` (8R x 2R, sides and bottom fixed) or ``halfplane`` (400R x 200R)
+    block : ``paper`` (8R x 2R, sides and bottom fixed) or ``halfplane`` (400R x 200R)
     h : element size at the contact; default ``a / resolution`` with ``a`` the Hertz estimate
     keep_field : also return the model and the full displacement of the linear solve
         (``result.field = (model, u)``) for export

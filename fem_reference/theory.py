@@ -1,4 +1,4 @@
-"""Theory as plain functions: the seed's Eqs. (1)-(2) and Johnson's sliding cylinder.
+"""Theory as plain functions: the paper's Eqs. (1)-(2) and Johnson's sliding cylinder.
 
 Conventions.  The disk moves in +x along the wall; the wall's normal is +y.  ``Psi1 = tan
 gamma`` for a spin-free disk.  A tilt ``tan_alpha > 0`` turns the normal toward the incoming
@@ -24,7 +24,7 @@ from scipy.optimize import curve_fit
 from scipy.special import beta as beta_fn
 
 INERTIA_FACTOR_UNIFORM_DISK = 3.0
-"""``1 + M R^2 / I`` for a uniform disk (I = M R^2 / 2); the seed's factor 3."""
+"""``1 + M R^2 / I`` for a uniform disk (I = M R^2 / 2); the paper's factor 3."""
 
 
 def beta_plane_strain(nu: float) -> float:
@@ -95,29 +95,29 @@ def tan_alpha_johnson(x_a, x_c, mu, beta, R=1.0):
     ``tan alpha = -g |x_c - x_a| / R``, ``g = arctan(beta mu) / pi``:
 
     the surface under a disk sliding in +x slopes *down* ahead, and the normal turns away from
-    the incoming disk, the opposite of the seed's assumption.  For a surface that conforms to
+    the incoming disk, the opposite of the paper's assumption.  For a surface that conforms to
     the circle the chord slope equals the mean surface rotation over the contact.
     """
     return -johnson_exponent(mu, beta) * np.abs(np.asarray(x_c) - np.asarray(x_a)) / R
 
 
-def seed_theta(nu, mu):
-    """The seed's ``theta = (1/pi) arctan[(1 - 2 nu) / (mu (2 - 2 nu))]``, as printed
+def paper_theta(nu, mu):
+    """The paper's ``theta = (1/pi) arctan[(1 - 2 nu) / (mu (2 - 2 nu))]``, as printed
     (``theta -> 1/2`` as ``mu -> 0``)."""
     mu = np.asarray(mu, dtype=float)
     with np.errstate(divide="ignore"):
         return np.arctan((1.0 - 2.0 * nu) / (mu * (2.0 - 2.0 * nu))) / np.pi
 
 
-def tan_alpha_seed(x_a, x_c, mu, nu, R=1.0):
-    """The seed's tilt, as printed: ``tan alpha = |x_c - x_a| (1 - 2 theta) / (R (2 - 2 theta))``.
+def tan_alpha_paper(x_a, x_c, mu, nu, R=1.0):
+    """The paper's tilt, as printed: ``tan alpha = |x_c - x_a| (1 - 2 theta) / (R (2 - 2 theta))``.
 
     Note: ``1 - 2 theta = (2/pi) arctan(mu / beta)`` with the plane-strain ``beta``, while
-    Johnson's tilt grows with ``arctan(beta mu)``; for small mu the seed's tilt is about
+    Johnson's tilt grows with ``arctan(beta mu)``; for small mu the paper's tilt is about
     ``2 / beta^2`` times the magnitude of Johnson's (≈ 9.5 at nu = 0.075), and of the opposite
     sign.
     """
-    theta = seed_theta(nu, mu)
+    theta = paper_theta(nu, mu)
     width = np.abs(np.asarray(x_c) - np.asarray(x_a))
     return width * (1.0 - 2.0 * theta) / (R * (2.0 - 2.0 * theta))
 
@@ -127,28 +127,28 @@ def psi1_alpha(psi1, tan_alpha):
     return (psi1 - tan_alpha) / (1.0 + psi1 * tan_alpha)
 
 
-def mu_tilted(mu, tan_alpha, convention="seed"):
+def mu_tilted(mu, tan_alpha, convention="paper"):
     """The friction coefficient seen in the tilted frame.
 
-    ``"seed"``: ``(mu + tan alpha) / (1 - mu tan alpha)``, as printed in the seed.
+    ``"paper"``: ``(mu + tan alpha) / (1 - mu tan alpha)``, as printed in the paper.
     ``"lab"``: ``(mu - tan alpha) / (1 + mu tan alpha)``, what a lab-frame ``mu = |J_t|/|J_n|``
     becomes when the normal turns toward the incoming disk (J = (-mu J_n, J_n) projected on
-    ``t^alpha = (cos a, sin a)`` and ``n^alpha = (-sin a, cos a)``).  The seed's form is the
+    ``t^alpha = (cos a, sin a)`` and ``n^alpha = (-sin a, cos a)``).  The paper's form is the
     ``"lab"`` form with the tilt reversed.
     """
-    if convention == "seed":
+    if convention == "paper":
         return (mu + tan_alpha) / (1.0 - mu * tan_alpha)
     if convention == "lab":
         return (mu - tan_alpha) / (1.0 + mu * tan_alpha)
-    raise ValueError(f"convention must be 'seed' or 'lab', got {convention!r}")
+    raise ValueError(f"convention must be 'paper' or 'lab', got {convention!r}")
 
 
-def psi2_alpha(psi1, e_alpha, mu, tan_alpha, *, convention="seed", branch="sliding",
+def psi2_alpha(psi1, e_alpha, mu, tan_alpha, *, convention="paper", branch="sliding",
                beta0=0.0, inertia_factor=INERTIA_FACTOR_UNIFORM_DISK):
     """Walton's rebound tangential velocity ratio in the tilted frame.
 
     Sliding: ``Psi2^alpha = Psi1^alpha - k (1 + e^alpha) mu^alpha`` with ``k = 1 + MR^2/I``
-    (the seed's Eq. (1) with k = 3).  ``branch="walton"`` also has the sticking branch
+    (the paper's Eq. (1) with k = 3).  ``branch="walton"`` also has the sticking branch
     ``Psi2^alpha = -beta0 Psi1^alpha`` for ``Psi1^alpha < k (1 + e^alpha) mu^alpha /
     (1 + beta0)``, beta0 being the tangential restitution.
     """
@@ -164,8 +164,8 @@ def psi2_alpha(psi1, e_alpha, mu, tan_alpha, *, convention="seed", branch="slidi
     return np.where(p1 < critical, sticking, sliding)
 
 
-def cor_seed(psi1, e_alpha, mu, tan_alpha, **kwargs):
-    """The seed's Eq. (1): ``e = (e^alpha + Psi2^alpha tan alpha) / (1 - Psi1^alpha tan alpha)``.
+def cor_paper(psi1, e_alpha, mu, tan_alpha, **kwargs):
+    """The paper's Eq. (1): ``e = (e^alpha + Psi2^alpha tan alpha) / (1 - Psi1^alpha tan alpha)``.
 
     Exact kinematics: with ``e = -u'.n / u.n`` and ``e^alpha = -u'.n^alpha / u.n^alpha`` one
     gets ``e = cos^2(alpha) (1 + Psi1 tan alpha) (e^alpha + Psi2^alpha tan alpha)``, which is
@@ -177,7 +177,7 @@ def cor_seed(psi1, e_alpha, mu, tan_alpha, **kwargs):
 
 
 def mu_toy(psi1, zeta, eta_rho, cor, speed, R=1.0, c=1.0):
-    """The seed's Eq. (2): ``mu = |zeta tan g - eta rho tan g pi (R/c) sqrt(ln(4c / (|v0| cos
+    """The paper's Eq. (2): ``mu = |zeta tan g - eta rho tan g pi (R/c) sqrt(ln(4c / (|v0| cos
     g)))| / (e + 1)``, with ``tan g = psi1`` and ``eta_rho`` in c/R."""
     psi1 = np.asarray(psi1, dtype=float)
     cos_g = 1.0 / np.sqrt(1.0 + psi1**2)
@@ -189,7 +189,7 @@ def fit_mu_toy(psi1, mu, cor, speed, mu_sd=None, R=1.0, c=1.0):
     """Fit Eq. (2) for ``(zeta, eta_rho)``; returns values, 1-sigma errors and the covariance.
 
     The model is linear in ``(zeta, eta_rho)`` inside the absolute value; the fit is weighted by
-    ``mu_sd`` when given.  Starting values are the seed's (0.317, 0.0416).  Because of the
+    ``mu_sd`` when given.  Starting values are the paper's (0.317, 0.0416).  Because of the
     absolute value, ``(zeta, eta_rho)`` and ``(-zeta, -eta_rho)`` fit equally well; the branch
     with ``zeta >= 0`` is returned.
     """

@@ -68,8 +68,8 @@ def test_quasi_static_lattice_tilt_agrees_with_the_fem_tilt():
         still = lattice_tilt(wall, ka, 0.0, load * band["E_mean"])
         paired.append(slide.tan_alpha - still.tan_alpha)
         lengths.append(slide.contact_length)
-    fem = solve_tilt(band["nu_mean"], mu, load=load, block="seed")
+    fem = solve_tilt(band["nu_mean"], mu, load=load, block="paper")
     se = np.std(paired, ddof=1) / np.sqrt(len(paired))
     assert abs(np.mean(paired) - fem.tan_alpha_linear) < LATTICE_TILT_SE * se
-    assert np.mean(paired) < 0                          # the continuum's sign, not the seed's
+    assert np.mean(paired) < 0                          # the continuum's sign, not the paper's
     assert np.mean(lengths) == pytest.approx(fem.contact_length, rel=0.05)

@@ -94,7 +94,7 @@ def test_fem_tilt_json_and_vtu(tmp_path):
     assert p.returncode == 0, p.stderr
     obj = json.loads(p.stdout)
     assert {"x_a", "x_c", "contact_length", "load", "tan_alpha_linear", "tan_alpha_geometric",
-            "tan_alpha_johnson", "tan_alpha_seed", "dofs", "solve_time_s"} <= set(obj)
+            "tan_alpha_johnson", "tan_alpha_paper", "dofs", "solve_time_s"} <= set(obj)
     mesh = meshio.read(out)
     assert mesh.point_data["displacement"].shape[1] == 3 and "stress_xx" in mesh.cell_data
 

@@ -1,4 +1,4 @@
-"""python -m validation.continuum: the FEM twin of a lattice scene, made of the lattice's own
+"""python -m validation.twin: the FEM twin of a lattice scene, made of the lattice's own
 measured constants, one JSON object with an impact per angle, and one-line refusals."""
 
 import contextlib
@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from latticeimpact import preset
 from latticeimpact.model.scene import LITERAL_SPEED
 from validation.cases.twin import twin_material
-from validation.continuum import main
+from validation.twin import main
 
 COARSE = ["--h", "0.05"]      # a coarse mesh: the twin's plumbing, not its convergence
 
@@ -80,24 +80,24 @@ def test_eq1_without_a_tilt_is_the_control_and_its_residual_the_gain():
     row = measure(hit, SimpleNamespace(cor=0.91), 2.0, 0.28)
     assert row["eq1_surface"] == pytest.approx(0.91, abs=1e-15)
     assert row["residual_surface"] == pytest.approx(row["gain"], abs=1e-15)
-    assert row["tan_alpha_seed"] > 0 > row["tan_alpha_johnson"]       # opposite signs
+    assert row["tan_alpha_paper"] > 0 > row["tan_alpha_johnson"]       # opposite signs
 
 
 def test_the_friction_verdicts_count_only_what_exceeds_the_mesh_error():
     from validation.cases.twin_friction import tests
     base = {"disk": "rigid", "regime": "calibrated", "level": 0.3, "psi1": 2.0,
-            **{f"residual_{t}": 0.001 for t in ("seed", "johnson", "surface")},
-            **{f"delta_residual_{t}": 0.001 for t in ("seed", "johnson", "surface")},
-            "tan_alpha_surface": -0.004, "tan_alpha_seed": 0.05, "tan_alpha_johnson": -0.003}
+            **{f"residual_{t}": 0.001 for t in ("paper", "johnson", "surface")},
+            **{f"delta_residual_{t}": 0.001 for t in ("paper", "johnson", "surface")},
+            "tan_alpha_surface": -0.004, "tan_alpha_paper": 0.05, "tan_alpha_johnson": -0.003}
     rows = [{**base, "gain": 0.01, "delta_gain": 0.001, "cor": 1.01, "delta_cor": 0.001},
             {**base, "gain": 0.01, "delta_gain": 0.01, "cor": 0.99, "delta_cor": 0.001}]
     t = tests(rows)
     assert t["gain"].testable and t["gain"].value == 1.0
     assert [q["cor"] for q in t["gain"].detail["exceeds_one_at"]] == [1.01]
-    assert t["eq1"].detail["fits"]["seed"]["reduced_chi2"] == pytest.approx(1.0)
+    assert t["eq1"].detail["fits"]["paper"]["reduced_chi2"] == pytest.approx(1.0)
     assert t["eq1"].value == 3.0
     tilt = t["eq1"].detail["tilt"]
-    assert tilt["johnson"]["same_sign"] == 2 and tilt["seed"]["same_sign"] == 0
+    assert tilt["johnson"]["same_sign"] == 2 and tilt["paper"]["same_sign"] == 0
     assert tilt["johnson"]["rms_difference"] == pytest.approx(0.001)
     untestable = tests([{**rows[0], "delta_gain": None}])
     assert not untestable["gain"].testable
@@ -124,7 +124,7 @@ def test_bad_input_exits_2_with_one_line(bad, word):
 
 @given(g0=st.floats(-0.05, 0.05), a=st.floats(-0.5, 0.5), se=st.floats(1e-4, 1e-2))
 def test_the_gap_extrapolates_exactly_when_it_is_linear_in_the_spacing(g0, a, se):
-    from validation.cases.continuum import extrapolate_gap
+    from validation.stats import extrapolate_gap
     spacing = {1: 0.1, 2: 0.05, 4: 0.025}
     out = extrapolate_gap(spacing, {k: (g0 + a * x, se) for k, x in spacing.items()})
     assert out["g0"] == pytest.approx(g0, abs=1e-12)
@@ -136,7 +136,7 @@ def test_the_gap_extrapolates_exactly_when_it_is_linear_in_the_spacing(g0, a, se
 
 @given(c=st.floats(0.01, 1.0), p=st.floats(0.3, 2.5))
 def test_the_exponent_of_a_power_law_gap_is_recovered(c, p):
-    from validation.cases.continuum import extrapolate_gap
+    from validation.stats import extrapolate_gap
     spacing = {1: 0.1, 2: 0.05}
     out = extrapolate_gap(spacing, {k: (c * x**p, 1e-3 * c * x**p) for k, x in spacing.items()})
     assert out["exponent"] == pytest.approx(p, rel=1e-9)
@@ -155,7 +155,7 @@ def test_the_calibrated_speed_is_read_off_the_fast_root():
 
 
 def test_the_convergence_verdict_follows_the_model_that_fits():
-    from validation.cases.continuum import converged, extrapolate_gap
+    from validation.stats import converged, extrapolate_gap
     spacing = {1: 0.1, 2: 0.05, 4: 0.025}
     root = {k: (0.1 * x**0.5, 1e-4) for k, x in spacing.items()}        # falls as sqrt(l)
     assert converged(extrapolate_gap(spacing, root)) == "converges"

@@ -51,19 +51,19 @@ def test_fem_reproduces_johnson_on_the_large_block(halfplane_sliding):
     assert r.tan_alpha_linear == pytest.approx(r.tan_alpha_johnson, rel=JOHNSON_RTOL)
     assert r.johnson_pressure_rel_l2 < 0.03
     assert r.tan_alpha_linear < 0           # the normal turns away from the incoming disk
-    assert r.tan_alpha_seed > 0             # the seed's formula has the other sign
+    assert r.tan_alpha_paper > 0             # the paper's formula has the other sign
 
 
 def test_tilt_is_converged_under_refinement():
-    coarse = solve_tilt(0.28, 0.3, load=0.05, block="seed", resolution=40)
-    fine = solve_tilt(0.28, 0.3, load=0.05, block="seed", resolution=80)
+    coarse = solve_tilt(0.28, 0.3, load=0.05, block="paper", resolution=40)
+    fine = solve_tilt(0.28, 0.3, load=0.05, block="paper", resolution=80)
     assert fine.tan_alpha_linear == pytest.approx(coarse.tan_alpha_linear, rel=TILT_CONVERGENCE)
     assert fine.dofs > 2.5 * coarse.dofs
 
 
 def test_indentation_control_matches_load_control():
-    by_load = solve_tilt(0.2, 0.2, load=0.03, block="seed")
-    by_indent = solve_tilt(0.2, 0.2, indent=by_load.indentation, block="seed", h=by_load.h)
+    by_load = solve_tilt(0.2, 0.2, load=0.03, block="paper")
+    by_indent = solve_tilt(0.2, 0.2, indent=by_load.indentation, block="paper", h=by_load.h)
     assert by_indent.load == pytest.approx(0.03, rel=2e-2)
     assert by_indent.tan_alpha_linear == pytest.approx(by_load.tan_alpha_linear, rel=5e-2)
 

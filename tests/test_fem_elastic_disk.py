@@ -363,7 +363,7 @@ def test_the_twin_runs_an_elastic_disk_of_the_disk_lattices_material():
     import contextlib
     import io
 
-    from validation.continuum import main as twin_main
+    from validation.twin import main as twin_main
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = twin_main(["--preset", "tiny", "--v0-over-c-wall", "0.0546", "--psi1", "0",

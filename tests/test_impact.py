@@ -198,7 +198,7 @@ def test_beyond_the_wall_needs_the_whole_disk_past_an_end_by_rc():
 
 
 def test_a_disk_that_slides_off_the_wall_stops_there_without_a_cor():
-    """kuninaka2004, seed 0, Psi1 = 7 at the seed's speed: the disk slides off the 8R wall."""
+    """kuninaka2004, seed 0, Psi1 = 7 at the paper's speed: the disk slides off the 8R wall."""
     r = run_impact(preset("kuninaka2004", seed=0, speed=LITERAL_SPEED,
                           angle_deg=math.degrees(math.atan(7.0))))
     assert r.slid_off and not r.separated

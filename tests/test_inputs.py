@@ -1,7 +1,7 @@
 """Every accepted input runs in bounded time and memory, or is refused with exit 2 and one
 line, quickly and leaving nothing behind: extreme finite values of each numeric option of
 ``impact``, ``sweep``, ``calibrate``, ``band``, ``bench``, ``python -m fem_reference
-impact|band|tilt``, ``python -m validation.continuum`` and ``python -m validation.report``,
+impact|band|tilt``, ``python -m validation.twin`` and ``python -m validation.report``,
 drawn by hypothesis, run in-process through each command line's ``main``."""
 
 import contextlib
@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import fem_reference.cli
 import fem_reference.dynamics
-import validation.continuum
+import validation.twin
 import validation.report
 from latticeimpact.cli import main
 
@@ -250,7 +250,7 @@ def test_the_twin_runs_bounded_or_is_refused(option, values, data):
     value = data.draw(values)
     with mock.patch.object(fem_reference.dynamics, "WORK_BUDGET", FEM_WORK):
         _bounded_or_refused(_with(TWIN, option, value if isinstance(value, str) else repr(value)),
-                            validation.continuum.main)
+                            validation.twin.main)
 
 
 @pytest.mark.parametrize("option, values", [

@@ -109,10 +109,38 @@ def test_the_rigid_disk_is_paired_with_the_elastic_one_in_every_regime(report):
     assert [k for k, v in wp.items() if v["default"]] == ["verlet"]
 
 
+def test_section_one_runs_the_disk_its_paired_check_chose(report):
+    """Section 1's impacts are the rigid disk's where its check (the calibrated pairs, its
+    first ``cal.pairs`` lattices per angle) admits it, else the elastic disk's; the JSON and
+    the page say which, with the check."""
+    from validation.cases import rigid as R
+    from validation.profiles import profile
+    from validation.report import section_tasks
+    out, _ = report
+    on_disk = json.loads((out / "report.json").read_text())
+    cal, check = on_disk["calibrated"], on_disk["rigid"][0]
+    assert check["regime"] == "calibrated" and cal["disk_check"] == check["overall"]
+    admitted = check["overall"]["verdict"] == "may be used"
+    assert cal["disk"] == ("rigid" if admitted else "elastic")
+    prof = profile("smoke")
+    sections, parts = section_tasks(prof)
+    oblique = parts[0]
+    assert check["overall"]["n"] <= sum(t.sample < prof.cal.pairs for t in oblique)
+    assert {dict(t.changes).get("disk_model") for t in sections["calibrated"]} == {"rigid"}
+    stored = {json.loads(line)["key"] for line in
+              (out / "store" / "results.jsonl").read_text().splitlines()}
+    ran = [t if cal["disk"] == "elastic" else R.rigid_twin(t) for t in oblique]
+    assert all(t.key in stored for t in ran)
+    assert sum(n for n in cal["cor_vs_psi"]["n"]) <= len(oblique)
+    page = (out / "index.html").read_text()
+    section = page[page.index('id="calibrated"'):page.index('id="variants"')]
+    assert f"ran with the <b>{cal['disk']} disk</b>" in section
+
+
 def test_the_unstated_choices_study_is_in_the_json_and_on_the_page(report):
     out, rep = report
     variants = json.loads((out / "report.json").read_text())["variants"]
-    assert [v["name"] for v in variants] == ["seed's reading", "random surface"]
+    assert [v["name"] for v in variants] == ["paper's reading", "random surface"]
     columns = {"v0_over_c_wall", "ci", "nu_disk", "nu_wall", "mu_at_2", "mu_at_5", "cor_at_5",
                "cor_max", "peak_psi1", "peak_interval", "exceeds_one_verdict", "peak_verdict",
                "wall_rms", "contact_time", "wall_period", "failure"}

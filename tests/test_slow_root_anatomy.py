@@ -14,8 +14,8 @@ from validation import claims
 from validation.cases import anatomy, continuum, refinement, slow_root
 from validation.profiles import profile
 
-PROF = dataclasses.replace(profile("quick"), continuum_refines=(1, 2, 4), continuum_samples=12,
-                           continuum_psis=(0.0, 2.0, 5.0))
+PROF = dataclasses.replace(profile("quick"), continuum=dataclasses.replace(
+    profile("quick").continuum, refines=(1, 2, 4), samples=12, psis=(0.0, 2.0, 5.0)))
 SPACING = {k: preset(PROF.preset, refine=k).units.spacing_disk for k in (1, 2, 4)}
 SPEED = 0.0056
 
@@ -42,7 +42,7 @@ def _rows(by_refine, cor, parts=lambda rng: (0.0, 0.0), seed=0):
 
 
 def _slow(cor):
-    fixed = {k: SPEED for k in PROF.continuum_refines}
+    fixed = {k: SPEED for k in PROF.continuum.refines}
     by = refinement.tasks(PROF, fixed)
     return slow_root.analyse(PROF, by, {}, _rows(by, cor), fixed, {2: None, 4: None})
 
@@ -67,7 +67,7 @@ def test_an_e_above_1_that_stays_survives_and_one_that_fades_does_not():
 
 
 def test_each_k_own_root_is_where_its_controls_cross_095():
-    fixed = {k: SPEED for k in PROF.continuum_refines}
+    fixed = {k: SPEED for k in PROF.continuum.refines}
     by = refinement.tasks(PROF, fixed)
     # e(0) rises with speed: 0.95 at half the fixed speed for every K
     rows = _rows(by, lambda k, p, rng, s, c, v: 0.95 + 0.1 * math.log(2.0 * v))
@@ -108,7 +108,7 @@ def test_the_budget_says_what_pays_for_e_above_1():
 
 
 def test_too_few_pairs_is_untestable_not_a_verdict():
-    small = dataclasses.replace(PROF, continuum_samples=3)
+    small = dataclasses.replace(PROF, continuum=dataclasses.replace(PROF.continuum, samples=3))
     by = refinement.tasks(small)
     rows = _rows(by, lambda *a: 0.97, lambda rng: (rng.normal(0, 1e-3), rng.normal(0, 1e-3)))
     t = anatomy.analyse(SPACING, {"calibrated": (by, rows)})["test"]
@@ -117,7 +117,7 @@ def test_too_few_pairs_is_untestable_not_a_verdict():
 
 
 def test_the_section_and_the_claims_say_what_the_tests_found(tmp_path):
-    fixed = {k: SPEED for k in PROF.continuum_refines}
+    fixed = {k: SPEED for k in PROF.continuum.refines}
     by = refinement.tasks(PROF, fixed)
     rows = _rows(by, lambda k, p, rng, s, c, v: (1.05 if p > 0 else 0.95)
                  + 5.0 * c + rng.normal(0, 1e-4),
@@ -125,7 +125,7 @@ def test_the_section_and_the_claims_say_what_the_tests_found(tmp_path):
     slow = slow_root.analyse(PROF, by, {}, rows, fixed, {2: None, 4: None})
     an = anatomy.analyse(SPACING, {"slow": (by, rows)})
     c = SimpleNamespace(slow_root=slow, anatomy=an, refines=(1, 2, 4), spacing=SPACING,
-                        samples=PROF.continuum_samples, preset=PROF.preset,
+                        samples=PROF.continuum.samples, preset=PROF.preset,
                         tests={"slow_root_survives": slow["fixed"]["test"],
                                "corrugation_carries": an["test"]})
     text = slow_root.text(c) + anatomy.text(c)

@@ -1,4 +1,4 @@
-"""Theory functions: limits and identities that the seed's and Johnson's formulas must obey."""
+"""Theory functions: limits and identities that the paper's and Johnson's formulas must obey."""
 
 import numpy as np
 import pytest
@@ -12,7 +12,7 @@ from .strategies import cors, mus, psi1s as psi, tilts as tilt
 
 @given(psi, cors, mus)
 def test_eq1_reduces_to_e_alpha_without_tilt(p, e_alpha, mu):
-    assert th.cor_seed(p, e_alpha, mu, 0.0) == pytest.approx(e_alpha, rel=1e-12)
+    assert th.cor_paper(p, e_alpha, mu, 0.0) == pytest.approx(e_alpha, rel=1e-12)
 
 
 @given(psi, cors, mus, tilt)
@@ -28,7 +28,7 @@ def test_eq1_is_the_exact_kinematics_of_a_tilted_normal(p, e_alpha, mu, t):
     # u' from its tilted components: u'.n^a = e^a d, u'.t^a = Psi2^a d
     u_after = e_alpha * d * n_a + p2 * d * t_a
     e_lab = -(u_after @ [0, 1]) / (u @ [0, 1])
-    assert th.cor_seed(p, e_alpha, mu, t) == pytest.approx(e_lab, rel=1e-9, abs=1e-12)
+    assert th.cor_paper(p, e_alpha, mu, t) == pytest.approx(e_lab, rel=1e-9, abs=1e-12)
 
 
 @given(psi, tilt)
@@ -43,7 +43,7 @@ def test_psi1_alpha_is_the_tangent_of_the_rotated_incidence(p, t):
 def test_mu_conventions_differ_by_the_sign_of_the_tilt(mu, t):
     if mu * abs(t) >= 1:
         return
-    assert th.mu_tilted(mu, t, "seed") == pytest.approx(th.mu_tilted(mu, -t, "lab"), rel=1e-12)
+    assert th.mu_tilted(mu, t, "paper") == pytest.approx(th.mu_tilted(mu, -t, "lab"), rel=1e-12)
     assert th.mu_tilted(mu, t, "lab") == pytest.approx(np.tan(np.arctan(mu) - np.arctan(t)),
                                                        rel=1e-9, abs=1e-12)
 
@@ -54,8 +54,8 @@ def test_johnson_exponent_and_tilt_vanish_without_friction():
         assert th.johnson_exponent(1e-9, beta) < 1e-9
         assert th.tan_alpha_johnson(-0.5, 0.5, 0.0, beta) == 0.0
         assert th.tan_alpha_johnson(-0.5, 0.5, 1e-9, beta) > -1e-9
-    assert th.tan_alpha_seed(-0.5, 0.5, 1e-12, 0.075) < 1e-10
-    assert th.tan_alpha_seed(-0.5, 0.5, 0.0, 0.075) == 0.0
+    assert th.tan_alpha_paper(-0.5, 0.5, 1e-12, 0.075) < 1e-10
+    assert th.tan_alpha_paper(-0.5, 0.5, 0.0, 0.075) == 0.0
 
 
 @given(st.floats(0.01, 2.0), st.floats(0.2, 0.5))
@@ -79,10 +79,10 @@ def test_johnson_pressure_carries_the_load():
     assert total == pytest.approx(2.5, rel=1e-8)
 
 
-def test_seed_tilt_is_about_2_over_beta_squared_johnson_for_small_mu():
+def test_paper_tilt_is_about_2_over_beta_squared_johnson_for_small_mu():
     nu, mu = 0.075, 1e-4
     beta = th.beta_plane_strain(nu)
-    ratio = th.tan_alpha_seed(-0.5, 0.5, mu, nu) / th.tan_alpha_johnson(-0.5, 0.5, mu, beta)
+    ratio = th.tan_alpha_paper(-0.5, 0.5, mu, nu) / th.tan_alpha_johnson(-0.5, 0.5, mu, beta)
     assert ratio == pytest.approx(-2 / beta**2, rel=1e-3)
 
 

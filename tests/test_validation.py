@@ -134,8 +134,8 @@ def test_work_precision_case_runs_and_checks_the_default_fractions(tmp_path):
     from validation.cases import work_precision
     from validation.profiles import profile
 
-    prof = dataclasses.replace(profile("quick"), wp_preset="tiny", wp_chaos_samples=2,
-                               wp_angles=(0.0,), wp_fractions=(0.9, 0.3))
+    prof = dataclasses.replace(profile("quick"), wp=dataclasses.replace(
+        profile("quick").wp, preset="tiny", chaos_samples=2, angles=(0.0,), fractions=(0.9, 0.3)))
     res = work_precision.analyse(prof, run_tasks(work_precision.tasks(prof), workers=1))
     for name, d in res.integrators.items():
         assert d["default_fraction"] == SCHEMES[name].dt_fraction
@@ -188,9 +188,9 @@ def test_the_closest_variant_is_at_the_papers_regime_before_it_is_the_highest():
 
     loud = variant("big wall", False, "reproduced", "not reproduced", 8.0, 1.31)
     slow = variant("slow root", True, "reproduced", "not reproduced", 2.0, 1.09)
-    flat = variant("seed", True, "not reproduced", "not reproduced", 3.0, 0.998)
+    flat = variant("flat", True, "not reproduced", "not reproduced", 3.0, 0.998)
     assert closest([loud, flat, slow]).name == "slow root"
-    assert closest([loud, flat]).name == "seed"
+    assert closest([loud, flat]).name == "flat"
     assert closest([loud]).name == "big wall" and closest([]) is None
 
 
@@ -223,7 +223,7 @@ def test_the_meetings_cross_the_tables_lattices_with_the_nearest_controls():
             assert {t.speed for t in own} == {m["speeds"][lat]}
         assert not {t.seed for t in cells[("table", "table")]} & {
             t.seed for t in cells[("control", "control")]}
-    assert len(normal_regime.meeting_tasks(found)) == 2 * (prof.regime_samples + prof.cal_samples)
+    assert len(normal_regime.meeting_tasks(found)) == 2 * (prof.regime_samples + prof.cal.samples)
 
 
 def test_a_meeting_splits_a_difference_into_the_speeds_part_and_the_lattices_part():

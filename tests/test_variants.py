@@ -1,4 +1,4 @@
-"""The seed's unstated choices as options: bond-bending springs and the random surface."""
+"""The paper's unstated choices as options: bond-bending springs and the random surface."""
 
 import math
 
@@ -231,23 +231,24 @@ def test_the_study_runs_each_variant_with_the_disk_its_check_chose(tmp_path, mon
     from validation.cases import variants as V
     from validation.profiles import profile
 
-    prof = dataclasses.replace(profile("smoke"), variant_samples=5, variant_max_samples=5)
-    chosen = [v for v in V.variants(0.0) if v.name in prof.variant_names]
-    speed = {v.name: speed_for("tiny", regime="calibrated") for v in chosen}
+    prof = dataclasses.replace(profile("smoke"), study=dataclasses.replace(
+        profile("smoke").study, samples=5, max_samples=5))
+    chosen = [v for v in V.variants(0.0) if v.id in prof.study.ids]
+    speed = {v.id: speed_for("tiny", regime="calibrated") for v in chosen}
     store = Store(tmp_path)
     if forced is not None:
         monkeypatch.setattr(V, "disk_of", lambda check: forced)
     tasks, by_key, checks = V._sweep(prof, chosen, speed, store, 1, False)
     stored = store.load()
     for v in chosen:
-        disk = V.disk_of(checks[v.name])
-        oblique, control = tasks[v.name]
+        disk = V.disk_of(checks[v.id])
+        oblique, control = tasks[v.id]
         assert all(t.key in stored for t in oblique + control)
         strip = lambda t: dataclasses.replace(  # noqa: E731
             t, changes=tuple(c for c in t.changes if c[0] != "disk_model"))
         assert all(V.rigid.rigid_twin(t).key in stored for t in control)
         assert all((strip(t).key in stored) == (disk == "elastic") for t in control)
-        assert len(oblique) == 5 * len(prof.variant_psis) and control
+        assert len(oblique) == 5 * len(prof.study.psis) and control
         assert {dict(t.changes).get("disk_model", "elastic") for t in oblique + control} \
             == {disk}
         elastic = oblique if disk == "elastic" else [
@@ -255,7 +256,7 @@ def test_the_study_runs_each_variant_with_the_disk_its_check_chose(tmp_path, mon
             for t in oblique]
         for t in elastic:                  # both disks ran the first batch
             assert t.key in stored and V.rigid.rigid_twin(t).key in stored
-        assert checks[v.name].overall["n"] == sum(
+        assert checks[v.id].overall["n"] == sum(
             stored[t.key]["status"] == "ok" and stored[V.rigid.rigid_twin(t).key]["status"]
             == "ok" for t in elastic)
 
@@ -277,3 +278,29 @@ def test_the_disk_check_chooses_rigid_only_where_the_criterion_admits_it():
                    (dict(verdict="untestable", n=rigid.MIN_PAIRS - 1), "9 pairs (< 10)")):
         assert disk_of(check(**o)) == "elastic"
         assert disk_reason(check(**o).overall).startswith(why)
+
+
+@pytest.mark.parametrize("forced", [None, "elastic"])
+def test_a_variant_is_calibrated_with_the_disk_its_sweep_runs(tmp_path, monkeypatch, forced):
+    """Calibrated with the rigid disk first; where the check keeps the elastic disk, the
+    variant is calibrated again with it and its sweep is the elastic disk's at that speed."""
+    import dataclasses
+    import json
+
+    from latticeimpact.runs.sweep import Store
+    from validation.cases import variants as V
+    from validation.profiles import profile
+
+    prof = profile("smoke")
+    prof = dataclasses.replace(prof, study=dataclasses.replace(
+        prof.study, ids=("random-surface",), samples=5, max_samples=5))
+    if forced is not None:
+        monkeypatch.setattr(V, "disk_of", lambda check: forced)
+    (r,) = V.run(prof, Store(tmp_path / "store"), 1, False, 0.0,
+                 calibrations=tmp_path / "cal")
+    admitted = "rigid" if r.disk_check["verdict"] == "may be used" else "elastic"
+    assert r.id == "random-surface" and r.disk == (forced or admitted)
+    assert r.calibration_disk == r.disk
+    if r.calibrated:
+        saved = json.loads((tmp_path / "cal" / "random-surface.json").read_text())
+        assert saved["disk"] == r.disk and saved["v0_over_c_wall"] == r.v0_over_c_wall

@@ -42,7 +42,7 @@ JOHNSON_RTOL = 0.05
 # at x = +-0.5 R on a 200R block is within 2 % of it (finite block, mesh).
 CERRUTI_RTOL = 0.03
 # Tilt convergence: halving h from a/40 to a/80 changes the linear tilt by < 1 % (measured 0.0 %
-# on the seed block and 1 % on the half-plane block).
+# on the paper's block and 1 % on the half-plane block).
 TILT_CONVERGENCE = 0.01
 # The lattice band test has the FEM protocol's grip bias: full-length / gauge nu with clamped
 # grips at aspect 4 is 0.915 in FEM; the lattice's, over 4 seeds, is within the seed spread.

@@ -1,4 +1,4 @@
-"""``python -m validation.lammps``: one impact here and in LAMMPS, from the same export.
+"""``python -m validation.against_lammps``: one impact here and in LAMMPS, from the same export.
 
 It exports the scene and runs the export through LAMMPS's Python module
 (:mod:`latticeimpact.interop.lammps`; the optional extra: ``pip install -e '.[lammps]'``),
@@ -61,7 +61,7 @@ def main(argv=None) -> int:
 
 
 def _main(argv) -> int:
-    p = OneLineParser(prog="python -m validation.lammps",
+    p = OneLineParser(prog="python -m validation.against_lammps",
                       description="One impact here and in LAMMPS, from the same export.")
     add_scene_options(p)
     p.add_argument("--seed", type=int, default=0, metavar="N", help="lattice seed (default 0)")

@@ -40,7 +40,7 @@ def trend(r):
     grows = t.value > 0 and t.p_value < P_MAX
     return ("reproduced" if grows else "not reproduced",
             f"slope de/dΨ1 = {unc(t.value, t.detail['se'])} up to Ψ1 = {t.detail['psi1_max']:g} "
-            f"(one-sided p = {t.p_value:.2g}, n = {t.n} impacts)", t)
+            f"(one-sided p = {t.p_value:.2g}, n = {t.n} impacts, {r['calibrated'].disk} disk)", t)
 
 
 def exceeds_one(r):
@@ -51,7 +51,7 @@ def exceeds_one(r):
     text = (f"largest mean e = {unc(t.value, t.detail['se'])} at Ψ1 = {t.detail['at_psi1']:g}; "
             + (f"e > 1 at Ψ1 = {', '.join(f'{p:g}' for p in above)} (Holm 5 %)" if above else
                f"no angle has e > 1 at 5 % after Holm's correction (smallest p = "
-               f"{t.p_value:.2g})"))
+               f"{t.p_value:.2g})") + f" ({r['calibrated'].disk} disk)")
     return ("reproduced" if above else "not reproduced"), text, t
 
 
@@ -66,7 +66,8 @@ def peak(r):
     where = "an interior maximum" if d["interior"] else "the maximum at the last angle"
     return ("reproduced" if ok else "not reproduced",
             f"{where}, at Ψ1 = {t.value:g} (90 % bootstrap interval {lo:g}–{hi:g}; the last "
-            f"angle is the maximum in {100 * d['fraction_at_last_angle']:.0f} % of resamples)", t)
+            f"angle is the maximum in {100 * d['fraction_at_last_angle']:.0f} % of resamples; "
+            f"{r['calibrated'].disk} disk)", t)
 
 
 def eq2(r):
@@ -88,14 +89,14 @@ def eq1(r):
     ways = r["calibrated"].eq1
     if not ways:
         return "untestable", "no normal-impact COR to use as e^α", None
-    seed = ways["seed formula"]
+    paper = ways["paper's formula"]
     best = min(ways, key=lambda k: ways[k]["reduced_chi2"] or math.inf)
-    ok = seed["reduced_chi2"] is not None and seed["reduced_chi2"] <= stats.CHI2_MAX
+    ok = paper["reduced_chi2"] is not None and paper["reduced_chi2"] <= stats.CHI2_MAX
     parts = ", ".join(f"{k}: rms {v['rms_residual']:.3f}, χ²/n {v['reduced_chi2']:.2g}"
                       for k, v in ways.items() if v["rms_residual"] is not None)
     return ("reproduced" if ok else "not reproduced",
-            f"residuals of e − Eq. (1): {parts}; closest: {best} (n = {len(seed['points'])} "
-            f"angles)", {"n": len(seed["points"]), **ways})
+            f"residuals of e − Eq. (1): {parts}; closest: {best} (n = {len(paper['points'])} "
+            f"angles)", {"n": len(paper["points"]), **ways})
 
 
 def nu(r):
@@ -116,7 +117,7 @@ def tilt_sign(r):
     verdict = ("reproduced" if z > Z_MAX else "not reproduced" if z < -Z_MAX else "untestable")
     return (verdict, f"quasi-static tilt at μ = {q.mu:g}: lattice "
                      f"{unc(q.lattice, q.lattice_se)} (se), FEM {q.fem_linear:.3f}, "
-                     f"seed formula {q.seed_formula:+.3f}",
+                     f"paper's formula {q.paper_formula:+.3f}",
             {"z": z, "n": q.seeds, **q.to_dict()})
 
 
@@ -135,12 +136,12 @@ def literal(r):
             f"{'below' if t.detail['t'] < 0 else 'above'} 0.95", t)
 
 
-SLOW_ROOT = "seed's reading, slow crossing"
+SLOW_ROOT = "paper-slow"
 
 
 def slow_root(r):
     """e > 1 and a peak near 5 at the other speed where e(0) = 0.95 (section 2's study)."""
-    v = next((v for v in r.get("variants") or [] if v.name == SLOW_ROOT), None)
+    v = next((v for v in r.get("variants") or [] if v.id == SLOW_ROOT), None)
     if v is None:
         return "not run", "measured in the paper profile's study only", None
     both = v.exceeds_one_verdict == v.peak_verdict == "reproduced"
@@ -234,11 +235,11 @@ def eq1_fem(r):
     if early:
         return early
     fits = t.detail["fits"]
-    names = {"seed": "the paper's tilt", "johnson": "Johnson's tilt",
+    names = {"paper": "the paper's tilt", "johnson": "Johnson's tilt",
              "surface": "the FEM surface's own tilt"}
     parts = "; ".join(f"{names[k]}: χ²/n = {f['reduced_chi2']:.3g}, rms {f['rms_residual']:.2g}"
                       for k, f in fits.items() if f["reduced_chi2"] is not None)
-    return ("reproduced" if fits["seed"]["follows"] else "not reproduced",
+    return ("reproduced" if fits["paper"]["follows"] else "not reproduced",
             f"e_FEM − Eq. (1), e^α the twin's normal control, in units of δ (the change on a "
             f"mesh twice as coarse), over {t.n} rows: {parts} (it follows where χ²/n ≤ "
             f"{stats.CHI2_MAX:g})", t)
@@ -293,12 +294,12 @@ CLAIMS = [
     ("the COR peaks near Ψ1 = 5", "peak at Ψ1 ≈ 5", "calibrated regime", peak, "calibrated"),
     ("Eq. (2) fits μ(Ψ1) with ζ = 0.317, ηρ = 0.0416", "ζ = 0.317, ηρ = 0.0416 c/R",
      "calibrated regime", eq2, "calibrated"),
-    ("Eq. (1) with the seed's tilt reproduces e(Ψ1)", "the solid curve of Fig. 2",
+    ("Eq. (1) with the paper's tilt reproduces e(Ψ1)", "the solid curve of Fig. 2",
      "calibrated regime", eq1, "calibrated"),
     ("the lattice's Poisson ratio is ν = 0.075", "0.0750 ± 0.0011", "band test", nu,
      "elastic"),
     ("friction tilts the surface so that its normal turns toward the incoming disk",
-     "tan α > 0 (the seed's formula)", "quasi-static contact", tilt_sign, "tilt"),
+     "tan α > 0 (the paper's formula)", "quasi-static contact", tilt_sign, "tilt"),
     ("e(0) = 0.95 at the literal v0 = 0.1 c", "0.95", "literal reading", literal, "literal"),
     ("the COR exceeds 1 and peaks near Ψ1 = 5, at the slow speed where e(0) = 0.95 too",
      "e > 1, peak at Ψ1 ≈ 5", "calibrated regime, slow root", slow_root, "variants"),

@@ -34,7 +34,7 @@ from latticeimpact.runs.sweep import ClusterError, Store, connect, run_tasks
 from . import claims as C
 from . import html as H
 from .cases import (anatomy, calibrated, continuum, contact_law, elastic, hard_cases,
-                    normal_regime, refinement, rigid, seed_fig2, setup, slow_root, tilt, twin,
+                    normal_regime, refinement, rigid, paper_fig2, setup, slow_root, tilt, twin,
                     variants, work_precision)
 from .cases.common import PAPER, angle_tasks
 from .kept import Kept
@@ -81,7 +81,7 @@ def _summary(r):
 
 
 SECTIONS = (calibrated.section, variants.section, normal_regime.section, elastic.section,
-            tilt.section, seed_fig2.section, work_precision.section, rigid.section,
+            tilt.section, paper_fig2.section, work_precision.section, rigid.section,
             continuum.section, setup.section)
 """The page's sections, in order: each case renders its own from the results (``(anchor,
 title, html)``); the set-up section is the report's own."""
@@ -92,15 +92,19 @@ title, html)``); the set-up section is the report's own."""
 
 def section_tasks(prof):
     """Every section's impacts, ``{section: tasks}``, and the parts the analysis needs:
-    ``(oblique, control, hard, contact_scan, paired, meet, refined, slow)``."""
+    ``(oblique, control, hard, contact_scan, paired, meet, refined, slow)``.  Section 1's
+    oblique impacts and controls run with the rigid disk, its first ``prof.cal.pairs``
+    lattices per angle with the elastic disk too (the check, in section 8); ``oblique`` and
+    ``control`` are the elastic disk's tasks, which :func:`_section_one` runs only where the
+    check keeps the elastic disk."""
     oblique, control = calibrated.tasks(prof)
     hard, contact_scan = hard_cases.scenarios(prof.hard_preset), contact_law.tasks(prof)
     literal = [t for v in prof.speeds for t in angle_tasks(prof, v)]
-    paired = rigid.elastic_tasks(prof, oblique, literal)
+    paired = rigid.elastic_tasks(prof, calibrated.pairs(prof, oblique), literal)
     meet = normal_regime.meetings(prof, oblique, control)
     refined = refinement.tasks(prof)
     slow = refinement.tasks(prof, slow_root.fixed_speeds(prof)) if refined else {}
-    return {"calibrated": oblique + control, "literal": literal,
+    return {"calibrated": [rigid.rigid_twin(t) for t in oblique + control], "literal": literal,
             "rigid disk": [t for ts in paired.values() for t in ts] + [
                 rigid.rigid_twin(t) for ts in paired.values() for t in ts],
             "normal_regime": normal_regime.tasks(prof) + normal_regime.stiffness_tasks(prof)
@@ -163,14 +167,15 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
                     for name, ts in sections.items()}
     results = _analyse(prof, sections, parts, by_key, section_time, stage, out, workers,
                        (store, progress, scheduler))
-    stage(f"the unstated choices: {len(prof.variant_names)} variants, each calibrated on "
+    stage(f"the unstated choices: {len(prof.study.ids)} variants, each calibrated on "
           "e(0) = 0.95 and swept over Psi1")
     t = time.perf_counter()
     bending, results["variants"] = variants.study(prof, store, workers, progress, out,
                                                   scheduler)
     results["bending"] = bending
     section_time["variants"] = time.perf_counter() - t
-    first = next(by_key[t.key] for t in parts[0] if by_key[t.key].get("status") == "ok")
+    first = next(by_key[t.key] for t in calibrated.pairs(prof, parts[0])
+                 if by_key[t.key].get("status") == "ok")
     results = {"profile": prof.name, "commit": setup.commit(),
                "setup": setup.setup(prof, first, section_time), **results}
     results["claims"] = C.judge(results)
@@ -204,11 +209,12 @@ def _profile(name, variant_max_samples):
     prof = get_profile(name)
     if variant_max_samples is None:
         return prof
-    if variant_max_samples < prof.variant_samples:
+    if variant_max_samples < prof.study.samples:
         raise ValueError(f"--variant-max-samples must be at least the profile's first "
-                         f"batch, {prof.variant_samples}; got {variant_max_samples}")
+                         f"batch, {prof.study.samples}; got {variant_max_samples}")
     _check_study_cap(prof, variant_max_samples)
-    return dataclasses.replace(prof, variant_max_samples=variant_max_samples)
+    return dataclasses.replace(prof, study=dataclasses.replace(prof.study,
+                                                               max_samples=variant_max_samples))
 
 
 def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=None,
@@ -241,10 +247,11 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
         kept_solves(kept, quasi + jobs, workers)
         return [kept.value(*job) for job in jobs]
 
-    cal = calibrated.analyse(prof, rows(oblique), rows(control), el.nu_disk, el.E_wall,
-                             fem_tilts)
+    pairings = rigid.analyse(paired, rows)
+    cal = _section_one(prof, (oblique, control), pairings, rows, el, fem_tilts,
+                       (workers, *runner))
     kept_solves(kept, quasi, workers)
-    quasi = [tilt.QuasiStaticTilt(**q) for job in quasi for q in kept.value(*job)]
+    quasi = [tilt.QuasiStaticTilt.from_dict(q) for job in quasi for q in kept.value(*job)]
     section_time["FEM tilts"] = time.perf_counter() - t
     normal = normal_regime.tasks(prof)
     regime = normal_regime.analyse(
@@ -253,7 +260,6 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
         shared_with_psi0=len({t.seed for t in normal}
                              & {t.seed for t in oblique if t.angle_deg == 0.0}))
     wp = work_precision.analyse(prof, rows(sections["work_precision"]))
-    pairings = rigid.analyse(paired, rows)
     _figures(out, cal, el, aspects, regime, wp, pairings)
     t = time.perf_counter()
     found = _slow_root(prof, slow, rows, stage, workers, *runner) if slow else None
@@ -263,12 +269,34 @@ def _analyse(prof, sections, parts, by_key, section_time, stage, out, workers=No
     section_time["continuum FEM"] = limit.time_s["fem_and_analysis"] if limit else 0.0
     return {
         "calibrated": cal, "elastic": el, "aspect_scan": aspects, "tilt_quasi_static": quasi,
-        "literal": seed_fig2.analyse(rows(sections["literal"]), PAPER["speed"], el.nu_disk,
+        "literal": paper_fig2.analyse(rows(sections["literal"]), PAPER["speed"], el.nu_disk,
                                      "the lattice's own nu2D"),
         "normal_regime": regime, "work_precision": wp,
         "hard_cases": hard_cases.analyse([(n, by_key[t.key]) for n, t in hard]),
         "contact_law": contact_law.analyse([(n, by_key[t.key]) for n, t in contact_scan]),
         "rigid": pairings, "continuum": limit}
+
+
+def _section_one(prof, tasks, pairings, rows, el, fem_tilts, runner):
+    """Section 1's analysis with the disk its check chose (:func:`.rigid.disk_of` on the
+    calibrated pairs): the rigid disk's impacts where it admits it, else the elastic disk's
+    (``tasks``: their ``(oblique, control)``), run here (``runner``: ``(workers, store,
+    progress, scheduler)``)."""
+    oblique, control = tasks
+    check = next(p for p in pairings if p.regime == "calibrated")
+    disk = rigid.disk_of(check)
+    if disk == "rigid":
+        ob, ct = rows([rigid.rigid_twin(t) for t in oblique]), \
+            rows([rigid.rigid_twin(t) for t in control])
+    else:
+        workers, store, progress, scheduler = runner
+        done = {r["key"]: r for r in run_tasks(oblique + control, store, workers=workers,
+                                               progress=progress,
+                                               desc="section 1, the elastic disk",
+                                               scheduler=scheduler)}
+        ob, ct = [done[t.key] for t in oblique], [done[t.key] for t in control]
+    cal = calibrated.analyse(prof, ob, ct, el.nu_disk, el.E_wall, fem_tilts)
+    return dataclasses.replace(cal, disk=disk, disk_check=dict(check.overall))
 
 
 def kept_solves(kept, jobs, workers=None):
@@ -316,9 +344,9 @@ def _continuum(prof, refined, rows, stage, out, workers=None, slow=None, progres
     ``slow``: :func:`_slow_root`'s, whose impacts join the anatomy; ``progress``: bars over
     the FEM impacts."""
     stage(f"the continuum limit: the FEM twin (band tests, then elastodynamic impacts at "
-          f"h = {prof.continuum_h:g} R) against the lattice at K = "
-          f"{', '.join(map(str, prof.continuum_refines))}")
-    material = twin.twin_material(prof.preset, band_seeds=prof.continuum_band_seeds)
+          f"h = {prof.continuum.h:g} R) against the lattice at K = "
+          f"{', '.join(map(str, prof.continuum.refines))}")
+    material = twin.twin_material(prof.preset, band_seeds=prof.continuum.band_seeds)
     kept = len(Store(out / "store" / "fem").load()) if (out / "store" / "fem").is_dir() else 0
     if kept:
         stage(f"the FEM twin: {kept} FEM impacts kept in {out / 'store' / 'fem'} are read back "
@@ -329,7 +357,7 @@ def _continuum(prof, refined, rows, stage, out, workers=None, slow=None, progres
         found, fixed_tasks, _, both = slow
         sets["slow"] = (fixed_tasks, both)
     spacing = {k: preset(prof.preset, refine=k).units.spacing_disk
-               for k in prof.continuum_refines}
+               for k in prof.continuum.refines}
     result = continuum.analyse(prof, refined, rows, material, workers, slow=found,
                                anatomy=anatomy.analyse(spacing, sets),
                                store=out / "store" / "fem", progress=progress)
@@ -362,7 +390,7 @@ def _json(x):
 def _check_study_cap(prof, variant_max_samples):
     """``--variant-max-samples`` within (the profile's first batch, :data:`STUDY_CAP_MAX`),
     with the study's size at that cap in the refusal."""
-    impacts = lambda n: 2 * len(prof.variant_names) * len(prof.variant_psis) * n  # noqa: E731
+    impacts = lambda n: 2 * len(prof.study.ids) * len(prof.study.psis) * n  # noqa: E731
     if variant_max_samples > STUDY_CAP_MAX:
         raise ValueError(f"--variant-max-samples {variant_max_samples} would let the study run "
                          f"up to {impacts(variant_max_samples):.3g} impacts; the bound is "

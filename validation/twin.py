@@ -1,4 +1,4 @@
-"""``python -m validation.continuum``: the FEM twin of a lattice scene, at its speed and angles.
+"""``python -m validation.twin``: the FEM twin of a lattice scene, at its speed and angles.
 
 It measures the scene's wall lattice (the band test: E2D and nu2D), its areal density, its
 disk's mass and moment of inertia and the disk lattice's own E2D and nu2D (the same band
@@ -41,13 +41,13 @@ MAX_FRICTIONS = 20
 """The most friction coefficients one command runs."""
 FEM_H = FemNumerics().h
 ROW_FIELDS = ("friction", "psi1", "cor", "control", "gain", "mu", "spin", "tan_alpha_surface",
-              "eq1_seed", "eq1_johnson", "eq1_surface")
+              "eq1_paper", "eq1_johnson", "eq1_surface")
 
 FIELDS = ("psi1", "cor", "mu", "contact_duration", "h", "dt")
 
 
 def _parser():
-    p = OneLineParser(prog="python -m validation.continuum",
+    p = OneLineParser(prog="python -m validation.twin",
                       description="The continuum twin of a lattice scene, in FEM "
                                   "elastodynamics.")
     p.add_argument("--preset", default="kuninaka2004", metavar="NAME",

@@ -43,5 +43,5 @@ def run(args) -> int:
           f"atoms, {info['bonds']} bonds, velocity Verlet at dt = {info['dt']:.6g} R/c, "
           f"stop rule every {info['check_every']} steps")
     print(f"        run: cd {info['directory']} && lmp -in in.impact   (or python -m "
-          "validation.lammps to compare)")
+          "validation.against_lammps to compare)")
     return 0

@@ -89,15 +89,20 @@ def install(module_name: str = "__main__") -> None:
 
 
 def _end(signum, frame):
+    """The SIGINT handler: the workers ended, the one line written, the process gone.  It takes
+    no lock the interrupted code may hold: no tqdm call (a progress bar's lock is shared with
+    the worker processes, and a worker killed while holding it would keep it forever) and no
+    buffered write to stderr (the line goes to its file descriptor)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)          # a second Ctrl-C waits for the line
     _stop_children()
-    tqdm = sys.modules.get("tqdm")
-    for bar in list(getattr(getattr(tqdm, "tqdm", None), "_instances", ())):
-        with contextlib.suppress(Exception):
-            bar.close()                                    # the bar's line ends; ours follows
     with contextlib.suppress(Exception):
         sys.stdout.flush()
-    report()
+    tqdm = sys.modules.get("tqdm")
+    bars = getattr(getattr(tqdm, "tqdm", None), "_instances", ())
+    kept = _describe(_kept[-1]) if _kept else NOTHING_KEPT
+    line = ("\n" if bars else "") + f"interrupted: {kept}\n"   # a bar's line ends; ours follows
+    with contextlib.suppress(OSError):
+        os.write(2, line.encode())
     os._exit(EXIT_INTERRUPTED)
 
 

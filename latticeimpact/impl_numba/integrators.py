@@ -115,7 +115,7 @@ _Y6_W0 = 1.0 - 2.0 * sum(_Y6)
 
 # dt_fraction: measured (see the module docstring).  On kuninaka2004 at v0/c_wall = 0.1 every
 # scheme keeps |e - e_ref| < 1e-6 up to 0.9 of its limit, the largest fraction tested; at the
-# seed's sonic speed all four ran 8 of 8 seeds at 0.9 with energy errors <= 6e-5.
+# paper's sonic speed all four ran 8 of 8 seeds at 0.9 with energy errors <= 6e-5.
 SCHEMES = {
     "verlet": Scheme("verlet", 2, *_composition([1.0]), dt_fraction=0.9),
     "forest-ruth": Scheme("forest-ruth", 4, *_composition([_THETA, 1.0 - 2.0 * _THETA, _THETA]),

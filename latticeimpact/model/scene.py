@@ -63,7 +63,7 @@ def _count(name, value, minimum):
 class Material:
     """Springs ``V(x) = ka x^2/2 + kb x^4/4`` (x = stretch), the particle mass, and
     bond-bending springs ``V = k_theta (theta - theta0)^2 / 2`` on every angle of the
-    lattice's Delaunay triangles (none when ``k_theta = 0``, the seed's model).
+    lattice's Delaunay triangles (none when ``k_theta = 0``, the paper's model).
 
     Parameters
     ----------
@@ -124,7 +124,7 @@ class Disk:
 class Wall:
     """A rectangular wall ``[-W/2, W/2] x [0, H]`` with ``n`` particles.
 
-    ``fixed`` names the boundary pieces whose particles do not move (the seed: sides and
+    ``fixed`` names the boundary pieces whose particles do not move (the paper: sides and
     bottom).  The top is the contact surface, built as ``surface`` says
     (:data:`latticeimpact.model.lattice.SURFACES`).
     """
@@ -299,7 +299,7 @@ REFERENCE_SEED = 0
 """The disk lattice of this seed fixes the unit of velocity of a preset (see :func:`preset`)."""
 
 PRESET_SIZES = {
-    "kuninaka2004": (400, 2000),   # the seed paper
+    "kuninaka2004": (400, 2000),   # the paper
     "small": (100, 500),           # quick looks: same geometry and density ratio, coarser
     "tiny": (40, 200),             # tests
 }
@@ -424,7 +424,7 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
            **changes) -> Scene:
     """A named scene.
 
-    ``kuninaka2004`` is the seed paper's scene: a 400-particle disk of radius R = 1 on a
+    ``kuninaka2004`` is the paper's scene: a 400-particle disk of radius R = 1 on a
     2000-particle wall 8R x 2R, sides and bottom fixed, ``k_wall/k_disk = 1e-2``,
     ``k_b = 1e-3 k_a / R^2``.  ``small`` and ``tiny`` keep the geometry and the ratios with
     fewer particles.
@@ -444,9 +444,9 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
     The contact law follows ``CONTACT_RULE`` (:class:`latticeimpact.physics.ContactRule`) at
     ``l_ref`` and ``k_a,disk``; ``gap = 1.05 rc``.
 
-    The choices that the seed leaves open, each at the seed's reading by default:
+    The choices that the paper leaves open, each at the paper's reading by default:
 
-    - ``wall_ratio``: ``k_a,wall / k_a,disk`` (the seed: 1e-2);
+    - ``wall_ratio``: ``k_a,wall / k_a,disk`` (the paper: 1e-2);
     - ``angular_ratio``: bond-bending springs on both bodies with
       ``k_theta = angular_ratio * k_a * l^2`` (``l`` each body's reference spacing; 0: none);
     - ``surface``: ``"row"`` or ``"random"`` for both bodies (:mod:`latticeimpact.model.lattice`);

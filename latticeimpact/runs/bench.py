@@ -21,6 +21,7 @@ Both ``run_bench`` and ``against_lammps`` also record what they ran on (:func:`r
 from __future__ import annotations
 
 import datetime
+import json
 import math
 import os
 import platform
@@ -345,6 +346,17 @@ def _lammps_loop(directory) -> float:
     return float(re.findall(r"Loop time of (\S+) on", log)[-1])
 
 
+def _fresh_lammps(directory) -> dict:
+    """:func:`run_lammps` on ``directory`` in a process of its own, so that each timed round
+    places LAMMPS's arrays in memory afresh: rounds that share one process share one
+    placement, and the fastest of them then moves between bench runs."""
+    code = ("import json, sys; from latticeimpact.interop.lammps import run_lammps; "
+            "print(json.dumps(run_lammps(sys.argv[1])))")
+    done = subprocess.run([sys.executable, "-c", code, str(directory)], capture_output=True,
+                          text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
 def largest_stable_factor(separated, resolution=0.01, max_factor=4.0, who="the code"):
     """The largest factor of a reference step at which ``separated(factor)`` (an impact
     with the stop rule ends separated), to ``resolution``: from 1 up (or, where the run is
@@ -452,7 +464,7 @@ def lammps_side_by_side(preset_name, refine, disk, seed=0, repeats=3,
             times["own"].append(_timed_run(system, own_num, own["steps"])[0])
             times["default"].append(_timed_run(system, num, r.steps)[0])
             t = time.perf_counter()
-            bare = run_lammps(d)
+            bare = _fresh_lammps(d)
             times["lammps"].append(_lammps_loop(d))
             if len(times["own"]) == 1:       # the rounds fill MIN_TIMED_S in all
                 once = times["own"][0] + times["default"][0] + (time.perf_counter() - t)

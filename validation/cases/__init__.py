@@ -1,1 +1,1 @@
-"""Validation cases, each named after what it reproduces (``seed_fig2``: the seed's Fig. 2)."""
+"""Validation cases, each named after what it reproduces (``paper_fig2``: the paper's Fig. 2)."""

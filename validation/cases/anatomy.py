@@ -153,7 +153,7 @@ def analyse(spacing, sets) -> dict:
         for part in PARTS:
             pts = {int(k): (q["parts"][part]["rms"], q["parts"][part]["rms_se"])
                    for k, q in per_k.items() if q["parts"][part]["rms"]}
-            x = refinement.extrapolate_gap({k: spacing[k] for k in pts}, pts)
+            x = stats.extrapolate_gap({k: spacing[k] for k in pts}, pts)
             exps[part] = [x["exponent"], x["exponent_se"]]
         out[name] = {"by_k": per_k, "rms_exponent": exps}
     carried = [[s, k] for s, k, v in verdicts if v == "corrugation"]

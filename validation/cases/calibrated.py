@@ -33,11 +33,17 @@ def speed(profile) -> float:
 def tasks(profile):
     """The oblique impacts, and the normal control of each at ``v0 cos(gamma)``."""
     v = speed(profile)
-    oblique = angle_tasks(profile, v, profile.cal_angles, profile.cal_samples)
+    oblique = angle_tasks(profile, v, profile.cal.angles, profile.cal.samples)
     control = [Task(preset=t.preset, seed=t.seed, angle_deg=0.0,
                     speed=v * math.cos(math.radians(t.angle_deg)), sample=t.sample)
                for t in oblique]
     return oblique, control
+
+
+def pairs(profile, oblique):
+    """The oblique impacts also run with the elastic disk: the first ``profile.cal.pairs``
+    lattices of each angle, the check (:mod:`.rigid`) that chooses the section's disk."""
+    return [t for t in oblique if t.sample < profile.cal.pairs]
 
 
 @dataclass(frozen=True)
@@ -69,6 +75,8 @@ class CalibratedResult:
     tests: dict
     eq1: dict
     eq2: dict
+    disk: str = "elastic"          # the disk the section's impacts ran with, and the paired
+    disk_check: dict = None        # check that chose it (rigid.analyse_regime's overall)
 
     def to_dict(self):
         d = asdict(self)
@@ -133,12 +141,12 @@ def analyse(profile, oblique_rows, control_rows, nu, E_wall, fem_tilts=None):
 
 
 def _eq1(cor, means, e0, nu, E_wall, fem_tilts):
-    """Eq. (1) with e^alpha = the measured e(0), read three ways: the seed's printed tilt, each
+    """Eq. (1) with e^alpha = the measured e(0), read three ways: the paper's printed tilt, each
     angle's mean measured lattice tilt, and the FEM's tilt at the same load and mu."""
     if e0 is None:
         return {}
     out = {}
-    ways = {"seed formula": lambda p: float(th.tan_alpha_seed(
+    ways = {"paper's formula": lambda p: float(th.tan_alpha_paper(
                 means["x_a"][p], means["x_c"][p], means["mu"][p], nu)),
             "lattice (measured)": lambda p: means["tilt"][p]}
     angles = [(p, e, se) for p, e, se in zip(cor.psi1, cor.mean, cor.se)
@@ -153,7 +161,7 @@ def _eq1(cor, means, e0, nu, E_wall, fem_tilts):
             t = tilt(p)
             if t is None:
                 continue
-            pred = float(th.cor_seed(p, e0, means["mu"][p], t))
+            pred = float(th.cor_paper(p, e0, means["mu"][p], t))
             pts.append({"psi1": p, "tan_alpha": t, "eq1": pred, "residual": e - pred,
                         "z": (e - pred) / se})
         res = np.array([q["residual"] for q in pts])
@@ -202,10 +210,10 @@ def figure_cor(res: CalibratedResult, path):
     ax.errorbar(n.psi1, n.mean, yerr=[s or 0 for s in n.se], fmt="s", ms=3, color="C2",
                 mfc="none", label=r"normal control at $v_0\cos\gamma$, mean ± se")
     x = np.linspace(0, max(psi), 200)
-    ax.plot(x, th.cor_seed(x, PAPER["e_normal"], np.interp(x, c.psi1, res.mu.mean),
-                           np.interp(x, [q["psi1"] for q in _pts(res, "seed formula")],
-                                     [q["tan_alpha"] for q in _pts(res, "seed formula")])),
-            "-", color="C3", lw=1, label=r"Eq. (1), $e^\alpha$ = 0.95, seed's tilt")
+    ax.plot(x, th.cor_paper(x, PAPER["e_normal"], np.interp(x, c.psi1, res.mu.mean),
+                           np.interp(x, [q["psi1"] for q in _pts(res, "paper's formula")],
+                                     [q["tan_alpha"] for q in _pts(res, "paper's formula")])),
+            "-", color="C3", lw=1, label=r"Eq. (1), $e^\alpha$ = 0.95, paper's tilt")
     ax.axhline(1.0, color="k", lw=0.6)
     ax.axvline(PAPER["psi_peak"], color="gray", lw=0.6, ls=":", label="paper's peak")
     ax.set_xlabel(r"$\Psi_1 = \tan\gamma$")
@@ -260,6 +268,22 @@ def controls(c):
 # the report's section
 
 
+def _disk_note(c):
+    """Which disk the section's impacts ran with, and the paired check that chose it."""
+    o = c.disk_check or {}
+    if c.disk == "rigid":
+        return ("<p>This section's impacts ran with the <b>rigid disk</b>: the model the "
+                "scene needs, as the paired check of section 8 admits it here. Over "
+                f"{o['n']} oblique impacts run with both disks on the same lattices, "
+                f"e<sub>rigid</sub> − e<sub>elastic</sub> = {H.unc(o['de'], o['de_se'])}, "
+                f"within its bound {H.num(o['bound'], 2)}, and the elastic disk keeps at most "
+                f"{H.num(o['internal_max'], 2)} of the initial energy inside it.</p>")
+    return ("<p>This section's impacts ran with the <b>elastic disk</b>, the paper's model: "
+            "the paired check of section 8 does not admit the rigid disk here"
+            + (f" (e<sub>rigid</sub> − e<sub>elastic</sub> = {H.unc(o['de'], o['de_se'])} "
+               f"over {o['n']} pairs)" if o.get("de") is not None else "") + ".</p>")
+
+
 def section(r):
     c = r["calibrated"]
     n = min(c.cor.n) if c.cor.n else 0
@@ -284,13 +308,12 @@ def section(r):
         H.Col("left out", "impacts not in the means, by outcome", lambda q: left[q["psi1"]])])
     return H.section(
         "calibrated", "1. The paper at its calibration point",
-        "<p>Every impact of this section is the elastic disk's, the paper's model: section 8 "
-        "runs the rigid disk on the same lattices and says by how much it differs.</p>",
+        _disk_note(c),
         H.figure("fig2_calibrated.png", f"<b>Fig. 2 at the calibrated speed.</b> Circles: mean "
                  f"e over n ≥ {n} lattices per angle. Squares: the same lattices at normal "
                  "incidence and the normal speed v0 cos γ. Every bar is ± se of the mean (the "
                  "table gives the sd over the lattices). Line: the "
-                 "seed's Eq. (1) with e<sup>α</sup> = 0.95 and the seed's tilt formula at the "
+                 "paper's Eq. (1) with e<sup>α</sup> = 0.95 and the paper's tilt formula at the "
                  "measured μ, x<sub>a</sub>, x<sub>c</sub> and the lattice's ν."),
         H.figure("fig4_calibrated.png", "<b>Fig. 4 at the calibrated speed.</b> Circles: mean "
                  "μ ± se for Ψ1 &gt; 0 (at Ψ1 = 0, where nothing drives the disk sideways, μ = "

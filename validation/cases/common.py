@@ -11,7 +11,7 @@ PAPER = {
     "nu": 0.075, "nu_sd": 0.0011, "e_normal": 0.95, "zeta": 0.317, "eta_rho": 0.0416,
     "psi_peak": 5.0, "speed": 0.1,
 }
-"""The seed paper's reported numbers (docs/conventions.md)."""
+"""The paper's reported numbers (docs/conventions.md)."""
 
 def angle_tasks(profile, speed, angles=None, samples=None):
     """One task per (angle, sample) of the profile's preset at ``speed``."""
@@ -29,7 +29,7 @@ def psi_of(angle_deg):
 def style():
     """Matplotlib settings for paper-like figures, on the Agg backend."""
     # imported here: the backend must be chosen before pyplot is first imported, and the
-    # cases that never draw (tests, python -m validation.continuum) never load matplotlib
+    # cases that never draw (tests, python -m validation.twin) never load matplotlib
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -17,8 +17,8 @@ from .. import html as H
 from .. import stats
 from . import anatomy, slow_root, twin_friction
 from .common import style
-from .refinement import (SPEED_REGIME, converged, crossing, extrapolate_gap, lattice_rows,
-                         normal_curve)
+from ..stats import converged, extrapolate_gap
+from .refinement import SPEED_REGIME, crossing, lattice_rows, normal_curve
 from .twin import c_wall, impacts_over, run_all, wall_size_scan
 
 
@@ -142,14 +142,14 @@ def _disk_models(psis, h, rigid, elastic):
 def friction_runs(profile, material, mu_lattice, workers=None, store=None,
                   progress=False) -> list:
     """The twin with Coulomb friction (:mod:`.twin_friction`) for each ``(regime, disk)``
-    of the profile's ``continuum_friction`` (a speed of :data:`REGIMES`, a FEM disk): one
+    of the profile's ``continuum.friction`` (a speed of :data:`REGIMES`, a FEM disk): one
     entry each, ``{"regime", "disk", "v0_over_c_wall", "rows", "note"}``.  The level
     ``"lattice"`` is the finest lattice's |J_t/J_n| at the calibrated speed, where the
     lattice runs; at another speed it is left out.  Every entry's rows share one pool of
     ``workers`` processes."""
     out, jobs = [], []
     regimes = REGIMES.get(profile.preset, {})
-    for name, disk in profile.continuum_friction:
+    for name, disk in profile.continuum.friction:
         regime = regimes.get(name)
         entry = {"regime": name, "disk": disk, "rows": [], "note": None,
                  "v0_over_c_wall": regime.v0_over_c_wall if regime else None}
@@ -157,14 +157,14 @@ def friction_runs(profile, material, mu_lattice, workers=None, store=None,
         if regime is None:
             entry["note"] = f"preset {profile.preset} has no {name!r} speed"
             continue
-        psis = (profile.continuum_psis if disk == "rigid"
-                else profile.continuum_friction_elastic_psis)
+        psis = (profile.continuum.psis if disk == "rigid"
+                else profile.continuum.friction_elastic_psis)
         levels = twin_friction.FRICTION_LEVELS
         if name != SPEED_REGIME:
             levels = tuple(v for v in levels if v != "lattice")
             entry["note"] = "the lattice's own mu is measured at the calibrated speed only"
         speed = regime.v0_over_c_wall * c_wall(material)
-        h = twin_friction.section_h(profile.continuum_friction_h or profile.continuum_h, disk)
+        h = twin_friction.section_h(profile.continuum.friction_h or profile.continuum.h, disk)
         jobs += [(entry, speed, job) for job in twin_friction.row_jobs(
             material, speed, psis, mu_lattice, disk, h, levels, store)]
     jobs.sort(key=lambda j: j[2][5] != "elastic")    # the longest first (a stable sort)
@@ -252,17 +252,17 @@ def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
         cost[k] = float(np.mean([r.get("wall_time_s") or 0.0 for r in rows]))
     finest = lattice[max(by_refine)]
     mu = {r["psi1"]: r["mu"] for r in finest}
-    fem = _fem_runs(material, v0, list(profile.continuum_psis), mu, profile.continuum_h, store,
+    fem = _fem_runs(material, v0, list(profile.continuum.psis), mu, profile.continuum.h, store,
                     workers or os.cpu_count() or 1, progress)
     lattice_tilt = {r["psi1"]: r["tilt_mean"] for r in finest}
     fem["friction"] = friction_runs(profile, material,
                                     {p: abs(t) for p, t in lattice_tilt.items()
                                      if t is not None}, workers, store, progress)
-    fem["wall_size"] = (wall_size_scan(material, profile.continuum_wall_speeds,
-                                       profile.continuum_wall_sizes, profile.continuum_h,
+    fem["wall_size"] = (wall_size_scan(material, profile.continuum.wall_speeds,
+                                       profile.continuum.wall_sizes, profile.continuum.h,
                                        c_wall(material), workers or os.cpu_count() or 1,
                                        store, "the FEM twin's wall sizes" if progress else None)
-                        if profile.continuum_wall_sizes else [])
+                        if profile.continuum.wall_sizes else [])
     fem_s = time.perf_counter() - t
     gaps = _gaps(spacing, lattice, fem)
     gains = gain_extrapolation(spacing, lattice, fem)
@@ -280,7 +280,7 @@ def analyse(profile, by_refine, rows_of, material, workers=None, slow=None,
     speeds["fem"] = crossing(fem["normal"])
     return ContinuumResult(
         preset=profile.preset, v0_over_c_wall=v0, refines=tuple(by_refine), spacing=spacing,
-        samples=profile.continuum_samples, lattice=lattice, normal=normal, fem=fem, gaps=gaps,
+        samples=profile.continuum.samples, lattice=lattice, normal=normal, fem=fem, gaps=gaps,
         gains=gains, tilt_exponent=tilt,
         calibrated_speed=speeds,
         tests={**_tests(tuple(by_refine), lattice, fem, gaps, gains),
@@ -392,10 +392,10 @@ _FRICTION_COLUMNS = [
     H.col("Rω/v0", "spin_v", "the spin after the contact, as the rim's speed over v0", 3),
     H.col("tan α (FEM)", "tan_alpha_surface", "the tilt of the wall's top under the disk at "
           "the peak force (least squares; > 0: the normal turns toward the disk)", 3),
-    H.col("tan α (paper)", "tan_alpha_seed", "the paper's tilt formula with the FEM's x_a, "
+    H.col("tan α (paper)", "tan_alpha_paper", "the paper's tilt formula with the FEM's x_a, "
           "x_c, μ", 3),
     H.col("tan α (Johnson)", "tan_alpha_johnson", "Johnson's sliding cylinder, plane stress", 3),
-    H.col("e − Eq. (1)", "residual_seed", "the FEM's e less Eq. (1) with the paper's tilt, "
+    H.col("e − Eq. (1)", "residual_paper", "the FEM's e less Eq. (1) with the paper's tilt, "
           "e^α the control's e", 3),
     H.col("e − Eq. (1), FEM tilt", "residual_surface", "the same with the FEM surface's own "
           "tilt", 3),
@@ -432,14 +432,14 @@ def _friction(c):
             "FEM</b>, with the FEM impact's own x_a, x_c and μ and e^α its normal control's e: "
             + "; ".join(f"{name}: χ²/n = {H.num(fits[k]['reduced_chi2'], 3)}, rms residual "
                         f"{H.num(fits[k]['rms_residual'], 2)}" for k, name in
-                        (("seed", "the paper's tilt"), ("johnson", "Johnson's"),
+                        (("paper", "the paper's tilt"), ("johnson", "Johnson's"),
                          ("surface", "the FEM surface's own tilt")))
             + f" (it follows where χ²/n ≤ {stats.CHI2_MAX:g}). The FEM surface's own tilt "
             "under the disk at the peak force against the formulas': "
             + "; ".join(f"{name} has its sign in {q['same_sign']} of {q['n']} rows, rms "
                         f"difference {H.num(q['rms_difference'], 2)} (the FEM's rms tilt "
                         f"{H.num(q['rms_surface'], 2)})" for k, name in
-                        (("seed", "the paper's"), ("johnson", "Johnson's"))
+                        (("paper", "the paper's"), ("johnson", "Johnson's"))
                         for q in [eq1.detail["tilt"][k]]) + "."
             + (f" Not run: {notes}." if notes else "") + "</p>")
     return text + H.table(rows, _FRICTION_COLUMNS, caption="the FEM twin with Coulomb "

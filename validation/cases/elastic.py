@@ -1,7 +1,7 @@
 """Elastic constants: the lattice band test against the paper's nu, with the FEM protocol bias.
 
 Also answers *why* the lattice's nu differs from the paper's, by scanning the construction
-parameter that the seed leaves open (the RSA minimum distance).
+parameter that the paper leaves open (the RSA minimum distance).
 """
 
 from __future__ import annotations

@@ -30,7 +30,7 @@ def scenarios(base_preset=BASE):
     out += [
         ("near-sonic v0 = 0.3 c (v0/c_wall ~ 3)", task(speed=0.3)),
         ("near-sonic v0 = 0.6 c (v0/c_wall ~ 6)", task(speed=0.6)),
-        ("stiff contact (A x 1e3, lambda / 2), the seed's dt = 1e-3",
+        ("stiff contact (A x 1e3, lambda / 2), the paper's dt = 1e-3",
          task(changes=stiff, dt=1e-3)),
         ("stiff contact, default dt (0.9 of its limit)", task(changes=stiff)),
         ("stiff contact, dt = 1.1 of its limit, forced",

@@ -28,7 +28,7 @@ def tasks(profile):
 
 
 def stiffness_tasks(profile):
-    """e(0) against k_wall/k_disk at the paper's speed (the seed's ratio is 1e-2)."""
+    """e(0) against k_wall/k_disk at the paper's speed (the paper's ratio is 1e-2)."""
     return [Task(preset=profile.preset, seed=sample_seed(profile.sweep_seed, 0.0, s),
                  angle_deg=0.0, speed=PAPER["speed"], sample=s,
                  changes=(() if r == 1e-2 else (("wall_ratio", r),)))
@@ -165,7 +165,7 @@ def figure(res: NormalRegime, path, calibration=None, controls=None):
                       yerr=[a["cor_se"] or 0 for a in q], fmt="s-", ms=4,
                       label="γ = 0, $v_0$ = 0.1 c, mean ± se")
     ax_k.axhline(PAPER["e_normal"], color="gray", ls=":", label="paper's $e^\\alpha$ = 0.95")
-    ax_k.axvline(1e-2, color="gray", lw=0.6, ls="--", label="seed's ratio")
+    ax_k.axvline(1e-2, color="gray", lw=0.6, ls="--", label="paper's ratio")
     ratios = {a["k_wall_over_k_disk"] for a in res.stiffness if a["cor"] is not None} | {1e-2}
     if len(ratios) == 1:                   # one ratio (the smoke profile): a decade around it
         ax_k.set_xlim(min(ratios) / 3, min(ratios) * 3)

@@ -1,7 +1,7 @@
-"""Seed Fig. 2: the COR against Psi1 = tan(gamma), with the seed's Eq. (1).
+"""The paper's Fig. 2: the COR against Psi1 = tan(gamma), with the paper's Eq. (1).
 
 Eq. (1) is evaluated with the measured mean mu, x_a and x_c at each angle, ``e^alpha`` = the
-measured normal-impact COR, and a Poisson ratio ``nu``.  Two tilts: the seed's formula as
+measured normal-impact COR, and a Poisson ratio ``nu``.  Two tilts: the paper's formula as
 printed, and Johnson's sliding-cylinder tilt in plane stress (``beta = (1 - nu)/2``).
 """
 
@@ -49,11 +49,11 @@ def analyse(rows, speed, nu, nu_source) -> SpeedCurve:
     e0 = next((a["cor"] for a in agg if a["task_angle_deg"] == 0.0), None)
     for entry in agg:
         ok = e0 is not None and entry["mu"] is not None and entry["x_a"] is not None
-        for name, tilt in (("seed", th.tan_alpha_seed), ("johnson", _johnson)):
+        for name, tilt in (("paper", th.tan_alpha_paper), ("johnson", _johnson)):
             if ok:
                 t = float(tilt(entry["x_a"], entry["x_c"], entry["mu"], nu))
                 entry[f"tan_alpha_{name}"] = t
-                entry[f"eq1_{name}"] = float(th.cor_seed(entry["psi1"], e0, entry["mu"], t))
+                entry[f"eq1_{name}"] = float(th.cor_paper(entry["psi1"], e0, entry["mu"], t))
             else:
                 entry[f"tan_alpha_{name}"] = entry[f"eq1_{name}"] = None
     return SpeedCurve(speed, e0, agg, nu, nu_source, _mean_field(rows, "v0_over_c_wall"))
@@ -77,7 +77,7 @@ def section(r):
     rows = lit.curve
     return H.section(
         "literal", "6. The literal reading: v0 = 0.1 c",
-        f"<p>Read literally, the seed's v0 = 0.1 c is v0/c_wall = {lit.v0_over_c_wall:.2f}: "
+        f"<p>Read literally, the paper's v0 = 0.1 c is v0/c_wall = {lit.v0_over_c_wall:.2f}: "
         "sonic for the wall. The disk drives the wall's surface past its fixed bottom row, the "
         "contact lasts long enough for the disk to slide to the 8R wall's fixed sides, and one "
         "impact is chaotic (round-off alone changes it). That is not the paper's regime.</p>",

@@ -8,9 +8,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-from scipy import stats as sps
-
 from latticeimpact.model.scene import REGIMES, speed_for
 from latticeimpact.runs.sweep import Task, outcome, sample_seed
 
@@ -37,15 +34,15 @@ def tasks(profile, speeds=None) -> dict:
     calibrated speed at each of the profile's K)."""
     if speeds is None:
         v0 = REGIMES[profile.preset][SPEED_REGIME].v0_over_c_wall
-        speeds = {k: v0 for k in profile.continuum_refines}
+        speeds = {k: v0 for k in profile.continuum.refines}
     out = {}
     for k, x in speeds.items():
         v = speed_for(profile.preset, v0_over_c_wall=x, refine=k)
         seeds = [sample_seed(profile.sweep_seed, 0.0, s)
-                 for s in range(profile.continuum_samples)]
+                 for s in range(profile.continuum.samples)]
         oblique = [Task(preset=profile.preset, seed=seed, angle_deg=a, speed=v, sample=s,
                         changes=_changes(k))
-                   for a in angles_for_psi(profile.continuum_psis)
+                   for a in angles_for_psi(profile.continuum.psis)
                    for s, seed in enumerate(seeds)]
         control = [Task(preset=profile.preset, seed=t.seed, angle_deg=0.0,
                         speed=v * math.cos(math.radians(t.angle_deg)), sample=t.sample,
@@ -126,62 +123,3 @@ def crossing(points, target=0.95, branch="fast"):
             return float(math.exp(math.log(x1) + w * (math.log(x2) - math.log(x1))))
     return None
 
-
-def extrapolate_gap(spacing, gaps):
-    """Two models of a gap against the spacing ``l`` over R, each fitted by weighted least
-    squares over the refinements (weights 1/se^2, se by propagation):
-
-    - linear, ``gap = g0 + a l``: the limit ``g0`` and its se, and ``chi2_linear``;
-    - a power law through 0, ``|gap| = b l^p`` (where the gaps share a sign): the exponent
-      ``p`` and its se, and ``chi2_power`` (in log|gap|, whose se is se/|gap|).
-
-    Each chi^2 has ``dof = refinements - 2`` (None below 3 refinements)."""
-    pts = [(spacing[k], g, se) for k, (g, se) in gaps.items() if g is not None and se]
-    out = {"g0": None, "g0_se": None, "exponent": None, "exponent_se": None,
-           "chi2_linear": None, "chi2_power": None, "dof": len(pts) - 2}
-    if len(pts) < 2:
-        return out
-    (g0, _), g0_var, chi2 = _wls([(1.0, q[0]) for q in pts], [q[1] for q in pts],
-                                 [q[2] for q in pts])
-    out.update(g0=g0, g0_se=math.sqrt(g0_var), chi2_linear=chi2 if len(pts) > 2 else None)
-    if len({np.sign(q[1]) for q in pts}) == 1 and all(q[1] != 0.0 for q in pts):
-        try:
-            (_, slope), _, chi2 = _wls([(1.0, math.log(q[0])) for q in pts],
-                                       [math.log(abs(q[1])) for q in pts],
-                                       [q[2] / abs(q[1]) for q in pts], slope_var=True)
-        except np.linalg.LinAlgError:       # gaps so small against their se that the
-            return out                      # weights underflow: no power law to fit
-        out.update(exponent=slope[0], exponent_se=math.sqrt(slope[1]),
-                   chi2_power=chi2 if len(pts) > 2 else None)
-    return out
-
-
-def _wls(rows, y, se, slope_var=False):
-    """Weighted least squares of ``y`` on the columns ``rows``: the coefficients, the
-    variance of the first (or, with ``slope_var``, the second and its value), and chi^2."""
-    x, y, w = np.array(rows), np.array(y), 1.0 / np.array(se) ** 2
-    cov = np.linalg.inv(x.T @ (x * w[:, None]))
-    beta = cov @ x.T @ (w * y)
-    chi2 = float((w * (y - x @ beta) ** 2).sum())
-    if slope_var:
-        return (float(beta[0]), (float(beta[1]), float(cov[1, 1]))), None, chi2
-    return (float(beta[0]), float(beta[1])), float(cov[0, 0]), chi2
-
-
-def converged(g) -> str | None:
-    """One angle's verdict from :func:`extrapolate_gap`'s two models (at least 3
-    refinements): ``converges`` where the power law through 0 fits (chi^2 within the 95 %
-    quantile of its dof) at least as well as the line and its exponent is > 0 by 2 se, or
-    where the line fits and its limit is within 2 se of 0; ``elsewhere`` where the line fits
-    better and its limit is not 0; None where neither model fits."""
-    if g["dof"] is None or g["dof"] < 1 or g["chi2_linear"] is None:
-        return None
-    bound = float(sps.chi2.ppf(0.95, g["dof"]))
-    line = g["chi2_linear"] <= bound
-    power = (g["chi2_power"] is not None and g["chi2_power"] <= bound
-             and g["exponent"] - 2 * g["exponent_se"] > 0)
-    if power and (not line or g["chi2_power"] <= g["chi2_linear"]):
-        return "converges"
-    if line:
-        return "converges" if abs(g["g0"]) <= 2 * g["g0_se"] else "elsewhere"
-    return None

@@ -2,7 +2,8 @@
 
 The rigid disk keeps the elastic disk's particles and surface, and the scene's contact law;
 only its springs are gone.  Each elastic impact of the report is run again with the rigid disk
-on the same lattices: at the calibrated speed (every oblique impact of section 1), at
+on the same lattices: at the calibrated speed (section 1's first ``Profile.cal.pairs`` lattices per
+angle, the study's first batch of each variant), at
 v0/c_wall = 0.1 and at the literal v0 = 0.1 c (v0/c_wall ~ 1, the literal section's impacts).
 The criterion for the rigid disk is the energy the elastic disk keeps inside it after the
 impact (its vibrations): the rigid disk cannot store any.  The verdict: the rigid disk may not
@@ -41,6 +42,12 @@ def rigid_twin(task):
     """The same impact with the rigid disk."""
     return dataclasses.replace(task, changes=tuple(sorted(dict(task.changes, **dict(RIGID))
                                                           .items())))
+
+
+def disk_of(check) -> str:
+    """The disk a sweep runs with: ``rigid`` where its check (:func:`analyse_regime`) admits
+    the rigid disk (verdict "may be used"), else ``elastic``."""
+    return "rigid" if check.overall["verdict"] == "may be used" else "elastic"
 
 
 def elastic_tasks(profile, calibrated_oblique, literal):

@@ -44,9 +44,9 @@ def setup(prof, first, section_time):
     """The run's set-up: the profile's sizes, versions, machine, the dimensionless groups of
     the first calibrated impact, and each section's compute time."""
     wall = preset(prof.preset).wall
-    return {"preset": prof.preset, "samples": prof.cal_samples,
+    return {"preset": prof.preset, "samples": prof.cal.samples,
             "wall_size": [wall.width, wall.height],
-            "regime_samples": prof.regime_samples, "psi1": list(prof.cal_psis),
+            "regime_samples": prof.regime_samples, "psi1": list(prof.cal.psis),
             "versions": versions(),
             "machine": {"platform": platform.platform(), "cpus": os.cpu_count()},
             "dimensionless_groups": {k: first[k] for k in (

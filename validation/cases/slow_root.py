@@ -11,8 +11,9 @@ same at every angle, its normal control at v0 cos gamma), in two ways:
   controls at the fixed speed, :func:`own_roots`; K = 1's is the fixed speed by its
   calibration), where K has one among those controls' speeds.
 
-Per angle, e - 1 is extrapolated to l -> 0 as the gaps are (:func:`.refinement.extrapolate_gap`,
-judged by :func:`.refinement.converged`): e > 1 survives at an angle where the finest K has
+Per angle, e - 1 is extrapolated to l -> 0 as the gaps are
+(:func:`validation.stats.extrapolate_gap`,
+judged by :func:`validation.stats.converged`): e > 1 survives at an angle where the finest K has
 e > 1 (one-sided t test, Holm 5 % over the angles) and a line fits better than a power law
 through 0, with its limit above 0 by 2 se (a line that climbs toward 1 from below is not an
 e > 1).
@@ -40,7 +41,7 @@ def fixed_speeds(profile) -> dict:
     regime = REGIMES.get(profile.preset, {}).get(REGIME)
     if regime is None:
         return {}
-    return {k: regime.v0_over_c_wall for k in profile.continuum_refines}
+    return {k: regime.v0_over_c_wall for k in profile.continuum.refines}
 
 
 def own_roots(by_refine, rows_of, speeds) -> dict:
@@ -74,10 +75,10 @@ def _extrapolation(spacing, lattice):
         if q["psi1"] <= 0:
             continue
         at = {k: next(r for r in rows if r["psi1"] == q["psi1"]) for k, rows in lattice.items()}
-        x = refinement.extrapolate_gap(spacing, {k: ((r["cor"] - 1.0) if r["cor"] is not None
+        x = stats.extrapolate_gap(spacing, {k: ((r["cor"] - 1.0) if r["cor"] is not None
                                                     else None, r["cor_se"])
                                                 for k, r in at.items()})
-        out.append({"psi1": q["psi1"], **x, "verdict": refinement.converged(x)})
+        out.append({"psi1": q["psi1"], **x, "verdict": stats.converged(x)})
     return out
 
 
@@ -104,7 +105,7 @@ def _set(name, speeds, by_refine, rows_of, spacing):
     sp = {k: spacing[k] for k in lattice}
     extrap = _extrapolation(sp, lattice)
     largest = _largest(lattice)
-    top = refinement.extrapolate_gap(
+    top = stats.extrapolate_gap(
         sp, {int(k): (q["cor"] - 1.0, q["cor_se"]) for k, q in largest.items()})
     refines = sorted(lattice)
     enough = bool(lattice) and all(r["n"] >= stats.MIN_PER_ANGLE for rows in lattice.values()
@@ -116,7 +117,7 @@ def _set(name, speeds, by_refine, rows_of, spacing):
                 and g["psi1"] in finest_above]
     test = stats.Test(
         "per angle, e - 1 against l/R: a power law through 0 or a line (weighted, chi^2 at "
-        "95 %; see validation.cases.refinement.converged); e > 1 survives where the finest K "
+        "95 %; see validation.stats.converged); e > 1 survives where the finest K "
         "has e > 1 (one-sided t, Holm 5 %) and the line fits better, its limit > 0 by 2 se",
         "angles where e > 1 survives", float(len(survives)),
         sum(r["n"] for rows in lattice.values() for r in rows),

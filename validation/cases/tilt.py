@@ -1,4 +1,4 @@
-"""The tilt of the wall's surface under the disk: lattice, FEM, seed's formula and Johnson.
+"""The tilt of the wall's surface under the disk: lattice, FEM, paper's formula and Johnson.
 
 Like is compared with like: the lattice's chord between its contact ends with the FEM's chord,
 and the lattice's least-squares line with the FEM's least-squares line over its contact nodes.
@@ -27,7 +27,7 @@ log = logging.getLogger(__name__)
 class QuasiStaticTilt:
     """The quasi-static tilt at one mu: the lattice's (chord and least-squares fit, paired
     with each lattice's own mu = 0 tilt, mean, sd and se over ``seeds``) against the FEM's,
-    Johnson's and the seed's formula at the same nu, E and load."""
+    Johnson's and the paper's formula at the same nu, E and load."""
 
     mu: float
     load_over_E_R: float
@@ -41,13 +41,22 @@ class QuasiStaticTilt:
     fem_geometric: float
     fem_fit: float
     johnson: float
-    seed_formula: float
+    paper_formula: float
     lattice_over_fem: float
     lattice_contact_length: float
     fem_contact_length: float
 
     def to_dict(self):
         return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d):
+        """From :meth:`to_dict`'s dict, or from a kept one written when ``paper_formula`` was
+        called ``seed_formula`` (a store of an earlier version reads back the same)."""
+        d = dict(d)
+        if "seed_formula" in d:
+            d["paper_formula"] = d.pop("seed_formula")
+        return cls(**d)
 
 
 MUS = (0.3, 0.6)
@@ -83,7 +92,7 @@ def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=MUS,
             lengths.append(slide.contact_length)
         if len(paired) < 2:
             continue
-        fem = solve_tilt(nu, mu, load=load, block="seed")
+        fem = solve_tilt(nu, mu, load=load, block="paper")
         seeds_used = len(paired)
         mean, sd = float(np.mean(paired)), float(np.std(paired, ddof=1))
         out.append(QuasiStaticTilt(
@@ -93,7 +102,7 @@ def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=MUS,
             lattice_fit_se=float(np.std(paired_fit, ddof=1) / np.sqrt(seeds_used)),
             fem_linear=fem.tan_alpha_linear, fem_geometric=fem.tan_alpha_geometric,
             fem_fit=fem.tan_alpha_fit_linear, johnson=fem.tan_alpha_johnson,
-            seed_formula=float(th.tan_alpha_seed(fem.x_a, fem.x_c, mu, nu)),
+            paper_formula=float(th.tan_alpha_paper(fem.x_a, fem.x_c, mu, nu)),
             lattice_over_fem=mean / fem.tan_alpha_linear,
             lattice_contact_length=float(np.mean(lengths)),
             fem_contact_length=fem.contact_length))
@@ -109,12 +118,12 @@ def section(r):
     dyn = c.eq1
     pts = {p: {"tan_alpha": m, "tan_alpha_se": se} for p, m, se in
            zip(c.tilt.psi1, c.tilt.mean, c.tilt.se) if p > 0}
-    for way, key in (("seed formula", "seed"), ("FEM, same load and mu", "fem")):
+    for way, key in (("paper's formula", "paper"), ("FEM, same load and mu", "fem")):
         for p in dyn.get(way, {}).get("points", []):
             pts.setdefault(p["psi1"], {})[key] = p["tan_alpha"]
     return H.section(
         "tilt", "5. The tilt of the wall under the disk",
-        "<p>tan α &gt; 0 turns the normal toward the incoming disk, as the seed assumes. "
+        "<p>tan α &gt; 0 turns the normal toward the incoming disk, as the paper assumes. "
         "Continuum elasticity (the FEM, and Johnson's solution) gives tan α &lt; 0: the "
         "contact moves backward under a sliding disk.</p>",
         H.table(r["tilt_quasi_static"], [
@@ -126,21 +135,21 @@ def section(r):
             H.col("FEM chord", "fem_linear", "the FEM's chord at the same ν, E and load", 3),
             H.col("FEM fit", "fem_fit", "the FEM's least-squares line", 3),
             H.col("Johnson", "johnson", "Johnson's sliding cylinder", 3),
-            H.col("seed formula", "seed_formula", "the seed's printed tilt", 3)],
+            H.col("paper's formula", "paper_formula", "the paper's printed tilt", 3)],
             caption="Quasi-static: the wall lattice and the FEM under the same sliding circle"),
         H.table([dict(v, psi1=k) for k, v in sorted(pts.items())], [
             H.col("Ψ1", "psi1", "tan γ"),
             H.col_unc("lattice", "tan_alpha", "tan_alpha_se", "measured lattice tilt at maximum "
                       "force (least-squares line), mean ± se"),
             H.col("FEM", "fem", "the FEM at the same load and μ", 2),
-            H.col("seed formula", "seed", "the seed's formula at the measured contact", 2)],
+            H.col("paper's formula", "paper", "the paper's formula at the measured contact", 2)],
             caption="Dynamic, at the calibrated speed (lattice tilt at maximum normal force)"))
 
 
 def fem_chord_tilt(load, mu, nu):
-    """The FEM's chord tilt on the seed's wall; None where the small-strain contact does not
+    """The FEM's chord tilt on the paper's wall; None where the small-strain contact does not
     hold (a load past the solver's range), which the tables then mark '–'."""
     try:
-        return solve_tilt(nu, mu, load=load, block="seed").tan_alpha_linear
+        return solve_tilt(nu, mu, load=load, block="paper").tan_alpha_linear
     except ValueError:
         return None

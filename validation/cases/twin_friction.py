@@ -30,10 +30,10 @@ ELASTIC_H_FACTOR = 2.0
 """In the report, the elastic disk's rows run at this multiple of the section's h (its step is
 about 17 times the rigid disk's shorter, its own stiffness); at most R/10."""
 H_MAX = 0.1
-EQ1_TILTS = ("seed", "johnson", "surface")
+EQ1_TILTS = ("paper", "johnson", "surface")
 """The tilts Eq. (1) is given: the paper's formula, Johnson's, and the FEM surface's own."""
 MEASURES = ("cor", "control", "gain", "mu", "mu_contact", "spin", "x_a", "x_c",
-            "tan_alpha_surface", "tan_alpha_chord", "tan_alpha_seed", "tan_alpha_johnson",
+            "tan_alpha_surface", "tan_alpha_chord", "tan_alpha_paper", "tan_alpha_johnson",
             *(f"eq1_{t}" for t in EQ1_TILTS), *(f"residual_{t}" for t in EQ1_TILTS))
 
 
@@ -54,16 +54,16 @@ def measure(oblique, control, psi1, nu) -> dict:
     if oblique.cor is None or control.cor is None or oblique.x_a is None:
         return {k: None for k in MEASURES}
     mu, x_a, x_c = oblique.mu, oblique.x_a, oblique.x_c
-    tilts = {"seed": float(th.tan_alpha_seed(x_a, x_c, mu, nu)),
+    tilts = {"paper": float(th.tan_alpha_paper(x_a, x_c, mu, nu)),
              "johnson": float(th.tan_alpha_johnson(x_a, x_c, mu, th.beta_plane_stress(nu))),
              "surface": oblique.tan_alpha_surface}
     out = {"cor": oblique.cor, "control": control.cor, "gain": oblique.cor - control.cor,
            "mu": mu, "mu_contact": oblique.mu_contact, "spin": oblique.spin_after,
            "x_a": x_a, "x_c": x_c, "tan_alpha_surface": oblique.tan_alpha_surface,
-           "tan_alpha_chord": oblique.tan_alpha_chord, "tan_alpha_seed": tilts["seed"],
+           "tan_alpha_chord": oblique.tan_alpha_chord, "tan_alpha_paper": tilts["paper"],
            "tan_alpha_johnson": tilts["johnson"]}
     for name, tilt in tilts.items():
-        eq1 = float(th.cor_seed(psi1, control.cor, mu, tilt)) if tilt is not None else None
+        eq1 = float(th.cor_paper(psi1, control.cor, mu, tilt)) if tilt is not None else None
         out[f"eq1_{name}"] = eq1
         out[f"residual_{name}"] = oblique.cor - eq1 if eq1 is not None else None
     return out
@@ -159,7 +159,7 @@ def tests(rows) -> dict:
         fits[t] = {"n": len(ok), "reduced_chi2": chi2, "rms_residual": rms,
                    "follows": chi2 is not None and chi2 <= stats.CHI2_MAX}
     tilt = {}
-    for t in ("seed", "johnson"):
+    for t in ("paper", "johnson"):
         pairs = [(r["tan_alpha_surface"], r[f"tan_alpha_{t}"]) for r in rows
                  if r["tan_alpha_surface"] is not None and r[f"tan_alpha_{t}"] is not None]
         tilt[t] = {"n": len(pairs),
@@ -175,7 +175,7 @@ def tests(rows) -> dict:
         "the control's e; it follows where this is at most "
         f"{stats.CHI2_MAX:g}", "readings that follow", float(sum(f["follows"] for f in
                                                                   fits.values())),
-        len(rows), testable=_testable(rows, "residual_seed"),
+        len(rows), testable=_testable(rows, "residual_paper"),
         detail={"fits": fits, "closest": best, "tilt": tilt,
                 "needed": "rows on two distinct meshes"})
     return {"gain": gain, "eq1": eq1}

@@ -1,9 +1,9 @@
-"""What the seed's unstated choices do, at the calibrated regime: one factor at a time.
+"""What the paper's unstated choices do, at the calibrated regime: one factor at a time.
 
-The seed leaves open how a body's surface is built, the contact law's range and hardness, the
+The paper leaves open how a body's surface is built, the contact law's range and hardness, the
 wall's stiffness ratio (1e-2 in the paper, 2e-2 on an earlier page of its authors) and size, and
 the bond network (central springs give nu2D ~ 0.28, not the paper's 0.075).  Each variant
-changes one of these from the seed's reading (plus one combination, the closest to the paper),
+changes one of these from the paper's reading (plus one combination, the closest to the paper),
 is calibrated again on e(0) = 0.95 (the one calibration: each choice moves e(0)), and is then
 measured against Psi1 with its normal controls at ``v0 cos(gamma)``.  Nothing else is tuned.
 """
@@ -34,18 +34,21 @@ from ..kept import Kept
 from ..profiles import angles_for_psi
 from . import rigid
 from .common import PAPER, psi_of, style
+from .rigid import disk_of
 from .tilt import QuasiStaticTilt, quasi_static
 
-CAL_FACTOR = 1.6             # the calibrations start at the seed's reading's calibrated speed
+CAL_FACTOR = 1.6             # the calibrations start at the paper's reading's calibrated speed
 CAL_SPAN = 10.0              # ... and search v0/c_wall within this factor of it
 ROUGHNESS_SEEDS = 5
 
 
 @dataclass(frozen=True)
 class Variant:
-    """One reading of the seed: a name, the choice it changes, the preset's keywords, and
-    where its calibration starts (a factor on the seed's reading's calibrated speed)."""
+    """One reading of the paper: an id (the profiles', the calibration files' and the JSON's
+    key), its label, the choice it changes, the preset's keywords, and where its calibration
+    starts (a factor on the paper's reading's calibrated speed)."""
 
+    id: str
     name: str
     choice: str
     options: tuple
@@ -56,19 +59,21 @@ def variants(angular_ratio: float) -> list[Variant]:
     """Every variant of the study; ``angular_ratio`` gives nu2D = 0.075 (bending springs)."""
     bent = ("angular_ratio", angular_ratio)
     return [
-        Variant("seed's reading", "none", ()),
+        Variant("paper", "paper's reading", "none", ()),
         # e(0) is not monotone in the speed: it peaks near v0/c_wall = 0.012 and falls at the
-        # slow end, so 0.95 is crossed twice; the seed's reading calibrates on the fast crossing
-        Variant("seed's reading, slow crossing", "calibration root", (), start=0.15),
-        Variant("random surface", "surface", (("surface", "random"),)),
-        Variant("λ/ℓ = 0.05", "contact range", (("contact_range", 0.05),)),
-        Variant("λ/ℓ = 0.3", "contact range", (("contact_range", 0.3),)),
-        Variant("core × 10", "contact hardness", (("contact_core", 1000.0),)),
-        Variant("k_wall/k_disk = 0.02", "wall stiffness", (("wall_ratio", 0.02),)),
-        Variant("bending springs, ν = 0.075", "bond network", (bent,)),
-        Variant("wall 12R × 3R", "wall size", (("wall_scale", 1.5),)),
-        Variant("wall 16R × 4R", "wall size", (("wall_scale", 2.0),)),
-        Variant("closest to the paper", "combination",
+        # slow end, so 0.95 is crossed twice; the paper's reading calibrates on the fast crossing
+        Variant("paper-slow", "paper's reading, slow crossing", "calibration root", (),
+                start=0.15),
+        Variant("random-surface", "random surface", "surface", (("surface", "random"),)),
+        Variant("range-0.05", "λ/ℓ = 0.05", "contact range", (("contact_range", 0.05),)),
+        Variant("range-0.3", "λ/ℓ = 0.3", "contact range", (("contact_range", 0.3),)),
+        Variant("core-x10", "core × 10", "contact hardness", (("contact_core", 1000.0),)),
+        Variant("wall-ratio-0.02", "k_wall/k_disk = 0.02", "wall stiffness",
+                (("wall_ratio", 0.02),)),
+        Variant("bending", "bending springs, ν = 0.075", "bond network", (bent,)),
+        Variant("wall-12x3", "wall 12R × 3R", "wall size", (("wall_scale", 1.5),)),
+        Variant("wall-16x4", "wall 16R × 4R", "wall size", (("wall_scale", 2.0),)),
+        Variant("closest", "closest to the paper", "combination",
                 (bent, ("surface", "random"), ("wall_ratio", 0.02))),
     ]
 
@@ -77,6 +82,7 @@ def variants(angular_ratio: float) -> list[Variant]:
 class VariantResult:
     """One variant at its own calibrated speed (the table's row; lists are per Psi1)."""
 
+    id: str
     name: str
     choice: str
     options: dict
@@ -84,6 +90,7 @@ class VariantResult:
     ci: tuple
     calibrated: bool
     calibration_samples: int        # lattices per calibration speed; 0: the stored regime
+    calibration_disk: str           # the disk it was calibrated with
     nu_disk: float
     nu_wall: float
     wall_rms: float            # roughness of the wall's top, in its spacing
@@ -158,7 +165,7 @@ def bending_check(preset_name, ratio, seeds, kept=None):
     tilts = (kept if kept is not None else Kept()).solved(name, inputs, lambda: [
         q.to_dict() for q in quasi_static(preset_name, E, nu, seeds,
                                           options=(("angular_ratio", ratio),))])
-    out["tilt"] = [QuasiStaticTilt(**q) for q in tilts]
+    out["tilt"] = [QuasiStaticTilt.from_dict(q) for q in tilts]
     return out
 
 
@@ -171,56 +178,82 @@ def run(profile, store, workers, progress, ratio, nus=None, calibrations=None,
         scheduler=None):
     """Calibrate each of the profile's variants, run its sweep, and analyse it.  ``nus``:
     ``{angular_ratio: {"disk": nu, "wall": nu}}`` already measured (band tests at
-    ``profile.variant_band_seeds`` seeds).  ``calibrations``: a folder to write each new
+    ``profile.study.band_seeds`` seeds).  ``calibrations``: a folder to write each new
     calibration into, as ``latticeimpact calibrate`` writes its own.  ``scheduler``: a Dask
-    cluster to run the impacts on instead of ``workers`` local processes."""
-    chosen = [v for v in variants(ratio) if v.name in profile.variant_names]
-    seed_start = REGIMES[profile.preset]["calibrated"].v0_over_c_wall
-    cals, failed = {}, {}
-    for v in chosen:
-        start = seed_start * v.start
-        if not v.options and v.start == 1.0:    # the seed's reading: the stored calibration
-            cals[v.name] = _stored(profile.preset)  # (so its impacts are section 1's)
-            continue
-        try:
-            cals[v.name] = calibrate(profile.preset, PAPER["e_normal"],
-                                     samples=profile.variant_cal_samples,
-                                     seed=profile.sweep_seed, store=store, workers=workers,
-                                     progress=progress, start=start, factor=CAL_FACTOR,
-                                     options=v.options,
-                                     speed_range=(start / CAL_SPAN, start * CAL_SPAN),
-                                     scheduler=scheduler)
-            if calibrations is not None:
-                Path(calibrations).mkdir(parents=True, exist_ok=True)
-                write_atomic(Path(calibrations) / f"{_slug(v.name)}.json",
-                             json.dumps(cals[v.name].to_dict(), indent=1) + "\n")
-        except Unreachable as exc:      # e(0) = 0.95 is out of this variant's reach: measure
-            best = max(exc.points, key=lambda p: p.cor)       # it where e(0) comes closest
-            failed[v.name] = (f"{exc}; measured instead at its largest e(0) = "
-                              f"{best.cor:.3f} ± {best.se:.3f}, v0/c_wall = "
-                              f"{best.v0_over_c_wall:.3g}", best)
-    speed = {v.name: cals[v.name].v0_over_c_disk if v.name in cals else failed[v.name][1].speed
-             for v in chosen}
-    tasks, by_key, checks = _sweep(profile, chosen, speed, store, workers, progress, scheduler)
+    cluster to run the impacts on instead of ``workers`` local processes.
+
+    A variant is calibrated with the rigid disk, the disk its sweep then runs with where the
+    paired check of its first batch admits it (:func:`_sweep`); where the check keeps the
+    elastic disk, the variant is calibrated again with the elastic disk and swept again at
+    that speed."""
+    chosen = [v for v in variants(ratio) if v.id in profile.study.ids]
+    run_on = (store, workers, progress, scheduler)
+    cals, failed = _calibrations(profile, chosen, "rigid", run_on)
+    tasks, by_key, checks = _sweep(profile, chosen, _speeds(chosen, cals, failed), store,
+                                   workers, progress, scheduler)
+    redo = [v for v in chosen if disk_of(checks[v.id]) == "elastic"
+            and (cals[v.id].disk if v.id in cals else "rigid") == "rigid"]
+    if redo:
+        again, again_failed = _calibrations(profile, redo, "elastic", run_on)
+        for v in redo:
+            cals.pop(v.id, None), failed.pop(v.id, None)
+        cals.update(again), failed.update(again_failed)
+        t2, b2, c2 = _sweep(profile, redo, _speeds(redo, cals, failed), store, workers,
+                            progress, scheduler)
+        tasks.update(t2), by_key.update(b2), checks.update(c2)
+    if calibrations is not None:
+        Path(calibrations).mkdir(parents=True, exist_ok=True)
+        for v in chosen:
+            if v.id in cals and cals[v.id].samples:      # the stored regime has no file
+                write_atomic(Path(calibrations) / f"{v.id}.json",
+                             json.dumps(cals[v.id].to_dict(), indent=1) + "\n")
     nus = dict(nus or {})  # nu2D is a bulk property: it depends on the bending springs only
     for v in chosen:
         r = dict(v.options).get("angular_ratio", 0.0)
         if r not in nus:
             scene = preset(profile.preset, angular_ratio=r)
-            nus[r] = {b: body_band(scene, b, seeds=profile.variant_band_seeds)["nu_mean"]
+            nus[r] = {b: body_band(scene, b, seeds=profile.study.band_seeds)["nu_mean"]
                       for b in ("disk", "wall")}
-    return [_analyse(profile, v, cals.get(v.name), [by_key[t.key] for t in tasks[v.name][0]],
-                     [by_key[t.key] for t in tasks[v.name][1]],
-                     nus[dict(v.options).get("angular_ratio", 0.0)], failed.get(v.name),
-                     checks[v.name])
+    return [_analyse(profile, v, cals.get(v.id), [by_key[t.key] for t in tasks[v.id][0]],
+                     [by_key[t.key] for t in tasks[v.id][1]],
+                     nus[dict(v.options).get("angular_ratio", 0.0)], failed.get(v.id),
+                     checks[v.id])
             for v in chosen]
 
 
+def _calibrations(profile, chosen, disk, run_on):
+    """Each variant's calibration on e(0) = 0.95 with ``disk``: ``(cals, failed)``, by id;
+    ``failed[id]``: (why, the point of its largest e(0), where it is measured instead, and the
+    disk) where 0.95 is out of its reach.  The paper's reading keeps the stored calibration (of the
+    elastic disk, section 1's).  ``run_on``: ``(store, workers, progress, scheduler)``."""
+    store, workers, progress, scheduler = run_on
+    paper_start = REGIMES[profile.preset]["calibrated"].v0_over_c_wall
+    cals, failed = {}, {}
+    for v in chosen:
+        start = paper_start * v.start
+        if not v.options and v.start == 1.0:    # the paper's reading: the stored calibration
+            cals[v.id] = _stored(profile.preset)  # (so its impacts are section 1's)
+            continue
+        try:
+            cals[v.id] = calibrate(profile.preset, PAPER["e_normal"],
+                                   samples=profile.study.cal_samples, seed=profile.sweep_seed,
+                                   store=store, workers=workers, progress=progress,
+                                   start=start, factor=CAL_FACTOR, disk=disk,
+                                   options=v.options,
+                                   speed_range=(start / CAL_SPAN, start * CAL_SPAN),
+                                   scheduler=scheduler)
+        except Unreachable as exc:      # e(0) = 0.95 is out of this variant's reach: measure
+            best = max(exc.points, key=lambda p: p.cor)       # it where e(0) comes closest
+            failed[v.id] = (f"{exc}; measured instead at its largest e(0) = "
+                            f"{best.cor:.3f} ± {best.se:.3f}, v0/c_wall = "
+                            f"{best.v0_over_c_wall:.3g} ({disk} disk)", best, disk)
+    return cals, failed
 
-def _slug(name) -> str:
-    """A file name for a variant: its letters and digits, the rest as ``-``."""
-    return "".join(c if c.isascii() and (c.isalnum() or c in "._") else "-"
-                   for c in name).strip("-")
+
+def _speeds(chosen, cals, failed):
+    """Each variant's speed (v0/c_disk): its calibration's, or its largest e(0)'s."""
+    return {v.id: cals[v.id].v0_over_c_disk if v.id in cals else failed[v.id][1].speed
+            for v in chosen}
 
 
 def _stored(preset_name) -> Calibration:
@@ -233,9 +266,9 @@ def _stored(preset_name) -> Calibration:
 
 
 def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
-    """Each variant's impacts, in rounds.  Every angle starts with ``profile.variant_samples``
+    """Each variant's impacts, in rounds.  Every angle starts with ``profile.study.samples``
     lattices and grows (:func:`stats.samples_for_se`) until its e has a standard error of at
-    most ``profile.variant_se_target`` or it holds ``profile.variant_max_samples``.
+    most ``profile.study.se_target`` or it holds ``profile.study.max_samples``.
 
     The first batch's oblique impacts run with both disks, paired by lattice, and its normal
     controls with the rigid disk: the rigid disk's criterion (:func:`.rigid.analyse_regime`
@@ -244,12 +277,12 @@ def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
     keeps the elastic disk runs its elastic controls then).  Returns each variant's
     (oblique, control) tasks with its disk, the rows by key, and each variant's check
     (:class:`.rigid.Pairing`)."""
-    angles = angles_for_psi(profile.variant_psis)
-    counts = {v.name: dict.fromkeys(angles, profile.variant_samples) for v in chosen}
+    angles = angles_for_psi(profile.study.psis)
+    counts = {v.id: dict.fromkeys(angles, profile.study.samples) for v in chosen}
     by_key, grown, rounds, checks = {}, True, 0, {}
     while grown:
         rounds += 1
-        tasks = {v.name: _tasks(profile, v, speed[v.name], counts[v.name]) for v in chosen}
+        tasks = {v.id: _tasks(profile, v, speed[v.id], counts[v.id]) for v in chosen}
         if rounds == 1:                 # both disks for the check, the controls rigid
             tasks = {name: (ob + [rigid.rigid_twin(t) for t in ob],
                             [rigid.rigid_twin(t) for t in ct])
@@ -263,13 +296,13 @@ def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
         by_key.update((r["key"], r) for r in rows)
         if rounds == 1:
             for v in chosen:
-                ob = tasks[v.name][0]
+                ob = tasks[v.id][0]
                 elastic = ob[:len(ob) // 2]
-                checks[v.name] = rigid.analyse_regime(
+                checks[v.id] = rigid.analyse_regime(
                     v.name, [by_key[t.key] for t in elastic],
                     [by_key[rigid.rigid_twin(t).key] for t in elastic])
-            tasks = {v.name: _with_disk(_tasks(profile, v, speed[v.name], counts[v.name]),
-                                        checks[v.name]) for v in chosen}
+            tasks = {v.id: _with_disk(_tasks(profile, v, speed[v.id], counts[v.id]),
+                                      checks[v.id]) for v in chosen}
             todo = [t for ob, ct in tasks.values() for t in ct if t.key not in by_key]
             by_key.update((r["key"], r) for r in run_tasks(
                 todo, store, workers=workers, progress=progress,
@@ -277,19 +310,13 @@ def _sweep(profile, chosen, speed, store, workers, progress, scheduler=None):
         grown = False
         for v in chosen:
             for a in angles:
-                cors = [by_key[t.key]["cor"] for t in tasks[v.name][0]
+                cors = [by_key[t.key]["cor"] for t in tasks[v.id][0]
                         if t.angle_deg == a and outcome(by_key[t.key]) == "valid"]
-                n = stats.samples_for_se(cors, counts[v.name][a], profile.variant_se_target,
-                                         profile.variant_cap)
-                grown |= n > counts[v.name][a]
-                counts[v.name][a] = n
+                n = stats.samples_for_se(cors, counts[v.id][a], profile.study.se_target,
+                                         profile.study.cap)
+                grown |= n > counts[v.id][a]
+                counts[v.id][a] = n
     return tasks, by_key, checks
-
-
-def disk_of(check) -> str:
-    """The disk a variant's sweep runs with: ``rigid`` where its check admits the rigid disk
-    (:func:`.rigid.analyse_regime`'s verdict "may be used"), else ``elastic``."""
-    return "rigid" if check.overall["verdict"] == "may be used" else "elastic"
 
 
 def _with_disk(both, check):
@@ -341,18 +368,19 @@ def _analyse(profile, variant, cal, oblique, control, nu, failure=None, check=No
     rough = _roughness(scene)
     bounce = [tilted_bounce(p, groups["cor"][p], groups["tau"][p]) for p in psis if p > 0]
     return VariantResult(
-        name=variant.name, choice=variant.choice, options=opts,
+        id=variant.id, name=variant.name, choice=variant.choice, options=opts,
         v0_over_c_wall=cal.v0_over_c_wall if cal else failure[1].v0_over_c_wall,
         ci=tuple(cal.ci) if cal else (None, None), calibrated=cal is not None,
-        calibration_samples=cal.samples if cal else profile.variant_cal_samples,
+        calibration_samples=cal.samples if cal else profile.study.cal_samples,
+        calibration_disk=cal.disk if cal else failure[2],
         failure=failure[0] if failure else None,
         nu_disk=nu["disk"], nu_wall=nu["wall"], wall_rms=rough["wall"], disk_rms=rough["disk"],
         psi1=psis, cor=[c[0] for c in cols["cor"]], cor_se=[c[2] for c in cols["cor"]],
         mu=[c[0] for c in cols["mu"]], mu_se=[c[2] for c in cols["mu"]],
         gain=[c[0] for c in cols["gain"]], gain_se=[c[2] for c in cols["gain"]],
-        n=[c[3] for c in cols["cor"]], se_target=profile.variant_se_target,
-        max_samples=profile.variant_cap,
-        needed=[stats.samples_needed(groups["cor"][p], profile.variant_se_target)
+        n=[c[3] for c in cols["cor"]], se_target=profile.study.se_target,
+        max_samples=profile.study.cap,
+        needed=[stats.samples_needed(groups["cor"][p], profile.study.se_target)
                 for p in psis],
         bounce=bounce, bounce_verdict=bounce_verdict(bounce),
         cor_max=None if best is None else float(np.mean(testable[best])), cor_max_psi1=best,
@@ -371,7 +399,7 @@ def tilted_bounce(psi1, cor, tau):
 
     With the impulse along the tilted normal, tan(alpha) = -J_t/J_n = -tau, and a normal COR
     e_alpha along it, e = (1 + e_alpha)(1 - Psi1 tau)/(1 + tau^2) - 1, which is
-    e ~ e_alpha - (1 + e_alpha) Psi1 tau for a small tilt: the seed's Eq. (1) with no friction
+    e ~ e_alpha - (1 + e_alpha) Psi1 tau for a small tilt: the paper's Eq. (1) with no friction
     in the tilted frame.  Over the lattices at one angle, the fit e = a + b tau has, if so,
     b = -(1 + a) Psi1, and the tilt carries b <tau> of the mean e, a + b <tau>.  Returns the
     fit (a, b and their se, R^2), that prediction of b, and the tilt's share b <tau>
@@ -518,10 +546,10 @@ def _colors(plt, n):
 def study(prof, store, workers, progress, out, scheduler=None):
     """The unstated choices: the bending ratio for nu2D = 0.075 and its continuum check, then
     each variant calibrated and swept (``({}, [])`` for a profile without the study)."""
-    if not prof.variant_names:
+    if not prof.study.ids:
         return {}, []
-    bending = bending_fit(prof.preset, prof.variant_band_seeds)
-    bending["check"] = bending_check(prof.preset, bending["ratio"], prof.variant_band_seeds,
+    bending = bending_fit(prof.preset, prof.study.band_seeds)
+    bending["check"] = bending_check(prof.preset, bending["ratio"], prof.study.band_seeds,
                                      Kept(out / "store" / "kept"))
     check = bending["check"]
     study = run(prof, store, workers, progress, bending["ratio"],
@@ -536,15 +564,18 @@ def study(prof, store, workers, progress, out, scheduler=None):
 # the report's section
 
 
-_VARIANT_NAME = H.col("variant", "name", "the one choice changed from the seed's reading")
+_VARIANT_NAME = H.col("variant", "name", "the one choice changed from the paper's reading")
 
 
 VARIANT_SETUP = [
-    _VARIANT_NAME, H.col("choice", "choice", "which of the seed's open choices it is"),
+    _VARIANT_NAME, H.col("choice", "choice", "which of the paper's open choices it is"),
     H.col("v0/c_wall", "v0_over_c_wall", "its own calibration on e(0) = 0.95 (a "
           "calibration of the speed, nothing else), or, where 0.95 is out of its reach, "
           "the speed of its largest e(0)", 3),
     H.col("95 % interval", "ci_text", "of the calibrated v0/c_wall"),
+    H.col("calibrated with", "calibration_disk", "the disk of its calibration: the rigid "
+          "disk, or the elastic disk where its check keeps that (the paper's reading: the "
+          "stored calibration, section 1's)"),
     H.col("ν2D disk", "nu_disk", "band test, gauge section", 2),
     H.col("ν2D wall", "nu_wall", "band test, gauge section", 2),
     H.col("rms (wall)", "wall_rms", "rms height of the wall's top surface over its "
@@ -600,7 +631,7 @@ VARIANT_RESULTS = [
 def section(r):
     vs, bend = r["variants"], r["bending"]
     if not vs:
-        return H.section("variants", "2. What the seed's unstated choices do",
+        return H.section("variants", "2. What the paper's unstated choices do",
                          "<p>Not in this profile.</p>")
     rows = []
     for v in vs:
@@ -621,11 +652,11 @@ def section(r):
     n = max((k for v in vs for k in v.n), default=0)
     psis = sorted({p for v in vs for p in v.psi1})
     return H.section(
-        "variants", "2. What the seed's unstated choices do",
-        "<p>Each variant changes one choice that the seed leaves open, is calibrated again on "
+        "variants", "2. What the paper's unstated choices do",
+        "<p>Each variant changes one choice that the paper leaves open, is calibrated again on "
         "e(0) = 0.95 (each choice moves e(0)), and is then measured at its own speed against "
         f"Ψ1 = {', '.join(f'{p:g}' for p in psis)}, with "
-        f"{max(v.calibration_samples for v in vs)} lattices per calibration speed (the seed's "
+        f"{max(v.calibration_samples for v in vs)} lattices per calibration speed (the paper's "
         "reading keeps the stored calibration of §1, and so §1's lattices). Each angle starts "
         "with a first batch of lattices and gets more, in rounds sized from its sd, until the "
         f"standard error of its mean e is at most {vs[0].se_target:g} or it holds "
@@ -635,7 +666,9 @@ def section(r):
         f"keeps at most {rigid.INTERNAL_MAX:g} of the initial energy inside it, and the paired "
         f"|Δe| is within the larger of 2 se and {rigid.TOLERANCE:g}), every impact of the "
         "variant below is the rigid disk's, the first batch's included; elsewhere the "
-        f"elastic disk's. Rigid disk: {_disk_list(vs, 'rigid')}; elastic disk: "
+        "elastic disk's. A variant is calibrated with the rigid disk; one whose check keeps "
+        "the elastic disk is calibrated again with it, and its first batch runs again at that "
+        f"speed. Rigid disk: {_disk_list(vs, 'rigid')}; elastic disk: "
         f"{_disk_list(vs, 'elastic')}.</p>",
         H.table(rows, VARIANT_SETUP, caption="Each variant's calibration and construction"),
         f"<ul>{failures}</ul>" if failures else "",
@@ -673,13 +706,13 @@ def _bounce(vs):
     return "".join((
         "<p>Where the spread of e over the lattices, and e > 1, come from. A frictionless "
         "bounce off a plane tilted by tan α = −J_t/J_n, with a normal COR e_α along its "
-        "normal, gives e ≈ e_α − (1 + e_α) Ψ1 J_t/J_n (the seed's Eq. (1) with no friction in "
+        "normal, gives e ≈ e_α − (1 + e_α) Ψ1 J_t/J_n (the paper's Eq. (1) with no friction in "
         "the tilted frame). The fit e = a + b J_t/J_n over the lattices at each angle (at "
         f"least {stats.MIN_PER_ANGLE}) tests it: a variant follows the bounce if, over its "
         f"angles, the median R² is at least {BOUNCE_R2:g} and the median b is "
         f"within {BOUNCE_SLOPE:.0%} of −(1 + a) Ψ1. There, μ = |J_t|/|J_n| is the "
         "tilt of the contact plane, not sliding friction, and a mean e above e_α is a mean "
-        "tilt against the incoming motion (⟨J_t/J_n⟩ < 0), the seed's explanation of e > 1. "
+        "tilt against the incoming motion (⟨J_t/J_n⟩ < 0), the paper's explanation of e > 1. "
         f"<b>Follow the bounce:</b> {', '.join(follows) or 'none'}. <b>Do not</b>, so e there "
         f"is not the tilt alone: {', '.join(strays) or 'none'}.</p>",
         H.table(rows, BOUNCE, caption="e against the impulse's tilt, at Ψ1 = 2 and 5"),
@@ -730,7 +763,7 @@ def _bending(bend):
 def _what_it_would_take(vs):
     """Which choices move e and mu toward the paper, by how much, and whether any variant
     reproduces both claims, from the table's numbers."""
-    base = next((v for v in vs if v.name == "seed's reading"), None)
+    base = next((v for v in vs if v.id == "paper"), None)
     lines = []
     for v in vs:
         if v is base or base is None:
@@ -743,7 +776,7 @@ def _what_it_would_take(vs):
                 continue
             se = math.hypot(sa or 0.0, sb or 0.0) or None
             z = (a - b) / se if se else None
-            # the paper has e > 1 and mu ~ 0.03-0.04 at Psi1 = 5: both above the seed's reading
+            # the paper has e > 1 and mu ~ 0.03-0.04 at Psi1 = 5: both above the paper's reading
             where = ("" if z is None or abs(z) < 2 else
                      ", toward the paper" if z > 0 else ", away from the paper")
             parts.append(f"{label} {'+' if a >= b else '−'}{H.unc(abs(a - b), se)}"
@@ -777,5 +810,5 @@ def _what_it_would_take(vs):
                f"{best.peak_verdict}).</p>")
     else:
         end = ""
-    return ("<p>What each choice does, against the seed's reading at Ψ1 = 5 (difference ± "
+    return ("<p>What each choice does, against the paper's reading at Ψ1 = 5 (difference ± "
             "combined se; independent lattices):</p><ul>" + "".join(lines) + "</ul>" + end)

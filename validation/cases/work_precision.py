@@ -2,15 +2,15 @@
 
 Two measurements on the profile's preset:
 
-- **Deterministic regime** (``wp_speed``, v0/c_wall = 0.1): one impact is a smooth function of
-  its initial state there, so the COR error of a run is ``|e - e_ref|`` against a reference
-  run (PEFRL at ``wp_reference_fraction`` of its limit).  Each integrator runs at the
-  fractions ``wp_fractions`` of its own stability limit, at each angle of ``wp_angles``.  The
+- **Deterministic regime** (``Profile.wp.speed``, v0/c_wall = 0.1): one impact is a smooth
+  function of its initial state there, so the COR error of a run is ``|e - e_ref|`` against a reference
+  run (PEFRL at ``wp.reference_fraction`` of its limit).  Each integrator runs at the
+  fractions ``wp.fractions`` of its own stability limit, at each angle of ``wp.angles``.  The
   default dt of a scheme (its ``dt_fraction``) must be at most the largest fraction whose COR
   error stays below 1e-4 at every angle.
-- **The seed's sonic speed** (v0 = 0.1 c): one impact is chaotic there (round-off alone moves
-  e(0) by ~0.04), so no run has a COR error to speak of.  Instead ``wp_chaos_samples`` lattices
-  run at each scheme's default dt and at the seed's dt = 1e-3 (Forest-Ruth), and the means are
+- **The paper's sonic speed** (v0 = 0.1 c): one impact is chaotic there (round-off alone moves
+  e(0) by ~0.04), so no run has a COR error to speak of.  Instead ``wp.chaos_samples`` lattices
+  run at each scheme's default dt and at the paper's dt = 1e-3 (Forest-Ruth), and the means are
   compared against their standard errors.
 """
 
@@ -33,36 +33,37 @@ from .common import PAPER, style
 
 INTEGRATORS = ("verlet", "forest-ruth", "pefrl", "yoshida6")
 COR_TOLERANCE = 1e-4
-SEED_DT = 1e-3             # the seed's time step, R/c
+PAPER_DT = 1e-3             # the paper's time step, R/c
 REFERENCE = "pefrl"
 
 
 def _dt(profile, integrator, angle, fraction):
-    scene = preset(profile.wp_preset, seed=0, angle_deg=angle, speed=profile.wp_speed)
+    scene = preset(profile.wp.preset, seed=0, angle_deg=angle, speed=profile.wp.speed)
     return float(fraction * dt_limit(build_system(scene), integrator))
 
 
 def _task(profile, integrator, angle, fraction):
-    return Task(preset=profile.wp_preset, seed=0, angle_deg=angle, speed=profile.wp_speed,
+    return Task(preset=profile.wp.preset, seed=0, angle_deg=angle, speed=profile.wp.speed,
                 integrator=integrator, dt=_dt(profile, integrator, angle, fraction))
 
 
 def _chaos_task(profile, sample, integrator, dt=None):
-    return Task(preset=profile.wp_preset, seed=sample, speed=PAPER["speed"],
+    return Task(preset=profile.wp.preset, seed=sample, speed=PAPER["speed"],
                 integrator=integrator, dt=dt, sample=sample)
 
 
 def deterministic_tasks(profile):
-    out = [_task(profile, REFERENCE, a, profile.wp_reference_fraction) for a in profile.wp_angles]
-    out += [_task(profile, i, a, f) for a in profile.wp_angles for i in INTEGRATORS
-            for f in profile.wp_fractions]
+    out = [_task(profile, REFERENCE, a, profile.wp.reference_fraction) for a in profile.wp.angles]
+    out += [_task(profile, i, a, f) for a in profile.wp.angles for i in INTEGRATORS
+            for f in profile.wp.fractions]
     return out
 
 
 def chaos_tasks(profile):
-    out = [_chaos_task(profile, s, "forest-ruth", SEED_DT) for s in range(profile.wp_chaos_samples)]
+    out = [_chaos_task(profile, s, "forest-ruth", PAPER_DT)
+           for s in range(profile.wp.chaos_samples)]
     out += [_chaos_task(profile, s, i) for i in INTEGRATORS
-            for s in range(profile.wp_chaos_samples)]
+            for s in range(profile.wp.chaos_samples)]
     return out
 
 
@@ -81,7 +82,7 @@ def _mean_se(values):
 def _chaos(profile, by_key):
     def rows(integrator, dt=None):
         return [by_key[_chaos_task(profile, s, integrator, dt).key]
-                for s in range(profile.wp_chaos_samples)]
+                for s in range(profile.wp.chaos_samples)]
 
     def stats(rs):
         ok = [r for r in rs if r["status"] == "ok" and r["separated"]]
@@ -91,9 +92,9 @@ def _chaos(profile, by_key):
                 "wall_time_mean_s": _mean_se(r["wall_time_s"] for r in ok)[0],
                 "dt_mean": _mean_se(r["dt"] for r in ok)[0]}
 
-    ref = stats(rows("forest-ruth", SEED_DT))
-    out = {"speed": PAPER["speed"], "samples": profile.wp_chaos_samples,
-           "reference": dict(ref, integrator="forest-ruth", dt=SEED_DT), "integrators": {}}
+    ref = stats(rows("forest-ruth", PAPER_DT))
+    out = {"speed": PAPER["speed"], "samples": profile.wp.chaos_samples,
+           "reference": dict(ref, integrator="forest-ruth", dt=PAPER_DT), "integrators": {}}
     for name in INTEGRATORS:
         s = stats(rows(name))
         if s["cor_mean"] is not None and ref["cor_mean"] is not None:
@@ -109,7 +110,7 @@ def _chaos(profile, by_key):
 class WorkPrecision:
     """Speed against error: per integrator (``integrators``), its points at each fraction of
     its limit and angle, against a PEFRL reference at ``reference_fraction`` of its limit;
-    and the seed's speed, where one impact is chaotic (``paper_speed``: means over lattices)."""
+    and the paper's speed, where one impact is chaotic (``paper_speed``: means over lattices)."""
 
     preset: str
     speed: float
@@ -128,13 +129,13 @@ class WorkPrecision:
 
 def analyse(profile, rows) -> WorkPrecision:
     by_key = {r["key"]: r for r in rows}
-    refs = {a: by_key[_task(profile, REFERENCE, a, profile.wp_reference_fraction).key]
-            for a in profile.wp_angles}
+    refs = {a: by_key[_task(profile, REFERENCE, a, profile.wp.reference_fraction).key]
+            for a in profile.wp.angles}
     integrators = {}
     for name in INTEGRATORS:
         pts = []
-        for a in profile.wp_angles:
-            for f in profile.wp_fractions:
+        for a in profile.wp.angles:
+            for f in profile.wp.fractions:
                 r = by_key[_task(profile, name, a, f).key]
                 p = {"angle_deg": a, "fraction": f, "dt": r["task_dt"]}
                 if r["status"] != "ok" or not r["separated"]:
@@ -150,7 +151,7 @@ def analyse(profile, rows) -> WorkPrecision:
             return all(p["status"] == "ok" and p["cor_error"] is not None
                        and p["cor_error"] < COR_TOLERANCE for p in here)
 
-        within = [f for f in profile.wp_fractions if passes(f)]
+        within = [f for f in profile.wp.fractions if passes(f)]
         at0 = sorted((p for p in pts if p["status"] == "ok" and p["angle_deg"] == 0.0),
                      key=lambda p: p["dt"])
         order = (float(np.polyfit(np.log([p["dt"] for p in at0]),
@@ -169,10 +170,10 @@ def analyse(profile, rows) -> WorkPrecision:
                                              if p["fraction"] == default and p.get("cor_error")
                                              is not None), default=None)}
     return WorkPrecision(
-        preset=profile.wp_preset, speed=profile.wp_speed,
+        preset=profile.wp.preset, speed=profile.wp.speed,
         v0_over_c_wall=next(iter(refs.values())).get("v0_over_c_wall"),
-        angles=list(profile.wp_angles), fractions=list(profile.wp_fractions),
-        reference_fraction=profile.wp_reference_fraction,
+        angles=list(profile.wp.angles), fractions=list(profile.wp.fractions),
+        reference_fraction=profile.wp.reference_fraction,
         reference={str(a): {"integrator": REFERENCE, "dt": r.get("dt"), "cor": r.get("cor"),
                             "energy_error": r.get("energy_error")} for a, r in refs.items()},
         cor_tolerance=COR_TOLERANCE, integrators=integrators,
@@ -185,7 +186,7 @@ the size a reader sees."""
 
 
 def figure(res, path):
-    """(a) COR error and (b) energy error against the cost, (c) the seed's speed; the legend,
+    """(a) COR error and (b) energy error against the cost, (c) the paper's speed; the legend,
     shared by the three, fills the fourth quadrant, clear of every point and line."""
     plt = style()
     with plt.rc_context({"font.size": FONT, "axes.titlesize": FONT, "axes.labelsize": FONT,
@@ -283,7 +284,7 @@ def section(r):
                  f"error |e − e_ref| at v0 = {wp.speed:g} c, against PEFRL at "
                  f"{wp.reference_fraction:g} of its limit (star: the default scheme at its "
                  f"default Δt; dotted: the tolerance {wp.cor_tolerance:g}); (b) the same runs' "
-                 "energy error; (c) the seed's speed, mean e(0) ± se over "
+                 "energy error; (c) the paper's speed, mean e(0) ± se over "
                  f"{ch['samples']} lattices at each default Δt. The legend (bottom right) is "
                  "the three panels'."),
         H.table(rows, [
