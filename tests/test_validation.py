@@ -223,7 +223,16 @@ def test_the_meetings_cross_the_tables_lattices_with_the_nearest_controls():
             assert {t.speed for t in own} == {m["speeds"][lat]}
         assert not {t.seed for t in cells[("table", "table")]} & {
             t.seed for t in cells[("control", "control")]}
-    assert len(normal_regime.meeting_tasks(found)) == 2 * (prof.regime_samples + prof.cal.samples)
+    assert len(normal_regime.meeting_tasks(found)) == 2 * (prof.regime_samples
+                                                          + 2 * prof.cal.samples)
+    # every cell the analysis reads is run by the report, section 1's controls (which section
+    # 1 itself may run with the rigid disk) with the elastic disk
+    from validation.report import section_tasks
+    run = {t.key for ts in section_tasks(prof)[0].values() for t in ts}
+    for m in found:
+        assert all(t.key in run for cell in m["cells"].values() for t in cell)
+        assert all("disk_model" not in dict(t.changes) for t in m["cells"][("control",
+                                                                             "control")])
 
 
 def test_a_meeting_splits_a_difference_into_the_speeds_part_and_the_lattices_part():

@@ -71,8 +71,11 @@ def meetings(profile, oblique, control):
 
 
 def meeting_tasks(found):
-    """The meetings' new impacts: each set of lattices at the other set's speed."""
-    return [t for m in found for k in (("table", "control"), ("control", "table"))
+    """The meetings' impacts beyond this section's table: each set of lattices at the other
+    set's speed, and section 1's controls at their own, with the elastic disk as this
+    section's (section 1 itself may run the rigid disk)."""
+    return [t for m in found for k in (("table", "control"), ("control", "table"),
+                                       ("control", "control"))
             for t in m["cells"][k]]
 
 
