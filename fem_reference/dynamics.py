@@ -31,8 +31,8 @@ node in contact either sticks to the disk's surface over the step (no tangential
 relative to it) or slides with ``|lambda_t| = mu lambda_n`` against its slip (Carpenter et al.,
 section 4).  The disk couples all the nodes; its correction ``c = (dX, dY, dtheta)`` is the
 one unknown of a 3-dimensional piecewise-linear equation, solved exactly by a semismooth
-Newton iteration (:func:`.rigid_disk.contact_forces`).  The gap is the exact circle's,
-evaluated at the predicted positions and linearised once per step.
+Newton iteration (:func:`.rigid_disk.circle_contact_multipliers`).  The gap is the exact
+circle's, evaluated at the predicted positions and linearised once per step.
 
 Error of the method.  Enforcing the gap exactly makes each node's arrival on the circle a
 perfectly inelastic collision of that node with the disk: it loses the kinetic energy of its
@@ -76,7 +76,8 @@ from skfem.models.elasticity import linear_elasticity
 from .active_set import MIN_CONTACT_NODES
 from . import elastic_disk, rigid_disk
 from .elastic_disk import DiskModel, disk_model
-from .elasticity import check_nu, dof_mass, lame_plane_stress, nodal_areas
+from .elasticity import (check_nu, dof_mass, graded_count, graded_line, graded_offsets,
+                         lame_plane_stress, nodal_areas)
 
 log = logging.getLogger(__name__)
 
@@ -275,19 +276,6 @@ class FemPlan:
                 f"{self.memory / 2**30:.3g} GiB and {self.seconds / 3600:.3g} hours of one core")
 
 
-def graded_count(length, h, reach, growth, hmax) -> float:
-    """About how many intervals :func:`graded_offsets` makes, without making them."""
-    uniform = min(reach, length) / h
-    rest = max(length - reach, 0.0)
-    if growth == 1.0 or hmax <= h:
-        return uniform + rest / h
-    ramp_steps = math.log(hmax / h) / math.log(growth)
-    ramp_length = h * growth * (growth**ramp_steps - 1.0) / (growth - 1.0)
-    if ramp_length >= rest:
-        return uniform + math.log(1.0 + rest * (growth - 1.0) / (h * growth)) / math.log(growth)
-    return uniform + ramp_steps + (rest - ramp_length) / hmax
-
-
 def plan(wall: WallSpec, disk: DiskSpec, shot: ShotSpec, numerics: FemNumerics) -> FemPlan:
     """Check an impact's mesh and size before anything is built.
 
@@ -369,23 +357,6 @@ def time_cap(wall: WallSpec, disk: DiskSpec, numerics: FemNumerics) -> float:
 
 
 # --------------------------------------------------------------------------------- the mesh
-def graded_offsets(length, h, reach, growth, hmax):
-    """Offsets ``0 = s_0 < s_1 < ... = length`` from a point: spacing ``h`` up to ``reach``,
-    then growing by ``growth`` per element up to ``hmax``; the last step ends on ``length``."""
-    n = math.floor(min(reach, length) / h + 1e-9)
-    s = list(np.arange(n + 1) * h)
-    step = h
-    while length - s[-1] > 1e-12 * length:
-        step = min(step * growth, hmax)
-        rest = length - s[-1]
-        if rest <= 1.5 * step:
-            s.append(length)
-            break
-        s.append(s[-1] + step)
-    s[-1] = length
-    return np.array(s)
-
-
 def mirrored_triangles(nx, ny, xs, x0):
     """P1 connectivity ``(3, 2 (nx-1) (ny-1))`` of the tensor grid (node ``i + nx j``); cells
     left of ``x0`` are cut along ``/``, the others along ``\\``, so the mesh is its own
@@ -431,12 +402,8 @@ def wall_model(wall: WallSpec, numerics: FemNumerics, x0=0.0) -> WallModel:
     if not -W / 2 < x0 < W / 2:
         raise ValueError(f"x0 must lie on the wall's top, |x0| < {W / 2:g}, got {x0}")
     hmax = numerics.coarsest * h
-    right = graded_offsets(W / 2 - x0, h, numerics.reach, numerics.growth, hmax)
-    left = graded_offsets(W / 2 + x0, h, numerics.reach, numerics.growth, hmax)
-    xs = np.concatenate([x0 - left[:0:-1], [x0], x0 + right[1:]])
-    xs[0], xs[-1] = -W / 2, W / 2
-    ys = H - graded_offsets(H, h, numerics.fine_depth, numerics.growth, hmax)[::-1]
-    ys[0] = 0.0
+    xs = graded_line(-W / 2, W / 2, x0, h, numerics.reach, numerics.growth, hmax)
+    ys = graded_line(0.0, H, H, h, numerics.fine_depth, numerics.growth, hmax)
     nx, ny = len(xs), len(ys)
     X, Y = np.meshgrid(xs, ys, indexing="xy")
     p = np.vstack([X.ravel(), Y.ravel()])
@@ -631,9 +598,10 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
 
     The step (see the module docstring): the internal forces at ``t_n`` give the predicted
     ``v_{n+1/2}``, hence predicted positions at ``t_{n+1}``; the contact's multipliers
-    (:func:`.rigid_disk.contact_forces`, :func:`.elastic_disk.segment_contact_forces`
-    for the elastic one) give the forces at ``t_n`` that keep the contact closed but not
-    crossed at ``t_{n+1}``; both bodies are kicked by them and drift.
+    (:func:`.rigid_disk.circle_contact_multipliers`,
+    :func:`.elastic_disk.segment_contact_multipliers` for the elastic one) give the forces at
+    ``t_n`` that keep the contact closed but not crossed at ``t_{n+1}``; both bodies are
+    kicked by them and drift.
     """
     clock = (time.perf_counter(), time.process_time())
     R = disk.radius
@@ -653,10 +621,10 @@ def simulate(wall: WallSpec, disk: DiskSpec, shot: ShotSpec,
     n_max = math.ceil(t_max / dt)
     hist = {key: np.full(n_max, np.nan) for key in HISTORY}
     if body is None:
-        run = rigid_disk.integrate(model, wall, disk, shot, dt, n_max, hist)
+        run = rigid_disk.march(model, wall, disk, shot, dt, n_max, hist)
     else:
-        run = elastic_disk.integrate(model, body, (shot.x0, wall.height + R), shot.velocity,
-                                     dt, n_max, shot.friction, hist)
+        run = elastic_disk.march(model, body, (shot.x0, wall.height + R), shot.velocity,
+                                 dt, n_max, shot.friction, hist)
     if not run.separated:
         log.info("time cap t_max = %g reached before the disk left the wall", t_max)
     hist = {key: a[:run.steps] for key, a in hist.items()}

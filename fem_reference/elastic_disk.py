@@ -11,7 +11,7 @@ the mesh is exactly its own mirror image about ``x = 0``.
 The body (:class:`Corotated`) is linear elastic in its own rotating frame, so that a spin
 driven by friction is not read as a strain.
 
-Contact (:func:`segment_contact_forces`): node-to-segment, one pass.  The disk's boundary
+Contact (:func:`segment_contact_multipliers`): node-to-segment, one pass.  The disk's boundary
 nodes are the slaves, the wall's top polyline the master.  The forward-increment Lagrange
 multipliers of N. J. Carpenter, R. L. Taylor and M. G. Katona, "Lagrange constraints for
 transient finite element surface contact", IJNME 32 (1991) 103-128 (their section 3, the
@@ -232,7 +232,8 @@ def disk_model(radius, E, nu, mass, layers) -> DiskModel:
 
 
 # ---------------------------------------------------------------------------- the contact
-def segment_contact_forces(gap, slip, n, t, m_slave, *, a, b, xi, m_master, dt2, friction):
+def segment_contact_multipliers(gap, slip, n, t, m_slave, *, a, b, xi, m_master, dt2,
+                                friction):
     """Forward-increment Lagrange multipliers (Carpenter, Taylor & Katona 1991) of ``k``
     slave nodes against master segments whose ``nm`` nodes are shared.
 
@@ -285,7 +286,7 @@ def segment_contact_forces(gap, slip, n, t, m_slave, *, a, b, xi, m_master, dt2,
 
 
 class _SegmentResidual:
-    """:func:`segment_contact_forces`' residual ``r(c)`` and its Jacobian, from the slaves'
+    """:func:`segment_contact_multipliers`' residual ``r(c)`` and its Jacobian, from the slaves'
     constraint rows ``A_n``, ``A_t`` (k, 2 nm): each slave's normal and tangent on its
     segment's two nodes, weighted by the shape functions; ``k_s = m_slave / dt2``, ``winv``
     the masters' ``dt2 / m`` per degree of freedom."""
@@ -499,9 +500,9 @@ def _contact(b, uw, vw_new, vd_new, s_now, s_pred, friction, dt, bk):
     xi_ = xi[:, None]
     masters, loc = np.unique(np.concatenate([j, j + 1]), return_inverse=True)
     a_loc, b_loc = loc[:len(j)], loc[len(j):]
-    ln, lt, c, _ = segment_contact_forces(gap, slip, nvec, tvec, b.m_bnd[sel], a=a_loc,
-                                          b=b_loc, xi=xi, m_master=b.m_top[masters],
-                                          dt2=dt * dt, friction=friction)
+    ln, lt, c, _ = segment_contact_multipliers(gap, slip, nvec, tvec, b.m_bnd[sel], a=a_loc,
+                                               b=b_loc, xi=xi, m_master=b.m_top[masters],
+                                               dt2=dt * dt, friction=friction)
     active = ln > 0
     if active.any():
         F = ln[:, None] * nvec + lt[:, None] * tvec      # on the slaves
@@ -525,7 +526,7 @@ def _contact(b, uw, vw_new, vd_new, s_now, s_pred, friction, dt, bk):
     return F_disk, F_wall, (torque, f_n, f_t), on, touched
 
 
-def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_time=None) -> Run:
+def march(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_time=None) -> Run:
     """Central differences on the wall and the disk with the node-to-segment contact, until
     the disk leaves the wall or ``n_max`` steps.
 
@@ -540,7 +541,7 @@ def integrate(wall, disk, origin, velocity, dt, n_max, friction, hist, clear_tim
     The disk's internal forces are corotational (:class:`Corotated`), the wall's linear.
     The step, as for the rigid disk: internal forces at ``t_n`` give the predicted
     ``v_{n+1/2}`` of both bodies, hence the predicted positions; the slaves near the wall get
-    their segment, gap and slip, :func:`segment_contact_forces` the multipliers; both bodies
+    their segment, gap and slip, :func:`segment_contact_multipliers` the multipliers; both bodies
     are kicked by them (each node ``dt F / m``) and drift.
     """
     if clear_time is None:

@@ -5,9 +5,10 @@ ratio ``nu`` in (-1, 1).  The plane-stress (2D) Lamé constants are
 ``mu = E / (2 (1 + nu))`` and ``lambda = E nu / (1 - nu^2)``, so that ``sigma = lambda tr(eps)
 I + 2 mu eps`` (a 2D lattice is a plane-stress medium, docs/conventions.md).
 
-Elements: vector P1 triangles.  Meshes are tensor products of graded node rows: a uniform
-spacing ``h`` inside a fine zone, and spacings growing geometrically (ratio ``growth``) to
-the domain's edge.
+Elements: vector P1 triangles.  Meshes are tensor products of graded node rows (the static
+contact's :func:`graded_nodes`, the impacts' :func:`graded_line`): a uniform spacing ``h``
+about the contact, and spacings growing geometrically (ratio ``growth``) to the domain's
+edge.
 """
 
 from __future__ import annotations
@@ -52,9 +53,43 @@ def dof_mass(nodal, node_mass) -> np.ndarray:
     return m
 
 
+def graded_offsets(length, h, reach, growth=1.15, hmax=math.inf):
+    """Offsets ``0 = s_0 < s_1 < ... = length`` from a point, for the impacts' meshes:
+    spacing ``h`` up to ``reach``, then growing by ``growth`` per element up to ``hmax``; the
+    last step ends on ``length`` (it absorbs a remainder of up to 1.5 steps)."""
+    s = list(np.arange(math.floor(min(reach, length) / h + 1e-9) + 1) * h)
+    step = h
+    while length - s[-1] > 1e-12 * length:
+        step = min(step * growth, hmax)
+        rest = length - s[-1]
+        if rest <= 1.5 * step:
+            s.append(length)
+            break
+        s.append(s[-1] + step)
+    s[-1] = length
+    return np.array(s)
+
+
+def graded_count(length, h, reach, growth, hmax) -> float:
+    """About how many intervals :func:`graded_offsets` makes, without making them."""
+    uniform = min(reach, length) / h
+    rest = max(length - reach, 0.0)
+    if growth == 1.0 or hmax <= h:
+        return uniform + rest / h
+    ramp_steps = math.log(hmax / h) / math.log(growth)
+    ramp_length = h * growth * (growth**ramp_steps - 1.0) / (growth - 1.0)
+    if ramp_length >= rest:
+        return uniform + math.log(1.0 + rest * (growth - 1.0) / (h * growth)) / math.log(growth)
+    return uniform + ramp_steps + (rest - ramp_length) / hmax
+
+
 def graded_nodes(lo, hi, fine_lo, fine_hi, h, growth=1.15):
-    """Sorted node coordinates on [lo, hi]: spacing ``h`` on [fine_lo, fine_hi], growing by
-    ``growth`` per element outside it."""
+    """Sorted node coordinates on [lo, hi] for the static contact: ``[fine_lo, fine_hi]``
+    split into equal steps of at most ``h`` that end on it exactly, growing by ``growth``
+    per element outside it.  Its own rule, not :func:`graded_line`'s: the static tilt at
+    load 0.3 E R moves by up to 8 % when its nodes are placed by :func:`graded_line` at the
+    same ``h`` (node placement is part of that FEM's error), so changing it is a results
+    change of its own."""
     fine_lo, fine_hi = max(lo, fine_lo), min(hi, fine_hi)
     n = max(1, int(math.ceil((fine_hi - fine_lo) / h)))
     core = np.linspace(fine_lo, fine_hi, n + 1)
@@ -71,6 +106,19 @@ def graded_nodes(lo, hi, fine_lo, fine_hi, h, growth=1.15):
     left = ramp(fine_lo, lo, -1.0)[::-1] if fine_lo > lo else []
     right = ramp(fine_hi, hi, 1.0) if fine_hi < hi else []
     return np.unique(np.concatenate([left, core, right]))
+
+
+def graded_line(lo, hi, at, h, reach, growth=1.15, hmax=math.inf):
+    """Sorted node coordinates on ``[lo, hi]``, graded away from ``at`` on both sides
+    (:func:`graded_offsets` each way): spacing ``h`` within ``reach`` of it, growing
+    outside.  ``at`` may be an end (a mesh fine along one edge)."""
+    if not lo <= at <= hi:
+        raise ValueError(f"the fine point {at:g} must lie in [{lo:g}, {hi:g}]")
+    right = graded_offsets(hi - at, h, reach, growth, hmax)
+    left = graded_offsets(at - lo, h, reach, growth, hmax)
+    xs = np.concatenate([at - left[:0:-1], [at], at + right[1:]])
+    xs[0], xs[-1] = lo, hi
+    return xs
 
 
 @dataclass(frozen=True, eq=False)

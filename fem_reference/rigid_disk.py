@@ -3,7 +3,8 @@ surface), the disk a body of mass M and inertia I.
 
 The method (central differences, the forward-increment multipliers of Carpenter, Taylor and
 Katona 1991, Coulomb friction node by node) is :mod:`fem_reference.dynamics`'s docstring;
-:func:`contact_forces` solves one step's multipliers and :func:`integrate` runs the steps.
+:func:`circle_contact_multipliers` solves one step's multipliers and :func:`march` runs the
+steps.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ SEARCH_LAYERS = 4.0
 R + this many h."""
 
 
-def contact_forces(gap, slip, n, t, m, *, dt2, disk_mass, disk_inertia, radius, friction):
+def circle_contact_multipliers(gap, slip, n, t, m, *, dt2, disk_mass, disk_inertia, radius,
+                               friction):
     """Forward-increment Lagrange multipliers (Carpenter, Taylor & Katona 1991) for a rigid
     circle against nodes of lumped masses ``m`` (k,).
 
@@ -104,8 +106,9 @@ def _contact(w, u, v_new, X, V, omega, disk, friction, dt, bk):
         rel = (x_pred[near] - x_now[near]) - (X_pred - X)
         slip = (rel * tvec).sum(1) - R * dt * omega
         mk = w.m_top[near]
-        ln, lt, c, _ = contact_forces(gap, slip, nvec, tvec, mk, dt2=dt2, disk_mass=M,
-                                      disk_inertia=I, radius=R, friction=friction)
+        ln, lt, c, _ = circle_contact_multipliers(gap, slip, nvec, tvec, mk, dt2=dt2,
+                                                  disk_mass=M, disk_inertia=I, radius=R,
+                                                  friction=friction)
         active = ln > 0
         if active.any():
             F = ln[:, None] * nvec + lt[:, None] * tvec
@@ -121,7 +124,7 @@ def _contact(w, u, v_new, X, V, omega, disk, friction, dt, bk):
     return F_disk, (torque, f_n, f_t), on
 
 
-def integrate(model, wall, disk, shot, dt, n_max, hist) -> Run:
+def march(model, wall, disk, shot, dt, n_max, hist) -> Run:
     """The rigid disk's steps from ``shot`` (see :func:`fem_reference.dynamics.simulate`)
     until it leaves the wall or ``n_max`` steps; fills ``hist``."""
     R, M, I = disk.radius, disk.mass, disk.inertia

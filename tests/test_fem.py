@@ -1,15 +1,43 @@
 """The continuum reference: analytic checks, Johnson, convergence, band tests, bad input."""
 
+import math
+
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from scipy.sparse.linalg import spsolve
 
 from fem_reference import theory as th
 from fem_reference.band import band_fem
 from fem_reference.contact import hertz_half_width, solve_tilt
-from fem_reference.elasticity import assemble, graded_nodes
+from fem_reference.elasticity import assemble, graded_line, graded_nodes
 
 from .tolerances import (CERRUTI_RTOL, HERTZ_RTOL, JOHNSON_RTOL, TILT_CONVERGENCE)
+
+
+@given(st.floats(0.5, 20.0), st.floats(-0.9, 0.9), st.floats(0.005, 0.1),
+       st.floats(0.0, 2.0), st.floats(1.0, 1.3), st.sampled_from([4.0, 16.0, math.inf]))
+def test_graded_line_is_fine_about_its_point_and_grows_away(half, where, h, reach, growth,
+                                                            coarsest):
+    """Every mesh's node rows.  Each side of the fine point: the steps h within reach of it,
+    then each at most growth times the one before and at most coarsest h, none shorter than
+    h, but for the last, which ends on the edge (at most 1.5 times the step it replaces).
+    The ends are exact, and a line about its midpoint is its own mirror image."""
+    lo, hi, at, hmax = -half, half, where * half, coarsest * h
+    xs = graded_line(lo, hi, at, h, reach, growth, hmax)
+    assert xs[0] == lo and xs[-1] == hi and np.count_nonzero(xs == at) == 1
+    for side in (xs[xs >= at] - at, (at - xs[xs <= at])[::-1]):
+        steps = np.diff(side)
+        body, last = steps[:-1], steps[-1]
+        n_fine = math.floor(min(reach, side[-1]) / h + 1e-9)
+        assert np.allclose(body[:n_fine], h, rtol=1e-9)
+        assert np.all(body >= h * (1 - 1e-9)) and np.all(body <= hmax * (1 + 1e-9))
+        assert np.all(body[1:] <= growth * body[:-1] * (1 + 1e-9))
+        previous = body[-1] if len(body) else h
+        assert 0 < last <= 1.5 * min(previous * growth, hmax) * (1 + 1e-9)
+    mirror = graded_line(lo, hi, 0.0, h, reach, growth, hmax)
+    assert np.allclose(mirror, -mirror[::-1], atol=1e-12 * half)
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from fem_reference.cli import main
 from fem_reference.dynamics import (DiskSpec, FemNumerics, ShotSpec, WallSpec, impact,
                                     omega_max, simulate, wall_model)
-from fem_reference.rigid_disk import contact_forces
+from fem_reference.rigid_disk import circle_contact_multipliers
 from fem_reference.saint_venant import mass_on_bar
 
 # ------------------------------------------------------------------ tolerances, with reasons
@@ -254,21 +254,21 @@ def test_step_limit_is_below_gershgorin_and_stable_at_it():
     assert r.separated and r.energy_error <= ENERGY_PER_H * COARSE
 
 
-def test_contact_forces_of_one_node_are_the_inelastic_collision():
+def test_circle_contact_multipliers_of_one_node_are_the_inelastic_collision():
     """One node of mass m at gap g < 0 under a free disk of mass M: lambda = -g m M /
     (dt^2 (m + M)), the gap closes exactly; sliding at friction mu it reaches the cone."""
     m, M, I, R, dt2, g = 0.01, 4.0, 2.0, 1.0, 0.01, -1e-3
     n, t = np.array([[0.0, -1.0]]), np.array([[1.0, 0.0]])
     rigid = dict(dt2=dt2, disk_mass=M, disk_inertia=I, radius=R)
-    ln, lt, c, _ = contact_forces(np.array([g]), np.array([0.0]), n, t, np.array([m]), **rigid,
-                                  friction=0.0)
+    ln, lt, c, _ = circle_contact_multipliers(np.array([g]), np.array([0.0]), n, t,
+                                              np.array([m]), **rigid, friction=0.0)
     assert ln[0] == pytest.approx(-g * m * M / (dt2 * (m + M)), rel=1e-12) and lt[0] == 0.0
     assert g + dt2 * ln[0] / m - n[0] @ c[:2] == pytest.approx(0.0, abs=1e-15)
-    ln, lt, c, _ = contact_forces(np.array([g]), np.array([1e-2]), n, t, np.array([m]), **rigid,
-                                  friction=0.3)
+    ln, lt, c, _ = circle_contact_multipliers(np.array([g]), np.array([1e-2]), n, t,
+                                              np.array([m]), **rigid, friction=0.3)
     assert lt[0] == pytest.approx(-0.3 * ln[0], rel=1e-12)       # slides, against the slip
-    ln, lt, c, _ = contact_forces(np.array([g]), np.array([1e-6]), n, t, np.array([m]), **rigid,
-                                  friction=0.3)
+    ln, lt, c, _ = circle_contact_multipliers(np.array([g]), np.array([1e-6]), n, t,
+                                              np.array([m]), **rigid, friction=0.3)
     assert abs(lt[0]) < 0.3 * ln[0]                               # sticks: no final slip
     final_slip = 1e-6 + dt2 * lt[0] / m - (t[0] @ c[:2] + R * c[2])
     assert final_slip == pytest.approx(0.0, abs=1e-15)

@@ -18,15 +18,15 @@ from fem_reference.dynamics import (
     DiskSpec,
     FemNumerics,
     disk_model_for,
-    graded_offsets,
     impact,
 )
 from fem_reference.elastic_disk import (
     Corotated,
     disk_mesh,
     min_angle_deg,
-    segment_contact_forces,
+    segment_contact_multipliers,
 )
+from fem_reference.elasticity import graded_offsets
 
 # ------------------------------------------------------------------ tolerances, with reasons
 # The stiff-disk limit: at E_disk = 1e2, 1e3, 3e3, 1e4, 1e5 (the wall: 1.07; h = 0.1, 4 x 1,
@@ -113,10 +113,10 @@ def test_one_slave_on_a_segment_is_the_inelastic_collision():
     lambda = -g / (dt2 (1/m + (1 - xi)^2/ma + xi^2/mb)), and the gap closes exactly."""
     m, ma, mb, xi, g, dt2 = 0.02, 0.05, 0.03, 0.3, -1e-4, 1e-2
     n, t = np.array([[0.0, 1.0]]), np.array([[1.0, 0.0]])
-    ln, lt, c, _ = segment_contact_forces(np.array([g]), np.array([0.0]), n, t,
-                                          np.array([m]), a=np.array([0]), b=np.array([1]),
-                                          xi=np.array([xi]), m_master=np.array([ma, mb]),
-                                          dt2=dt2, friction=0.0)
+    ln, lt, c, _ = segment_contact_multipliers(np.array([g]), np.array([0.0]), n, t,
+                                               np.array([m]), a=np.array([0]), b=np.array([1]),
+                                               xi=np.array([xi]), m_master=np.array([ma, mb]),
+                                               dt2=dt2, friction=0.0)
     lam = -g / (dt2 * (1 / m + (1 - xi) ** 2 / ma + xi**2 / mb))
     assert ln[0] == pytest.approx(lam, rel=1e-12) and lt[0] == 0.0
     W = (1 - xi) * c[0] + xi * c[1]
@@ -134,8 +134,8 @@ def test_slaves_sharing_a_master_are_solved_together():
     ms, mm = rng.uniform(0.01, 0.03, 3), rng.uniform(0.01, 0.03, 3)
     for mu in (0.0, 0.4):
         slip = np.array([1e-5, -2e-3, 0.0])
-        ln, lt, c, _ = segment_contact_forces(gap, slip, n, t, ms, a=a, b=b, xi=xi, m_master=mm,
-                                              dt2=1e-2, friction=mu)
+        ln, lt, c, _ = segment_contact_multipliers(gap, slip, n, t, ms, a=a, b=b, xi=xi,
+                                                   m_master=mm, dt2=1e-2, friction=mu)
         W = (1 - xi)[:, None] * c[a] + xi[:, None] * c[b]
         final = gap + 1e-2 * ln / ms - (W * n).sum(1)
         assert np.all(ln[:2] > 0) and ln[2] == 0.0
