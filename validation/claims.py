@@ -49,9 +49,9 @@ def exceeds_one(r):
         return _untestable(t, "e > 1")
     above = t.detail["angles_above_1"]
     text = (f"largest mean e = {unc(t.value, t.detail['se'])} at Ψ1 = {t.detail['at_psi1']:g}; "
-            + (f"e > 1 at Ψ1 = {', '.join(f'{p:g}' for p in above)} (Holm 5 %)" if above else
+            + (f"e > 1 at Ψ1 = {', '.join(f'{p:g}' for p in above)} (Holm 5 %; " if above else
                f"no angle has e > 1 at 5 % after Holm's correction (smallest p = "
-               f"{t.p_value:.2g})") + f" ({r['calibrated'].disk} disk)")
+               f"{t.p_value:.2g}; ") + f"{r['calibrated'].disk} disk)")
     return ("reproduced" if above else "not reproduced"), text, t
 
 
