@@ -162,6 +162,23 @@ def test_reports_of_one_profile_are_the_columns_of_its_table():
     head = blocks["report-quick"].splitlines()[0]
     assert "commit: 08d069e, c3564ef (by column)" in head and "date: not recorded" in head
     assert "machine: 2 CPUs, CPU model not recorded, Linux-test, Python 3.11.7" in head
+    assert "Command: not recorded (python -m validation.report --profile quick" in head
+
+
+def test_a_report_that_recorded_its_run_names_its_command_date_and_cpu(tmp_path):
+    (tmp_path / "validation").mkdir()
+    (tmp_path / "validation" / "__init__.py").write_text("")
+    module = tmp_path / "validation" / "report.py"
+    assert bench._command([str(module), "--profile", "paper"]) == [
+        "python", "-m", "validation.report", "--profile", "paper"]
+    assert bench._command([str(tmp_path / "script.py"), "-v"]) == ["script.py", "-v"]
+    r = report_json()
+    r["run"] = {"date": "2026-12-25T13:04:06+00:00",
+                "command": ["python", "-m", "validation.report", "--out", "r"]}
+    r["setup"]["machine"]["processor"] = "AMD EPYC"
+    head = P.report_blocks([r])["report-quick"].splitlines()[0]
+    assert "Command: `python -m validation.report --out r`" in head
+    assert "date: 2026-12-25T13:04:06+00:00" in head and "2 CPUs, AMD EPYC" in head
 
 
 # ---------------------------------------------------------------- (b) rewriting the document

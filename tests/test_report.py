@@ -204,7 +204,7 @@ def test_bad_workers_and_an_unwritable_out_are_refused_in_one_line_before_any_wo
     assert not (tmp_path / "r").exists()
 
 
-TIMES = re.compile(r"(^|_)(time|times|seconds)(_|$)|_s$|^wall|^commit$|^machine$|^speedup$")
+TIMES = re.compile(r"(^|_)(time|times|seconds)(_|$)|_s$|^wall|^commit$|^machine$|^speedup$|^run$")
 
 
 def _numbers(x, path=""):

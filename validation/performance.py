@@ -474,13 +474,19 @@ def _report_table(profile, reports) -> str:
                                                (r.get("setup") or {}).get("versions"))
                                   for r in reports))
     commits = [_short_commit(r.get("commit")) for r in reports]
-    command = (f"{NOT_RECORDED} (python -m validation.report --profile {profile}, its "
-               "other options unknown)")
+    commands = list(dict.fromkeys(" ".join((r.get("run") or {}).get("command") or []) or
+                                  f"{NOT_RECORDED} (python -m validation.report --profile "
+                                  f"{profile}, its other options unknown)" for r in reports))
+    command = "; ".join(f"`{c}`" if not c.startswith(NOT_RECORDED) else c for c in commands)
+    if len(commands) > 1:
+        command += " (by column)"
+    dates = [(r.get("run") or {}).get("date") or NOT_RECORDED for r in reports]
+    date = dates[0] if len(set(dates)) == 1 else ", ".join(dates) + " (by column)"
     machine = " / ".join(machines) + (" (by column)" if len(machines) > 1 else "")
     commit = commits[0] if len(set(commits)) == 1 else ", ".join(commits) + " (by column)"
     runs = "one run" if len(reports) == 1 else f"{len(reports)} runs, one column each"
     what = f"The {profile} profile's report, {runs}"
-    return _header_line(what, command, machine, NOT_RECORDED, commit) + "\n\n" + _table(
+    return _header_line(what, command, machine, date, commit) + "\n\n" + _table(
         ["where the time went"] + [_store_state(t["first_batch"]) for t in timings], rows)
 
 

@@ -29,6 +29,7 @@ import numpy as np
 from latticeimpact.cli.options import OneLineParser
 from latticeimpact.interop.io import check_writable
 from latticeimpact.model.scene import preset
+from latticeimpact.runs.bench import run_metadata
 from latticeimpact.runs.sweep import ClusterError, Store, connect, run_tasks
 
 from . import claims as C
@@ -148,6 +149,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     dict : ``report.json``'s content (every section's result, the claims and the timing)
     """
     t0 = time.perf_counter()
+    run = {k: v for k, v in run_metadata().items() if k in ("date", "command")}
     prof = _profile(profile_name, variant_max_samples)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -176,7 +178,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     section_time["variants"] = time.perf_counter() - t
     first = next(by_key[t.key] for t in calibrated.pairs(prof, parts[0])
                  if by_key[t.key].get("status") == "ok")
-    results = {"profile": prof.name, "commit": setup.commit(),
+    results = {"profile": prof.name, "commit": setup.commit(), "run": run,
                "setup": setup.setup(prof, first, section_time), **results}
     results["claims"] = C.judge(results)
     results["wall_time_s"] = time.perf_counter() - t0

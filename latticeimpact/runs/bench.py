@@ -111,13 +111,16 @@ def checkout_commit():
 
 
 def _command(argv=None) -> list:
-    """The run's argv, ``python -m latticeimpact`` for the package's ``__main__``."""
+    """The run's argv, as ``python -m PACKAGE`` for a package's ``__main__`` and ``python -m
+    PACKAGE.MODULE`` for a module run so (``python -m validation.report``)."""
     argv = list(sys.argv if argv is None else argv)
     if not argv:
         return []
     head = Path(argv[0])
     if head.name == "__main__.py":
         return ["python", "-m", head.parent.name, *argv[1:]]
+    if head.suffix == ".py" and (head.parent / "__init__.py").is_file():
+        return ["python", "-m", f"{head.parent.name}.{head.stem}", *argv[1:]]
     return [head.name, *argv[1:]]
 
 

@@ -3,7 +3,6 @@ section)."""
 
 from __future__ import annotations
 
-import os
 import platform
 import subprocess
 from pathlib import Path
@@ -15,6 +14,7 @@ import scipy
 import skfem
 
 from latticeimpact.model.scene import preset
+from latticeimpact.runs.bench import machine
 
 from .. import html as H
 
@@ -48,7 +48,7 @@ def setup(prof, first, section_time):
             "wall_size": [wall.width, wall.height],
             "regime_samples": prof.regime_samples, "psi1": list(prof.cal.psis),
             "versions": versions(),
-            "machine": {"platform": platform.platform(), "cpus": os.cpu_count()},
+            "machine": machine(),
             "dimensionless_groups": {k: first[k] for k in (
                 "v0_over_c_disk", "v0_over_c_wall", "k_wall_over_k_disk",
                 "rc_over_l_disk", "rc_over_l_wall", "n_disk", "n_wall")},
