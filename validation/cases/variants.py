@@ -604,7 +604,8 @@ def disk_reason(check) -> str:
         return f"keeps {internal:.0e} of E0 inside (> {rigid.INTERNAL_MAX:g})"
     if o["n"] < rigid.MIN_PAIRS:
         return f"{o['n']} pairs (< {rigid.MIN_PAIRS})"
-    return f"|Δe| {'≤' if o['within'] else '>'} {o['bound']:.0e}, {o['n']} pairs"
+    nb = "\u00a0"                    # no-break spaces: the narrow column breaks at the comma
+    return f"|Δe|{nb}{'≤' if o['within'] else '>'}{nb}{o['bound']:.0e}, {o['n']}{nb}pairs"
 
 
 VARIANT_RESULTS = [
