@@ -147,6 +147,7 @@ def test_a_preset_in_python_runs_at_the_calibrated_regime_as_the_commands_do(opt
     c_wall = scene.units.c_wall(scene.wall.material.ka, scene.wall.material.mass)
     assert scene.impact.speed / c_wall == pytest.approx(
         REGIMES["kuninaka2004"]["calibrated"].v0_over_c_wall, rel=1e-12)
+    assert scene.v0_over_c_wall == pytest.approx(0.0262, abs=5e-5)
     if not options:
         assert round(scene.impact.speed / c_wall, 4) == 0.0262
     assert preset("kuninaka2004", speed=LITERAL_SPEED, **options).impact.speed == 0.1

@@ -273,6 +273,13 @@ class Scene:
         ``REFERENCE_SEED``), which fix the unit of velocity of its preset."""
         return reference_units(self.disk, self.wall)
 
+    @property
+    def v0_over_c_wall(self) -> float:
+        """The impact speed over the wall lattice's nominal sound speed (the commands' and
+        the report's measure of speed: 0.0262 is kuninaka2004's calibrated regime)."""
+        return self.impact.speed / self.units.c_wall(self.wall.material.ka,
+                                                     self.wall.material.mass)
+
     def replaced(self, **changes) -> "Scene":
         """A copy with changed initial conditions (``angle_deg``, ``speed``, ``gap``,
         ``contact_x``, ``temperature``), contact (``A``, ``lam``, ``rc``), ``disk_model``
