@@ -280,8 +280,8 @@ def plan(wall: WallSpec, disk: DiskSpec, shot: ShotSpec, numerics: FemNumerics) 
     """Check an impact's mesh and size before anything is built.
 
     Raises ``ValueError``, naming the bound, for a disk's mass or moment of inertia outside
-    :data:`MASS_RATIO_RANGE` or :data:`INERTIA_RATIO_RANGE`, a speed over the wall's
-    P-wave speed outside :data:`MACH_RANGE`; and naming the bound and the
+    :data:`MASS_RATIO_RANGE` or :data:`INERTIA_RATIO_RANGE`, a speed or a normal speed over
+    the wall's P-wave speed outside :data:`MACH_RANGE`; and naming the bound and the
     estimate, for ``h`` outside
     ``[H_MIN_FRACTION R, H_MAX_FRACTION R]`` (the floor of the wall's height, where smaller)
     or above a quarter of the wall's height or half its width, and for
@@ -292,6 +292,9 @@ def plan(wall: WallSpec, disk: DiskSpec, shot: ShotSpec, numerics: FemNumerics) 
               disk.mass / (wall.rho * wall.width * wall.height), MASS_RATIO_RANGE)
     c = wall.c_longitudinal
     _in_range("the speed over the wall's P-wave speed", shot.speed / c if c > 0 else math.inf,
+              MACH_RANGE)
+    _in_range("the normal speed v cos(gamma) over the wall's P-wave speed",
+              shot.speed * math.cos(math.atan(shot.psi1)) / c if c > 0 else math.inf,
               MACH_RANGE)
     if disk.model == "rigid" and shot.friction > 0:
         _in_range("the disk's I / (M R^2) under friction", disk.inertia / (disk.mass * R * R),
@@ -717,7 +720,7 @@ def impact(E, nu, rho, disk_mass, disk_inertia=None, speed=None, psi1=0.0, *, fr
     Parameters
     ----------
     E, nu, rho : the wall's 2D modulus, 2D Poisson ratio and areal density
-    disk_mass, disk_inertia : the disk's M and I (a rigid disk needs I under friction)
+    disk_mass, disk_inertia : the disk's M and I (the rigid disk needs I)
     speed, psi1 : the impact speed and tan(gamma)
     friction : Coulomb's mu at the contact
     disk : ``rigid`` or ``elastic`` (then ``disk_E``, ``disk_nu``: its own constants)

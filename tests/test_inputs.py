@@ -150,6 +150,23 @@ def test_refusals_of_an_overlarge_bending_ratio_name_what_set_the_step():
     assert code == 2 and "step budget" in err and "omega_max" not in err   # dt was given
 
 
+def test_a_speed_that_steps_over_the_contact_is_refused_and_a_supersonic_one_runs():
+    """A disk that would move more than the contact's range rc in one step could pass over
+    the wall unseen: refused, naming rc.  A supersonic impact that the step resolves runs,
+    and says the disk went through the wall."""
+    code, _, err, _ = _run(["impact", "--preset", "tiny", "--v0-over-c-wall", "1e6"])
+    assert code == 2 and "contact's range rc" in err and "per step" in err
+    code, out, err, _ = _run(["impact", "--preset", "tiny", "--v0-over-c-wall", "5",
+                              "--json"])
+    assert code == 0 and "punched_through" in out
+
+
+def test_a_python_impact_of_a_name_instead_of_a_scene_says_what_it_takes():
+    from latticeimpact import run_impact
+    with pytest.raises(TypeError, match="takes a Scene"):
+        run_impact("tiny")
+
+
 def test_an_overflowing_wall_ratio_is_refused_by_its_own_name():
     code, _, err, _ = _run(["impact", "--preset", "tiny", "--wall-ratio", "1e308"])
     assert code == 2 and "wall_ratio = 1e+308 is too large" in err
@@ -219,6 +236,11 @@ def test_each_numeric_option_of_the_fem_impact_runs_bounded_or_is_refused(option
 def test_the_mesh_that_ran_out_of_memory_is_refused_at_once():
     code, _, err, seconds = _run(_with(FEM_IMPACT, "--h", "1e-4"), fem_reference.cli.main)
     assert code == 2 and "too fine" in err and "GiB" in err and seconds < 2.0
+
+
+def test_the_fem_refuses_a_grazing_angle_whose_normal_speed_is_below_its_range():
+    code, _, err, _ = _run(_with(FEM_IMPACT, "--psi1", "1e9"), fem_reference.cli.main)
+    assert code == 2 and "normal speed" in err and "P-wave" in err
 
 
 @pytest.mark.parametrize("command, option", [

@@ -88,7 +88,7 @@ def eq2(r):
 def eq1(r):
     ways = r["calibrated"].eq1
     if not ways:
-        return "untestable", "no normal-impact COR to use as e^α", None
+        return "untestable", "no normal-impact COR to use as e<sup>α</sup>", None
     paper = ways["paper's formula"]
     best = min(ways, key=lambda k: ways[k]["reduced_chi2"] or math.inf)
     ok = paper["reduced_chi2"] is not None and paper["reduced_chi2"] <= stats.CHI2_MAX
@@ -240,7 +240,7 @@ def eq1_fem(r):
     parts = "; ".join(f"{names[k]}: χ²/n = {f['reduced_chi2']:.3g}, rms {f['rms_residual']:.2g}"
                       for k, f in fits.items() if f["reduced_chi2"] is not None)
     return ("reproduced" if fits["paper"]["follows"] else "not reproduced",
-            f"e_FEM − Eq. (1), e^α the twin's normal control, in units of δ (the change on a "
+            f"e_FEM − Eq. (1), e<sup>α</sup> the twin's normal control, in units of δ (the change on a "
             f"mesh twice as coarse), over {t.n} rows: {parts} (it follows where χ²/n ≤ "
             f"{stats.CHI2_MAX:g})", t)
 

@@ -180,7 +180,8 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
     Raises
     ------
     ValueError : one line, naming what to change, if ``dt`` exceeds the stability limit
-        (unless ``numerics.allow_unstable``), if the step cap (the time to contact plus the
+        (unless ``numerics.allow_unstable``), if the disk would move more than the contact's
+        range ``rc`` in one step, if the step cap (the time to contact plus the
         contact time, or ``t_max``, over ``dt``) exceeds ``numerics.step_budget``, or if the
         records and frames would take more than :data:`MEMORY_BUDGET`
     """
@@ -198,6 +199,12 @@ def plan(scene: Scene, numerics: Numerics | None = None, frame_dt: float | None 
             f"{sch.name} (omega_max dt <= {sch.stability_limit:.3f}, omega_max = "
             f"{system.omega_max:.4g} c/R); lower dt, or override the check explicitly "
             "(Numerics(allow_unstable=True); --force-dt on the command line)")
+    travel = scene.impact.speed * numerics.dt
+    if travel > scene.contact.rc:
+        raise ValueError(
+            f"speed = {scene.impact.speed:.3g} c moves the disk {travel:.3g} R per step of dt = "
+            f"{numerics.dt:.3g} R/c, more than the contact's range rc = {scene.contact.rc:.3g} R: "
+            "a step could pass over the contact; lower the speed or dt")
     if not math.isfinite(system.kinetic_energy0):
         raise ValueError(f"speed = {scene.impact.speed:g} c is too large: the initial kinetic "
                          "energy overflows")

@@ -438,9 +438,11 @@ def preset(name: str, seed: int = 0, wall_ratio: float = WALL_TO_DISK_STIFFNESS,
 
     The impact speed is the preset's calibrated regime (:data:`DEFAULT_REGIME`, as in every
     command): ``REGIMES[name]["calibrated"]``, the speed at which the mean normal-impact COR
-    equals the paper's e(0) = 0.95, a calibration of the speed alone, as v0/c_wall of this
-    scene's wall (:func:`speed_for` gives the same number).  ``speed=`` sets another, e.g.
-    :data:`LITERAL_SPEED`, the paper's literal ``|v(0)| = 0.1 c``.
+    equals the paper's e(0) = 0.95, a calibration of the speed alone, kept as v0/c_wall
+    (0.0262 for kuninaka2004) and applied to this scene's own wall.  ``impact.speed`` is that
+    speed in units of c (:func:`speed_for` gives the same speed); :attr:`Scene.v0_over_c_wall`
+    gives it back as v0/c_wall.  ``speed=`` (in c) sets another, e.g. :data:`LITERAL_SPEED`,
+    the paper's literal ``|v(0)| = 0.1 c``.
 
     The unit of velocity is fixed once per preset, not per sample: ``l_ref``
     (``scene.units.spacing_disk``) is the mean natural bond length of the preset's disk

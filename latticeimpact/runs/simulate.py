@@ -374,6 +374,7 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
 
     Raises
     ------
+    TypeError : ``scene`` is not a :class:`~latticeimpact.model.scene.Scene`
     ValueError : bad input, a ``dt`` beyond the stability limit, or a run past its step or
         memory budget (:func:`plan`)
     DivergenceError : the run diverged anyway (non-finite values or energy error past the bound)
@@ -385,6 +386,9 @@ def run_impact(scene: Scene, numerics: Numerics | None = None, *, progress: bool
         frames
     """
     t_start = time.perf_counter()
+    if not isinstance(scene, Scene):
+        raise TypeError(f"run_impact takes a Scene (latticeimpact.preset(...)), got "
+                        f"{type(scene).__name__} {scene!r}")
     p = plan(scene, numerics, frame_dt)
     system = p.system
     checked = system.rigid and system.wall is not None

@@ -396,7 +396,7 @@ _FRICTION_COLUMNS = [
           "x_c, μ", 3),
     H.col("tan α (Johnson)", "tan_alpha_johnson", "Johnson's sliding cylinder, plane stress", 3),
     H.col("e − Eq. (1)", "residual_paper", "the FEM's e less Eq. (1) with the paper's tilt, "
-          "e^α the control's e", 3),
+          "e_α the control's e", 3),
     H.col("e − Eq. (1), FEM tilt", "residual_surface", "the same with the FEM surface's own "
           "tilt", 3),
 ]
@@ -429,7 +429,7 @@ def _friction(c):
             "1 by 2δ in " + (f"{len(gain.detail['exceeds_one_at'])} rows"
                              if gain.detail["exceeds_one_at"] else "no row")
             + f" (largest e {H.num(gain.detail['largest_cor'], 5)}). <b>Eq. (1) on the "
-            "FEM</b>, with the FEM impact's own x_a, x_c and μ and e^α its normal control's e: "
+            "FEM</b>, with the FEM impact's own x_a, x_c and μ and e<sup>α</sup> its normal control's e: "
             + "; ".join(f"{name}: χ²/n = {H.num(fits[k]['reduced_chi2'], 3)}, rms residual "
                         f"{H.num(fits[k]['rms_residual'], 2)}" for k, name in
                         (("paper", "the paper's tilt"), ("johnson", "Johnson's"),
