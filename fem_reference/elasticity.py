@@ -86,10 +86,9 @@ def graded_count(length, h, reach, growth, hmax) -> float:
 def graded_nodes(lo, hi, fine_lo, fine_hi, h, growth=1.15):
     """Sorted node coordinates on [lo, hi] for the static contact: ``[fine_lo, fine_hi]``
     split into equal steps of at most ``h`` that end on it exactly, growing by ``growth``
-    per element outside it.  Its own rule, not :func:`graded_line`'s: the static tilt at
-    load 0.3 E R moves by up to 8 % when its nodes are placed by :func:`graded_line` at the
-    same ``h`` (node placement is part of that FEM's error), so changing it is a results
-    change of its own."""
+    per element outside it.  Its own rule, not :func:`graded_line`'s: the static tilt is
+    the chord between the discrete contact ends, so it moves with where the nodes sit
+    about the contact, and a change of rule is a change of results, not a refactor."""
     fine_lo, fine_hi = max(lo, fine_lo), min(hi, fine_hi)
     n = max(1, int(math.ceil((fine_hi - fine_lo) / h)))
     core = np.linspace(fine_lo, fine_hi, n + 1)
