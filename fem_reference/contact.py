@@ -39,6 +39,8 @@ from .elasticity import assemble, check_nu, graded_nodes
 
 BLOCKS = {"paper": (8.0, 2.0), "halfplane": (400.0, 200.0)}
 """Width and depth of each block, in R."""
+RESOLUTION = 40
+"""The default elements across the contact's Hertz half-width (``h = a / RESOLUTION``)."""
 MAX_RESOLUTION = 400
 """The most elements across the contact's half-width: the tilt converges long before (the
 default is 40), and the influence matrices grow as its square."""
@@ -159,7 +161,7 @@ def _result(nu, mu, block, h, sols, dofs, times, R) -> TiltResult:
 
 
 def solve_tilt(nu, mu, load=None, indent=None, block="paper", h=None, E=1.0, R=1.0,
-               resolution=40, keep_field=False) -> TiltResult:
+               resolution=RESOLUTION, keep_field=False) -> TiltResult:
     """Solve the sliding contact with both gap definitions and compare with the theory.
 
     Parameters

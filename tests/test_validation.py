@@ -301,3 +301,19 @@ def test_a_kept_solve_is_read_back_by_a_new_run_as_it_was_kept(tmp_path):
     assert again.solved("quasi_static", {"mu": 0.3}, lambda: calls.append(1) or [1.5]) == [1.5]
     assert Kept(tmp_path).solved("quasi_static", {"mu": 0.3}, lambda: calls.append(1)) == [1.5]
     assert calls == [1]                      # solved once, then read back
+
+
+def test_the_fem_static_tilt_carries_its_change_on_a_mesh_twice_as_coarse():
+    """The quasi-static tilt's FEM chord comes with delta, its change at half the resolution
+    (its error, as the twin's rows have theirs); a result kept before delta was measured
+    reads back with None."""
+    from fem_reference.contact import RESOLUTION, solve_tilt
+    from validation.cases.tilt import QuasiStaticTilt, quasi_static
+    q, = quasi_static("kuninaka2004", 1.0, 0.2766, 2, load=0.3, mus=(0.6,))
+    fine = solve_tilt(0.2766, 0.6, load=0.3, block="paper")
+    coarse = solve_tilt(0.2766, 0.6, load=0.3, block="paper", resolution=RESOLUTION / 2)
+    assert q.fem_linear == fine.tan_alpha_linear
+    assert q.fem_delta == abs(fine.tan_alpha_linear - coarse.tan_alpha_linear) > 0
+    assert q.fem_delta < 0.1 * abs(q.fem_linear)
+    old = {k: v for k, v in q.to_dict().items() if k != "fem_delta"}
+    assert QuasiStaticTilt.from_dict(old).fem_delta is None

@@ -116,7 +116,9 @@ def tilt_sign(r):
     z = q.lattice / q.lattice_se
     verdict = ("reproduced" if z > Z_MAX else "not reproduced" if z < -Z_MAX else "untestable")
     return (verdict, f"quasi-static tilt at μ = {q.mu:g}: lattice "
-                     f"{unc(q.lattice, q.lattice_se)} (se), FEM {q.fem_linear:.3f}, "
+                     f"{unc(q.lattice, q.lattice_se)} (se), FEM "
+                     + (f"{unc(q.fem_linear, q.fem_delta)} (δ, a mesh twice as coarse)"
+                        if q.fem_delta else f"{q.fem_linear:.3f}") + ", "
                      f"paper's formula {q.paper_formula:+.3f}",
             {"z": z, "n": q.seeds, **q.to_dict()})
 

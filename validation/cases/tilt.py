@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from fem_reference import theory as th
-from fem_reference.contact import solve_tilt
+from fem_reference.contact import RESOLUTION, solve_tilt
 from latticeimpact import preset
 from latticeimpact.model.lattice import rect_lattice
 from latticeimpact.runs.statics import lattice_tilt
@@ -27,7 +27,9 @@ log = logging.getLogger(__name__)
 class QuasiStaticTilt:
     """The quasi-static tilt at one mu: the lattice's (chord and least-squares fit, paired
     with each lattice's own mu = 0 tilt, mean, sd and se over ``seeds``) against the FEM's,
-    Johnson's and the paper's formula at the same nu, E and load."""
+    Johnson's and the paper's formula at the same nu, E and load.  ``fem_delta``: the FEM
+    chord's change on a mesh :data:`FEM_COARSE` times as coarse, its error (None in a
+    result kept before it was measured)."""
 
     mu: float
     load_over_E_R: float
@@ -45,6 +47,7 @@ class QuasiStaticTilt:
     lattice_over_fem: float
     lattice_contact_length: float
     fem_contact_length: float
+    fem_delta: float | None = None
 
     def to_dict(self):
         return asdict(self)
@@ -61,6 +64,10 @@ class QuasiStaticTilt:
 
 MUS = (0.3, 0.6)
 """The quasi-static tilt's friction coefficients."""
+FEM_COARSE = 2.0
+"""The FEM's static tilt is solved again on a mesh this many times as coarse; the change is
+its error, as for the twin's rows: the chord joins the discrete contact ends, and moves
+with where the nodes sit about them."""
 
 
 def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=MUS,
@@ -93,6 +100,8 @@ def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=MUS,
         if len(paired) < 2:
             continue
         fem = solve_tilt(nu, mu, load=load, block="paper")
+        coarse = solve_tilt(nu, mu, load=load, block="paper",
+                            resolution=RESOLUTION / FEM_COARSE)
         seeds_used = len(paired)
         mean, sd = float(np.mean(paired)), float(np.std(paired, ddof=1))
         out.append(QuasiStaticTilt(
@@ -105,7 +114,8 @@ def quasi_static(preset_name, E_wall, nu, seeds, load=0.3, mus=MUS,
             paper_formula=float(th.tan_alpha_paper(fem.x_a, fem.x_c, mu, nu)),
             lattice_over_fem=mean / fem.tan_alpha_linear,
             lattice_contact_length=float(np.mean(lengths)),
-            fem_contact_length=fem.contact_length))
+            fem_contact_length=fem.contact_length,
+            fem_delta=abs(fem.tan_alpha_linear - coarse.tan_alpha_linear)))
     return out
 
 
@@ -132,7 +142,8 @@ def section(r):
                       "ends, paired with each lattice's own μ = 0 tilt, mean ± se"),
             H.col_unc("lattice fit", "lattice_fit", "lattice_fit_se", "least-squares line "
                       "through the contact particles, paired likewise"),
-            H.col("FEM chord", "fem_linear", "the FEM's chord at the same ν, E and load", 3),
+            H.col_unc("FEM chord", "fem_linear", "fem_delta", "the FEM's chord at the same ν, "
+                      "E and load ± δ, its change on a mesh twice as coarse"),
             H.col("FEM fit", "fem_fit", "the FEM's least-squares line", 3),
             H.col("Johnson", "johnson", "Johnson's sliding cylinder", 3),
             H.col("paper's formula", "paper_formula", "the paper's printed tilt", 3)],

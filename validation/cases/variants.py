@@ -755,7 +755,8 @@ def _bending(bend):
         H.col("μ", "mu", "imposed friction"),
         H.col_unc("lattice chord", "lattice", "lattice_se", "bending lattice, paired with "
                   "its own μ = 0 tilt, mean ± se"),
-        H.col("FEM chord", "fem_linear", "the FEM at the bending lattice's ν, E and load", 3),
+        H.col_unc("FEM chord", "fem_linear", "fem_delta", "the FEM at the bending lattice's "
+                  "ν, E and load ± δ, its change on a mesh twice as coarse"),
         H.col("seeds", "seeds", "wall lattices")],
         caption="Quasi-static tilt of the bending wall lattice against the FEM")
         if tilt_rows else "")
