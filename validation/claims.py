@@ -118,7 +118,7 @@ def tilt_sign(r):
     return (verdict, f"quasi-static tilt at μ = {q.mu:g}: lattice "
                      f"{unc(q.lattice, q.lattice_se)} (se), FEM "
                      + (f"{unc(q.fem_linear, q.fem_delta)} (δ, a mesh twice as coarse)"
-                        if q.fem_delta else f"{q.fem_linear:.3f}") + ", "
+                        if q.fem_delta is not None else f"{q.fem_linear:.3f}") + ", "
                      f"paper's formula {q.paper_formula:+.3f}",
             {"z": z, "n": q.seeds, **q.to_dict()})
 
@@ -242,9 +242,9 @@ def eq1_fem(r):
     parts = "; ".join(f"{names[k]}: χ²/n = {f['reduced_chi2']:.3g}, rms {f['rms_residual']:.2g}"
                       for k, f in fits.items() if f["reduced_chi2"] is not None)
     return ("reproduced" if fits["paper"]["follows"] else "not reproduced",
-            f"e_FEM − Eq. (1), e<sup>α</sup> the twin's normal control, in units of δ (the change on a "
-            f"mesh twice as coarse), over {t.n} rows: {parts} (it follows where χ²/n ≤ "
-            f"{stats.CHI2_MAX:g})", t)
+            f"e_FEM − Eq. (1), e<sup>α</sup> the twin's normal control, in units of δ (the "
+            f"change on a mesh twice as coarse), over {t.n} rows: {parts} (it follows where "
+            f"χ²/n ≤ {stats.CHI2_MAX:g})", t)
 
 
 def slow_root_survives(r):

@@ -149,7 +149,8 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     dict : ``report.json``'s content (every section's result, the claims and the timing)
     """
     t0 = time.perf_counter()
-    run = {k: v for k, v in run_metadata().items() if k in ("date", "command")}
+    meta = run_metadata()         # the machine goes in the set-up, the commit is setup.commit()'s
+    run = {"date": meta["date"], "command": meta["command"]}
     prof = _profile(profile_name, variant_max_samples)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -179,7 +180,7 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     first = next(by_key[t.key] for t in calibrated.pairs(prof, parts[0])
                  if by_key[t.key].get("status") == "ok")
     results = {"profile": prof.name, "commit": setup.commit(), "run": run,
-               "setup": setup.setup(prof, first, section_time), **results}
+               "setup": setup.setup(prof, first, section_time, meta["machine"]), **results}
     results["claims"] = C.judge(results)
     results["wall_time_s"] = time.perf_counter() - t0
     results["timing"] = timing(sections, by_key, section_time, batch_s, reused,

@@ -429,7 +429,8 @@ def _friction(c):
             "1 by 2δ in " + (f"{len(gain.detail['exceeds_one_at'])} rows"
                              if gain.detail["exceeds_one_at"] else "no row")
             + f" (largest e {H.num(gain.detail['largest_cor'], 5)}). <b>Eq. (1) on the "
-            "FEM</b>, with the FEM impact's own x_a, x_c and μ and e<sup>α</sup> its normal control's e: "
+            "FEM</b>, with the FEM impact's own x_a, x_c and μ and e<sup>α</sup> its normal "
+            "control's e: "
             + "; ".join(f"{name}: χ²/n = {H.num(fits[k]['reduced_chi2'], 3)}, rms residual "
                         f"{H.num(fits[k]['rms_residual'], 2)}" for k, name in
                         (("paper", "the paper's tilt"), ("johnson", "Johnson's"),

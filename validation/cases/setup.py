@@ -40,15 +40,16 @@ def versions() -> dict:
             "matplotlib": matplotlib.__version__}
 
 
-def setup(prof, first, section_time):
-    """The run's set-up: the profile's sizes, versions, machine, the dimensionless groups of
-    the first calibrated impact, and each section's compute time."""
+def setup(prof, first, section_time, machine_info=None):
+    """The run's set-up: the profile's sizes, versions, machine (``machine_info``, else
+    :func:`~latticeimpact.runs.bench.machine`'s), the dimensionless groups of the first
+    calibrated impact, and each section's compute time."""
     wall = preset(prof.preset).wall
     return {"preset": prof.preset, "samples": prof.cal.samples,
             "wall_size": [wall.width, wall.height],
             "regime_samples": prof.regime_samples, "psi1": list(prof.cal.psis),
             "versions": versions(),
-            "machine": machine(),
+            "machine": machine_info or machine(),
             "dimensionless_groups": {k: first[k] for k in (
                 "v0_over_c_disk", "v0_over_c_wall", "k_wall_over_k_disk",
                 "rc_over_l_disk", "rc_over_l_wall", "n_disk", "n_wall")},
