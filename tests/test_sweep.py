@@ -219,3 +219,24 @@ def test_a_row_stored_after_a_torn_last_line_starts_a_line_of_its_own(tmp_path):
     assert set(Store(tmp_path).load()) == {"a", "c"}
     store.append({"key": "d", "status": "ok"})
     assert set(Store(tmp_path).load()) == {"a", "c", "d"}
+
+
+def test_a_store_read_again_sees_every_writer_and_a_rewritten_file(tmp_path):
+    """load() keeps what it parsed and reads only what was appended since: rows from another
+    store on the same folder appear, a torn line read while it was torn is skipped once it
+    is completed by the next append, a returned dict changed by its caller changes nothing,
+    and a file replaced by a shorter one is read from its start."""
+    reader, writer = Store(tmp_path), Store(tmp_path)
+    writer.append({"key": "a", "x": 1})
+    first = reader.load()
+    assert first == {"a": {"key": "a", "x": 1}}
+    first["z"] = {}                                        # the caller's copy
+    with open(writer.path, "a", encoding="utf-8") as fh:
+        fh.write('{"key": "b", "x"')                        # torn
+    assert set(reader.load()) == {"a"}
+    writer.append({"key": "c", "x": 3})
+    assert set(reader.load()) == {"a", "c"} == set(Store(tmp_path).load())
+    replaced = Path(str(writer.path) + ".new")
+    replaced.write_text(json.dumps({"key": "d"}) + "\n")
+    replaced.replace(writer.path)
+    assert set(reader.load()) == {"d"}

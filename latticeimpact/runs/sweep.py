@@ -20,6 +20,7 @@ import os
 import signal
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field, fields as dc_fields
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -57,7 +58,7 @@ class Task:
     allow_unstable: bool = False
     step_budget: int = field(default=STEP_BUDGET, compare=False)   # bounds the run, not its result
 
-    @property
+    @cached_property
     def key(self) -> str:
         """A hash of every field that can change the result (not ``step_budget``).  A task
         without a speed runs at the preset's (its calibrated regime): its key says so, so
@@ -116,6 +117,7 @@ class Store:
         self.path = self.directory / "results.jsonl"
         self.csv_columns = list(csv_columns) if csv_columns else None
         self.csv_path = self.directory / "results.csv"
+        self._rows, self._read = {}, None    # the rows parsed so far, and (inode, bytes) read
         if self.csv_columns:
             self._sync_csv()
 
@@ -154,22 +156,36 @@ class Store:
             return False
 
     def load(self) -> dict:
-        """``{key: row}`` of every complete line; a torn last line is skipped."""
-        rows = {}
-        if not self.path.exists():
-            return rows
-        with open(self.path, encoding="utf-8") as fh:
-            for line in fh:
-                if not line.endswith("\n"):
-                    log.warning("skipping a torn last line in %s", self.path)
-                    break
+        """``{key: row}`` of every complete line; a torn last line is skipped.
+
+        The rows read are kept: a later call parses only the lines appended since (by this
+        store or any other writer), so that a report which asks its store again before every
+        batch does not parse every row again each time.  A file that shrank or was replaced
+        is read again from its start."""
+        try:
+            stat = os.stat(self.path)
+        except FileNotFoundError:
+            self._rows, self._read = {}, None
+            return {}
+        if self._read is None or self._read[0] != stat.st_ino or stat.st_size < self._read[1]:
+            self._rows, self._read = {}, (stat.st_ino, 0)
+        offset = self._read[1]
+        if stat.st_size > offset:
+            with open(self.path, "rb") as fh:
+                fh.seek(offset)
+                data = fh.read()
+            complete = data.rfind(b"\n") + 1
+            if complete < len(data):
+                log.warning("skipping a torn last line in %s", self.path)
+            for line in data[:complete].splitlines():
                 try:
                     row = json.loads(line)
                 except json.JSONDecodeError:
                     log.warning("skipping an unreadable line in %s", self.path)
                     continue
-                rows[row["key"]] = row
-        return rows
+                self._rows[row["key"]] = row
+            self._read = (stat.st_ino, offset + complete)
+        return dict(self._rows)
 
     def append(self, row: dict) -> None:
         line = json.dumps(row, sort_keys=True) + "\n"
