@@ -52,6 +52,7 @@ from skfem import Basis, ElementTriP1, ElementVector, MeshTri, asm
 from skfem.models.elasticity import linear_elasticity
 
 from .elasticity import dof_mass, lame_plane_stress, nodal_areas
+from .kernels import segment_newton, segments
 from .stepping import Bookkeeping, Run
 
 NEWTON_MAX_ITER = 60
@@ -240,7 +241,7 @@ def segment_contact_multipliers(gap, slip, n, t, m_slave, *, a, b, xi, m_master,
     ``gap`` (k,): each slave's predicted gap to its segment at ``t_{n+1}`` (< 0: inside);
     ``slip`` (k,): its predicted tangential increment over the step relative to the
     segment's material point; ``n``, ``t`` (k, 2): the master surface's outward normal at the
-    slave's point (:func:`nodal_normals`, interpolated) and the tangent ``t = n x z``;
+    slave's point (:func:`.kernels.segments`, interpolated) and the tangent ``t = n x z``;
     ``m_slave`` (k,); ``a``, ``b`` (k,): the segment's two nodes (indices into ``m_master``
     (nm,), the master nodes' lumped masses); ``xi`` (k,): the slave's parameter on its
     segment, shape functions ``(1 - xi, xi)``; ``dt2`` the position factor ``dt^2``.
@@ -257,79 +258,21 @@ def segment_contact_multipliers(gap, slip, n, t, m_slave, *, a, b, xi, m_master,
     ``2 nm`` dimensions: semismooth Newton from ``c = 0`` with a backtracking line search on
     ``|r|``, to ``|r| <= 1e-13`` of the corrections' scale.  Frictionless, ``r`` is the
     gradient of a strongly convex piecewise-quadratic function and the iteration finds its
-    minimiser exactly.
+    minimiser exactly.  The iteration is compiled (:func:`.kernels.segment_newton`).
 
     Returns ``(lambda_n, lambda_t, c, iterations)``.
     """
-    nm = len(m_master)
-    res = _SegmentResidual(gap, slip, n, t, m_slave / dt2, a, b, xi, dt2 / np.repeat(m_master, 2),
-                           friction)
-    c = np.zeros(2 * nm)
-    r, ln, lt, on, stick, lt_trial = res(c)
-    for it in range(1, NEWTON_MAX_ITER + 1):
-        scale = float((res.winv * (np.abs(res.A_n).T @ ln + np.abs(res.A_t).T @ np.abs(lt)))
-                      .max())
-        norm = float(np.abs(r).max())
-        if norm <= 1e-13 * scale or norm == 0.0:
-            return ln, lt, c.reshape(nm, 2), it
-        step = np.linalg.solve(res.jacobian(on, stick, lt_trial), -r)
-        alpha, merit = 1.0, float(r @ r)
-        for _ in range(LINE_SEARCH_HALVINGS):
-            trial = res(c + alpha * step)
-            if float(trial[0] @ trial[0]) < (1.0 - 1e-4 * alpha) * merit:
-                break
-            alpha *= 0.5
-        c = c + alpha * step
-        r, ln, lt, on, stick, lt_trial = trial
-    raise RuntimeError(f"the node-to-segment contact's Newton iteration did not converge in "
-                       f"{NEWTON_MAX_ITER} iterations")
-
-
-class _SegmentResidual:
-    """:func:`segment_contact_multipliers`' residual ``r(c)`` and its Jacobian, from the slaves'
-    constraint rows ``A_n``, ``A_t`` (k, 2 nm): each slave's normal and tangent on its
-    segment's two nodes, weighted by the shape functions; ``k_s = m_slave / dt2``, ``winv``
-    the masters' ``dt2 / m`` per degree of freedom."""
-
-    def __init__(self, gap, slip, n, t, k_s, a, b, xi, winv, friction):
-        nm = len(winv) // 2
-        rows = np.arange(len(gap))
-        N = np.zeros((len(gap), nm))
-        np.add.at(N, (rows, a), 1.0 - xi)
-        np.add.at(N, (rows, b), xi)
-        self.A_n = np.empty((len(gap), 2 * nm))
-        self.A_n[:, 0::2], self.A_n[:, 1::2] = N * n[:, :1], N * n[:, 1:]
-        self.A_t = np.empty_like(self.A_n)
-        self.A_t[:, 0::2], self.A_t[:, 1::2] = N * t[:, :1], N * t[:, 1:]
-        self.gap, self.slip, self.k_s, self.winv, self.friction = gap, slip, k_s, winv, friction
-
-    def __call__(self, c):
-        """``(r, lambda_n, lambda_t, on, stick, lambda_t's trial)`` at the corrections ``c``."""
-        k_s, friction = self.k_s, self.friction
-        ln_trial = k_s * (self.A_n @ c - self.gap)
-        on = ln_trial > 0
-        ln = np.where(on, ln_trial, 0.0)
-        if friction > 0:
-            lt_trial = k_s * (self.A_t @ c - self.slip)
-            cone = friction * ln
-            stick = on & (np.abs(lt_trial) <= cone)
-            lt = np.where(stick, lt_trial, np.sign(lt_trial) * cone)
-        else:
-            lt_trial, stick, lt = None, None, np.zeros_like(ln)
-        r = c + self.winv * (self.A_n.T @ ln + self.A_t.T @ lt)
-        return r, ln, lt, on, stick, lt_trial
-
-    def jacobian(self, on, stick, lt_trial):
-        """``dr/dc`` where the slaves ``on`` touch and ``stick`` (semismooth: one branch)."""
-        A_n, A_t, k_s = self.A_n, self.A_t, self.k_s
-        Dn = (k_s * on)[:, None] * A_n
-        H = A_n.T @ Dn
-        if self.friction > 0:
-            slide = on & ~stick
-            Dt = (k_s * stick)[:, None] * A_t \
-                + (np.sign(lt_trial) * self.friction * slide)[:, None] * Dn
-            H = H + A_t.T @ Dt
-        return np.eye(len(self.winv)) + self.winv[:, None] * H
+    ln, lt, c, it = segment_newton(
+        np.ascontiguousarray(gap, dtype=float), np.ascontiguousarray(slip, dtype=float),
+        np.ascontiguousarray(n, dtype=float), np.ascontiguousarray(t, dtype=float),
+        np.asarray(m_slave, dtype=float) / dt2, np.asarray(a, dtype=np.int64),
+        np.asarray(b, dtype=np.int64), np.ascontiguousarray(xi, dtype=float),
+        dt2 / np.repeat(np.asarray(m_master, dtype=float), 2), float(friction),
+        NEWTON_MAX_ITER, LINE_SEARCH_HALVINGS)
+    if it < 0:
+        raise RuntimeError(f"the node-to-segment contact's Newton iteration did not converge "
+                           f"in {NEWTON_MAX_ITER} iterations")
+    return ln, lt, c.reshape(len(m_master), 2), it
 
 
 # ---------------------------------------------------------------- the corotational body
@@ -362,6 +305,9 @@ class Corotated:
     def __init__(self, disk: DiskModel, reference: np.ndarray):
         self.K = disk.K
         self.dx, self.dy = disk.nodal
+        if not (np.array_equal(self.dx, 2 * np.arange(len(self.dx)))
+                and np.array_equal(self.dy, self.dx + 1)):
+            raise ValueError("the disk's DOFs must be interleaved (x0, y0, x1, y1, ...)")
         self.m = disk.mass[self.dx]
         self.ref = reference                                 # (n, 2)
         self.X0 = reference - self.m @ reference / self.m.sum()
@@ -372,8 +318,8 @@ class Corotated:
     def forces(self, u):
         """The internal forces ``(2n,)`` at the displacement ``u`` and the elastic energy;
         sets ``theta`` and ``center`` (the centre of mass) at ``u``."""
-        dx, dy, X0, m = self.dx, self.dy, self.X0, self.m
-        x = self.ref + np.column_stack([u[dx], u[dy]])
+        X0, m = self.X0, self.m                   # the DOFs are interleaved: (n, 2) views
+        x = self.ref + u.reshape(-1, 2)
         self.center = m @ x / m.sum()
         x -= self.center
         S = m @ (X0[:, 0] * x[:, 1] - X0[:, 1] * x[:, 0])
@@ -382,35 +328,19 @@ class Corotated:
         c, s = math.cos(theta), math.sin(theta)
         qx, qy = c * x[:, 0] + s * x[:, 1], -s * x[:, 0] + c * x[:, 1]     # R^T x'
         d = self.d
-        d[dx], d[dy] = qx - X0[:, 0], qy - X0[:, 1]
+        d[0::2], d[1::2] = qx - X0[:, 0], qy - X0[:, 1]
         g = -(self.K @ d)
-        gx, gy = g[dx], g[dy]
-        tau = float((d[dx] * gy - d[dy] * gx).sum())
+        gx, gy = g[0::2], g[1::2]
+        tau = float((d[0::2] * gy - d[1::2] * gx).sum())
         rho = float(m @ (X0[:, 0] * qx + X0[:, 1] * qy))
         rx, ry = c * X0[:, 0] - s * X0[:, 1], s * X0[:, 0] + c * X0[:, 1]   # R X0
         f = np.empty_like(g)
-        f[dx] = c * gx - s * gy + tau * m * ry / rho                          # -tau m J R X0
-        f[dy] = s * gx + c * gy - tau * m * rx / rho
+        f[0::2] = c * gx - s * gy + tau * m * ry / rho                        # -tau m J R X0
+        f[1::2] = s * gx + c * gy - tau * m * rx / rho
         return f, -0.5 * float(d @ g)
 
 
 # ---------------------------------------------------------------------------- the stepper
-def nodal_normals(line):
-    """Unit normals (k, 2) at the nodes of the polyline ``line`` (k, 2), ordered by x with
-    the body below: the normalised mean of the two adjacent segments' outward normals (the
-    one segment's at the ends).  A slave's normal is interpolated between its segment's two
-    nodal normals by the shape functions, so it is continuous along the surface and no
-    slave's force jumps when it passes a master node (and the choice of segment for a slave
-    exactly above a master node does not matter)."""
-    seg = np.diff(line, axis=0)
-    seg /= np.hypot(seg[:, 0], seg[:, 1])[:, None]
-    sn = np.column_stack([-seg[:, 1], seg[:, 0]])
-    out = np.empty_like(line)
-    out[0], out[-1] = sn[0], sn[-1]
-    out[1:-1] = sn[:-1] + sn[1:]
-    return out / np.hypot(out[:, 0], out[:, 1])[:, None]
-
-
 CLEAR_FRACTION = 0.05
 """The elastic disk's collision ends when its centre of mass moves away and no slave has
 touched for this fraction of the contact so far.  Its boundary nodes chatter: contact-free
@@ -446,39 +376,14 @@ class _Bodies:
 
     def rigid(self, v, u):
         """Centre-of-mass velocity (2,) and spin (angular momentum about it / I), and the
-        centre of mass."""
-        dx, dy, node_m, M = self.dx, self.dy, self.node_m, self.M
-        V = np.array([node_m @ v[dx], node_m @ v[dy]]) / M
-        x = self.ref + np.column_stack([u[dx], u[dy]])
+        centre of mass (the DOFs are interleaved, :class:`Corotated` checks it)."""
+        node_m, M = self.node_m, self.M
+        vx, vy = v[0::2], v[1::2]
+        V = np.array([node_m @ vx, node_m @ vy]) / M
+        x = self.ref + u.reshape(-1, 2)
         xc = node_m @ x / M
-        L = node_m @ ((x[:, 0] - xc[0]) * (v[dy] - V[1]) - (x[:, 1] - xc[1]) * (v[dx] - V[0]))
+        L = node_m @ ((x[:, 0] - xc[0]) * (vy - V[1]) - (x[:, 1] - xc[1]) * (vx - V[0]))
         return V, L / self.I, xc
-
-
-def _segments(b, top_now, top_pred, s_now, s_pred, near):
-    """The slaves ``near`` the wall's top on their master segments: ``(sel, j, xi, nvec, tvec,
-    gap, slip)`` of those whose predicted gap is within :data:`SEARCH_LAYERS` h (``sel``
-    empty: none)."""
-    j = np.clip(np.searchsorted(top_now[:, 0], s_now[near, 0]) - 1, 0, len(b.tx) - 2)
-    a_now = top_now[j]
-    seg = top_now[j + 1] - a_now
-    length = np.hypot(seg[:, 0], seg[:, 1])
-    xi = np.clip(((s_now[near] - a_now) * seg).sum(1) / length**2, 0.0, 1.0)
-    xi_ = xi[:, None]
-    normals = nodal_normals(top_now)
-    nvec = (1 - xi_) * normals[j] + xi_ * normals[j + 1]
-    nvec /= np.hypot(nvec[:, 0], nvec[:, 1])[:, None]
-    tvec = np.column_stack([nvec[:, 1], -nvec[:, 0]])
-    master_pred = (1 - xi_) * top_pred[j] + xi_ * top_pred[j + 1]
-    gap = ((s_pred[near] - master_pred) * nvec).sum(1)
-    close = gap < SEARCH_LAYERS * b.h
-    sel = near[close]
-    j, xi, nvec, tvec, gap = j[close], xi[close], nvec[close], tvec[close], gap[close]
-    xi_ = xi[:, None]
-    master_now = (1 - xi_) * top_now[j] + xi_ * top_now[j + 1]
-    rel = (s_pred[sel] - s_now[sel]) - ((1 - xi_) * top_pred[j] + xi_ * top_pred[j + 1]
-                                        - master_now)
-    return sel, j, xi, nvec, tvec, gap, (rel * tvec).sum(1)
 
 
 def _contact(b, uw, vw_new, vd_new, s_now, s_pred, friction, dt, bk):
@@ -494,7 +399,8 @@ def _contact(b, uw, vw_new, vd_new, s_now, s_pred, friction, dt, bk):
     on = touched = near[:0]
     if not len(near):
         return F_disk, F_wall, (torque, f_n, f_t), on, touched
-    sel, j, xi, nvec, tvec, gap, slip = _segments(b, top_now, top_pred, s_now, s_pred, near)
+    sel, j, xi, nvec, tvec, gap, slip = segments(top_now, top_pred, s_now, s_pred, near,
+                                                 SEARCH_LAYERS * b.h)
     if not len(sel):
         return F_disk, F_wall, (torque, f_n, f_t), on, touched
     xi_ = xi[:, None]

@@ -27,6 +27,7 @@ from fem_reference.elastic_disk import (
     segment_contact_multipliers,
 )
 from fem_reference.elasticity import graded_offsets
+from fem_reference.kernels import segments
 
 # ------------------------------------------------------------------ tolerances, with reasons
 # The stiff-disk limit: at E_disk = 1e2, 1e3, 3e3, 1e4, 1e5 (the wall: 1.07; h = 0.1, 4 x 1,
@@ -144,6 +145,34 @@ def test_slaves_sharing_a_master_are_solved_together():
         if mu:                                   # the first sticks, the second slides
             stuck = slip[0] + 1e-2 * lt[0] / ms[0] - (W[0] * t[0]).sum()
             assert abs(stuck) < 1e-15 and lt[1] == pytest.approx(0.4 * ln[1], rel=1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(3, 12), st.integers(0, 10_000), st.floats(-0.3, 0.3))
+def test_slaves_find_their_segment_its_normal_gap_and_slip(nodes, seed, tilt):
+    """On a straight master line (tilted by ``tilt``) every nodal normal is the line's own,
+    so each slave's normal is it, its tangent ``n x z``, its gap its predicted distance to the
+    predicted line, and its slip its own tangential motion less the master point's; its
+    segment holds its projection, and a slave farther than the reach is dropped."""
+    rng = np.random.default_rng(seed)
+    x = np.sort(rng.uniform(-1.0, 1.0, nodes)) + np.arange(nodes) * 1e-3
+    n_line = np.array([-math.sin(tilt), math.cos(tilt)])
+    top = np.column_stack([x, x * math.tan(tilt)])
+    shift = rng.normal(0.0, 1e-3, 2)
+    pred = top + shift                                     # the line moves rigidly
+    s_now = np.column_stack([rng.uniform(x[0], x[-1], 8), rng.uniform(-0.05, 0.2, 8)])
+    s_now[:, 1] += s_now[:, 0] * math.tan(tilt)
+    s_pred = s_now + rng.normal(0.0, 1e-3, s_now.shape)
+    reach = 0.1
+    sel, j, xi, n, t, gap, slip = segments(top, pred, s_now, s_pred, np.arange(8), reach)
+    want = (s_pred - top[0] - shift) @ n_line
+    assert np.array_equal(sel, np.flatnonzero(want < reach))
+    t_line = np.array([n_line[1], -n_line[0]])
+    assert np.allclose(n, n_line, atol=1e-12) and np.allclose(t, t_line, atol=1e-12)
+    assert np.allclose(gap, want[sel], atol=1e-12)
+    assert np.allclose(slip, ((s_pred - s_now - shift) @ t_line)[sel], atol=1e-12)
+    assert np.all((top[j, 0] <= s_now[sel, 0] + 1e-12) & (s_now[sel, 0] <= top[j + 1, 0]))
+    assert np.all((0.0 <= xi) & (xi <= 1.0))
 
 
 # --------------------------------------------------------------------- the corotational body
