@@ -240,3 +240,30 @@ def test_a_store_read_again_sees_every_writer_and_a_rewritten_file(tmp_path):
     replaced.write_text(json.dumps({"key": "d"}) + "\n")
     replaced.replace(writer.path)
     assert set(reader.load()) == {"d"}
+
+
+def _pid(_):
+    import os
+    import time
+    time.sleep(0.05)                  # long enough that both workers take jobs
+    return os.getpid()
+
+
+def test_a_shared_pool_is_started_once_and_dropped_after_a_failure():
+    """Inside shared_pool, batches run on the same worker processes (started once); a
+    failing job stops that pool and the next batch gets a new one; outside, none is kept."""
+    import os
+
+    import pytest
+
+    from latticeimpact.runs.sweep import _SHARED, map_jobs, shared_pool
+
+    with shared_pool(2):
+        first = set(map_jobs(_pid, range(6), 2))
+        assert set(map_jobs(_pid, range(6), 2)) == first and os.getpid() not in first
+        with pytest.raises(ZeroDivisionError):
+            map_jobs((1).__truediv__, [1, 0, 2], 2)
+        assert 2 not in _SHARED
+        assert not set(map_jobs(_pid, range(6), 2)) & first     # a pool of its own
+    assert not _SHARED
+    assert map_jobs(_pid, [0], 2) == [os.getpid()]          # one job runs in this process

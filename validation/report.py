@@ -30,7 +30,8 @@ from latticeimpact.cli.options import OneLineParser
 from latticeimpact.interop.io import check_writable
 from latticeimpact.model.scene import preset
 from latticeimpact.runs.bench import run_metadata
-from latticeimpact.runs.sweep import ClusterError, Store, connect, run_tasks
+from latticeimpact.runs.sweep import (ClusterError, Store, connect, map_jobs, run_tasks,
+                                      shared_pool)
 
 from . import claims as C
 from . import html as H
@@ -148,6 +149,12 @@ def build(profile_name="quick", out_dir="report", workers=None, progress=True,
     -------
     dict : ``report.json``'s content (every section's result, the claims and the timing)
     """
+    with shared_pool(workers):      # one pool of local workers for every batch of the run
+        return _build(profile_name, out_dir, workers, progress, variant_max_samples,
+                      scheduler)
+
+
+def _build(profile_name, out_dir, workers, progress, variant_max_samples, scheduler):
     t0 = time.perf_counter()
     meta = run_metadata()         # the machine goes in the set-up, the commit is setup.commit()'s
     run = {"date": meta["date"], "command": meta["command"]}
@@ -307,7 +314,7 @@ def kept_solves(kept, jobs, workers=None):
     FEM's chord tilts, the quasi-static tilts: :func:`solve`), side by side over ``workers``
     processes, and keep them."""
     todo = list({kept.key(*j): j for j in jobs if not kept.holds(*j)}.values())
-    for job, value in zip(todo, twin.run_all(solve, todo, workers or os.cpu_count() or 1)):
+    for job, value in zip(todo, map_jobs(solve, todo, workers or os.cpu_count() or 1)):
         kept.put(*job, value)
 
 

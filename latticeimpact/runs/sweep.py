@@ -19,6 +19,7 @@ import math
 import os
 import signal
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, fields as dc_fields
 from functools import cached_property
 from pathlib import Path
@@ -266,15 +267,78 @@ def _finished(todo, workers, scheduler):
         for t in todo:
             yield run_task(t)
     else:
-        pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)),
-                                   initializer=initialise_worker)
+        shared = _SHARED.get(workers)
+        pool = shared or ProcessPoolExecutor(max_workers=min(workers, len(todo)),
+                                             initializer=initialise_worker)
         try:
             for fut in as_completed([pool.submit(run_task, t) for t in todo]):
                 yield fut.result()
         except BaseException:          # Ctrl-C or a failure: drop the queue, keep the store
             stop_pool(pool)
+            _SHARED.pop(workers, None)
             raise
-        pool.shutdown()
+        if shared is None:
+            pool.shutdown()
+
+
+_SHARED: dict = {}
+"""The pools that :func:`shared_pool` keeps open, by worker count."""
+
+
+@contextmanager
+def shared_pool(workers: int | None = None):
+    """Inside the block, every local :func:`run_tasks` (and :func:`map_jobs`) with
+    ``workers`` processes (default: all cores) submits to one pool, started once: a program
+    that runs many small batches (a calibration's speeds, a study's rounds) then pays for
+    starting its workers, and their kernels' loading from the cache, once instead of per
+    batch, and the workers keep their caches of lattices and spring frequencies.  A failure
+    or Ctrl-C stops the pool as :func:`run_tasks` always does, and the later batches start
+    their own, as outside the block.  Yields the worker count."""
+    workers = workers if workers is not None else os.cpu_count() or 1
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    if workers == 1 or workers in _SHARED:        # serial, or an enclosing block's pool
+        yield workers
+        return
+    _SHARED[workers] = ProcessPoolExecutor(max_workers=workers, initializer=initialise_worker)
+    try:
+        yield workers
+    finally:
+        pool = _SHARED.pop(workers, None)
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
+
+
+def map_jobs(fn, jobs, workers: int, desc: str | None = None) -> list:
+    """``[fn(j) for j in jobs]`` in order, over up to ``workers`` processes where there is
+    more than one job (the pool of an enclosing :func:`shared_pool` if there is one), with a
+    progress bar when ``desc`` is given.  A failure or Ctrl-C stops the pool at once."""
+    jobs = list(jobs)
+    bar = tqdm(total=len(jobs), desc=desc, unit="job") if desc and jobs else None
+    try:
+        if workers <= 1 or len(jobs) <= 1:
+            return [_counted(bar, fn(j)) for j in jobs]
+        shared = _SHARED.get(workers)
+        pool = shared or ProcessPoolExecutor(min(workers, len(jobs)))
+        try:
+            futures = [pool.submit(fn, j) for j in jobs]
+            out = [_counted(bar, f.result()) for f in futures]
+        except BaseException:
+            stop_pool(pool)
+            _SHARED.pop(workers, None)
+            raise
+        if shared is None:
+            pool.shutdown()
+        return out
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _counted(bar, result):
+    if bar is not None:
+        bar.update()
+    return result
 
 
 def stop_pool(pool):

@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from latticeimpact.model.scene import REGIMES, preset
+from latticeimpact.runs.sweep import map_jobs
 
 from .. import html as H
 from .. import stats
@@ -19,7 +20,7 @@ from . import anatomy, slow_root, twin_friction
 from .common import style
 from ..stats import converged, extrapolate_gap
 from .refinement import SPEED_REGIME, crossing, lattice_rows, normal_curve
-from .twin import c_wall, impacts_over, run_all, wall_size_scan
+from .twin import c_wall, impacts_over, wall_size_scan
 
 
 # ---------------------------------------------------------------------------------------------
@@ -168,7 +169,7 @@ def friction_runs(profile, material, mu_lattice, workers=None, store=None,
         jobs += [(entry, speed, job) for job in twin_friction.row_jobs(
             material, speed, psis, mu_lattice, disk, h, levels, store)]
     jobs.sort(key=lambda j: j[2][5] != "elastic")    # the longest first (a stable sort)
-    rows = run_all(twin_friction.row, [j for _, _, j in jobs], workers or os.cpu_count() or 1,
+    rows = map_jobs(twin_friction.row, [j for _, _, j in jobs], workers or os.cpu_count() or 1,
                    "the FEM twin with friction" if progress else None)
     for (entry, speed, _), r in zip(jobs, rows):
         entry["rows"].append({**r, "regime": entry["regime"], "speed_v0": speed})

@@ -30,7 +30,7 @@ from fem_reference.dynamics import plan as fem_plan
 from latticeimpact.model.scene import preset
 from latticeimpact.model.system import build_system
 from latticeimpact.runs.statics import body_band, check_band_seeds, plan_band
-from latticeimpact.runs.sweep import Store
+from latticeimpact.runs.sweep import Store, map_jobs
 
 BAND_SEEDS = 4
 """Band tests per twin: the wall's E2D and nu2D are means over this many lattices."""
@@ -180,38 +180,21 @@ def wall_size_scan(material: TwinMaterial, v0s, sizes, h: float, c_wall: float,
     so what a wall keeps, and e, depend on its size (docs/continuum.md)."""
     jobs = [(material, float(w), float(d), float(v), h, c_wall, store)
             for w, d in sizes for v in v0s]
-    return run_all(_wall_size_row, jobs, workers, desc)
+    return map_jobs(_wall_size_row, jobs, workers, desc)
 
 
 def impacts_over(material: TwinMaterial, shots, workers: int = 1, store=None,
                  desc: str | None = None) -> list:
     """:func:`twin_impacts` of one impact per ``(speed, psi1, friction, disk, h)`` of
-    ``shots``, over up to ``workers`` processes, in order (``desc``: :func:`run_all`'s)."""
-    return run_all(_one_impact, [(material, shot, store) for shot in shots], workers, desc)
+    ``shots``, over up to ``workers`` processes, in order (``desc``: the progress bar's name,
+    :func:`latticeimpact.runs.sweep.map_jobs`)."""
+    return map_jobs(_one_impact, [(material, shot, store) for shot in shots], workers, desc)
 
 
 def _one_impact(job):
     material, (speed, psi1, friction, disk, h), store = job
     return twin_impacts(material, speed, [psi1], friction=friction, disk=disk, store=store,
                         h=h)[0]
-
-
-def run_all(fn, jobs, workers: int = 1, desc: str | None = None) -> list:
-    """``[fn(j) for j in jobs]``, over up to ``workers`` processes where there is more than
-    one job (each FEM impact is serial: the runs are what is parallel); with ``desc``, a
-    progress bar of that name counts the jobs in order."""
-    from tqdm import tqdm
-    with tqdm(total=len(jobs), desc=desc, unit="job", disable=desc is None or not jobs) as bar:
-        if workers > 1 and len(jobs) > 1:
-            from concurrent.futures import ProcessPoolExecutor
-            with ProcessPoolExecutor(min(workers, len(jobs))) as pool:
-                return [_counted(bar, r) for r in pool.map(fn, jobs)]
-        return [_counted(bar, fn(j)) for j in jobs]
-
-
-def _counted(bar, result):
-    bar.update()
-    return result
 
 
 def _wall_size_row(job) -> dict:

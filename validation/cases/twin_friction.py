@@ -18,9 +18,10 @@ from __future__ import annotations
 import math
 
 from fem_reference import theory as th
+from latticeimpact.runs.sweep import map_jobs
 
 from .. import stats
-from .twin import run_all, twin_impacts
+from .twin import twin_impacts
 
 FRICTION_LEVELS = ("lattice", 0.1, 0.3)
 """The twin's Coulomb coefficients: the lattice's own J_t/J_n at each angle, and two fixed."""
@@ -78,7 +79,7 @@ def friction_rows(material, speed: float, psis, mu_lattice: dict, disk: str, h: 
     name of :data:`MEASURES` at ``h`` and its ``delta_<name>`` (the difference to the coarse
     mesh; None where the two meshes are one), ``warnings`` and ``wall_time_s``.  ``store``:
     a folder that keeps the FEM impacts for a rerun (:func:`.twin.twin_impacts`)."""
-    return run_all(row, row_jobs(material, speed, psis, mu_lattice, disk, h, levels, store),
+    return map_jobs(row, row_jobs(material, speed, psis, mu_lattice, disk, h, levels, store),
                    workers)
 
 
