@@ -66,7 +66,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 from scipy.sparse.linalg import eigsh
@@ -108,7 +108,7 @@ WORK_BUDGET = 2e11
 """The most degree-of-freedom steps an impact may be planned to take up to its time cap
 (:func:`plan`): hours of a single core."""
 BYTES_PER_DOF = 3e3
-SECONDS_PER_DOF_STEP = {"rigid": 4e-8, "elastic": 9e-8}
+SECONDS_PER_DOF_STEP = {"rigid": 4e-8, "elastic": 4e-8}
 OMEGA_H_OVER_C = 3.0
 """About what a degree of freedom costs (its share of the mesh, K and the assembly; of a
 step, with the contact), and the highest frequency of a P1 mesh of size h, ``omega_max h /
@@ -312,13 +312,34 @@ def plan(wall: WallSpec, disk: DiskSpec, shot: ShotSpec, numerics: FemNumerics) 
     scale, name = min((R, "R"), (wall.height, "the wall's height"))
     if h < H_MIN_FRACTION * scale:
         raise ValueError(f"h = {h:g} is too fine: it must be at least {H_MIN_FRACTION:g} of "
-                         f"{name}, {H_MIN_FRACTION * scale:g} (it would need {size.describe()})")
-    work = size.dofs * size.steps
-    if size.memory > MEMORY_BUDGET or work > WORK_BUDGET:
+                         f"{name}, {H_MIN_FRACTION * scale:g} (it would need {size.describe()})"
+                         + _finest_text(wall, disk, shot, numerics))
+    if not _within_budget(size):
         raise ValueError(f"the impact at h = {h:g} would need {size.describe()}: more than "
                          f"{MEMORY_BUDGET / 2**30:g} GiB or {WORK_BUDGET:.3g} degree-of-freedom "
-                         "steps; raise h or dt, or lower t_max")
+                         "steps; raise h or dt, or lower t_max"
+                         + _finest_text(wall, disk, shot, numerics))
     return size
+
+
+def _within_budget(size) -> bool:
+    return size.memory <= MEMORY_BUDGET and size.dofs * size.steps <= WORK_BUDGET
+
+
+def _finest_text(wall, disk, shot, numerics) -> str:
+    """``"; the finest h within the budget here is about X"`` (bisection on the estimate,
+    which grows as h falls), or nothing if even the coarsest h allowed is over it."""
+    lo, hi = H_MIN_FRACTION * min(disk.radius, wall.height), H_MAX_FRACTION * disk.radius
+    fits = lambda h: _within_budget(_estimate(wall, disk, shot, replace(numerics, h=h)))  # noqa: E731
+    if not fits(hi):
+        return ""
+    if fits(lo):
+        return f"; the finest h within the budget here is {lo:.3g}"
+    for _ in range(40):
+        mid = math.sqrt(lo * hi)
+        lo, hi = (lo, mid) if fits(mid) else (mid, hi)
+    q = 10.0 ** (math.floor(math.log10(hi)) - 2)       # three digits, rounded up: it fits
+    return f"; the finest h within the budget here is {math.ceil(hi / q) * q:.3g}"
 
 
 def _in_range(name, value, bounds):

@@ -290,3 +290,20 @@ def test_the_report_refuses_past_its_bounds_and_leaves_no_directory(
     argv = ["--out", str(out), option, value] + (["--profile", "smoke"]
                                                  if option != "--profile" else [])
     assert _bounded_or_refused(argv, validation.report.main, out_dir=out) == 2
+
+
+def test_a_refused_mesh_names_the_finest_h_that_the_budget_takes():
+    """Too fine for the floor or for the budget, the refusal names the finest h this impact
+    may have: that h passes the plan, and one percent below it does not."""
+    import re
+
+    from fem_reference.dynamics import DiskSpec, FemNumerics, ShotSpec, WallSpec, plan
+    wall, disk, shot = WallSpec(1.0, 0.28, 125.0), DiskSpec(400.0, 200.0), ShotSpec(0.0026)
+    for h in (1e-5, 1e-3):
+        with pytest.raises(ValueError) as err:
+            plan(wall, disk, shot, FemNumerics(h=h))
+        finest = float(re.search(r"the finest h within the budget here is ([0-9.e-]+)$",
+                                 str(err.value)).group(1))
+        plan(wall, disk, shot, FemNumerics(h=finest))
+        with pytest.raises(ValueError, match="more than 4 GiB"):
+            plan(wall, disk, shot, FemNumerics(h=0.99 * finest))
