@@ -498,9 +498,9 @@ def _rows(c):
 def _intro(c):
     m = c.fem["material"]
     speeds = c.calibrated_speed
-    cross = ", ".join(f"K = {k}: {H.num(speeds[k], 3) if speeds[k] else 'not crossed'}"
+    cross = ", ".join(f"K = {k}: {H.num(speeds[k], 3) if speeds[k] else _uncrossed(c.normal[k])}"
                       for k in c.refines)
-    fem = H.num(speeds["fem"], 3) if speeds["fem"] else "not crossed in the speeds run"
+    fem = H.num(speeds["fem"], 3) if speeds["fem"] else _uncrossed(c.fem["normal"])
     return (f"<p>The twin is the same wall in plane-stress elastodynamics with the wall "
             f"lattice's own band-test constants, E2D = {H.unc(m['E'], m['E_sd'])} m c²/R² and "
             f"ν2D = {H.unc(m['nu'], m['nu_sd'])} (sd over {m['band_seeds']} lattices), its "
@@ -513,6 +513,20 @@ def _intro(c):
             "each lattice the same at every angle, so that the gains are paired. The speed "
             "where e(0) = 0.95, from the normal impacts at v0 cos γ: "
             f"{cross}; the FEM: {fem}.</p>" + _disk_check(c))
+
+
+def _uncrossed(points) -> str:
+    """Why a curve of e(0) has no speed where it falls through 0.95, from where its points
+    lie: still above it at the fastest speed run, or below it at every speed."""
+    pts = sorted((p["v0_over_c_wall"], p["cor"]) for p in points if p["cor"] is not None)
+    if not pts:
+        return "none (no valid normal impact)"
+    (x0, _), (x1, e1) = pts[0], pts[-1]
+    if e1 > 0.95:
+        return (f"none run (e(0) is still {H.num(e1, 3)} at the fastest speed, v0/c_wall = "
+                f"{H.num(x1, 3)})")
+    return (f"none (e(0) < 0.95 at every speed run, v0/c_wall {H.num(x0, 3)}–"
+            f"{H.num(x1, 3)})")
 
 
 def _disk_check(c):
