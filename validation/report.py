@@ -52,8 +52,11 @@ log = logging.getLogger("validation.report")
 def _header(r):
     c, s = r["calibrated"], r["setup"]
     groups, (width, height) = s["dimensionless_groups"], s["wall_size"]
+    batch = r["timing"]["first_batch"]
+    reused = (f" (this run's; {batch['reused']} of the first batch's {batch['distinct']} "
+              "impacts were read from the store)" if batch["reused"] else "")
     return (f"<p>Profile <b>{r['profile']}</b>, commit <code>{r['commit']}</code>, "
-            f"{r['wall_time_s']:.0f} s on {s['machine']['cpus']} cores. Preset "
+            f"{r['wall_time_s']:.0f} s on {s['machine']['cpus']} cores{reused}. Preset "
             f"<b>{s['preset']}</b>: a {groups['n_disk']}-particle random-lattice disk on a "
             f"{groups['n_wall']}-particle wall {width:g}R × {height:g}R, sides and bottom fixed "
             "(Kuninaka &amp; Hayakawa, arXiv:cond-mat/0310094).</p>"
