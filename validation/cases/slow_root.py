@@ -255,8 +255,8 @@ _COLUMNS = [
 
 
 def figure(c, path):
-    """e(Psi1) at the slow root per K (fixed speed solid, own root dashed), and the largest
-    mean e against l/R."""
+    """e(Psi1) at the slow root per K (fixed speed solid, own root dashed with open markers),
+    and the largest mean e against l/R."""
     s = c.slow_root
     if not s:
         return
@@ -272,7 +272,7 @@ def figure(c, path):
                 continue
             ax.errorbar([r["psi1"] for r in rows], [r["cor"] for r in rows],
                         yerr=[r["cor_se"] or 0.0 for r in rows], fmt=ls, ms=4, capsize=2,
-                        color=colour[k],
+                        color=colour[k], mfc="none" if name == "own" else colour[k],
                         label=f"K = {k}, {name} (v0/c_wall = {st['speeds'][k]:.4f})")
         top = st["test"].detail["largest"]
         ks = sorted(top, key=int)
