@@ -73,3 +73,14 @@ def test_quasi_static_lattice_tilt_agrees_with_the_fem_tilt():
     assert abs(np.mean(paired) - fem.tan_alpha_linear) < LATTICE_TILT_SE * se
     assert np.mean(paired) < 0                          # the continuum's sign, not the paper's
     assert np.mean(lengths) == pytest.approx(fem.contact_length, rel=0.05)
+
+
+def test_a_band_test_over_processes_gives_the_serial_numbers():
+    """body_band spreads its seeds over workers (or an enclosing shared pool): the same
+    numbers, bit for bit, as one process."""
+    from latticeimpact.runs.sweep import shared_pool
+    scene = preset("tiny")
+    serial = body_band(scene, "wall", seeds=4, workers=1)
+    assert body_band(scene, "wall", seeds=4, workers=2) == serial
+    with shared_pool(2):
+        assert body_band(scene, "wall", seeds=4) == serial

@@ -249,18 +249,25 @@ def _pid(_):
     return os.getpid()
 
 
+def _workers_seen(_):
+    from latticeimpact.runs.sweep import shared_workers
+    return shared_workers()
+
+
 def test_a_shared_pool_is_started_once_and_dropped_after_a_failure():
-    """Inside shared_pool, batches run on the same worker processes (started once); a
-    failing job stops that pool and the next batch gets a new one; outside, none is kept."""
+    """Inside shared_pool, batches run on the same worker processes (started once), whose own
+    band tests run serially (a worker cannot submit to the pool it inherited); a failing job
+    stops that pool and the next batch gets a new one; outside, none is kept."""
     import os
 
     import pytest
 
-    from latticeimpact.runs.sweep import _SHARED, map_jobs, shared_pool
+    from latticeimpact.runs.sweep import _SHARED, map_jobs, shared_pool, shared_workers
 
     with shared_pool(2):
         first = set(map_jobs(_pid, range(6), 2))
         assert set(map_jobs(_pid, range(6), 2)) == first and os.getpid() not in first
+        assert shared_workers() == 2 and map_jobs(_workers_seen, range(4), 2) == [1] * 4
         with pytest.raises(ZeroDivisionError):
             map_jobs((1).__truediv__, [1, 0, 2], 2)
         assert 2 not in _SHARED

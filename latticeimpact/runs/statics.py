@@ -15,6 +15,7 @@ circle, solved with the FEM's active-set method on the lattice's own stiffness.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from scipy.optimize import brentq
@@ -26,6 +27,8 @@ from fem_reference.protocol import GRIPS, STRAIN, check_aspect, gauge_mask, stra
 from latticeimpact.model.lattice import rect_lattice, triangle_angles
 from latticeimpact.model.scene import preset
 from latticeimpact.model.stiffness import stiffness_matrix
+
+from .sweep import map_jobs, shared_workers
 
 
 @dataclass(frozen=True)
@@ -119,9 +122,11 @@ def band_test(density, ka, seed, *, aspect=4.0, width=2.0, grips="clamped",
                       aspect=aspect, n=lat.n)
 
 
-def body_band(scene, body, seeds=10, **kwargs) -> dict:
+def body_band(scene, body, seeds=10, *, workers=None, **kwargs) -> dict:
     """Band test of a scene's ``disk`` or ``wall`` lattice over ``seeds`` seeds:
-    mean and sd of nu (gauge and average) and E."""
+    mean and sd of nu (gauge and average) and E.  The seeds run over ``workers`` processes
+    (None: those of an enclosing :func:`latticeimpact.runs.sweep.shared_pool`, else this
+    one); no number depends on it."""
     if body == "disk":
         density = scene.disk.n / (np.pi * scene.disk.radius**2)
         mat, md = scene.disk.material, scene.disk.min_distance
@@ -132,8 +137,8 @@ def body_band(scene, body, seeds=10, **kwargs) -> dict:
         raise ValueError(f"body must be disk or wall, got {body!r}")
     check_band_seeds(seeds)
     plan_band(density, kwargs.get("aspect", 4.0), grips=kwargs.get("grips", "clamped"))
-    res = [band_test(density, mat.ka, s, min_distance=md, k_theta=mat.k_theta, **kwargs)
-           for s in range(seeds)]
+    one = partial(band_test, density, mat.ka, min_distance=md, k_theta=mat.k_theta, **kwargs)
+    res = map_jobs(one, range(seeds), shared_workers() if workers is None else workers)
     out = {"body": body, "seeds": seeds, "ka": mat.ka, "density": density,
            "grips": res[0].grips, "aspect": res[0].aspect, "n": res[0].n}
     for name in ("nu_gauge", "nu_average", "E_gauge", "E_average"):

@@ -267,7 +267,7 @@ def _finished(todo, workers, scheduler):
         for t in todo:
             yield run_task(t)
     else:
-        shared = _SHARED.get(workers)
+        shared = _shared(workers)
         pool = shared or ProcessPoolExecutor(max_workers=min(workers, len(todo)),
                                              initializer=initialise_worker)
         try:
@@ -282,7 +282,13 @@ def _finished(todo, workers, scheduler):
 
 
 _SHARED: dict = {}
-"""The pools that :func:`shared_pool` keeps open, by worker count."""
+"""The pools that :func:`shared_pool` keeps open, by worker count, with the process that
+opened them (a worker forked from it inherits the dict, not the pool)."""
+
+
+def _shared(workers):
+    entry = _SHARED.get(workers)
+    return entry[0] if entry is not None and entry[1] == os.getpid() else None
 
 
 @contextmanager
@@ -297,16 +303,23 @@ def shared_pool(workers: int | None = None):
     workers = workers if workers is not None else os.cpu_count() or 1
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
-    if workers == 1 or workers in _SHARED:        # serial, or an enclosing block's pool
+    if workers == 1 or _shared(workers) is not None:     # serial, or an enclosing block's
         yield workers
         return
-    _SHARED[workers] = ProcessPoolExecutor(max_workers=workers, initializer=initialise_worker)
+    _SHARED[workers] = (ProcessPoolExecutor(max_workers=workers, initializer=initialise_worker),
+                        os.getpid())
     try:
         yield workers
     finally:
-        pool = _SHARED.pop(workers, None)
-        if pool is not None:
-            pool.shutdown(cancel_futures=True)
+        entry = _SHARED.pop(workers, None)
+        if entry is not None:
+            entry[0].shutdown(cancel_futures=True)
+
+
+def shared_workers() -> int:
+    """The worker count of the enclosing :func:`shared_pool` (1 outside one, and in its
+    workers)."""
+    return max((w for w in _SHARED if _shared(w) is not None), default=1)
 
 
 def map_jobs(fn, jobs, workers: int, desc: str | None = None) -> list:
@@ -318,8 +331,9 @@ def map_jobs(fn, jobs, workers: int, desc: str | None = None) -> list:
     try:
         if workers <= 1 or len(jobs) <= 1:
             return [_counted(bar, fn(j)) for j in jobs]
-        shared = _SHARED.get(workers)
-        pool = shared or ProcessPoolExecutor(min(workers, len(jobs)))
+        shared = _shared(workers)
+        pool = shared or ProcessPoolExecutor(min(workers, len(jobs)),
+                                             initializer=initialise_worker)
         try:
             futures = [pool.submit(fn, j) for j in jobs]
             out = [_counted(bar, f.result()) for f in futures]

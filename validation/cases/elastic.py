@@ -7,12 +7,14 @@ parameter that the paper leaves open (the RSA minimum distance).
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from functools import partial
 
 import numpy as np
 
 from fem_reference.band import band_fem
 from latticeimpact import preset
 from latticeimpact.runs.statics import band_test, body_band
+from latticeimpact.runs.sweep import map_jobs, shared_workers
 
 from .. import html as H
 from .common import PAPER, style
@@ -55,8 +57,9 @@ def analyse(preset_name, seeds) -> ElasticResult:
     density = scene.disk.n / (np.pi * scene.disk.radius**2)
     scan = []
     for md in MIN_DISTANCES:
-        v = [band_test(density, 1.0, s, min_distance=md, grips="sliding").nu_gauge
-             for s in range(max(3, seeds // 2))]
+        v = [r.nu_gauge for r in map_jobs(partial(band_test, density, 1.0, min_distance=md,
+                                                  grips="sliding"),
+                                          range(max(3, seeds // 2)), shared_workers())]
         scan.append({"min_distance": md, "nu_mean": float(np.mean(v)),
                      "nu_sd": float(np.std(v, ddof=1)), "seeds": len(v)})
     d, w = lattice["disk_clamped"], lattice["wall_clamped"]
