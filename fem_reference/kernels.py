@@ -56,7 +56,10 @@ def _residual(c, dof, rn, rt, gap, slip, k_s, winv, friction):
             lt[s] = lt_trial[s] if stick[s] else np.sign(lt_trial[s]) * cone
         for e in range(4):
             push[dof[s, e]] += rn[s, e] * ln[s] + rt[s, e] * lt[s]
-    return c + winv * push, ln, lt, on, stick, lt_trial
+    r = np.empty(len(c))
+    for d in range(len(c)):
+        r[d] = c[d] + winv[d] * push[d]
+    return r, ln, lt, on, stick, lt_trial
 
 
 @njit(cache=True, nogil=True)
@@ -72,7 +75,9 @@ def _newton_step(r, dof, rn, rt, on, stick, lt_trial, k_s, winv, friction):
                 if where[dof[s, e]] < 0:
                     where[dof[s, e]] = m
                     m += 1
-    step = -r
+    step = np.empty(nd)
+    for d in range(nd):
+        step[d] = -r[d]
     if m == 0:
         return step
     H = np.zeros((m, m))
@@ -90,15 +95,63 @@ def _newton_step(r, dof, rn, rt, on, stick, lt_trial, k_s, winv, friction):
                 H[where[dof[s, i]], where[dof[s, j]]] += h
     rhs = np.empty(m)
     for d in range(nd):
-        if where[d] >= 0:
-            H[where[d]] *= winv[d]
-            H[where[d], where[d]] += 1.0
-            rhs[where[d]] = -r[d]
-    x = np.linalg.solve(H, rhs)
+        i = where[d]
+        if i >= 0:
+            for j in range(m):
+                H[i, j] *= winv[d]
+            H[i, i] += 1.0
+            rhs[i] = -r[d]
+    x = _solve(H, rhs)
     for d in range(nd):
         if where[d] >= 0:
             step[d] = x[where[d]]
     return step
+
+
+@njit(cache=True, nogil=True)
+def _solve(A, b):
+    """``A^{-1} b`` by Gaussian elimination with partial pivoting, in place on ``A`` and
+    ``b`` (the systems are a few dozen unknowns; LAPACK's binding would cost more to
+    compile than all the solves of an impact)."""
+    m = len(b)
+    for k in range(m):
+        p = k
+        for i in range(k + 1, m):
+            if abs(A[i, k]) > abs(A[p, k]):
+                p = i
+        if p != k:
+            for j in range(m):
+                A[k, j], A[p, j] = A[p, j], A[k, j]
+            b[k], b[p] = b[p], b[k]
+        for i in range(k + 1, m):
+            f = A[i, k] / A[k, k]
+            if f != 0.0:
+                for j in range(k + 1, m):
+                    A[i, j] -= f * A[k, j]
+                b[i] -= f * b[k]
+    x = np.empty(m)
+    for i in range(m - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, m):
+            acc -= A[i, j] * x[j]
+        x[i] = acc / A[i, i]
+    return x
+
+
+@njit(cache=True, nogil=True)
+def _square(v):
+    total = 0.0
+    for x in v:
+        total += x * x
+    return total
+
+
+@njit(cache=True, nogil=True)
+def _moved(c, alpha, step):
+    out = np.empty(len(c))
+    for d in range(len(c)):
+        out[d] = c[d] + alpha * step[d]
+    return out
 
 
 @njit(cache=True, nogil=True)
@@ -116,18 +169,21 @@ def segment_newton(gap, slip, n, t, k_s, a, b, xi, winv, friction, max_iter, hal
         for s in range(len(gap)):
             for e in range(4):
                 size[dof[s, e]] += abs(rn[s, e]) * ln[s] + abs(rt[s, e]) * abs(lt[s])
-        norm = np.abs(r).max()
-        if norm <= 1e-13 * (winv * size).max() or norm == 0.0:
+        norm = scale = 0.0
+        for d in range(len(c)):
+            norm, scale = max(norm, abs(r[d])), max(scale, winv[d] * size[d])
+        if norm <= 1e-13 * scale or norm == 0.0:
             return ln, lt, c, it
         step = _newton_step(r, dof, rn, rt, on, stick, lt_trial, k_s, winv, friction)
-        alpha, merit = 1.0, r @ r
-        trial = _residual(c + alpha * step, dof, rn, rt, gap, slip, k_s, winv, friction)
+        alpha, merit = 1.0, _square(r)
+        trial = _residual(_moved(c, alpha, step), dof, rn, rt, gap, slip, k_s, winv, friction)
         for _ in range(halvings):
-            if trial[0] @ trial[0] < (1.0 - 1e-4 * alpha) * merit:
+            if _square(trial[0]) < (1.0 - 1e-4 * alpha) * merit:
                 break
             alpha *= 0.5
-            trial = _residual(c + alpha * step, dof, rn, rt, gap, slip, k_s, winv, friction)
-        c = c + alpha * step
+            trial = _residual(_moved(c, alpha, step), dof, rn, rt, gap, slip, k_s, winv,
+                              friction)
+        c = _moved(c, alpha, step)
         r, ln, lt, on, stick, lt_trial = trial
     return ln, lt, c, -1
 
