@@ -271,10 +271,10 @@ def test_the_disk_check_chooses_rigid_only_where_the_criterion_admits_it():
         return rigid.Pairing("v", 0.01, [], [], [], [], [], [], [], {**base, **o}, None)
 
     assert disk_of(check()) == "rigid"
-    assert disk_reason(check().overall) == "|Δe|\u00a0≤\u00a02e-03, 50\u00a0pairs"
+    assert disk_reason(check().overall) == "|Δe|\u00a0≤\u00a00.002, 50\u00a0pairs"
     for o, why in ((dict(verdict="may not be used", internal_max=2 * rigid.INTERNAL_MAX),
                     "keeps 2e-03 of E0 inside"),
-                   (dict(verdict="may not be used", within=False, de=0.01), "|Δe| > 2e-03"),
+                   (dict(verdict="may not be used", within=False, de=0.01), "|Δe| > 0.002"),
                    (dict(verdict="untestable", n=rigid.MIN_PAIRS - 1), "9 pairs (< 10)")):
         assert disk_of(check(**o)) == "elastic"
         assert disk_reason(check(**o).overall).replace("\u00a0", " ").startswith(why)

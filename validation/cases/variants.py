@@ -586,12 +586,12 @@ VARIANT_SETUP = [
           "and bottom)", 3),
     H.col("wall share", "wall_share", "the wall's energy after a normal impact, of the "
           "initial energy", 2),
-    H.col("disk", "disk", "the disk its sweep ran with, chosen by the rigid disk's check on "
-          "its first batch (§8's criterion)"),
     H.col_unc("Δe check", "disk_de", "disk_de_se", "e(rigid) − e(elastic) over the first "
               "batch's impacts at every angle (Ψ1 = 0 included), paired by lattice, "
               "mean ± se"),
-    H.col("why", "disk_why", "the check's reason")]
+    H.Col("disk", "the disk its sweep ran with, chosen by the rigid disk's check on its "
+          "first batch (§8's criterion), and why",
+          lambda q: f"{q['disk']}: {q['disk_why']}")]
 
 
 def disk_reason(check) -> str:
@@ -605,7 +605,7 @@ def disk_reason(check) -> str:
     if o["n"] < rigid.MIN_PAIRS:
         return f"{o['n']} pairs (< {rigid.MIN_PAIRS})"
     nb = "\u00a0"                    # no-break spaces: the narrow column breaks at the comma
-    return f"|Δe|{nb}{'≤' if o['within'] else '>'}{nb}{o['bound']:.0e}, {o['n']}{nb}pairs"
+    return f"|Δe|{nb}{'≤' if o['within'] else '>'}{nb}{o['bound']:.2g}, {o['n']}{nb}pairs"
 
 
 VARIANT_RESULTS = [
@@ -638,7 +638,7 @@ def section(r):
     for v in vs:
         q = v.to_dict()
         q["ci_text"] = (f"{v.ci[0]:.4f}–{v.ci[1]:.4f}" if v.calibrated else
-                        "not reachable: at max e(0)")
+                        "unreachable (below)")
         if v.calibrated and not v.calibration_samples:
             q["ci_text"] += " (stored regime, §1)"
         q["mu2_se"], q["mu5_se"], q["cor5_se"] = (v.at("mu_se", 2.0), v.at("mu_se", 5.0),
