@@ -262,7 +262,7 @@ def test_a_shared_pool_is_started_once_and_dropped_after_a_failure():
 
     import pytest
 
-    from latticeimpact.runs.sweep import _SHARED, map_jobs, shared_pool, shared_workers
+    from latticeimpact.runs.sweep import map_jobs, shared_pool, shared_workers
 
     with shared_pool(2):
         first = set(map_jobs(_pid, range(6), 2))
@@ -270,7 +270,7 @@ def test_a_shared_pool_is_started_once_and_dropped_after_a_failure():
         assert shared_workers() == 2 and map_jobs(_workers_seen, range(4), 2) == [1] * 4
         with pytest.raises(ZeroDivisionError):
             map_jobs((1).__truediv__, [1, 0, 2], 2)
-        assert 2 not in _SHARED
+        assert shared_workers() == 1                     # the pool is dropped
         assert not set(map_jobs(_pid, range(6), 2)) & first     # a pool of its own
-    assert not _SHARED
+    assert shared_workers() == 1
     assert map_jobs(_pid, [0], 2) == [os.getpid()]          # one job runs in this process
