@@ -53,8 +53,9 @@ def _header(r):
     c, s = r["calibrated"], r["setup"]
     groups, (width, height) = s["dimensionless_groups"], s["wall_size"]
     batch = r["timing"]["first_batch"]
-    reused = (f" (this run's; {batch['reused']} of the first batch's {batch['distinct']} "
-              "impacts were read from the store)" if batch["reused"] else "")
+    reused = (f" (this run's, resumed: {batch['reused']} of the {batch['distinct']} lattice "
+              "impacts it began with were read from the store, and so were any FEM impacts "
+              "and solves kept there)" if batch["reused"] else "")
     return (f"<p>Profile <b>{r['profile']}</b>, commit <code>{r['commit']}</code>, "
             f"{r['wall_time_s']:.0f} s on {s['machine']['cpus']} cores{reused}. Preset "
             f"<b>{s['preset']}</b>: a {groups['n_disk']}-particle random-lattice disk on a "
@@ -453,8 +454,11 @@ def _main(argv):
     store = Path(args.out) / "store"
 
     def saved():
-        n = len(Store(store).load()) if store.is_dir() else 0
-        return (f"{n} impacts are saved in {store}; the same command resumes from them: "
+        count = lambda d: len(Store(d).load()) if d.is_dir() else 0  # noqa: E731
+        n, fem, kept = count(store), count(store / "fem"), count(store / "kept")
+        more = (f", with {fem} FEM impacts and {kept} FEM and quasi-static solves"
+                if fem or kept else "")
+        return (f"{n} impacts are saved in {store}{more}; the same command resumes from them: "
                 f"python -m validation.report "
                 f"{' '.join(argv if argv is not None else sys.argv[1:])}")
 

@@ -511,7 +511,8 @@ def _intro(c):
             "docs/continuum.md). The lattice side uses the rigid disk too, so that both "
             f"model the same disk; {c.samples} lattices per angle at each refinement K, "
             "each lattice the same at every angle, so that the gains are paired. The speed "
-            "where e(0) = 0.95, from the normal impacts at v0 cos γ: "
+            "where e(0) falls through 0.95 as the impact gets faster (the calibration's "
+            "root, not the slow one), from the normal impacts at v0 cos γ: "
             f"{cross}; the FEM: {fem}.</p>" + _disk_check(c))
 
 
@@ -523,7 +524,7 @@ def _uncrossed(points) -> str:
         return "none (no valid normal impact)"
     (x0, _), (x1, e1) = pts[0], pts[-1]
     if e1 > 0.95:
-        return (f"none run (e(0) is still {H.num(e1, 3)} at the fastest speed, v0/c_wall = "
+        return (f"above the fastest speed run (e(0) is still {H.num(e1, 3)} at v0/c_wall = "
                 f"{H.num(x1, 3)})")
     return (f"none (e(0) < 0.95 at every speed run, v0/c_wall {H.num(x0, 3)}–"
             f"{H.num(x1, 3)})")
