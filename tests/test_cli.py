@@ -148,3 +148,11 @@ def test_unreachable_dask_scheduler_exits_4_with_one_line(tmp_path):
     assert p.returncode == 4
     lines = p.stderr.strip().splitlines()
     assert "cannot reach the Dask scheduler" in lines[-1] and "Traceback" not in p.stderr
+
+
+def test_a_supersonic_impact_says_so():
+    """Five times the wall's sound speed runs (the disk goes through the wall) and the text
+    says that the impact is supersonic; the calibrated default does not."""
+    fast = _run("impact", "--preset", "tiny", "--v0-over-c-wall", "5")
+    assert fast.returncode == 0 and "supersonic" in fast.stdout
+    assert "supersonic" not in _run("impact", "--preset", "tiny").stdout

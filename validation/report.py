@@ -449,7 +449,7 @@ def main(argv=None):
 
 
 def _main(argv):
-    logging.basicConfig(level=logging.WARNING)
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     args = _parser().parse_args(argv)
     store = Path(args.out) / "store"
 

@@ -116,4 +116,7 @@ def summary(r) -> str:
         f"energy  max|E-E0|/KE0={r.energy_error:.3g}",
     ]
     lines += [f"warning: {WARNINGS[code]}" for code in r.warnings]
+    if r.v0_over_c_wall > 1.0:
+        lines.append(f"note: v0 is {r.v0_over_c_wall:.3g} times the wall lattice's nominal sound "
+                     "speed: a supersonic impact, far outside the paper's regime")
     return "\n".join(lines)

@@ -790,11 +790,11 @@ def _what_it_would_take(vs):
         lines.append(f"<li>e(0) = 0.95 is out of reach of <b>{', '.join(unreachable)}</b> at any "
                      "speed tried: these rows are at their largest e(0), not at the paper's "
                      "regime.</li>")
-    resonant = [f"{v.name} {v.contact_time / v.wall_period:.2f}" for v in vs
+    resonant = [f"{v.name}: {v.contact_time / v.wall_period:.2f}" for v in vs
                 if v.contact_time and v.wall_period]
     if resonant:
         lines.append("<li>Normal-impact contact time over the period of the wall's lowest "
-                     f"mode: {', '.join(resonant)}. Near 1, the contact lasts one period of "
+                     f"mode ({'; '.join(resonant)}). Near 1, the contact lasts one period of "
                      "the whole wall: the wall rings as a resonator and hands energy back, "
                      "rather than carrying it away as a half-space would.</li>")
     both = [v.name for v in vs if v.calibrated
