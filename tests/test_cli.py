@@ -148,6 +148,7 @@ def test_unreachable_dask_scheduler_exits_4_with_one_line(tmp_path):
     assert p.returncode == 4
     lines = p.stderr.strip().splitlines()
     assert "cannot reach the Dask scheduler" in lines[-1] and "Traceback" not in p.stderr
+    assert "the connection was refused" in lines[-1]      # at once, not after the timeout
 
 
 def test_a_supersonic_impact_says_so():

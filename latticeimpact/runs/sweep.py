@@ -234,6 +234,7 @@ def connect(address):
     :data:`CONNECT_TIMEOUT_S`."""
     require_distributed()
     from distributed import Client       # the optional 'dist' extra, checked above
+    _refused(address)
     try:
         return Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
     except ValueError as exc:                 # not an address at all: bad input
@@ -242,6 +243,28 @@ def connect(address):
     except (OSError, TimeoutError) as exc:
         text = " ".join(str(exc).split())
         raise ClusterError(f"cannot reach the Dask scheduler at {address}: {text}") from exc
+
+
+def _refused(address):
+    """``ClusterError`` at once where a ``tcp://HOST:PORT`` scheduler's port refuses the
+    connection (nothing listens there), instead of waiting out Dask's connect timeout; any
+    other address, or a port that does not answer at once, is left to Dask."""
+    import socket
+    from urllib.parse import urlsplit
+    try:
+        url = urlsplit(address)
+        host, port = url.hostname, url.port
+    except ValueError:
+        return
+    if url.scheme != "tcp" or not host or not port:
+        return
+    try:
+        socket.create_connection((host, port), timeout=1.0).close()
+    except ConnectionRefusedError as exc:
+        raise ClusterError(f"cannot reach the Dask scheduler at {address}: the connection was "
+                           f"refused (nothing listens on port {port} of {host})") from exc
+    except OSError:
+        return
 
 
 def _finished(todo, workers, scheduler):
