@@ -327,10 +327,14 @@ def _within_budget(size) -> bool:
 
 
 def _finest_text(wall, disk, shot, numerics) -> str:
-    """``"; the finest h within the budget here is about X"`` (bisection on the estimate,
-    which grows as h falls), or nothing if even the coarsest h allowed is over it."""
+    """``"; the finest h within the budget here is X"`` (bisection on the estimate, which
+    grows as h falls; X rounded up to three digits, so that it fits), or nothing if even the
+    coarsest h allowed is over it."""
     lo, hi = H_MIN_FRACTION * min(disk.radius, wall.height), H_MAX_FRACTION * disk.radius
-    fits = lambda h: _within_budget(_estimate(wall, disk, shot, replace(numerics, h=h)))  # noqa: E731
+
+    def fits(h):
+        return _within_budget(_estimate(wall, disk, shot, replace(numerics, h=h)))
+
     if not fits(hi):
         return ""
     if fits(lo):

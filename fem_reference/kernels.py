@@ -1,13 +1,14 @@
-"""The FEM's one compiled kernel: the node-to-segment contact's semismooth Newton iteration.
+"""The FEM's compiled kernels: the elastic disk's node-to-segment contact, one step's.
 
-The elastic disk's step is short (its own stiffness), so a collision takes ~10^4 steps, and
-each solves a contact problem of the slaves near the wall (tens of them, a few touching) and
-their master nodes.  In NumPy, with dense constraint rows, that was most of an impact's
-time.  Here each slave's rows keep their four entries (its segment's two nodes, two
-components each), and the Newton system is solved on the master degrees of freedom that a
-touching slave reaches: on every other one the Jacobian is the identity, so its step is
-``-r`` exactly.  The iteration is the one
-:func:`fem_reference.elastic_disk.segment_contact_multipliers` documents.
+The elastic disk's step is short (its own stiffness), so a collision takes ~10^4 steps, each
+with a contact problem of the slaves near the wall (tens of them, a few touching) and their
+master nodes: :func:`segments` finds each slave's segment, normal, gap and slip, and
+:func:`segment_newton` solves for the multipliers.  Each slave's constraint rows keep their
+four entries (its segment's two nodes, two components each), and the Newton system is solved
+on the master degrees of freedom that a touching slave reaches: on every other one the
+Jacobian is the identity, so its step is ``-r`` exactly.  The iteration is the one
+:func:`fem_reference.elastic_disk.segment_contact_multipliers` documents.  The kernels use
+loops rather than array expressions, which numba would compile into a loop each.
 """
 
 from __future__ import annotations

@@ -28,7 +28,7 @@ from latticeimpact.model.lattice import rect_lattice, triangle_angles
 from latticeimpact.model.scene import preset
 from latticeimpact.model.stiffness import stiffness_matrix
 
-from .sweep import map_jobs, shared_workers
+from .sweep import map_jobs
 
 
 @dataclass(frozen=True)
@@ -138,7 +138,7 @@ def body_band(scene, body, seeds=10, *, workers=None, **kwargs) -> dict:
     check_band_seeds(seeds)
     plan_band(density, kwargs.get("aspect", 4.0), grips=kwargs.get("grips", "clamped"))
     one = partial(band_test, density, mat.ka, min_distance=md, k_theta=mat.k_theta, **kwargs)
-    res = map_jobs(one, range(seeds), shared_workers() if workers is None else workers)
+    res = map_jobs(one, range(seeds), workers)
     out = {"body": body, "seeds": seeds, "ka": mat.ka, "density": density,
            "grips": res[0].grips, "aspect": res[0].aspect, "n": res[0].n}
     for name in ("nu_gauge", "nu_average", "E_gauge", "E_average"):

@@ -290,18 +290,9 @@ def _finished(todo, workers, scheduler):
         for t in todo:
             yield run_task(t)
     else:
-        shared = _shared(workers)
-        pool = shared or ProcessPoolExecutor(max_workers=min(workers, len(todo)),
-                                             initializer=initialise_worker)
-        try:
+        with _local_pool(workers, len(todo)) as pool:
             for fut in as_completed([pool.submit(run_task, t) for t in todo]):
                 yield fut.result()
-        except BaseException:          # Ctrl-C or a failure: drop the queue, keep the store
-            stop_pool(pool)
-            _SHARED.pop(workers, None)
-            raise
-        if shared is None:
-            pool.shutdown()
 
 
 _SHARED: dict = {}
@@ -312,6 +303,25 @@ opened them (a worker forked from it inherits the dict, not the pool)."""
 def _shared(workers):
     entry = _SHARED.get(workers)
     return entry[0] if entry is not None and entry[1] == os.getpid() else None
+
+
+@contextmanager
+def _local_pool(workers, jobs):
+    """The enclosing :func:`shared_pool`'s pool for ``workers``, else a pool of its own for
+    ``jobs`` jobs, shut down after the block.  A failure or Ctrl-C in the block stops either
+    at once (the queue dropped, the running workers ended: :func:`stop_pool`)."""
+    shared = _shared(workers)
+    pool = shared or ProcessPoolExecutor(max_workers=min(workers, jobs),
+                                         initializer=initialise_worker)
+    try:
+        yield pool
+    except BaseException:          # Ctrl-C or a failure: drop the queue, keep the store
+        stop_pool(pool)
+        if shared is not None:
+            _SHARED.pop(workers, None)
+        raise
+    if shared is None:
+        pool.shutdown()
 
 
 @contextmanager
@@ -345,28 +355,20 @@ def shared_workers() -> int:
     return max((w for w in _SHARED if _shared(w) is not None), default=1)
 
 
-def map_jobs(fn, jobs, workers: int, desc: str | None = None) -> list:
+def map_jobs(fn, jobs, workers: int | None = None, desc: str | None = None) -> list:
     """``[fn(j) for j in jobs]`` in order, over up to ``workers`` processes where there is
-    more than one job (the pool of an enclosing :func:`shared_pool` if there is one), with a
-    progress bar when ``desc`` is given.  A failure or Ctrl-C stops the pool at once."""
+    more than one job (None: the enclosing :func:`shared_pool`'s, else this process; the pool
+    of an enclosing :func:`shared_pool` if there is one), with a progress bar when ``desc``
+    is given.  A failure or Ctrl-C stops the pool at once."""
     jobs = list(jobs)
+    workers = shared_workers() if workers is None else workers
     bar = tqdm(total=len(jobs), desc=desc, unit="job") if desc and jobs else None
     try:
         if workers <= 1 or len(jobs) <= 1:
             return [_counted(bar, fn(j)) for j in jobs]
-        shared = _shared(workers)
-        pool = shared or ProcessPoolExecutor(min(workers, len(jobs)),
-                                             initializer=initialise_worker)
-        try:
+        with _local_pool(workers, len(jobs)) as pool:
             futures = [pool.submit(fn, j) for j in jobs]
-            out = [_counted(bar, f.result()) for f in futures]
-        except BaseException:
-            stop_pool(pool)
-            _SHARED.pop(workers, None)
-            raise
-        if shared is None:
-            pool.shutdown()
-        return out
+            return [_counted(bar, f.result()) for f in futures]
     finally:
         if bar is not None:
             bar.close()

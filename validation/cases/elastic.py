@@ -14,7 +14,7 @@ import numpy as np
 from fem_reference.band import band_fem
 from latticeimpact import preset
 from latticeimpact.runs.statics import band_test, body_band
-from latticeimpact.runs.sweep import map_jobs, shared_workers
+from latticeimpact.runs.sweep import map_jobs
 
 from .. import html as H
 from .common import PAPER, style
@@ -58,8 +58,7 @@ def analyse(preset_name, seeds) -> ElasticResult:
     scan = []
     for md in MIN_DISTANCES:
         v = [r.nu_gauge for r in map_jobs(partial(band_test, density, 1.0, min_distance=md,
-                                                  grips="sliding"),
-                                          range(max(3, seeds // 2)), shared_workers())]
+                                                  grips="sliding"), range(max(3, seeds // 2)))]
         scan.append({"min_distance": md, "nu_mean": float(np.mean(v)),
                      "nu_sd": float(np.std(v, ddof=1)), "seeds": len(v)})
     d, w = lattice["disk_clamped"], lattice["wall_clamped"]
